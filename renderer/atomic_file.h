@@ -1,0 +1,32 @@
+#pragma once
+// Outputs are written to temporary files in their target folders and renamed into place only when every
+// output of the render has been written, so a failed render never leaves a partial file or clobbers an
+// existing one. A set that is destroyed without commit() removes its temporary files.
+#include <filesystem>
+#include <vector>
+
+namespace glint {
+
+class AtomicOutputs {
+ public:
+  AtomicOutputs() = default;
+  AtomicOutputs(const AtomicOutputs&) = delete;
+  AtomicOutputs& operator=(const AtomicOutputs&) = delete;
+  ~AtomicOutputs();
+
+  // Reserves a temporary file beside `final_path` and returns its path; throws OutputError when the
+  // folder is missing or not writable (before any rendering work is wasted).
+  std::filesystem::path reserve(const std::filesystem::path& final_path);
+
+  // Renames every temporary file onto its final path; throws OutputError (and removes what is left) when a
+  // rename fails.
+  void commit();
+
+ private:
+  struct Entry {
+    std::filesystem::path temporary, final_path;
+  };
+  std::vector<Entry> entries_;
+};
+
+}  // namespace glint

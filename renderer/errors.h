@@ -1,0 +1,56 @@
+#pragma once
+// glint's error policy: input and I/O failures throw one of the types below, each carrying the file, the
+// JSON pointer or glTF path, and the exit code of SPEC section 1. Only cli/main.cpp catches them.
+// Programming errors (broken invariants) use GLINT_CHECK, which aborts: they are bugs, not user errors.
+#include <stdexcept>
+#include <string>
+
+namespace glint {
+
+enum class ExitCode : int {
+  success = 0,
+  differ = 1,         // comparison failed, or a batch finished with failed jobs
+  usage = 2,          // bad command line
+  invalid_input = 3,  // scene, image or manifest that cannot be used
+  no_backend = 4,     // no usable GL back-end, or a GL limit exceeded
+  output_failed = 5,  // an output could not be written
+};
+
+class Error : public std::runtime_error {
+ public:
+  Error(ExitCode code, std::string file, std::string path, std::string message, std::string hint = {});
+  ExitCode code() const noexcept { return code_; }
+  const std::string& file() const noexcept { return file_; }
+  const std::string& path() const noexcept { return path_; }
+  const std::string& message() const noexcept { return message_; }
+  const std::string& hint() const noexcept { return hint_; }
+
+ private:
+  ExitCode code_;
+  std::string file_, path_, message_, hint_;
+};
+
+// what() is "FILE: PATH: message", leaving out empty parts; main prefixes "glint: error: ".
+struct UsageError : Error {
+  explicit UsageError(std::string message, std::string hint = {})
+      : Error(ExitCode::usage, {}, {}, std::move(message), std::move(hint)) {}
+};
+struct InputError : Error {
+  InputError(std::string file, std::string path, std::string message, std::string hint = {})
+      : Error(ExitCode::invalid_input, std::move(file), std::move(path), std::move(message), std::move(hint)) {}
+};
+struct BackendError : Error {
+  explicit BackendError(std::string message, std::string hint = {})
+      : Error(ExitCode::no_backend, {}, {}, std::move(message), std::move(hint)) {}
+};
+struct OutputError : Error {
+  OutputError(std::string file, std::string message)
+      : Error(ExitCode::output_failed, std::move(file), {}, std::move(message)) {}
+};
+
+[[noreturn]] void check_failed(const char* expression, const char* file, int line);
+
+}  // namespace glint
+
+#define GLINT_CHECK(condition) \
+  ((condition) ? static_cast<void>(0) : ::glint::check_failed(#condition, __FILE__, __LINE__))

@@ -1,0 +1,30 @@
+#pragma once
+// The single internal image type (SPEC 4): linear float RGBA, top row first. Every frame the renderer
+// reads back becomes one; every encoder takes one.
+#include <cstddef>
+#include <vector>
+
+namespace glint {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<float> rgba;  // width * height * 4 floats, row-major, top row first
+
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgba(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4, 0.0f) {}
+
+  float* pixel(int x, int y) { return rgba.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4; }
+  const float* pixel(int x, int y) const { return rgba.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4; }
+  bool empty() const { return width == 0 || height == 0; }
+};
+
+// 8-bit RGBA pixels as stored in a file (sRGB-encoded colour, straight alpha), top row first: what the
+// renderer uploads as an SRGB8_ALPHA8 texture so the GPU does the decoding.
+struct Rgba8Image {
+  int width = 0;
+  int height = 0;
+  std::vector<unsigned char> rgba;
+};
+
+}  // namespace glint

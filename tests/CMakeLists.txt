@@ -1,0 +1,9 @@
+include(GoogleTest)
+
+# Unit tests: one *_test.cpp per renderer module, all in one executable.
+file(GLOB GLINT_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+add_executable(glint_unit_tests ${GLINT_UNIT_TEST_SOURCES})
+target_link_libraries(glint_unit_tests PRIVATE glint_renderer glint_warnings GTest::gtest_main)
+target_compile_definitions(glint_unit_tests PRIVATE
+  GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(glint_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
