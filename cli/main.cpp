@@ -1,1 +1,56 @@
-int main() { return 0; }
+// glint's entry point: builds the command line, runs the chosen subcommand, and turns every failure into
+// one line on stderr and the exit code of SPEC section 1. This is the only place that catches.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+#include "renderer/errors.h"
+
+namespace {
+
+void print_error(const std::string& message, const std::string& hint) {
+  std::fprintf(stderr, "glint: error: %s\n", message.c_str());
+  if (!hint.empty()) std::fprintf(stderr, "glint: hint: %s\n", hint.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"glint: headless renderer of glTF and JSON scenes to PNG and EXR images", "glint"};
+  app.set_version_flag("--version", fmt::format("glint {}", GLINT_VERSION));
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  glint::cli::Action run;
+  glint::cli::add_render_command(app, run);
+  glint::cli::add_info_command(app, run);
+  glint::cli::add_probe_command(app, run);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& request) {
+    return app.exit(request);
+  } catch (const CLI::CallForAllHelp& request) {
+    return app.exit(request);
+  } catch (const CLI::CallForVersion& request) {
+    return app.exit(request);
+  } catch (const CLI::ParseError& failure) {
+    print_error(failure.what(), "run `glint --help` or `glint SUBCOMMAND --help` for the options");
+    return static_cast<int>(glint::ExitCode::usage);
+  }
+
+  try {
+    return run();
+  } catch (const glint::Error& failure) {
+    print_error(failure.what(), failure.hint());
+    return static_cast<int>(failure.code());
+  } catch (const std::bad_alloc&) {
+    print_error("out of memory", "");
+    return static_cast<int>(glint::ExitCode::no_backend);
+  } catch (const std::exception& failure) {
+    // Anything else is a bug: say so rather than dressing it up as bad input.
+    print_error(fmt::format("internal error: {}", failure.what()), "please report this with the command line");
+    return 70;
+  }
+}

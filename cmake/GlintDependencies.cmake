@@ -33,7 +33,9 @@ glint_find_config(nlohmann_json nlohmann-json3-dev)
 glint_find_config(CLI11 libcli11-dev)
 glint_find_config(fmt libfmt-dev)
 glint_find_config(OpenEXR libopenexr-dev)
-glint_find_config(OpenImageIO libopenimageio-dev)
+# pkg-config rather than OpenImageIOConfig.cmake: Debian's config names /usr/include/opencv4 as an include
+# path, which does not exist unless libopencv-dev is installed, and CMake then refuses the target.
+glint_find_pkgconfig(OIIO OpenImageIO libopenimageio-dev)
 
 if(NOT EXISTS /usr/include/GL/glcorearb.h)
   glint_missing("GL/glcorearb.h" libgl-dev)

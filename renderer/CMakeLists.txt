@@ -10,5 +10,5 @@ target_compile_definitions(glint_renderer PUBLIC GLM_FORCE_XYZW_ONLY GLINT_VERSI
 target_link_libraries(glint_renderer
   PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE glint_warnings glint_shaders glint_builtin_scenes
-          PkgConfig::EGL PkgConfig::PNG OpenEXR::OpenEXR OpenImageIO::OpenImageIO ${CMAKE_DL_LIBS})
+          PkgConfig::EGL PkgConfig::PNG OpenEXR::OpenEXR PkgConfig::OIIO ${CMAKE_DL_LIBS})
 target_include_directories(glint_renderer PRIVATE ${OSMESA_INCLUDE_DIRS})

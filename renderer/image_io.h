@@ -20,20 +20,35 @@ ImageFormat output_format(const std::filesystem::path& path);
 struct EncodeOptions {
   Transfer transfer = Transfer::srgb;  // PNG/JPEG/TIFF 8/16-bit: the encoding curve; EXR is always linear
   double gamma = 2.2;
-  int bit_depth = 8;                   // PNG: 8 or 16
-  ExrType exr_type = ExrType::half;
-  bool write_alpha = false;            // add an alpha channel (transparent background)
-  std::map<std::string, std::string> metadata;  // software, scene, settings, GL renderer
+  int bit_depth = 8;                   // PNG and TIFF: 8 or 16; JPEG is always 8
+  // Seeded dither before 8-bit quantisation (SPEC 4; the seed is fixed, so output stays deterministic).
+  // Off here so that a value exactly between two codes still rounds to nearest; the CLI's --dither turns
+  // it on. It never moves a value that sits exactly on a code, and 16-bit output is never dithered.
+  bool dither = false;
+  ExrType exr_type = ExrType::half;    // half: values beyond +-65504 are clamped to it, never made Inf
+  bool write_alpha = false;            // add an alpha channel (transparent background); not for JPEG
+  // Software, scene, settings, GL renderer. PNG: tEXt chunks (iTXt when the value is not ASCII); EXR: string
+  // attributes; TIFF/JPEG: "Software" becomes the Software tag, the rest one JSON object in ImageDescription
+  // (those formats have no arbitrary metadata; read_image_metadata unpacks it).
+  std::map<std::string, std::string> metadata;
 };
 
 // Writes `image` to `file` (the exact path; atomicity is AtomicOutputs' job). Throws OutputError, naming
-// the file, when it cannot be written.
+// the file (the final path when `file` is an AtomicOutputs temporary), when it cannot be written or when the
+// image holds a NaN or infinite value (checked before the file is opened); UsageError for an option the
+// format cannot honour (bit depth other than 8/16, alpha in a JPEG).
 void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
                  const EncodeOptions& options);
 
 // Reads any image into linear float RGBA: PNG/JPEG colour is decoded from sRGB (16-bit PNG too), EXR is
-// taken as linear; a missing alpha channel reads as 1. Throws InputError naming the file.
+// taken as linear; a missing alpha channel reads as 1. Throws InputError naming the file. The format is
+// told by the file's first bytes, not its name; a PNG with a gAMA chunk and no sRGB/iCCP chunk is decoded
+// with that gamma (so --transfer gamma output reads back as written).
 Image read_image(const std::filesystem::path& file);
+
+// The metadata `write_image` stored (PNG text chunks, EXR string attributes, OpenImageIO string attributes),
+// for `glint info` and the golden manifest. Throws InputError naming the file.
+std::map<std::string, std::string> read_image_metadata(const std::filesystem::path& file);
 
 // Reads a texture file (PNG, JPEG, anything OpenImageIO reads) as 8-bit sRGB-encoded RGBA with straight
 // alpha, top row first. Throws InputError naming the file.

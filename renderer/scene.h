@@ -77,6 +77,7 @@ struct Camera {
   double ortho_height = 2.0;   // orthographic: world units covered vertically
   double near_plane = 0.5;
   double far_plane = 100.0;
+  std::string source_path = "/camera";  // where the validator's messages point
 };
 
 struct Instance {
@@ -90,6 +91,7 @@ struct ImageSpec {
   int width = 800;
   int height = 600;
   glm::dvec4 background{0.0, 0.0, 0.0, 1.0};  // linear RGBA
+  std::string source_path = "/image";  // where the validator's messages point
 };
 
 struct Scene {

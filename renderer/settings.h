@@ -62,6 +62,23 @@ struct RenderSettings {
   int device = 0;
 };
 
+// A value of a layer that resolve_settings would refuse. `option` is the render-block name ("bit_depth"), so
+// each caller can word the location its own way: "--bit-depth" on the command line, "/render/bit_depth" in
+// a scene.
+struct OptionProblem {
+  std::string option;
+  std::string message;
+};
+
+// The first value out of range in the layer (fields in declaration order), or nothing when all are usable.
+// Ranges: width/height 1..65536 (the GL limit is checked later by the renderer), fov in (0, 180), msaa one
+// of 1, 2, 4, 8, 16 (clamped to the GL maximum later), gamma > 0, bit_depth 8 or 16, device >= 0, vectors
+// and exposure finite, up non-zero, look_at != look_from, background colour >= 0 with alpha in [0, 1].
+std::optional<OptionProblem> find_option_problem(const RenderOptions& options);
+
+// "bit_depth" -> "--bit-depth": how the command line spells a render-block name.
+std::string option_flag(std::string_view option);
+
 // Applies the layer to the defaults; throws UsageError for values out of range (msaa, gamma, ...).
 RenderSettings resolve_settings(const RenderOptions& options);
 

@@ -1,2 +1,3 @@
-# Shaders are real GLSL files, embedded at build time so the binary needs no runtime paths.
-glint_embed_files(glint_shaders glint::shaders phong.vert phong.frag)
+# Shaders are real GLSL files, embedded at build time so the binary needs no runtime paths. A program is
+# "#version" + the variant's #defines + common.glsl + the stage's file (see renderer/shader_variant.cpp).
+glint_embed_files(glint_shaders glint::shaders common.glsl phong.vert phong.frag)

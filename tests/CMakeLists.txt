@@ -1,9 +1,20 @@
 include(GoogleTest)
 
-# Unit tests: one *_test.cpp per renderer module, all in one executable.
+# Unit tests: one *_test.cpp per renderer module, all in one executable; no GL context needed.
 file(GLOB GLINT_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(glint_unit_tests ${GLINT_UNIT_TEST_SOURCES})
 target_link_libraries(glint_unit_tests PRIVATE glint_renderer glint_warnings GTest::gtest_main)
 target_compile_definitions(glint_unit_tests PRIVATE
   GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(glint_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Rendering tests through the library: these create GL contexts (llvmpipe on a machine without a GPU).
+file(GLOB GLINT_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp)
+add_executable(glint_render_tests ${GLINT_RENDER_TEST_SOURCES})
+target_link_libraries(glint_render_tests PRIVATE glint_renderer glint_warnings GTest::gtest_main)
+target_compile_definitions(glint_render_tests PRIVATE
+  GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(glint_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
+
+include(cli_tests.cmake)
+include(golden_tests.cmake)

@@ -1,0 +1,106 @@
+// `glint info SCENE`: what the scene contains and what rendering it requires (shader variants, textures),
+// without creating a GL context.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "cli/commands.h"
+#include "renderer/scene_loader.h"
+#include "renderer/shader_variant.h"
+
+namespace glint::cli {
+namespace {
+
+struct InfoArguments {
+  std::string scene;
+  std::vector<std::string> set;
+  bool json = false;
+};
+
+std::string_view light_type_name(LightType type) {
+  switch (type) {
+    case LightType::point: return "point";
+    case LightType::directional: return "directional";
+    case LightType::spot: return "spot";
+  }
+  return "?";
+}
+
+int run_info(const InfoArguments& arguments) {
+  const Scene scene = load_scene(
+      arguments.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(arguments.scene), arguments.set);
+  std::set<std::size_t> used_meshes, used_materials, used_textures;
+  for (const Instance& instance : scene.instances) {
+    used_meshes.insert(instance.mesh);
+    used_materials.insert(instance.material);
+    if (const auto& texture = scene.materials[instance.material].texture) used_textures.insert(*texture);
+  }
+  nlohmann::json report;
+  report["scene"] = scene.file;
+  report["image"] = {{"width", scene.image.width}, {"height", scene.image.height}};
+  report["camera"] = {{"projection", scene.camera.projection == Projection::perspective ? "perspective" : "orthographic"},
+                      {"position", {scene.camera.position.x, scene.camera.position.y, scene.camera.position.z}}};
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+    const Mesh& mesh = scene.meshes[i];
+    const std::size_t elements = mesh.indices.empty() ? mesh.vertices.size() : mesh.indices.size();
+    report["meshes"].push_back({{"name", mesh.name},
+                                {"vertices", mesh.vertices.size()},
+                                {"triangles", mesh.mode == PrimitiveMode::triangles ? elements / 3 : 0},
+                                {"used", used_meshes.count(i) > 0}});
+  }
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    report["materials"].push_back({{"name", scene.materials[i].name}, {"used", used_materials.count(i) > 0}});
+  }
+  for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+    const Texture& texture = scene.textures[i];
+    report["textures"].push_back({{"name", texture.name},
+                                  {"file", texture.builtin_crate ? "builtin:crate" : texture.file.string()},
+                                  {"decoded", used_textures.count(i) > 0}});
+  }
+  for (const Light& light : scene.lights) report["lights"].push_back(light_type_name(light.type));
+  report["instances"] = scene.instances.size();
+  for (const ShaderKey& key : required_shader_keys(scene, scene.camera.projection)) {
+    report["variants"].push_back(key.describe());
+  }
+  if (arguments.json) {
+    std::printf("%s\n", report.dump(2).c_str());
+    return 0;
+  }
+  std::printf("scene      %s\n", scene.file.c_str());
+  std::printf("image      %dx%d\n", scene.image.width, scene.image.height);
+  std::printf("camera     %s at (%g, %g, %g)\n", report["camera"]["projection"].get<std::string>().c_str(),
+              scene.camera.position.x, scene.camera.position.y, scene.camera.position.z);
+  for (const auto& mesh : report["meshes"]) {
+    std::printf("mesh       %s: %zu vertices, %zu triangles%s\n", mesh["name"].get<std::string>().c_str(),
+                mesh["vertices"].get<std::size_t>(), mesh["triangles"].get<std::size_t>(),
+                mesh["used"].get<bool>() ? "" : " (unused: not uploaded)");
+  }
+  for (const auto& material : report["materials"]) {
+    std::printf("material   %s%s\n", material["name"].get<std::string>().c_str(),
+                material["used"].get<bool>() ? "" : " (unused)");
+  }
+  for (const auto& texture : report["textures"]) {
+    std::printf("texture    %s: %s%s\n", texture["name"].get<std::string>().c_str(),
+                texture["file"].get<std::string>().c_str(), texture["decoded"].get<bool>() ? "" : " (unused: not decoded)");
+  }
+  for (const Light& light : scene.lights) std::printf("light      %s\n", std::string(light_type_name(light.type)).c_str());
+  std::printf("instances  %zu\n", scene.instances.size());
+  for (const auto& variant : report["variants"]) std::printf("variant    %s\n", variant.get<std::string>().c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app, Action& run) {
+  auto arguments = std::make_shared<InfoArguments>();
+  CLI::App* command = app.add_subcommand("info", "print what the scene contains and what it requires");
+  command->add_option("scene", arguments->scene, "scene file (none: the built-in crates scene)");
+  command->add_option("--set", arguments->set, "override one scene value, repeatable: PATH=VALUE");
+  command->add_flag("--json", arguments->json, "print the result as JSON");
+  command->callback([arguments, &run] { run = [arguments] { return run_info(*arguments); }; });
+}
+
+}  // namespace glint::cli

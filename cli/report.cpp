@@ -1,0 +1,97 @@
+#include "cli/report.h"
+
+#include <fmt/format.h>
+
+namespace glint::cli {
+namespace {
+
+nlohmann::json vector_json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+}  // namespace
+
+std::string settings_summary(const RenderSettings& settings, const FrameStats& frame) {
+  return fmt::format("{}x{} msaa={} precision={} transfer={} gamma={} bit_depth={} exr_type={} exposure={}",
+                     frame.width, frame.height, frame.samples, to_string(settings.precision),
+                     to_string(settings.transfer), settings.gamma, settings.bit_depth, to_string(settings.exr_type),
+                     settings.exposure);
+}
+
+void print_stats(std::FILE* out, const Timings& t, const FrameStats& frame) {
+  const std::pair<const char*, double> phases[] = {{"context", t.context_ms}, {"load", t.load_ms},
+                                                   {"compile", t.compile_ms}, {"upload", t.upload_ms},
+                                                   {"draw", t.draw_ms},       {"readback", t.readback_ms},
+                                                   {"encode", t.encode_ms}};
+  double total = 0;
+  for (const auto& [name, ms] : phases) {
+    std::fprintf(out, "glint: stats: %-9s %8.2f ms\n", name, ms);
+    total += ms;
+  }
+  std::fprintf(out, "glint: stats: %-9s %8.2f ms (%dx%d, %d samples, %s; programs %d compiled %d reused)\n", "total",
+               total, frame.width, frame.height, frame.samples, std::string(to_string(frame.precision)).c_str(),
+               frame.programs_compiled, frame.programs_reused);
+}
+
+nlohmann::json gl_info_json(const GlInfo& info) {
+  return {{"backend", to_string(info.backend)},
+          {"device", info.device},
+          {"vendor", info.vendor},
+          {"renderer", info.renderer},
+          {"version", info.version},
+          {"glsl_version", info.glsl_version},
+          {"mesa_version", info.mesa_version},
+          {"clip_control", info.clip_control},
+          {"max_texture_size", info.max_texture_size},
+          {"max_renderbuffer_size", info.max_renderbuffer_size},
+          {"max_samples", info.max_samples},
+          {"max_viewport", {info.max_viewport_width, info.max_viewport_height}}};
+}
+
+nlohmann::json settings_json(const RenderSettings& s) {
+  nlohmann::json j = {{"msaa", s.msaa},
+                      {"precision", to_string(s.precision)},
+                      {"transfer", to_string(s.transfer)},
+                      {"gamma", s.gamma},
+                      {"bit_depth", s.bit_depth},
+                      {"exr_type", to_string(s.exr_type)},
+                      {"exposure", s.exposure},
+                      {"transparent", s.transparent},
+                      {"backend", to_string(s.backend)},
+                      {"device", s.device}};
+  if (s.look_from) j["look_from"] = vector_json(*s.look_from);
+  if (s.look_at) j["look_at"] = vector_json(*s.look_at);
+  if (s.up) j["up"] = vector_json(*s.up);
+  if (s.fov) j["fov"] = *s.fov;
+  if (s.background) j["background"] = {s.background->x, s.background->y, s.background->z, s.background->w};
+  return j;
+}
+
+nlohmann::json render_report(const Scene& scene, const RenderSettings& settings, const GlInfo& info,
+                             const FrameStats& frame, const Timings& t, const std::vector<std::string>& outputs) {
+  nlohmann::json variants = nlohmann::json::array();
+  for (const ShaderKey& key : frame.variants) variants.push_back(key.describe());
+  return {{"scene", scene.file},
+          {"outputs", outputs},
+          {"width", frame.width},
+          {"height", frame.height},
+          {"samples", frame.samples},
+          {"settings", settings_json(settings)},
+          {"gl", gl_info_json(info)},
+          {"variants", variants},
+          {"cache",
+           {{"programs_compiled", frame.programs_compiled},
+            {"programs_reused", frame.programs_reused},
+            {"meshes_uploaded", frame.meshes_uploaded},
+            {"meshes_reused", frame.meshes_reused},
+            {"textures_uploaded", frame.textures_uploaded},
+            {"textures_reused", frame.textures_reused}}},
+          {"timings_ms",
+           {{"context", t.context_ms},
+            {"load", t.load_ms},
+            {"compile", t.compile_ms},
+            {"upload", t.upload_ms},
+            {"draw", t.draw_ms},
+            {"readback", t.readback_ms},
+            {"encode", t.encode_ms}}}};
+}
+
+}  // namespace glint::cli

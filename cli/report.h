@@ -1,0 +1,26 @@
+#pragma once
+// What the subcommands print: --stats lines, --json objects, the settings summary stored in image metadata.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "renderer/gl_info.h"
+#include "renderer/renderer.h"
+#include "renderer/scene.h"
+#include "renderer/settings.h"
+
+namespace glint::cli {
+
+struct Timings {
+  double context_ms, load_ms, compile_ms, upload_ms, draw_ms, readback_ms, encode_ms;
+};
+
+std::string settings_summary(const RenderSettings& settings, const FrameStats& frame);
+void print_stats(std::FILE* out, const Timings& timings, const FrameStats& frame);
+nlohmann::json gl_info_json(const GlInfo& info);
+nlohmann::json settings_json(const RenderSettings& settings);
+nlohmann::json render_report(const Scene& scene, const RenderSettings& settings, const GlInfo& info,
+                             const FrameStats& frame, const Timings& timings, const std::vector<std::string>& outputs);
+
+}  // namespace glint::cli

@@ -1,0 +1,73 @@
+#include "renderer/gl/program.h"
+
+#include <fmt/format.h>
+
+#include <vector>
+
+#include "renderer/errors.h"
+#include "renderer/uniform_blocks.h"
+
+namespace glint::gl {
+namespace {
+
+std::string shader_log(const Api& api, GLuint shader) {
+  GLint length = 0;
+  api.GetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+  std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
+  api.GetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
+  return log.data();
+}
+
+Shader compile(const Api& api, GLenum stage, const std::string& source, const std::string& label) {
+  Shader shader(api, stage);
+  const char* text = source.c_str();
+  api.ShaderSource(shader.id(), 1, &text, nullptr);
+  api.CompileShader(shader.id());
+  GLint ok = GL_FALSE;
+  api.GetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    // Source strings in the log: 1 = common.glsl, 2 = phong.vert, 3 = phong.frag (see shader_variant.cpp).
+    throw BackendError(fmt::format("{} shader of variant [{}] failed to compile: {}",
+                                   stage == GL_VERTEX_SHADER ? "vertex" : "fragment", label, shader_log(api, shader.id())));
+  }
+  return shader;
+}
+
+}  // namespace
+
+Program build_program(const Api& api, const std::string& vertex_source, const std::string& fragment_source,
+                      const std::string& label) {
+  Shader vertex = compile(api, GL_VERTEX_SHADER, vertex_source, label);
+  Shader fragment = compile(api, GL_FRAGMENT_SHADER, fragment_source, label);
+  Program program(api);
+  api.AttachShader(program.id(), vertex.id());
+  api.AttachShader(program.id(), fragment.id());
+  api.LinkProgram(program.id());
+  GLint ok = GL_FALSE;
+  api.GetProgramiv(program.id(), GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint length = 0;
+    api.GetProgramiv(program.id(), GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
+    api.GetProgramInfoLog(program.id(), static_cast<GLsizei>(log.size()), nullptr, log.data());
+    throw BackendError(fmt::format("program of variant [{}] failed to link: {}", label, log.data()));
+  }
+  const std::pair<const char*, BlockBinding> blocks[] = {
+      {"FrameBlock", BlockBinding::frame}, {"ObjectBlock", BlockBinding::object}, {"LightBlock", BlockBinding::lights}};
+  for (const auto& [name, binding] : blocks) {
+    const GLuint index = api.GetUniformBlockIndex(program.id(), name);
+    if (index != GL_INVALID_INDEX) api.UniformBlockBinding(program.id(), index, static_cast<GLuint>(binding));
+  }
+  // The one plain uniform: set once here, while the program is bound for this purpose only.
+  const GLint sampler = api.GetUniformLocation(program.id(), "base_texture");
+  if (sampler >= 0) {
+    GLint previous = 0;
+    api.GetIntegerv(GL_CURRENT_PROGRAM, &previous);
+    api.UseProgram(program.id());
+    api.Uniform1i(sampler, 0);
+    api.UseProgram(static_cast<GLuint>(previous));
+  }
+  return program;
+}
+
+}  // namespace glint::gl

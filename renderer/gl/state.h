@@ -1,0 +1,41 @@
+#pragma once
+// The one place GL state changes (STYLE.md: no glEnable/glBind* outside renderer/gl/). Like Filament's
+// OpenGLState it issues a call only when the value differs from what it last set; invalidate() forgets
+// everything, which the renderer does at the start of each frame (objects may have been deleted since).
+#include <array>
+#include <map>
+
+#include "renderer/gl/gl_api.h"
+
+namespace glint::gl {
+
+class State {
+ public:
+  explicit State(const Api& api) : api_(api) {}
+
+  void invalidate();
+  void enable(GLenum capability, bool on);
+  void depth_func(GLenum function);
+  void front_face(GLenum winding);
+  void viewport(int width, int height);
+  void use_program(GLuint program);
+  void bind_vertex_array(GLuint vertex_array);
+  void bind_buffer(GLenum target, GLuint buffer);  // not GL_ELEMENT_ARRAY_BUFFER: that belongs to the VAO
+  void bind_framebuffer(GLenum target, GLuint framebuffer);  // GL_DRAW_FRAMEBUFFER / GL_READ_FRAMEBUFFER
+  void bind_texture_2d(GLuint unit, GLuint texture);
+  void bind_renderbuffer(GLuint renderbuffer);
+
+ private:
+  static constexpr GLuint unknown = 0xffffffffu;
+  const Api& api_;
+  std::map<GLenum, bool> capabilities_;
+  GLenum depth_func_ = 0, front_face_ = 0;
+  std::array<int, 2> viewport_{-1, -1};
+  GLuint program_ = unknown, vertex_array_ = unknown, draw_framebuffer_ = unknown, read_framebuffer_ = unknown;
+  GLuint renderbuffer_ = unknown;
+  std::map<GLenum, GLuint> buffers_;
+  std::array<GLuint, 8> textures_{};
+  GLuint active_unit_ = unknown;
+};
+
+}  // namespace glint::gl

@@ -1,0 +1,253 @@
+// The one file that includes OpenImageIO (SPEC 4: its library costs ~200 ms and 128 MiB to load, so only the
+// paths that need it may touch it, and a later change can load it on demand behind image_io.h).
+//
+// Choices made here:
+// - TIFF follows EncodeOptions::bit_depth like PNG (8 or 16-bit, the same encoded codes), with alpha marked
+//   unassociated (straight, as glint renders it). JPEG is always 8-bit RGB; alpha in a JPEG is a UsageError.
+// - Neither format stores arbitrary metadata: "Software" goes to the Software tag and every other key into
+//   ImageDescription as one JSON object, which read_oiio_metadata expands again.
+// - Reading: integer data is taken as sRGB-encoded (or as the file's own gamma or linear space when it names
+//   one), float data as linear.
+#include <OpenImageIO/imageio.h>
+
+#include <cctype>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "errors.h"
+#include "image_io_internal.h"
+
+namespace glint::image_io_detail {
+namespace {
+namespace fs = std::filesystem;
+using OIIO::ImageInput;
+using OIIO::ImageOutput;
+using OIIO::ImageSpec;
+using OIIO::TypeDesc;
+
+constexpr int jpeg_quality = 95;
+
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// Where each of R, G, B, A comes from in a file's channels; -1: not present (alpha then reads as opaque).
+struct ChannelMap {
+  int source[4];
+};
+
+ChannelMap map_channels(const ImageSpec& spec) {
+  int alpha = spec.alpha_channel;
+  if (alpha < 0 && (spec.nchannels == 2 || spec.nchannels == 4)) alpha = spec.nchannels - 1;
+  const int colour_channels = spec.nchannels - (alpha >= 0 ? 1 : 0);
+  ChannelMap map{};
+  if (colour_channels >= 3) {
+    map = {{0, 1, 2, alpha}};
+  } else {
+    map = {{0, 0, 0, alpha}};  // gray (or gray + alpha) spread to RGB
+  }
+  return map;
+}
+
+struct OpenedInput {
+  std::unique_ptr<ImageInput> input;
+  ImageSpec spec;
+};
+
+OpenedInput open_input(const fs::path& file) {
+  ImageSpec config;
+  // OpenImageIO otherwise premultiplies PNG/TIFF colour by alpha on read (NUMERICS.md); glint keeps it straight.
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto input = ImageInput::open(file.string(), &config);
+  if (!input) throw InputError(file.string(), "", fmt::format("cannot read image: {}", OIIO::geterror()));
+  ImageSpec spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    throw InputError(file.string(), "", "cannot read image: it has no pixels");
+  if (spec.depth > 1) throw InputError(file.string(), "", "cannot read image: volume images are not supported");
+  return {std::move(input), std::move(spec)};
+}
+
+template <typename T>
+std::vector<T> read_all(const fs::path& file, OpenedInput& opened, TypeDesc type) {
+  const ImageSpec& spec = opened.spec;
+  std::vector<T> samples(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
+                         static_cast<std::size_t>(spec.nchannels));
+  if (!opened.input->read_image(0, 0, 0, spec.nchannels, type, samples.data()))
+    throw InputError(file.string(), "", fmt::format("cannot read image: {}", opened.input->geterror()));
+  return samples;
+}
+
+// The transfer curve integer data in this file was encoded with.
+struct FileTransfer {
+  enum Kind { srgb, gamma, linear };
+  Kind kind = srgb;
+  double exponent = 2.2;  // for gamma
+};
+
+FileTransfer file_transfer(const ImageSpec& spec) {
+  const std::string space = lowercase(spec.get_string_attribute("oiio:ColorSpace"));
+  if (space == "linear" || space == "scene_linear" || space == "lin_srgb") return {FileTransfer::linear, 1.0};
+  if (space.rfind("gamma", 0) == 0) {
+    const double gamma = spec.get_float_attribute("oiio:Gamma", 2.2f);
+    if (gamma > 0.0) return {FileTransfer::gamma, gamma};
+  }
+  return {};
+}
+
+std::vector<float> colour_table(int bits, const FileTransfer& transfer) {
+  switch (transfer.kind) {
+    case FileTransfer::srgb: return decode_table(bits, Transfer::srgb, 2.2);
+    case FileTransfer::gamma: return decode_table(bits, Transfer::gamma, transfer.exponent);
+    case FileTransfer::linear: return decode_table(bits, Transfer::gamma, 1.0);
+  }
+  return decode_table(bits, Transfer::srgb, 2.2);
+}
+
+template <typename Code>
+Image decode_integer(const std::vector<Code>& samples, const ImageSpec& spec, int bits) {
+  const std::vector<float> colour = colour_table(bits, file_transfer(spec));
+  const float alpha_scale = 1.0f / static_cast<float>((1 << bits) - 1);
+  const ChannelMap map = map_channels(spec);
+  Image image(spec.width, spec.height);
+  const auto channels = static_cast<std::size_t>(spec.nchannels);
+  for (std::size_t i = 0, n = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height); i < n; ++i) {
+    const Code* in = samples.data() + i * channels;
+    float* out = image.rgba.data() + i * 4;
+    for (int c = 0; c < 3; ++c) out[c] = colour[in[map.source[c]]];
+    out[3] = map.source[3] >= 0 ? static_cast<float>(in[map.source[3]]) * alpha_scale : 1.0f;
+  }
+  return image;
+}
+
+Image decode_float(const std::vector<float>& samples, const ImageSpec& spec) {
+  const ChannelMap map = map_channels(spec);
+  Image image(spec.width, spec.height);
+  const auto channels = static_cast<std::size_t>(spec.nchannels);
+  for (std::size_t i = 0, n = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height); i < n; ++i) {
+    const float* in = samples.data() + i * channels;
+    float* out = image.rgba.data() + i * 4;
+    for (int c = 0; c < 3; ++c) out[c] = in[map.source[c]];
+    out[3] = map.source[3] >= 0 ? in[map.source[3]] : 1.0f;
+  }
+  return image;
+}
+
+}  // namespace
+
+void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& options) {
+  const std::string name = display_name(file);
+  const std::string extension = lowercase(file.extension().string());
+  const bool jpeg = extension == ".jpg" || extension == ".jpeg";
+  const bool tiff = extension == ".tif" || extension == ".tiff";
+  if (!jpeg && !tiff) throw OutputError(name, fmt::format("no writer for '{}' files", extension));
+  if (jpeg && options.write_alpha)
+    throw UsageError("JPEG cannot store alpha (a transparent background); write .png, .exr or .tif instead");
+  const int bit_depth = jpeg ? 8 : options.bit_depth;
+  if (bit_depth != 8 && bit_depth != 16)
+    throw UsageError(fmt::format("TIFF cannot be written with bit depth {} (use 8 or 16)", bit_depth));
+  const int channels = options.write_alpha ? 4 : 3;
+
+  const TypeDesc type = bit_depth == 16 ? TypeDesc::UINT16 : TypeDesc::UINT8;
+  ImageSpec spec(image.width, image.height, channels, type);
+  if (channels == 4) {
+    spec.alpha_channel = 3;
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // the samples are straight; say so, do not convert
+  }
+  if (options.transfer == Transfer::srgb) {
+    spec.attribute("oiio:ColorSpace", "sRGB");
+  } else {
+    spec.attribute("oiio:ColorSpace", fmt::format("Gamma{:g}", options.gamma));
+    spec.attribute("oiio:Gamma", static_cast<float>(options.gamma));
+  }
+  if (jpeg) {
+    spec.attribute("Compression", fmt::format("jpeg:{}", jpeg_quality));
+    // Full-resolution chroma: a render's colour edges are sharp, and 4:2:0 smears them by up to 16 levels.
+    spec.attribute("jpeg:subsampling", "4:4:4");
+  } else {
+    spec.attribute("Compression", "zip");
+  }
+  nlohmann::json description = nlohmann::json::object();
+  for (const auto& [key, value] : options.metadata) {
+    if (key == "Software") {
+      spec.attribute("Software", value);
+    } else {
+      description[key] = value;
+    }
+  }
+  if (!description.empty()) spec.attribute("ImageDescription", description.dump());
+
+  auto output = ImageOutput::create(jpeg ? "jpeg" : "tiff");
+  if (!output) throw OutputError(name, fmt::format("cannot write: {}", OIIO::geterror()));
+  bool written = false;
+  if (bit_depth == 16) {
+    const std::vector<std::uint16_t> codes = quantize16(image, options, channels);
+    written = output->open(file.string(), spec) && output->write_image(type, codes.data());
+  } else {
+    const std::vector<std::uint8_t> codes = quantize8(image, options, channels);
+    written = output->open(file.string(), spec) && output->write_image(type, codes.data());
+  }
+  written = output->close() && written;
+  if (!written) throw OutputError(name, fmt::format("cannot write: {}", output->geterror()));
+}
+
+Image read_oiio(const fs::path& file) {
+  OpenedInput opened = open_input(file);
+  const TypeDesc format = opened.spec.format;
+  if (format.is_floating_point()) return decode_float(read_all<float>(file, opened, TypeDesc::FLOAT), opened.spec);
+  if (format.size() == 1) return decode_integer(read_all<std::uint8_t>(file, opened, TypeDesc::UINT8), opened.spec, 8);
+  return decode_integer(read_all<std::uint16_t>(file, opened, TypeDesc::UINT16), opened.spec, 16);
+}
+
+std::map<std::string, std::string> read_oiio_metadata(const fs::path& file) {
+  const OpenedInput opened = open_input(file);
+  std::map<std::string, std::string> metadata;
+  for (const OIIO::ParamValue& attribute : opened.spec.extra_attribs) {
+    if (attribute.type() == TypeDesc::STRING) metadata[attribute.name().string()] = attribute.get_string();
+  }
+  // Undo write_oiio's packing of the keys the format has no place for.
+  const auto description = metadata.find("ImageDescription");
+  if (description != metadata.end()) {
+    const nlohmann::json packed = nlohmann::json::parse(description->second, nullptr, false);
+    if (packed.is_object()) {
+      for (const auto& [key, value] : packed.items()) {
+        if (value.is_string()) metadata[key] = value.get<std::string>();
+      }
+      metadata.erase("ImageDescription");
+    }
+  }
+  return metadata;
+}
+
+Rgba8Image read_texture_oiio(const fs::path& file) {
+  OpenedInput opened = open_input(file);
+  const ImageSpec& spec = opened.spec;
+  const ChannelMap map = map_channels(spec);
+  const auto channels = static_cast<std::size_t>(spec.nchannels);
+  const std::size_t pixel_count = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height);
+  Rgba8Image texture{spec.width, spec.height, std::vector<unsigned char>(pixel_count * 4)};
+
+  if (spec.format.is_floating_point()) {
+    // Float files (EXR, HDR) hold linear values; an SRGB8_ALPHA8 texture wants them encoded first.
+    const std::vector<float> samples = read_all<float>(file, opened, TypeDesc::FLOAT);
+    const ColorQuantizer quantizer(Transfer::srgb, 2.2, false);
+    for (std::size_t i = 0; i < pixel_count; ++i) {
+      const float* in = samples.data() + i * channels;
+      unsigned char* out = texture.rgba.data() + i * 4;
+      for (int c = 0; c < 3; ++c) out[c] = quantizer.to8(in[map.source[c]], 0, 0, c);
+      out[3] = map.source[3] >= 0 ? ColorQuantizer::alpha_to8(in[map.source[3]]) : 255;
+    }
+    return texture;
+  }
+  // Integer files are taken as sRGB-encoded already; OpenImageIO rounds 16-bit codes to 8-bit ones.
+  const std::vector<std::uint8_t> samples = read_all<std::uint8_t>(file, opened, TypeDesc::UINT8);
+  for (std::size_t i = 0; i < pixel_count; ++i) {
+    const std::uint8_t* in = samples.data() + i * channels;
+    unsigned char* out = texture.rgba.data() + i * 4;
+    for (int c = 0; c < 3; ++c) out[c] = in[map.source[c]];
+    out[3] = map.source[3] >= 0 ? in[map.source[3]] : 255;
+  }
+  return texture;
+}
+
+}  // namespace glint::image_io_detail

@@ -1,0 +1,14 @@
+#pragma once
+// The Scene validator of SPEC 2.1. It runs on every Scene, whichever loader made it, before anything is
+// rendered: the renderer may then assume finite numbers, indices in range, non-negative material and light
+// parameters, a sane image size and a camera with a defined view direction (NUMERICS.md lists what NaN,
+// inf or a zero vector would do on the GPU). Errors are InputError(scene.file, element source path +
+// "/field", message), e.g. "/materials/crate/shininess: must be >= 0, got -1".
+#include "scene.h"
+
+namespace glint {
+
+// Throws InputError at the first problem found; returns normally when the scene is usable.
+void validate_scene(const Scene& scene);
+
+}  // namespace glint

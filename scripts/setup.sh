@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# glint's one set-up script, behind the README's two commands:
+#   scripts/setup.sh demo   install what is missing, build (Release), render the built-in scene
+#   scripts/setup.sh test   install what is missing, build, run the whole test suite through CTest
+# Works on a fresh Debian 12 as root, or as a user with sudo. BUILD_DIR overrides the build folder.
+set -euo pipefail
+
+mode=${1:-demo}
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${BUILD_DIR:-$here/build}
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libosmesa6 libosmesa6-dev
+  libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+  libopenimageio-dev openimageio-tools libpng-dev libopenexr-dev
+  libcli11-dev libfmt-dev libgtest-dev googletest libbenchmark-dev
+  python3-numpy
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$package" 2>/dev/null || true)
+  [[ $status == "install ok installed" ]] || missing+=("$package")
+done
+if ((${#missing[@]})); then
+  echo "glint setup: installing ${missing[*]}"
+  as_root=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "glint setup: run as root or install sudo" >&2; exit 1; }
+    as_root=(sudo)
+  fi
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+generator=()
+command -v ninja >/dev/null && generator=(-G Ninja)
+cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DGLINT_WERROR=ON >/dev/null
+cmake --build "$build" --parallel "$(nproc)"
+
+case "$mode" in
+  demo)
+    "$build/glint" render -o "$here/glint.png"
+    echo "glint setup: rendered the built-in crates scene to $here/glint.png"
+    ;;
+  test)
+    cd "$build"
+    ctest --output-on-failure --parallel "$(nproc)" --timeout 600
+    ;;
+  *)
+    echo "usage: scripts/setup.sh demo|test" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,37 @@
+// Declarations shared by both stages. Each uniform block is mirrored by a C++ struct with the same std140
+// layout in renderer/uniform_blocks.h (static_asserts there keep the two in step).
+
+layout(std140) uniform FrameBlock {
+  mat4 projection;
+};
+
+layout(std140) uniform ObjectBlock {
+  mat4 model_view;       // camera-relative: composed in double on the CPU, then rounded once
+  mat4 normal_matrix;    // mat3 in the upper-left: the rescaled cofactor of mat3(model_view), from the CPU
+  vec4 base_color;       // linear RGB, alpha
+  vec4 specular;         // rgb: linear specular colour, a: shininess
+  vec4 emissive;         // rgb: linear emissive colour
+};
+
+// A light in view space. position.xyz: point and spot; direction.xyz: the unit vector from the surface
+// towards a directional light, or a spot light's unit cone axis (the way the light travels);
+// direction.w: cos(cone half-angle) for spots; params.x: attenuation k, params.y: ambient coefficient.
+struct Light {
+  vec4 position;
+  vec4 direction;
+  vec4 intensities;
+  vec4 params;
+};
+
+layout(std140) uniform LightBlock {
+#if GLINT_POINT_LIGHTS > 0
+  Light point_lights[GLINT_POINT_LIGHTS];
+#endif
+#if GLINT_DIRECTIONAL_LIGHTS > 0
+  Light directional_lights[GLINT_DIRECTIONAL_LIGHTS];
+#endif
+#if GLINT_SPOT_LIGHTS > 0
+  Light spot_lights[GLINT_SPOT_LIGHTS];
+#endif
+  vec4 light_block_padding;  // keeps the block non-empty for a scene without lights
+};

@@ -1,0 +1,44 @@
+# The CLI contract (STYLE.md practice 3): documented exit codes and one-line errors, checked through the
+# real binary. glint_cli_test(NAME EXIT REGEX ARGS...) expects exit code EXIT and output matching REGEX.
+set(GLINT_CLI_WORK ${CMAKE_CURRENT_BINARY_DIR}/cli)
+file(MAKE_DIRECTORY ${GLINT_CLI_WORK})
+
+function(glint_cli_test name exit_code regex)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect.sh ${exit_code} "${regex}" $<TARGET_FILE:glint> ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+endfunction()
+
+glint_cli_test(help 0 "render" --help)
+glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
+glint_cli_test(render_help 0 "--msaa" render --help)
+glint_cli_test(no_subcommand 2 "glint: error:")
+glint_cli_test(unknown_subcommand 2 "glint: error:" paint)
+glint_cli_test(unknown_option 2 "glint: error:.*--bogus" render --bogus)
+glint_cli_test(bad_precision 2 "glint: error:.*precision" render --precision rgba9)
+glint_cli_test(bad_msaa 2 "glint: error:.*msaa" render --msaa 3 -o ${GLINT_CLI_WORK}/bad_msaa.png)
+glint_cli_test(bad_vector 2 "glint: error: --look-from" render --look-from 1,2 -o ${GLINT_CLI_WORK}/bad_vector.png)
+glint_cli_test(unknown_extension 2 "glint: error:.*\\.bmpx" render -o ${GLINT_CLI_WORK}/out.bmpx)
+glint_cli_test(rgba8_refuses_exr 2 "glint: error:.*rgba8" render --precision rgba8 -o ${GLINT_CLI_WORK}/x.exr)
+glint_cli_test(missing_scene 3 "glint: error: [^ ]*no-such-scene.json: " render ${GLINT_CLI_WORK}/no-such-scene.json)
+glint_cli_test(unknown_scene_key 3 "glint: error: builtin:crates: /lights/0/atenuation: "
+               render --set lights[0].atenuation=1 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(negative_shininess 3 "glint: error: builtin:crates: /materials/crate/shininess: "
+               render --set materials.crate.shininess=-1 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(negative_attenuation 3 "glint: error: builtin:crates: /lights/0/attenuation: "
+               render --set lights[0].attenuation=-0.5 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(missing_reference 3 "glint: error: builtin:crates: /instances/1/mesh: "
+               render --set instances[1].mesh=cub -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(unwritable_output 5 "glint: error: [^ ]*no-such-folder/out.png: "
+               render -W 16 -H 16 -o ${GLINT_CLI_WORK}/no-such-folder/out.png)
+glint_cli_test(render_builtin 0 "wrote .*builtin.png \\(64x48\\)" render -W 64 -H 48 -o ${GLINT_CLI_WORK}/builtin.png)
+glint_cli_test(render_json 0 "\"timings_ms\"" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/json.png)
+glint_cli_test(render_stats 0 "stats: readback" render -W 32 -H 24 --stats -o ${GLINT_CLI_WORK}/stats.png)
+glint_cli_test(render_osmesa 0 "wrote" render --backend osmesa -W 32 -H 24 -o ${GLINT_CLI_WORK}/osmesa.png)
+glint_cli_test(info_builtin 0 "variant +textured specular attenuation \\| 1 point" info)
+glint_cli_test(probe 0 "egl-surfaceless +works" probe)
+glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
+
+add_test(NAME cli.atomic_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/atomic)
+set_tests_properties(cli.atomic_outputs PROPERTIES LABELS cli)

@@ -1,0 +1,45 @@
+# Golden images: every case renders the real `glint render` to PNG and EXR and compares both with golden/.
+# glint_golden_test(NAME SCENE [FORMATS "png exr"] [TOLERANCE opts] [ARGS render args...]); SCENE "builtin"
+# is the built-in scene. The default tolerance is "--fail 1 --failpercent 0.5 --hardfail 8": the 1-3 level differences
+# llvmpipe shows across CPU types on edge pixels pass, a moved light or a 1-degree rotation does not.
+# Any other tolerance carries a comment saying why.
+add_executable(glint_golden_compare tools/golden_compare.cpp)
+target_link_libraries(glint_golden_compare PRIVATE glint_renderer glint_warnings)
+
+set(GLINT_GOLDEN_DIR ${PROJECT_SOURCE_DIR}/golden)
+set(GLINT_GOLDEN_WORK ${CMAKE_CURRENT_BINARY_DIR}/golden)
+set(GLINT_GOLDEN_DEFAULT_TOLERANCE "--fail 1 --failpercent 0.5 --hardfail 8")
+
+function(glint_golden_test name scene)
+  cmake_parse_arguments(PARSE_ARGV 2 GOLDEN "" "TOLERANCE;FORMATS" "ARGS")
+  if(NOT GOLDEN_FORMATS)
+    set(GOLDEN_FORMATS "png exr")
+  endif()
+  if(NOT GOLDEN_TOLERANCE)
+    set(GOLDEN_TOLERANCE ${GLINT_GOLDEN_DEFAULT_TOLERANCE})
+  endif()
+  set(scene_argument)
+  if(NOT scene STREQUAL "builtin")
+    set(scene_argument ${scene})  # relative: the test runs in the source folder, so manifests name no machine path
+  endif()
+  add_test(NAME golden.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/golden_test.sh $<TARGET_FILE:glint>
+                   $<TARGET_FILE:glint_golden_compare> ${GLINT_GOLDEN_DIR} ${GLINT_GOLDEN_WORK} ${name}
+                   "${GOLDEN_FORMATS}" "${GOLDEN_TOLERANCE}" ${scene_argument} ${GOLDEN_ARGS})
+  set_tests_properties(golden.${name} PROPERTIES LABELS golden WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+
+# The built-in crates scene at a small size, and the same through the rgba8 fast path.
+glint_golden_test(crates builtin ARGS -W 200 -H 150)
+# rgba8 gives 8-bit sRGB outputs only, so PNG alone; same tolerance as the float path, since its own golden
+# was made by the same llvmpipe encoder.
+glint_golden_test(crates_rgba8 builtin FORMATS png ARGS -W 200 -H 150 --precision rgba8)
+glint_golden_test(crates_no_msaa builtin ARGS -W 200 -H 150 --msaa 1)
+glint_golden_test(crates_gamma builtin FORMATS png ARGS -W 200 -H 150 --transfer gamma --gamma 2.2)
+
+file(GLOB GLINT_GOLDEN_SCENES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json)
+list(FILTER GLINT_GOLDEN_SCENES EXCLUDE REGEX "schema\\.json$")
+foreach(scene IN LISTS GLINT_GOLDEN_SCENES)
+  get_filename_component(stem ${scene} NAME_WE)
+  glint_golden_test(scene_${stem} ${scene} ARGS -W 160 -H 120)
+endforeach()

@@ -1,0 +1,169 @@
+// Rendering through the library: output consistency, the rgba8 fast path, caches and "only what the scene
+// requires".
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "renderer/color.h"
+#include "renderer/errors.h"
+#include "renderer/image_io.h"
+#include "renderer/json_scene.h"
+#include "renderer/renderer.h"
+#include "renderer/scene_validate.h"
+#include "tests/render/test_support.h"
+
+namespace glint {
+namespace {
+
+int level(double linear) { return static_cast<int>(std::lround(srgb_encode(linear) * 255.0)); }
+
+Scene small_crates(int width = 200, int height = 150) {
+  Scene scene = builtin_crates_scene({"image.width=" + std::to_string(width), "image.height=" + std::to_string(height)});
+  validate_scene(scene);
+  return scene;
+}
+
+Renderer& shared_renderer() {
+  static Renderer renderer(BackendKind::automatic, 0);
+  return renderer;
+}
+
+TEST(Frame, PngEqualsSrgbEncodingOfExrWithinOneLevel) {
+  const Scene scene = small_crates();
+  const Image image = shared_renderer().render(scene, RenderSettings{});
+  const TempFolder folder;
+  EncodeOptions encode;  // half EXR, 8-bit sRGB PNG: the defaults
+  write_image(image, folder.path() / "a.png", ImageFormat::png, encode);
+  write_image(image, folder.path() / "a.exr", ImageFormat::exr, encode);
+  const Image png = read_image(folder.path() / "a.png");
+  const Image exr = read_image(folder.path() / "a.exr");
+  ASSERT_EQ(png.width, exr.width);
+  ASSERT_EQ(png.height, exr.height);
+  int worst = 0;
+  long lit = 0;
+  for (std::size_t i = 0; i < png.rgba.size(); ++i) {
+    if (i % 4 == 3) continue;
+    worst = std::max(worst, std::abs(level(png.rgba[i]) - level(exr.rgba[i])));
+    lit += level(png.rgba[i]) > 0;
+  }
+  EXPECT_LE(worst, 1);
+  EXPECT_GT(lit, static_cast<long>(png.rgba.size() / 20)) << "the crates should cover part of the image";
+}
+
+TEST(Frame, Rgba8FastPathStaysWithinTwoLevelsOfTheFloatPath) {
+  // llvmpipe's sRGB render-target encoding is a polynomial, 1 level off for ~7 % of values (NUMERICS.md);
+  // the float path is encoded on the CPU with the exact curve.
+  const Scene scene = small_crates();
+  RenderSettings exact;
+  RenderSettings fast;
+  fast.precision = Precision::rgba8;
+  const Image reference = shared_renderer().render(scene, exact);
+  const Image quick = shared_renderer().render(scene, fast);
+  int worst = 0;
+  long off = 0, total = 0;
+  for (std::size_t i = 0; i < reference.rgba.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const int difference = std::abs(level(reference.rgba[i]) - level(quick.rgba[i]));
+    worst = std::max(worst, difference);
+    off += difference > 0;
+    ++total;
+  }
+  std::printf("rgba8 vs rgba32f: max %d levels, %.2f%% of channel values differ\n", worst, 100.0 * off / total);
+  EXPECT_LE(worst, 2);
+  EXPECT_LT(off, total / 5);
+}
+
+TEST(Frame, SecondFrameReusesProgramsMeshesAndTextures) {
+  Renderer renderer(BackendKind::automatic, 0);
+  const Scene scene = small_crates(64, 48);
+  FrameStats first, second;
+  const Image a = renderer.render(scene, RenderSettings{}, &first);
+  const Image b = renderer.render(scene, RenderSettings{}, &second);
+  EXPECT_EQ(first.programs_compiled, 1);
+  EXPECT_EQ(first.meshes_uploaded, 1);  // five crates, one cube mesh
+  EXPECT_EQ(first.textures_uploaded, 1);
+  EXPECT_EQ(second.programs_compiled, 0);
+  EXPECT_EQ(second.meshes_uploaded, 0);
+  EXPECT_EQ(second.textures_uploaded, 0);
+  EXPECT_EQ(a.rgba, b.rgba) << "the same frame twice must give the same pixels";
+}
+
+TEST(Frame, OnlyUsedTexturesAreDecoded) {
+  // A material that no instance uses names a texture file that does not exist: it must never be read.
+  const Scene scene = [] {
+    Scene s = small_crates(32, 24);
+    Texture missing;
+    missing.name = "unused";
+    missing.source_path = "/textures/unused";
+    missing.file = "/nonexistent/glint/texture.png";
+    s.textures.push_back(missing);
+    Material material;
+    material.name = "unused";
+    material.source_path = "/materials/unused";
+    material.texture = s.textures.size() - 1;
+    s.materials.push_back(material);
+    return s;
+  }();
+  FrameStats stats;
+  EXPECT_NO_THROW(shared_renderer().render(scene, RenderSettings{}, &stats));
+  EXPECT_EQ(stats.variants.size(), 1u);
+}
+
+TEST(Frame, NoMsaaMeansOneSample) {
+  RenderSettings settings;
+  settings.msaa = 1;
+  FrameStats stats;
+  shared_renderer().render(small_crates(32, 24), settings, &stats);
+  EXPECT_EQ(stats.samples, 1);
+  settings.msaa = 4;
+  shared_renderer().render(small_crates(32, 24), settings, &stats);
+  EXPECT_GE(stats.samples, 2);
+}
+
+TEST(Frame, TransparentBackgroundHasZeroAlpha) {
+  RenderSettings settings;
+  settings.transparent = true;
+  const Image image = shared_renderer().render(small_crates(64, 48), settings);
+  EXPECT_EQ(image.pixel(0, 0)[3], 0.0f);  // a corner shows the background
+}
+
+TEST(Frame, SizeBeyondTheGlLimitIsABackendError) {
+  RenderSettings settings;
+  settings.width = shared_renderer().gl_info().max_renderbuffer_size + 1;
+  settings.height = 1;
+  try {
+    shared_renderer().render(small_crates(), settings);
+    FAIL() << "expected BackendError";
+  } catch (const Error& failure) {
+    EXPECT_EQ(failure.code(), ExitCode::no_backend);
+    EXPECT_NE(std::string(failure.what()).find(std::to_string(shared_renderer().gl_info().max_renderbuffer_size)),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace glint
+
+namespace glint {
+namespace {
+
+TEST(Frame, UnlitEmissiveQuadIsExactlyItsColour) {
+  // scenes/emissive_quad.json: no lights, a black material with emissive (0.5, 0.25, 0.125) covering the view.
+  Scene scene = load_json_scene(std::filesystem::path(GLINT_SOURCE_DIR) / "scenes/emissive_quad.json");
+  validate_scene(scene);
+  RenderSettings settings;
+  settings.msaa = 1;
+  const Image image = shared_renderer().render(scene, settings);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const float* p = image.pixel(x, y);
+      ASSERT_EQ(p[0], 0.5f) << x << "," << y;
+      ASSERT_EQ(p[1], 0.25f) << x << "," << y;
+      ASSERT_EQ(p[2], 0.125f) << x << "," << y;
+      ASSERT_EQ(p[3], 1.0f) << x << "," << y;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace glint
