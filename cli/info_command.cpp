@@ -98,7 +98,8 @@ void add_info_command(CLI::App& app, Action& run) {
   auto arguments = std::make_shared<InfoArguments>();
   CLI::App* command = app.add_subcommand("info", "print what the scene contains and what it requires");
   command->add_option("scene", arguments->scene, "scene file (none: the built-in crates scene)");
-  command->add_option("--set", arguments->set, "override one scene value, repeatable: PATH=VALUE");
+  command->add_option("--set", arguments->set, "override one scene value, repeatable: PATH=VALUE")
+      ->allow_extra_args(false);
   command->add_flag("--json", arguments->json, "print the result as JSON");
   command->callback([arguments, &run] { run = [arguments] { return run_info(*arguments); }; });
 }

@@ -146,7 +146,8 @@ void add_render_command(CLI::App& app, Action& run) {
   command->add_option("scene", arguments->scene, "scene file: .json (see scenes/README.md)");
   command->add_option("-o,--output", arguments->outputs,
                       "output file, repeatable; format by extension: .png (gamma-encoded), .exr (linear), "
-                      ".tif, .jpg [default: glint.png]");
+                      ".tif, .jpg [default: glint.png]")
+      ->allow_extra_args(false);  // one file per -o, so a scene after it is not taken for a second output
   command->add_option("-W,--width", arguments->width, "image width in pixels [default: the scene's, else 800]");
   command->add_option("-H,--height", arguments->height, "image height in pixels [default: the scene's, else 600]");
   command->add_option("--look-from", arguments->look_from, "camera position X,Y,Z (overrides the scene's)");
@@ -168,7 +169,8 @@ void add_render_command(CLI::App& app, Action& run) {
   command->add_option("--background", arguments->background, "background R,G,B[,A], linear [default: the scene's]");
   command->add_flag("--transparent", arguments->transparent, "transparent background (alpha 0; adds an alpha channel)");
   command->add_option("--set", arguments->set,
-                      "override one scene value, repeatable: PATH=VALUE, e.g. lights[0].attenuation=0.5");
+                      "override one scene value, repeatable: PATH=VALUE, e.g. lights[0].attenuation=0.5")
+      ->allow_extra_args(false);
   command->add_option("--backend", arguments->backend,
                       "GL back-end: auto, egl-device, egl-surfaceless, egl-pbuffer, osmesa [default: auto]")
       ->check(CLI::IsMember({"auto", "egl-device", "egl-surfaceless", "egl-pbuffer", "osmesa"}));

@@ -32,7 +32,9 @@ std::uint32_t ShaderKey::packed() const {
 std::string ShaderKey::describe() const {
   std::string features;
   auto add = [&features](bool on, std::string_view name) {
-    if (on) features += (features.empty() ? "" : " ") + std::string(name);
+    if (!on) return;
+    if (!features.empty()) features += ' ';
+    features += name;
   };
   add(textured, "textured");
   add(specular, "specular");

@@ -32,6 +32,8 @@ glint_cli_test(missing_reference 3 "glint: error: builtin:crates: /instances/1/m
 glint_cli_test(unwritable_output 5 "glint: error: [^ ]*no-such-folder/out.png: "
                render -W 16 -H 16 -o ${GLINT_CLI_WORK}/no-such-folder/out.png)
 glint_cli_test(render_builtin 0 "wrote .*builtin.png \\(64x48\\)" render -W 64 -H 48 -o ${GLINT_CLI_WORK}/builtin.png)
+glint_cli_test(scene_after_output 0 "wrote .*after.png \\(320x240\\)"
+               render -o ${GLINT_CLI_WORK}/after.png ${PROJECT_SOURCE_DIR}/scenes/three_lights.json)
 glint_cli_test(render_json 0 "\"timings_ms\"" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/json.png)
 glint_cli_test(render_stats 0 "stats: readback" render -W 32 -H 24 --stats -o ${GLINT_CLI_WORK}/stats.png)
 glint_cli_test(render_osmesa 0 "wrote" render --backend osmesa -W 32 -H 24 -o ${GLINT_CLI_WORK}/osmesa.png)
