@@ -37,6 +37,13 @@ glint_cli_test(scene_after_output 0 "wrote .*after.png \\(320x240\\)"
 glint_cli_test(render_json 0 "\"timings_ms\"" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/json.png)
 glint_cli_test(render_stats 0 "stats: readback" render -W 32 -H 24 --stats -o ${GLINT_CLI_WORK}/stats.png)
 glint_cli_test(render_osmesa 0 "wrote" render --backend osmesa -W 32 -H 24 -o ${GLINT_CLI_WORK}/osmesa.png)
+glint_cli_test(render_egl_device 0 "wrote" render --backend egl-device -W 32 -H 24 -o ${GLINT_CLI_WORK}/device.png)
+glint_cli_test(missing_egl_device 4 "glint: error: .*--device 99 does not exist"
+               render --backend egl-device --device 99 -W 32 -H 24 -o ${GLINT_CLI_WORK}/never.png)
+# The default display initialises only when EGL_PLATFORM names a platform (NUMERICS.md); with it, the
+# pbuffer back-end works headless too.
+glint_cli_test(render_egl_pbuffer 0 "wrote" render --backend egl-pbuffer -W 32 -H 24 -o ${GLINT_CLI_WORK}/pbuffer.png)
+set_tests_properties(cli.render_egl_pbuffer PROPERTIES ENVIRONMENT EGL_PLATFORM=surfaceless)
 glint_cli_test(info_builtin 0 "variant +textured specular attenuation \\| 1 point" info)
 glint_cli_test(probe 0 "egl-surfaceless +works" probe)
 glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)

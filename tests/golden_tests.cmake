@@ -1,6 +1,6 @@
 # Golden images: every case renders the real `glint render` to PNG and EXR and compares both with golden/.
-# glint_golden_test(NAME SCENE [FORMATS "png exr"] [TOLERANCE opts] [ARGS render args...]); SCENE "builtin"
-# is the built-in scene. The default tolerance is "--fail 1 --failpercent 0.5 --hardfail 8": the 1-3 level differences
+# glint_golden_test(NAME SCENE [FORMATS "png exr"] [TOLERANCE opts] [EXPECT OTHER_CASE] [ARGS render args...]);
+# SCENE "builtin" is the built-in scene; EXPECT compares with another case's goldens instead of NAME's. The default tolerance is "--fail 1 --failpercent 0.5 --hardfail 8": the 1-3 level differences
 # llvmpipe shows across CPU types on edge pixels pass, a moved light or a 1-degree rotation does not.
 # Any other tolerance carries a comment saying why.
 add_executable(glint_golden_compare tools/golden_compare.cpp)
@@ -11,7 +11,10 @@ set(GLINT_GOLDEN_WORK ${CMAKE_CURRENT_BINARY_DIR}/golden)
 set(GLINT_GOLDEN_DEFAULT_TOLERANCE "--fail 1 --failpercent 0.5 --hardfail 8")
 
 function(glint_golden_test name scene)
-  cmake_parse_arguments(PARSE_ARGV 2 GOLDEN "" "TOLERANCE;FORMATS" "ARGS")
+  cmake_parse_arguments(PARSE_ARGV 2 GOLDEN "" "TOLERANCE;FORMATS;EXPECT" "ARGS")
+  if(NOT GOLDEN_EXPECT)
+    set(GOLDEN_EXPECT ${name})
+  endif()
   if(NOT GOLDEN_FORMATS)
     set(GOLDEN_FORMATS "png exr")
   endif()
@@ -24,7 +27,7 @@ function(glint_golden_test name scene)
   endif()
   add_test(NAME golden.${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/golden_test.sh $<TARGET_FILE:glint>
-                   $<TARGET_FILE:glint_golden_compare> ${GLINT_GOLDEN_DIR} ${GLINT_GOLDEN_WORK} ${name}
+                   $<TARGET_FILE:glint_golden_compare> ${GLINT_GOLDEN_DIR} ${GLINT_GOLDEN_WORK} ${name} ${GOLDEN_EXPECT}
                    "${GOLDEN_FORMATS}" "${GOLDEN_TOLERANCE}" ${scene_argument} ${GOLDEN_ARGS})
   set_tests_properties(golden.${name} PROPERTIES LABELS golden WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
@@ -35,6 +38,9 @@ glint_golden_test(crates builtin ARGS -W 200 -H 150)
 # was made by the same llvmpipe encoder.
 glint_golden_test(crates_rgba8 builtin FORMATS png ARGS -W 200 -H 150 --precision rgba8)
 glint_golden_test(crates_no_msaa builtin ARGS -W 200 -H 150 --msaa 1)
+# Every back-end that works here must reproduce the same images (all are llvmpipe on a CPU-only machine).
+glint_golden_test(crates_egl_surfaceless builtin EXPECT crates ARGS -W 200 -H 150 --backend egl-surfaceless)
+glint_golden_test(crates_osmesa builtin EXPECT crates ARGS -W 200 -H 150 --backend osmesa)
 glint_golden_test(crates_gamma builtin FORMATS png ARGS -W 200 -H 150 --transfer gamma --gamma 2.2)
 
 file(GLOB GLINT_GOLDEN_SCENES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json)

@@ -2,10 +2,12 @@
 # One golden case: render NAME.png and NAME.exr (FORMATS, e.g. "png exr") in one run of the real
 # `glint render`, then compare each with golden/NAME.<format>. A missing golden fails and leaves the candidate in the build tree.
 # GLINT_UPDATE_GOLDENS=1 copies the renders into golden/ instead (review them as pictures before committing).
-# Usage: golden_test.sh GLINT COMPARE GOLDEN_DIR WORK_DIR NAME "FORMATS" "COMPARE OPTIONS" RENDER ARGS...
+# Usage: golden_test.sh GLINT COMPARE GOLDEN_DIR WORK_DIR NAME GOLDEN_NAME "FORMATS" "COMPARE OPTIONS" RENDER ARGS...
+# GOLDEN_NAME is NAME, or another case's name when this case must reproduce that case's images (the same
+# scene through another back-end, say); such a case never updates goldens.
 set -u
-glint=$1 compare=$2 golden=$3 work=$4 name=$5 formats=$6 tolerance=$7
-shift 7
+glint=$1 compare=$2 golden=$3 work=$4 name=$5 golden_name=$6 formats=$7 tolerance=$8
+shift 8
 mkdir -p "$work"
 outputs=()
 for extension in $formats; do
@@ -17,7 +19,7 @@ if ! "$glint" render "$@" "${outputs[@]}" --json >"$work/$name.render.json"; the
   exit 1
 fi
 
-if [[ ${GLINT_UPDATE_GOLDENS:-0} == 1 ]]; then
+if [[ ${GLINT_UPDATE_GOLDENS:-0} == 1 && $golden_name == "$name" ]]; then
   for extension in $formats; do cp "$work/$name.$extension" "$golden/$name.$extension"; done
   cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
   {
@@ -36,7 +38,7 @@ fi
 
 status=0
 for extension in $formats; do
-  expected=$golden/$name.$extension
+  expected=$golden/$golden_name.$extension
   if [[ ! -f $expected ]]; then
     echo "golden $name: missing $expected; the candidate is $work/$name.$extension" >&2
     echo "  accept it with: GLINT_UPDATE_GOLDENS=1 ctest -R 'golden.$name\$'" >&2
