@@ -31,7 +31,8 @@ std::string_view light_type_name(LightType type) {
 
 int run_info(const InfoArguments& arguments) {
   const Scene scene = load_scene(
-      arguments.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(arguments.scene), arguments.set);
+      arguments.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(arguments.scene),
+      LoadOptions{arguments.set, {}, {}, false});
   std::set<std::size_t> used_meshes, used_materials, used_textures;
   for (const Instance& instance : scene.instances) {
     used_meshes.insert(instance.mesh);

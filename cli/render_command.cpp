@@ -83,7 +83,7 @@ int run_render(const RenderArguments& arguments) {
   const auto load_start = Clock::now();
   const std::optional<std::filesystem::path> scene_file =
       arguments.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(arguments.scene);
-  const Scene scene = load_scene(scene_file, arguments.set);
+  const Scene scene = load_scene(scene_file, LoadOptions{arguments.set, {}, {}, false});
   RenderOptions options = scene.render_defaults;
   options.merge(to_options(arguments));
   const RenderSettings settings = resolve_settings(options);

@@ -8,6 +8,15 @@ namespace glint {
 
 Camera effective_camera(const Camera& camera, const RenderSettings& settings) {
   Camera result = camera;
+  if (result.camera_to_world && (settings.look_from || settings.look_at || settings.up)) {
+    // A node camera overridden from the command line becomes a look-at camera with the node's eye, gaze
+    // and up, so that --look-from alone keeps the gaze and --look-at alone keeps the eye.
+    const glm::dmat4& to_world = *result.camera_to_world;
+    result.position = glm::dvec3(to_world[3]);
+    result.look_at = result.position + glm::dvec3(to_world * glm::dvec4(0, 0, -1, 0));
+    result.up = glm::dvec3(to_world * glm::dvec4(0, 1, 0, 0));
+    result.camera_to_world.reset();
+  }
   if (settings.look_from) result.position = *settings.look_from;
   if (settings.look_at) result.look_at = *settings.look_at;
   if (settings.up) result.up = *settings.up;
@@ -16,6 +25,7 @@ Camera effective_camera(const Camera& camera, const RenderSettings& settings) {
 }
 
 glm::dmat4 view_matrix(const Camera& camera) {
+  if (camera.camera_to_world) return glm::inverse(*camera.camera_to_world);
   if (camera.look_at) return glm::lookAt(camera.position, *camera.look_at, camera.up);
   glm::dmat4 orientation(1.0);
   orientation = glm::rotate(orientation, glm::radians(camera.pitch_deg), glm::dvec3(1, 0, 0));

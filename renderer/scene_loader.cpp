@@ -9,7 +9,8 @@
 
 namespace glint {
 
-Scene load_scene(const std::optional<std::filesystem::path>& file, const std::vector<std::string>& set_overrides) {
+Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options) {
+  const std::vector<std::string>& set_overrides = options.set_overrides;
   Scene scene;
   if (!file) {
     scene = builtin_crates_scene(set_overrides);

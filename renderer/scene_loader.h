@@ -10,6 +10,13 @@
 
 namespace glint {
 
-Scene load_scene(const std::optional<std::filesystem::path>& file, const std::vector<std::string>& set_overrides);
+struct LoadOptions {
+  std::vector<std::string> set_overrides;  // --set PATH=VALUE (JSON scenes and the built-in scene)
+  std::optional<int> scene_index;          // --scene N (glTF: which of `scenes`; default: `scene`, else 0)
+  std::optional<std::string> camera;       // --camera NAME|INDEX (glTF: default the first camera)
+  bool allow_external = false;             // --allow-external: let URIs leave the scene's folder
+};
+
+Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options);
 
 }  // namespace glint

@@ -23,7 +23,11 @@ Scene valid_scene() {
   scene.file = "test.json";
   scene.camera.position = {0, 0, 5};
   scene.camera.look_at = glm::dvec3(0, 0, 0);
-  scene.textures.push_back({"wood", "/textures/wood", true, {}});
+  Texture wood;
+  wood.name = "wood";
+  wood.source_path = "/textures/wood";
+  wood.builtin_crate = true;
+  scene.textures.push_back(wood);
   Material material;
   material.name = "crate";
   material.source_path = "/materials/crate";
