@@ -8,6 +8,7 @@
 #include <set>
 
 #include "cli/commands.h"
+#include "cli/option_parsing.h"
 #include "renderer/scene_loader.h"
 #include "renderer/shader_variant.h"
 
@@ -15,8 +16,7 @@ namespace glint::cli {
 namespace {
 
 struct InfoArguments {
-  std::string scene;
-  std::vector<std::string> set;
+  SceneArguments scene;
   bool json = false;
 };
 
@@ -30,9 +30,7 @@ std::string_view light_type_name(LightType type) {
 }
 
 int run_info(const InfoArguments& arguments) {
-  const Scene scene = load_scene(
-      arguments.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(arguments.scene),
-      LoadOptions{arguments.set, {}, {}, false});
+  const Scene scene = load_scene(scene_path(arguments.scene), to_load_options(arguments.scene));
   std::set<std::size_t> used_meshes, used_materials, used_textures;
   for (const Instance& instance : scene.instances) {
     used_meshes.insert(instance.mesh);
@@ -63,6 +61,8 @@ int run_info(const InfoArguments& arguments) {
   }
   for (const Light& light : scene.lights) report["lights"].push_back(light_type_name(light.type));
   report["instances"] = scene.instances.size();
+  report["loaded"] = scene.load_report;
+  report["warnings"] = scene.warnings;
   for (const ShaderKey& key : required_shader_keys(scene, scene.camera.projection)) {
     report["variants"].push_back(key.describe());
   }
@@ -89,6 +89,8 @@ int run_info(const InfoArguments& arguments) {
   }
   for (const Light& light : scene.lights) std::printf("light      %s\n", std::string(light_type_name(light.type)).c_str());
   std::printf("instances  %zu\n", scene.instances.size());
+  for (const std::string& line : scene.load_report) std::printf("loaded     %s\n", line.c_str());
+  for (const std::string& line : scene.warnings) std::printf("warning    %s\n", line.c_str());
   for (const auto& variant : report["variants"]) std::printf("variant    %s\n", variant.get<std::string>().c_str());
   return 0;
 }
@@ -98,9 +100,7 @@ int run_info(const InfoArguments& arguments) {
 void add_info_command(CLI::App& app, Action& run) {
   auto arguments = std::make_shared<InfoArguments>();
   CLI::App* command = app.add_subcommand("info", "print what the scene contains and what it requires");
-  command->add_option("scene", arguments->scene, "scene file (none: the built-in crates scene)");
-  command->add_option("--set", arguments->set, "override one scene value, repeatable: PATH=VALUE")
-      ->allow_extra_args(false);
+  add_scene_options(*command, arguments->scene);
   command->add_flag("--json", arguments->json, "print the result as JSON");
   command->callback([arguments, &run] { run = [arguments] { return run_info(*arguments); }; });
 }

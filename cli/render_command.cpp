@@ -27,9 +27,8 @@ double elapsed_ms(Clock::time_point since) {
 }
 
 struct RenderArguments {
-  std::string scene;
+  SceneArguments scene;
   std::vector<std::string> outputs;
-  std::vector<std::string> set;
   std::optional<int> width, height, msaa, bit_depth, device;
   std::string look_from, look_at, up, background;
   std::optional<double> fov, gamma, exposure;
@@ -81,9 +80,8 @@ void check_outputs(const RenderSettings& settings, const std::vector<std::pair<s
 int run_render(const RenderArguments& arguments) {
   FrameStats frame;
   const auto load_start = Clock::now();
-  const std::optional<std::filesystem::path> scene_file =
-      arguments.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(arguments.scene);
-  const Scene scene = load_scene(scene_file, LoadOptions{arguments.set, {}, {}, false});
+  const Scene scene = load_scene(scene_path(arguments.scene), to_load_options(arguments.scene));
+  for (const std::string& warning : scene.warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
   RenderOptions options = scene.render_defaults;
   options.merge(to_options(arguments));
   const RenderSettings settings = resolve_settings(options);
@@ -143,7 +141,7 @@ int run_render(const RenderArguments& arguments) {
 void add_render_command(CLI::App& app, Action& run) {
   auto arguments = std::make_shared<RenderArguments>();
   CLI::App* command = app.add_subcommand("render", "render one image (no SCENE: the built-in crates scene)");
-  command->add_option("scene", arguments->scene, "scene file: .json (see scenes/README.md)");
+  add_scene_options(*command, arguments->scene);
   command->add_option("-o,--output", arguments->outputs,
                       "output file, repeatable; format by extension: .png (gamma-encoded), .exr (linear), "
                       ".tif, .jpg [default: glint.png]")
@@ -168,9 +166,6 @@ void add_render_command(CLI::App& app, Action& run) {
   command->add_option("--exposure", arguments->exposure, "exposure in EV: linear values times 2^EV [default: 0]");
   command->add_option("--background", arguments->background, "background R,G,B[,A], linear [default: the scene's]");
   command->add_flag("--transparent", arguments->transparent, "transparent background (alpha 0; adds an alpha channel)");
-  command->add_option("--set", arguments->set,
-                      "override one scene value, repeatable: PATH=VALUE, e.g. lights[0].attenuation=0.5")
-      ->allow_extra_args(false);
   command->add_option("--backend", arguments->backend,
                       "GL back-end: auto, egl-device, egl-surfaceless, egl-pbuffer, osmesa [default: auto]")
       ->check(CLI::IsMember({"auto", "egl-device", "egl-surfaceless", "egl-pbuffer", "osmesa"}));

@@ -37,6 +37,11 @@ glint_find_config(OpenEXR libopenexr-dev)
 # path, which does not exist unless libopencv-dev is installed, and CMake then refuses the target.
 glint_find_pkgconfig(OIIO OpenImageIO libopenimageio-dev)
 
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h)
+if(NOT TINYGLTF_INCLUDE_DIR)
+  glint_missing("tiny_gltf.h" libtinygltf-dev)
+endif()
+
 if(NOT EXISTS /usr/include/GL/glcorearb.h)
   glint_missing("GL/glcorearb.h" libgl-dev)
 endif()

@@ -12,3 +12,7 @@ target_link_libraries(glint_renderer
   PRIVATE glint_warnings glint_shaders glint_builtin_scenes
           PkgConfig::EGL PkgConfig::PNG OpenEXR::OpenEXR PkgConfig::OIIO ${CMAKE_DL_LIBS})
 target_include_directories(glint_renderer PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_include_directories(glint_renderer SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
+# The same configuration in every file that includes tiny_gltf.h (see gltf_tinygltf.cpp).
+target_compile_definitions(glint_renderer PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
+                                                  TINYGLTF_NO_EXTERNAL_IMAGE)

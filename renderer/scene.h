@@ -35,6 +35,9 @@ struct Mesh {
   bool has_vertex_colors = false;      // COLOR_0 present: the colour multiplies the material's
   bool has_uv = true;                  // TEXCOORD_0 present (built-in meshes always have it)
   bool has_uv1 = false;
+  // NORMAL present. Triangles without it get flat normals from the loader; points and lines without it are
+  // drawn unlit, base colour plus emissive (glTF 2.0, "Point and Line Materials").
+  bool has_normals = true;
 };
 
 enum class Wrap { repeat, clamp_to_edge, mirrored_repeat };
@@ -92,6 +95,11 @@ struct Material {
   double alpha_cutoff = 0.5;            // AlphaMode::mask
   // JSON scenes draw both sides, as the tutorial does; glTF materials cull back faces unless doubleSided.
   bool double_sided = true;
+  // glTF lights a double-sided material's back faces with the normal flipped; the tutorial (JSON) lights them
+  // with the normal as given, so a back face away from the light shows its ambient term only. The glTF loader
+  // sets this; JSON keeps false (the flip would change a JSON render wherever a back face is seen, even a
+  // silhouette sample under MSAA).
+  bool flip_back_face_normals = false;
   std::optional<double> ambient_coefficient;  // extras.glint.phong: replaces each light's for this material
 };
 
@@ -162,6 +170,8 @@ struct Scene {
   // What a loader wants the user to know without failing: "TEXCOORD_0 missing, texture ignored", ...
   // Each is one line naming the file and path; the CLI prints them as "glint: warning: ...".
   std::vector<std::string> warnings;
+  // What the loader read and what it skipped, for `glint info` ("images: 4 in the file, 1 used, ...").
+  std::vector<std::string> load_report;
 };
 
 }  // namespace glint

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cctype>
 
+#include <fmt/format.h>
+
 #include "renderer/errors.h"
+#include "renderer/gltf_scene.h"
 #include "renderer/json_scene.h"
 #include "renderer/scene_validate.h"
 
@@ -19,10 +22,17 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
     std::transform(extension.begin(), extension.end(), extension.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (extension == ".json") {
+      if (options.scene_index || options.camera || options.time) {
+        throw UsageError(fmt::format("{} is a JSON scene: --scene, --camera and --time apply to glTF files only",
+                                     file->string()));
+      }
       scene = load_json_scene(*file, set_overrides);
     } else if (extension == ".gltf" || extension == ".glb") {
-      throw InputError(file->string(), "", "glTF scenes are not supported yet",
-                       "place the model in a JSON scene once glTF support lands, or convert it");
+      if (!set_overrides.empty()) {
+        throw UsageError("--set applies to JSON scenes only", "for a glTF file use --look-from, --camera, --scene");
+      }
+      scene = load_gltf_scene(*file, GltfOptions{options.scene_index, options.camera, options.allow_external,
+                                                 options.falloff, options.time});
     } else {
       throw InputError(file->string(), "", "unknown scene format '" + extension + "' (expected .json, .gltf or .glb)");
     }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/gltf_scene.h"
 #include "renderer/scene.h"
 
 namespace glint {
@@ -15,6 +16,8 @@ struct LoadOptions {
   std::optional<int> scene_index;          // --scene N (glTF: which of `scenes`; default: `scene`, else 0)
   std::optional<std::string> camera;       // --camera NAME|INDEX (glTF: default the first camera)
   bool allow_external = false;             // --allow-external: let URIs leave the scene's folder
+  LightFalloff falloff = LightFalloff::gltf;  // --attenuation gltf|phong (glTF lights; see gltf_scene.h)
+  std::optional<double> time;              // --time T: glTF animations sampled at T seconds
 };
 
 Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options);

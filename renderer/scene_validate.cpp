@@ -118,7 +118,9 @@ void validate_camera(const Scene& scene) {
 void validate_textures(const Scene& scene) {
   for (const Texture& texture : scene.textures) {
     const ElementChecker check(scene.file, texture.source_path);
-    if (!texture.builtin_crate && texture.file.empty()) check.fail("file", "must name an image file or builtin:crate");
+    if (!texture.builtin_crate && texture.file.empty() && texture.encoded.empty()) {
+      check.fail("file", "must name an image file or builtin:crate");
+    }
   }
 }
 

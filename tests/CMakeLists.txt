@@ -16,5 +16,14 @@ target_compile_definitions(glint_render_tests PRIVATE
   GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(glint_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 
+# glTF through the library: the shared sample models and invalid inputs (skipped where ../shared/assets is
+# absent) and the generated fixtures.
+file(GLOB GLINT_GLTF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gltf/*_test.cpp)
+add_executable(glint_gltf_tests ${GLINT_GLTF_TEST_SOURCES})
+target_link_libraries(glint_gltf_tests PRIVATE glint_renderer glint_warnings GTest::gtest_main)
+target_compile_definitions(glint_gltf_tests PRIVATE
+  GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(glint_gltf_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gltf)
+
 include(cli_tests.cmake)
 include(golden_tests.cmake)

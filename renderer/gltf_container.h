@@ -1,0 +1,50 @@
+#pragma once
+// The outside of a glTF file, before any of its meaning: the GLB container, the URI policy and a cheap
+// identification of embedded images. Each check names the glTF-Validator issue it mirrors, so that a file
+// the validator rejects is rejected here with the same path, and one it accepts passes.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace glint {
+
+struct GltfContainer {
+  std::string json_text;                     // the JSON chunk of a .glb, or the whole .gltf
+  std::optional<std::vector<unsigned char>> binary_chunk;  // a .glb's BIN chunk, when it has one
+  bool binary = false;                       // the file is a GLB (by its magic, not its extension)
+};
+
+// Splits a .glb (GLB_* checks: magic, version, declared length, chunk headers and sizes, JSON first) or takes
+// a .gltf as text (a UTF-8 byte-order mark is an error, as the validator says). `file` names it in errors.
+GltfContainer read_gltf_container(std::span<const unsigned char> bytes, const std::string& file);
+
+// Where a URI (not a data: URI) of the glTF in `base_dir` points. Percent-escapes are decoded first. Unless
+// `allow_external`, a URI may not leave the scene's folder: absolute paths, URLs with a scheme (file:, http:),
+// and paths that escape through ".." or a symbolic link are InputErrors at `pointer`.
+std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesystem::path& base_dir, bool allow_external,
+                                       const std::string& file, const std::string& pointer);
+
+std::string percent_decode(std::string_view text);
+
+// A data: URI's media type and payload, base64 or percent-encoded; nullopt when `uri` is not a valid one.
+struct DataUri {
+  std::string media_type;
+  std::vector<unsigned char> bytes;
+};
+bool is_data_uri(std::string_view uri);
+std::optional<DataUri> decode_data_uri(std::string_view uri);
+
+// What the first bytes of an encoded image say, read without decoding any pixel: enough to reject data the
+// validator calls IMAGE_DATA_INVALID or IMAGE_UNEXPECTED_EOS and to report sizes in `glint info`.
+struct ImageHeader {
+  std::string mime_type;  // "image/png" or "image/jpeg"
+  int width = 0, height = 0;
+};
+// Returns the header, or sets `problem` (e.g. "truncated PNG header") and returns nullopt.
+std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, std::string& problem);
+
+}  // namespace glint

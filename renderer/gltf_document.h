@@ -1,0 +1,37 @@
+#pragma once
+// Checks of a glTF document that need only its JSON (and the sizes of the files it names): types,
+// ranges, references, byte ranges of buffer views and accessors, the node graph, required extensions,
+// URIs. Private to the glTF loader; split out so that each check can be unit-tested on a small document.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glint {
+
+// The extensions glint implements; any other in `extensionsRequired` is an error.
+inline const std::vector<std::string>& supported_gltf_extensions() {
+  static const std::vector<std::string> names{"KHR_lights_punctual", "KHR_texture_transform",
+                                              "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+  return names;
+}
+
+struct GltfDocumentContext {
+  std::string file;                  // for messages
+  std::filesystem::path base_dir;    // relative URIs resolve here
+  bool allow_external = false;
+  bool binary = false;               // a GLB: buffer 0 may be its BIN chunk
+  std::optional<std::size_t> binary_chunk_size;
+};
+
+// Throws InputError at the first problem, with the glTF path of the offending value.
+void check_gltf_document(const nlohmann::json& doc, const GltfDocumentContext& context);
+
+// glTF accessor geometry, shared with the data checks.
+int gltf_component_size(int component_type);  // 0 for an unknown type
+int gltf_component_count(const std::string& type);  // 0 for an unknown type
+// Bytes of one element, with the column padding glTF requires for 1- and 2-byte matrices.
+std::size_t gltf_element_size(int component_type, const std::string& type);
+
+}  // namespace glint
