@@ -18,6 +18,7 @@
 #include "builtin_meshes.h"
 #include "camera.h"
 #include "errors.h"
+#include "gltf_scene.h"
 #include "scene_validate.h"
 
 namespace glint::embedded {
@@ -563,9 +564,13 @@ class SceneParser {
     for (const auto& [name, value] : section.items()) {
       const std::string pointer = child("/meshes", name);
       reader_.object(value, pointer);
-      if (Reader::find(value, "gltf") != nullptr) {
-        reader_.fail(child(pointer, "gltf"), "glTF meshes are not supported yet",
-                     "use a built-in mesh: {\"builtin\": \"cube\" | \"plane\" | \"sphere\"}");
+      if (const json* gltf = Reader::find(value, "gltf")) {
+        reader_.check_keys(value, pointer, {"gltf"}, "a glTF mesh");
+        const std::string file = reader_.string(*gltf, child(pointer, "gltf"));
+        if (file.empty()) reader_.fail(child(pointer, "gltf"), "must name a .gltf or .glb file");
+        // The model's meshes, materials and textures join the scene; its own URIs stay confined to its folder.
+        gltf_meshes_[name] = append_gltf_model(scene_, base_dir_ / std::filesystem::path(file), false);
+        continue;
       }
       reader_.check_keys(value, pointer, {"builtin", "segments"}, "a mesh");
       enum class Builtin { cube, plane, sphere };
@@ -659,13 +664,21 @@ class SceneParser {
       Instance instance;
       instance.source_path = pointer;
       const std::string mesh_pointer = child(pointer, "mesh");
-      instance.mesh =
-          mesh_names_.resolve(reader_, reader_.string(reader_.required(value, pointer, "mesh"), mesh_pointer),
-                              mesh_pointer, "mesh", "meshes");
+      const std::string mesh_name = reader_.string(reader_.required(value, pointer, "mesh"), mesh_pointer);
+      const auto gltf = gltf_meshes_.find(mesh_name);
       const std::string material_pointer = child(pointer, "material");
-      instance.material = material_names_.resolve(
-          reader_, reader_.string(reader_.required(value, pointer, "material"), material_pointer), material_pointer,
-          "material", "materials");
+      const json* material = Reader::find(value, "material");
+      // A glTF mesh brings its own materials; "material" is then optional and replaces them all.
+      std::optional<std::size_t> material_index;
+      if (material != nullptr || gltf == gltf_meshes_.end()) {
+        material_index = material_names_.resolve(
+            reader_, reader_.string(reader_.required(value, pointer, "material"), material_pointer), material_pointer,
+            "material", "materials");
+      }
+      if (gltf == gltf_meshes_.end()) {
+        instance.mesh = mesh_names_.resolve(reader_, mesh_name, mesh_pointer, "mesh", "meshes");
+        instance.material = *material_index;
+      }
       if (const json* matrix = Reader::find(value, "matrix")) {
         for (std::string_view part : {"translate", "rotate", "scale"}) {
           if (Reader::find(value, part) != nullptr) {
@@ -678,7 +691,17 @@ class SceneParser {
       } else {
         instance.world = parse_trs(value, pointer);
       }
-      scene_.instances.push_back(std::move(instance));
+      if (gltf == gltf_meshes_.end()) {
+        scene_.instances.push_back(std::move(instance));
+        continue;
+      }
+      for (const GltfPart& part : gltf->second) {
+        Instance placed = instance;
+        placed.mesh = part.mesh;
+        placed.material = material_index.value_or(part.material);
+        placed.world = instance.world * part.world;
+        scene_.instances.push_back(std::move(placed));
+      }
     }
   }
 
@@ -723,6 +746,7 @@ class SceneParser {
   std::filesystem::path base_dir_;
   Scene scene_;
   NameIndex texture_names_, material_names_, mesh_names_;
+  std::map<std::string, std::vector<GltfPart>> gltf_meshes_;  // JSON mesh name -> the glTF file's parts
 };
 
 // ---------------------------------------------------------------------------------------------------------

@@ -72,6 +72,62 @@ void expect_usage_error(const std::function<void()>& run, const std::string& wor
   }
 }
 
+// A glTF file of two nodes (a parent translated by +2 x, and its child translated by +1 y) sharing one
+// triangle mesh with material "red", written as a data: URI into `folder`.
+std::filesystem::path write_two_node_gltf(const std::filesystem::path& folder) {
+  // Three float VEC3 positions (0,0,0), (1,0,0), (0,1,0): 36 bytes, base64 below.
+  const json model = json::parse(R"({
+    "asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}],
+    "materials": [{"name": "red", "pbrMetallicRoughness": {"baseColorFactor": [1, 0, 0, 1]}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+    "nodes": [{"mesh": 0, "translation": [2, 0, 0], "children": [1]}, {"mesh": 0, "translation": [0, 1, 0]}],
+    "scenes": [{"nodes": [0]}]
+  })");
+  std::filesystem::create_directories(folder);
+  const std::filesystem::path file = folder / "two.gltf";
+  std::ofstream(file) << model.dump();
+  return file;
+}
+
+TEST(JsonScene, AGltfMeshPlacesEveryPartOfTheFileUnderTheInstanceTransform) {
+  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "glint-json-gltf-test";
+  write_two_node_gltf(folder);
+  json doc = crates_document();
+  doc["meshes"]["model"] = {{"gltf", "two.gltf"}};
+  doc["instances"] = json::array({{{"mesh", "model"}, {"translate", {0, 0, -3}}},
+                                  {{"mesh", "model"}, {"material", "crate"}}});
+  const Scene scene = load_json_scene_text(doc.dump(), "scene.json", folder);
+  std::filesystem::remove_all(folder);
+  ASSERT_EQ(scene.instances.size(), 4u);  // two instances x two glTF nodes
+  EXPECT_EQ(glm::dvec3(scene.instances[0].world[3]), glm::dvec3(2, 0, -3));
+  EXPECT_EQ(glm::dvec3(scene.instances[1].world[3]), glm::dvec3(2, 1, -3));
+  EXPECT_EQ(scene.instances[0].mesh, scene.instances[1].mesh) << "the shared glTF mesh is built once";
+  const Material& own = scene.materials.at(scene.instances[0].material);
+  EXPECT_EQ(own.name, "red");
+  EXPECT_EQ(own.color, glm::dvec3(1, 0, 0));
+  EXPECT_EQ(scene.materials.at(scene.instances[2].material).name, "crate") << "\"material\" replaces the glTF's";
+}
+
+TEST(JsonScene, AMissingGltfMeshFileNamesThatFile) {
+  json doc = crates_document();
+  doc["meshes"]["model"] = {{"gltf", "missing.glb"}};
+  try {
+    load_json_scene_text(doc.dump(), "scene.json", std::filesystem::temp_directory_path());
+    ADD_FAILURE() << "accepted a missing glTF file";
+  } catch (const InputError& error) {
+    EXPECT_NE(error.file().find("missing.glb"), std::string::npos) << error.what();
+  }
+}
+
+TEST(JsonSceneErrors, AnInstanceOfABuiltinMeshStillNeedsAMaterial) {
+  expect_crates_rejected([](json& d) { d["instances"][0].erase("material"); }, "/instances/0",
+                         "missing required key \"material\"");
+}
+
 // --- the tutorial scene --------------------------------------------------------------------------------
 
 TEST(JsonScene, CratesSceneHasTheTutorialsValues) {
@@ -433,9 +489,9 @@ TEST(JsonSceneErrors, FormatVersion) {
 TEST(JsonSceneErrors, Meshes) {
   expect_crates_rejected(
       [](json& d) {
-        d["meshes"]["cube"] = {{"gltf", "model.glb"}};
+        d["meshes"]["cube"] = {{"gltf", "model.glb"}, {"segments", 3}};
       },
-      "/meshes/cube/gltf", "glTF meshes are not supported yet");
+      "/meshes/cube/segments", "a glTF mesh takes: gltf");
   expect_crates_rejected([](json& d) { d["meshes"]["cube"]["segments"] = 8; }, "/meshes/cube/segments",
                          "only to the built-in sphere");
   expect_crates_rejected(

@@ -232,9 +232,9 @@ const std::vector<Mutation>& invalid_mutations() {
       {"unknown light type", [](json& d) { d["lights"][0]["type"] = "area"; }},
       {"unknown builtin mesh", [](json& d) { d["meshes"]["cube"]["builtin"] = "cone"; }},
       {"segments on a cube", [](json& d) { d["meshes"]["cube"]["segments"] = 8; }},
-      {"glTF mesh (not yet)",
+      {"glTF mesh with a builtin key",
        [](json& d) {
-         d["meshes"]["cube"] = {{"gltf", "model.glb"}};
+         d["meshes"]["cube"] = {{"gltf", "model.glb"}, {"builtin", "cube"}};
        }},
       {"matrix and translate",
        [](json& d) { d["instances"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }},
