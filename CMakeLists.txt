@@ -10,6 +10,13 @@ endif()
 
 option(GLINT_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(GLINT_BUILD_TESTS "Build the test suite" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer for everything built here (the test command builds such a
+# tree to run the loaders' tests on malformed input: no crash, no out-of-bounds read, no UB).
+option(GLINT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(GLINT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GlintDependencies)
