@@ -896,6 +896,57 @@ class SceneBuilder {
 // ---------------------------------------------------------------------------------------------------------
 // Loading
 
+// With --allow-external, buffer URIs that are absolute paths or file: URLs become paths relative to the
+// scene's folder (percent-encoded, as tinygltf decodes them). Returns whether any changed.
+bool rewrite_external_buffer_uris(json& doc, const fs::path& base_dir, const std::string& file) {
+  bool changed = false;
+  if (!doc.contains("buffers")) return false;
+  for (std::size_t i = 0; i < doc["buffers"].size(); ++i) {
+    json& buffer = doc["buffers"][i];
+    if (!buffer.contains("uri")) continue;
+    const std::string uri = buffer["uri"].get<std::string>();
+    if (is_data_uri(uri)) continue;
+    const fs::path resolved = resolve_gltf_uri(uri, base_dir, true, file, fmt::format("/buffers/{}/uri", i));
+    const fs::path absolute_base = fs::absolute(base_dir);
+    const std::string relative = fs::absolute(resolved).lexically_relative(absolute_base).generic_string();
+    std::string encoded;
+    for (char c : relative) {
+      if (c == '%') {
+        encoded += "%25";
+      } else {
+        encoded += c;
+      }
+    }
+    if (encoded != uri) {
+      buffer["uri"] = encoded;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+std::vector<unsigned char> make_glb(std::string json_text, const std::optional<std::vector<unsigned char>>& binary) {
+  while (json_text.size() % 4 != 0) json_text += ' ';
+  std::vector<unsigned char> out;
+  const auto put = [&out](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  };
+  const std::size_t binary_size = binary ? (binary->size() + 3) / 4 * 4 : 0;
+  put(0x46546C67);
+  put(2);
+  put(static_cast<std::uint32_t>(12 + 8 + json_text.size() + (binary ? 8 + binary_size : 0)));
+  put(static_cast<std::uint32_t>(json_text.size()));
+  put(0x4E4F534A);
+  out.insert(out.end(), json_text.begin(), json_text.end());
+  if (binary) {
+    put(static_cast<std::uint32_t>(binary_size));
+    put(0x004E4942);
+    out.insert(out.end(), binary->begin(), binary->end());
+    out.resize(out.size() + (binary_size - binary->size()), 0);
+  }
+  return out;
+}
+
 struct LoadedGltf {
   json doc;
   tinygltf::Model model;
@@ -914,7 +965,15 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external) {
   GltfDocumentContext context{loaded.file, loaded.base_dir, allow_external, container.binary, std::nullopt};
   if (container.binary_chunk) context.binary_chunk_size = container.binary_chunk->size();
   check_gltf_document(loaded.doc, context);
-  for (const auto& image : loaded.doc.value("images", json::array())) (void)image;
+  // tinygltf joins every URI to the base folder, so with --allow-external the external buffers it must read
+  // are handed over as relative paths, and a GLB is rebuilt around the new JSON chunk.
+  std::string json_text = container.json_text;
+  std::vector<unsigned char> rebuilt;
+  if (allow_external && rewrite_external_buffer_uris(loaded.doc, loaded.base_dir, loaded.file)) {
+    json_text = loaded.doc.dump();
+    if (container.binary) rebuilt = make_glb(json_text, container.binary_chunk);
+  }
+  const std::vector<unsigned char>& glb = rebuilt.empty() ? bytes : rebuilt;
 
   tinygltf::TinyGLTF parser;
   FileAccess access{loaded.base_dir, allow_external};
@@ -923,10 +982,10 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external) {
   std::string error, warning;
   const std::string base = loaded.base_dir.string();
   const bool ok = container.binary
-                      ? parser.LoadBinaryFromMemory(&loaded.model, &error, &warning, bytes.data(),
-                                                    static_cast<unsigned int>(bytes.size()), base)
-                      : parser.LoadASCIIFromString(&loaded.model, &error, &warning, container.json_text.data(),
-                                                   static_cast<unsigned int>(container.json_text.size()), base);
+                      ? parser.LoadBinaryFromMemory(&loaded.model, &error, &warning, glb.data(),
+                                                    static_cast<unsigned int>(glb.size()), base)
+                      : parser.LoadASCIIFromString(&loaded.model, &error, &warning, json_text.data(),
+                                                   static_cast<unsigned int>(json_text.size()), base);
   if (!ok) {
     std::string first = error.substr(0, error.find('\n'));
     if (first.empty()) first = "tinygltf could not load the file";

@@ -51,3 +51,11 @@ glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
 add_test(NAME cli.atomic_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/atomic)
 set_tests_properties(cli.atomic_outputs PROPERTIES LABELS cli)
+
+add_test(NAME cli.gltf
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/gltf)
+set_tests_properties(cli.gltf PROPERTIES LABELS cli)
+glint_cli_test(gltf_set_refused 2 "glint: error: --set applies to JSON scenes only"
+               render ${GLINT_CLI_WORK}/any.gltf --set a=1 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(json_camera_refused 2 "glint: error: .*--camera"
+               render ${PROJECT_SOURCE_DIR}/scenes/crates.json --camera 0 -o ${GLINT_CLI_WORK}/never.png)
