@@ -479,16 +479,17 @@ class SceneBuilder {
   SceneBuilder(const tinygltf::Model& model, const json& doc, const AccessorReader& reader, Scene& scene,
                const fs::path& base_dir, bool allow_external, const std::vector<NodePose>& poses)
       : model_(model), doc_(doc), reader_(reader), scene_(scene), base_dir_(base_dir), allow_external_(allow_external),
-        poses_(poses), world_(model.nodes.size()), world_known_(model.nodes.size(), false) {}
+        poses_(poses), world_(model.nodes.size()), world_known_(model.nodes.size(), false),
+        parents_(model.nodes.size()) {
+    // The document checker has ensured each node has at most one parent and the graph has no loop.
+    for (std::size_t p = 0; p < model.nodes.size(); ++p) {
+      for (int child : model.nodes[p].children) parents_[static_cast<std::size_t>(child)] = p;
+    }
+  }
 
   const glm::dmat4& world(std::size_t node) {
     if (!world_known_[node]) {
-      std::optional<std::size_t> parent;
-      for (std::size_t p = 0; p < model_.nodes.size() && !parent; ++p) {
-        for (int child : model_.nodes[p].children) {
-          if (static_cast<std::size_t>(child) == node) parent = p;
-        }
-      }
+      const std::optional<std::size_t> parent = parents_[node];
       world_[node] = (parent ? world(*parent) : glm::dmat4(1.0)) * local_matrix(poses_[node]);
       world_known_[node] = true;
     }
@@ -502,12 +503,8 @@ class SceneBuilder {
       roots = model_.scenes.at(*scene_index).nodes;
     } else {
       // No scene at all: every root node, as viewers do.
-      std::vector<bool> has_parent(model_.nodes.size(), false);
-      for (const auto& node : model_.nodes) {
-        for (int child : node.children) has_parent[static_cast<std::size_t>(child)] = true;
-      }
       for (std::size_t i = 0; i < model_.nodes.size(); ++i) {
-        if (!has_parent[i]) roots.push_back(static_cast<int>(i));
+        if (!parents_[i]) roots.push_back(static_cast<int>(i));
       }
     }
     std::vector<std::size_t> order;
@@ -887,6 +884,7 @@ class SceneBuilder {
   const std::vector<NodePose>& poses_;
   std::vector<glm::dmat4> world_;
   std::vector<bool> world_known_;
+  std::vector<std::optional<std::size_t>> parents_;
   std::map<std::tuple<std::size_t, std::size_t, long>, std::optional<std::size_t>> meshes_;
   std::map<std::tuple<int, bool, bool>, std::size_t> materials_;
   std::map<std::size_t, std::size_t> textures_;
