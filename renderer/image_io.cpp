@@ -71,6 +71,22 @@ std::string lowercase_extension(const std::filesystem::path& path) {
   return extension;
 }
 
+// glTF names the format of an embedded image by MIME type (required for bufferView images, optional in a
+// data: URI); without one, the signature decides. Empty: not a format textures may use.
+std::string_view memory_image_extension(std::span<const unsigned char> bytes, std::string_view mime_type) {
+  if (mime_type == "image/png") return "png";
+  if (mime_type == "image/jpeg") return "jpg";
+  if (!mime_type.empty()) return {};
+  static constexpr std::array<unsigned char, 8> png_signature = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
+  static constexpr std::array<unsigned char, 3> jpeg_signature = {0xff, 0xd8, 0xff};
+  const auto starts_with = [bytes](const auto& signature) {
+    return bytes.size() >= signature.size() && std::equal(signature.begin(), signature.end(), bytes.begin());
+  };
+  if (starts_with(png_signature)) return "png";
+  if (starts_with(jpeg_signature)) return "jpg";
+  return {};
+}
+
 enum class FileKind { png, exr, other };
 
 // By content, not by name: a golden named .png that is really an EXR is still read correctly, and a missing or
@@ -280,6 +296,19 @@ std::map<std::string, std::string> read_image_metadata(const std::filesystem::pa
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file) {
   image_io_detail::sniff(file);  // the same "cannot open" message as every other reader
   return image_io_detail::read_texture_oiio(file);
+}
+
+Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type) {
+  const std::string_view extension = image_io_detail::memory_image_extension(bytes, mime_type);
+  if (extension.empty() && mime_type.empty())
+    throw InputError("", "", "cannot decode image: neither PNG nor JPEG data");
+  if (extension.empty()) {
+    throw InputError("", "",
+                     fmt::format("cannot decode image: unsupported MIME type '{}' (glint reads image/png and "
+                                 "image/jpeg)",
+                                 mime_type));
+  }
+  return image_io_detail::read_texture_oiio_memory(bytes, extension);
 }
 
 }  // namespace glint

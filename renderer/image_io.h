@@ -5,7 +5,9 @@
 // change loads it on demand behind this same interface).
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
+#include <string_view>
 
 #include "image.h"
 #include "settings.h"
@@ -53,5 +55,10 @@ std::map<std::string, std::string> read_image_metadata(const std::filesystem::pa
 // Reads a texture file (PNG, JPEG, anything OpenImageIO reads) as 8-bit sRGB-encoded RGBA with straight
 // alpha, top row first. Throws InputError naming the file.
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file);
+
+// The same for an encoded image held in memory (a glTF data: URI or bufferView image). `mime_type` is
+// "image/png" or "image/jpeg"; an empty one is told from the first bytes. Throws InputError with an empty
+// file and path and a message beginning "cannot decode image: ", for the caller to name the texture.
+Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type);
 
 }  // namespace glint

@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "image.h"
@@ -75,5 +77,7 @@ void write_oiio(const Image& image, const std::filesystem::path& file, const Enc
 Image read_oiio(const std::filesystem::path& file);
 std::map<std::string, std::string> read_oiio_metadata(const std::filesystem::path& file);
 Rgba8Image read_texture_oiio(const std::filesystem::path& file);
+// `extension` ("png", "jpg") chooses OpenImageIO's reader; errors have an empty file and say "cannot decode image".
+Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension);
 
 }  // namespace glint::image_io_detail

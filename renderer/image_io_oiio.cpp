@@ -8,10 +8,11 @@
 //   ImageDescription as one JSON object, which read_oiio_metadata expands again.
 // - Reading: integer data is taken as sRGB-encoded (or as the file's own gamma or linear space when it names
 //   one), float data as linear.
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 
 #include <cctype>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
@@ -50,31 +51,55 @@ ChannelMap map_channels(const ImageSpec& spec) {
   return map;
 }
 
+// OpenImageIO's messages may span lines ("Read error ...\nPNG read error ..."); glint's errors are one line.
+std::string one_line(std::string message) {
+  while (!message.empty() && message.back() == '\n') message.pop_back();
+  for (std::size_t at = message.find('\n'); at != std::string::npos; at = message.find('\n', at)) {
+    message.replace(at, 1, "; ");
+  }
+  return message;
+}
+
 struct OpenedInput {
+  // Declared before `input`, which reads through it until it is destroyed.
+  std::unique_ptr<OIIO::Filesystem::IOMemReader> memory;
   std::unique_ptr<ImageInput> input;
   ImageSpec spec;
+  std::string name;     // what error messages call the image: the file, or empty for bytes in memory
+  std::string failure;  // how they begin
 };
 
-OpenedInput open_input(const fs::path& file) {
+// `memory`, when given, is what OpenImageIO reads; `format_name` then only chooses the reader by its extension.
+OpenedInput open_input(const std::string& format_name, std::string name, std::string failure,
+                       std::unique_ptr<OIIO::Filesystem::IOMemReader> memory) {
   ImageSpec config;
   // OpenImageIO otherwise premultiplies PNG/TIFF colour by alpha on read (NUMERICS.md); glint keeps it straight.
   config.attribute("oiio:UnassociatedAlpha", 1);
-  auto input = ImageInput::open(file.string(), &config);
-  if (!input) throw InputError(file.string(), "", fmt::format("cannot read image: {}", OIIO::geterror()));
+  if (memory) {
+    // With a config, OpenImageIO 2.4's open() did not hand its proxy argument to the PNG reader; this it does.
+    OIIO::Filesystem::IOProxy* proxy = memory.get();
+    config.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
+  }
+  auto input = ImageInput::open(format_name, &config);
+  if (!input) throw InputError(name, "", fmt::format("{}: {}", failure, one_line(OIIO::geterror())));
   ImageSpec spec = input->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-    throw InputError(file.string(), "", "cannot read image: it has no pixels");
-  if (spec.depth > 1) throw InputError(file.string(), "", "cannot read image: volume images are not supported");
-  return {std::move(input), std::move(spec)};
+    throw InputError(name, "", fmt::format("{}: it has no pixels", failure));
+  if (spec.depth > 1) throw InputError(name, "", fmt::format("{}: volume images are not supported", failure));
+  return {std::move(memory), std::move(input), std::move(spec), std::move(name), std::move(failure)};
+}
+
+OpenedInput open_input(const fs::path& file) {
+  return open_input(file.string(), file.string(), "cannot read image", nullptr);
 }
 
 template <typename T>
-std::vector<T> read_all(const fs::path& file, OpenedInput& opened, TypeDesc type) {
+std::vector<T> read_all(OpenedInput& opened, TypeDesc type) {
   const ImageSpec& spec = opened.spec;
   std::vector<T> samples(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
                          static_cast<std::size_t>(spec.nchannels));
   if (!opened.input->read_image(0, 0, 0, spec.nchannels, type, samples.data()))
-    throw InputError(file.string(), "", fmt::format("cannot read image: {}", opened.input->geterror()));
+    throw InputError(opened.name, "", fmt::format("{}: {}", opened.failure, one_line(opened.input->geterror())));
   return samples;
 }
 
@@ -194,9 +219,9 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
 Image read_oiio(const fs::path& file) {
   OpenedInput opened = open_input(file);
   const TypeDesc format = opened.spec.format;
-  if (format.is_floating_point()) return decode_float(read_all<float>(file, opened, TypeDesc::FLOAT), opened.spec);
-  if (format.size() == 1) return decode_integer(read_all<std::uint8_t>(file, opened, TypeDesc::UINT8), opened.spec, 8);
-  return decode_integer(read_all<std::uint16_t>(file, opened, TypeDesc::UINT16), opened.spec, 16);
+  if (format.is_floating_point()) return decode_float(read_all<float>(opened, TypeDesc::FLOAT), opened.spec);
+  if (format.size() == 1) return decode_integer(read_all<std::uint8_t>(opened, TypeDesc::UINT8), opened.spec, 8);
+  return decode_integer(read_all<std::uint16_t>(opened, TypeDesc::UINT16), opened.spec, 16);
 }
 
 std::map<std::string, std::string> read_oiio_metadata(const fs::path& file) {
@@ -219,8 +244,9 @@ std::map<std::string, std::string> read_oiio_metadata(const fs::path& file) {
   return metadata;
 }
 
-Rgba8Image read_texture_oiio(const fs::path& file) {
-  OpenedInput opened = open_input(file);
+namespace {
+
+Rgba8Image texture_from(OpenedInput& opened) {
   const ImageSpec& spec = opened.spec;
   const ChannelMap map = map_channels(spec);
   const auto channels = static_cast<std::size_t>(spec.nchannels);
@@ -229,7 +255,7 @@ Rgba8Image read_texture_oiio(const fs::path& file) {
 
   if (spec.format.is_floating_point()) {
     // Float files (EXR, HDR) hold linear values; an SRGB8_ALPHA8 texture wants them encoded first.
-    const std::vector<float> samples = read_all<float>(file, opened, TypeDesc::FLOAT);
+    const std::vector<float> samples = read_all<float>(opened, TypeDesc::FLOAT);
     const ColorQuantizer quantizer(Transfer::srgb, 2.2, false);
     for (std::size_t i = 0; i < pixel_count; ++i) {
       const float* in = samples.data() + i * channels;
@@ -240,7 +266,7 @@ Rgba8Image read_texture_oiio(const fs::path& file) {
     return texture;
   }
   // Integer files are taken as sRGB-encoded already; OpenImageIO rounds 16-bit codes to 8-bit ones.
-  const std::vector<std::uint8_t> samples = read_all<std::uint8_t>(file, opened, TypeDesc::UINT8);
+  const std::vector<std::uint8_t> samples = read_all<std::uint8_t>(opened, TypeDesc::UINT8);
   for (std::size_t i = 0; i < pixel_count; ++i) {
     const std::uint8_t* in = samples.data() + i * channels;
     unsigned char* out = texture.rgba.data() + i * 4;
@@ -248,6 +274,20 @@ Rgba8Image read_texture_oiio(const fs::path& file) {
     out[3] = map.source[3] >= 0 ? in[map.source[3]] : 255;
   }
   return texture;
+}
+
+}  // namespace
+
+Rgba8Image read_texture_oiio(const fs::path& file) {
+  OpenedInput opened = open_input(file);
+  return texture_from(opened);
+}
+
+Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension) {
+  // OpenImageIO picks the reader by the name's extension; the bytes themselves come through the proxy.
+  auto memory = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
+  OpenedInput opened = open_input(fmt::format("memory.{}", extension), "", "cannot decode image", std::move(memory));
+  return texture_from(opened);
 }
 
 }  // namespace glint::image_io_detail
