@@ -21,6 +21,7 @@ namespace glint::gl {
   X(ClearBufferfv, PFNGLCLEARBUFFERFVPROC)                               \
   X(DepthFunc, PFNGLDEPTHFUNCPROC)                                       \
   X(DepthMask, PFNGLDEPTHMASKPROC)                                       \
+  X(BlendFuncSeparate, PFNGLBLENDFUNCSEPARATEPROC)                       \
   X(FrontFace, PFNGLFRONTFACEPROC)                                       \
   X(Finish, PFNGLFINISHPROC)                                             \
   X(PixelStorei, PFNGLPIXELSTOREIPROC)                                   \
@@ -40,6 +41,10 @@ namespace glint::gl {
   X(ActiveTexture, PFNGLACTIVETEXTUREPROC)                               \
   X(TexImage2D, PFNGLTEXIMAGE2DPROC)                                     \
   X(TexParameteri, PFNGLTEXPARAMETERIPROC)                               \
+  X(GenSamplers, PFNGLGENSAMPLERSPROC)                                   \
+  X(DeleteSamplers, PFNGLDELETESAMPLERSPROC)                             \
+  X(BindSampler, PFNGLBINDSAMPLERPROC)                                   \
+  X(SamplerParameteri, PFNGLSAMPLERPARAMETERIPROC)                       \
   X(GenRenderbuffers, PFNGLGENRENDERBUFFERSPROC)                         \
   X(DeleteRenderbuffers, PFNGLDELETERENDERBUFFERSPROC)                   \
   X(BindRenderbuffer, PFNGLBINDRENDERBUFFERPROC)                         \

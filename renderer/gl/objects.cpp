@@ -7,6 +7,7 @@ Object<Kind>::Object(const Api& api, GLenum shader_type) : api_(&api) {
   if constexpr (Kind == ObjectKind::buffer) api.GenBuffers(1, &id_);
   if constexpr (Kind == ObjectKind::vertex_array) api.GenVertexArrays(1, &id_);
   if constexpr (Kind == ObjectKind::texture) api.GenTextures(1, &id_);
+  if constexpr (Kind == ObjectKind::sampler) api.GenSamplers(1, &id_);
   if constexpr (Kind == ObjectKind::renderbuffer) api.GenRenderbuffers(1, &id_);
   if constexpr (Kind == ObjectKind::framebuffer) api.GenFramebuffers(1, &id_);
   if constexpr (Kind == ObjectKind::shader) id_ = api.CreateShader(shader_type);
@@ -19,6 +20,7 @@ void Object<Kind>::destroy() noexcept {
   if constexpr (Kind == ObjectKind::buffer) api_->DeleteBuffers(1, &id_);
   if constexpr (Kind == ObjectKind::vertex_array) api_->DeleteVertexArrays(1, &id_);
   if constexpr (Kind == ObjectKind::texture) api_->DeleteTextures(1, &id_);
+  if constexpr (Kind == ObjectKind::sampler) api_->DeleteSamplers(1, &id_);
   if constexpr (Kind == ObjectKind::renderbuffer) api_->DeleteRenderbuffers(1, &id_);
   if constexpr (Kind == ObjectKind::framebuffer) api_->DeleteFramebuffers(1, &id_);
   if constexpr (Kind == ObjectKind::shader) api_->DeleteShader(id_);
@@ -29,6 +31,7 @@ void Object<Kind>::destroy() noexcept {
 template class Object<ObjectKind::buffer>;
 template class Object<ObjectKind::vertex_array>;
 template class Object<ObjectKind::texture>;
+template class Object<ObjectKind::sampler>;
 template class Object<ObjectKind::renderbuffer>;
 template class Object<ObjectKind::framebuffer>;
 template class Object<ObjectKind::shader>;

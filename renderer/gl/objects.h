@@ -8,7 +8,7 @@
 
 namespace glint::gl {
 
-enum class ObjectKind { buffer, vertex_array, texture, renderbuffer, framebuffer, shader, program };
+enum class ObjectKind { buffer, vertex_array, texture, sampler, renderbuffer, framebuffer, shader, program };
 
 template <ObjectKind Kind>
 class Object {
@@ -41,6 +41,7 @@ class Object {
 using Buffer = Object<ObjectKind::buffer>;
 using VertexArray = Object<ObjectKind::vertex_array>;
 using Texture = Object<ObjectKind::texture>;
+using Sampler = Object<ObjectKind::sampler>;
 using Renderbuffer = Object<ObjectKind::renderbuffer>;
 using Framebuffer = Object<ObjectKind::framebuffer>;
 using Shader = Object<ObjectKind::shader>;

@@ -58,15 +58,16 @@ Program build_program(const Api& api, const std::string& vertex_source, const st
     const GLuint index = api.GetUniformBlockIndex(program.id(), name);
     if (index != GL_INVALID_INDEX) api.UniformBlockBinding(program.id(), index, static_cast<GLuint>(binding));
   }
-  // The one plain uniform: set once here, while the program is bound for this purpose only.
-  const GLint sampler = api.GetUniformLocation(program.id(), "base_texture");
-  if (sampler >= 0) {
-    GLint previous = 0;
-    api.GetIntegerv(GL_CURRENT_PROGRAM, &previous);
-    api.UseProgram(program.id());
-    api.Uniform1i(sampler, 0);
-    api.UseProgram(static_cast<GLuint>(previous));
+  // The only plain uniforms, the texture units: set once here, while the program is bound for this alone.
+  GLint previous = 0;
+  api.GetIntegerv(GL_CURRENT_PROGRAM, &previous);
+  api.UseProgram(program.id());
+  for (const auto& [name, unit] : {std::pair<const char*, GLint>{"base_texture", texture_unit_base},
+                                   {"emissive_texture", texture_unit_emissive}}) {
+    const GLint sampler = api.GetUniformLocation(program.id(), name);
+    if (sampler >= 0) api.Uniform1i(sampler, unit);
   }
+  api.UseProgram(static_cast<GLuint>(previous));
   return program;
 }
 

@@ -7,10 +7,13 @@ namespace glint::gl {
 void State::invalidate() {
   capabilities_.clear();
   depth_func_ = front_face_ = 0;
+  depth_mask_ = -1;
+  blend_func_.fill(unknown);
   viewport_ = {-1, -1};
   program_ = vertex_array_ = draw_framebuffer_ = read_framebuffer_ = renderbuffer_ = unknown;
   buffers_.clear();
   textures_.fill(unknown);
+  samplers_.fill(unknown);
   active_unit_ = unknown;
 }
 
@@ -29,6 +32,20 @@ void State::depth_func(GLenum function) {
   if (depth_func_ == function) return;
   api_.DepthFunc(function);
   depth_func_ = function;
+}
+
+void State::depth_mask(bool write) {
+  if (depth_mask_ == static_cast<int>(write)) return;
+  api_.DepthMask(write ? GL_TRUE : GL_FALSE);
+  depth_mask_ = static_cast<int>(write);
+}
+
+void State::blend_func_separate(GLenum source_rgb, GLenum destination_rgb, GLenum source_alpha,
+                                GLenum destination_alpha) {
+  const std::array<GLenum, 4> wanted{source_rgb, destination_rgb, source_alpha, destination_alpha};
+  if (blend_func_ == wanted) return;
+  api_.BlendFuncSeparate(source_rgb, destination_rgb, source_alpha, destination_alpha);
+  blend_func_ = wanted;
 }
 
 void State::front_face(GLenum winding) {
@@ -80,6 +97,13 @@ void State::bind_texture_2d(GLuint unit, GLuint texture) {
   }
   api_.BindTexture(GL_TEXTURE_2D, texture);
   textures_[unit] = texture;
+}
+
+void State::bind_sampler(GLuint unit, GLuint sampler) {
+  GLINT_CHECK(unit < samplers_.size());
+  if (samplers_[unit] == sampler) return;
+  api_.BindSampler(unit, sampler);  // takes the unit itself, not GL_TEXTURE0 + unit, and ignores the active one
+  samplers_[unit] = sampler;
 }
 
 void State::bind_renderbuffer(GLuint renderbuffer) {

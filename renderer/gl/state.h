@@ -16,6 +16,8 @@ class State {
   void invalidate();
   void enable(GLenum capability, bool on);
   void depth_func(GLenum function);
+  void depth_mask(bool write);  // also decides whether a depth clear writes
+  void blend_func_separate(GLenum source_rgb, GLenum destination_rgb, GLenum source_alpha, GLenum destination_alpha);
   void front_face(GLenum winding);
   void viewport(int width, int height);
   void use_program(GLuint program);
@@ -23,6 +25,7 @@ class State {
   void bind_buffer(GLenum target, GLuint buffer);  // not GL_ELEMENT_ARRAY_BUFFER: that belongs to the VAO
   void bind_framebuffer(GLenum target, GLuint framebuffer);  // GL_DRAW_FRAMEBUFFER / GL_READ_FRAMEBUFFER
   void bind_texture_2d(GLuint unit, GLuint texture);
+  void bind_sampler(GLuint unit, GLuint sampler);  // overrides the bound texture's own sampling parameters
   void bind_renderbuffer(GLuint renderbuffer);
 
  private:
@@ -30,11 +33,15 @@ class State {
   const Api& api_;
   std::map<GLenum, bool> capabilities_;
   GLenum depth_func_ = 0, front_face_ = 0;
+  int depth_mask_ = -1;  // -1: unknown
+  // Not zeros for "unknown": GL_ZERO is 0, a valid factor.
+  std::array<GLenum, 4> blend_func_{unknown, unknown, unknown, unknown};
   std::array<int, 2> viewport_{-1, -1};
   GLuint program_ = unknown, vertex_array_ = unknown, draw_framebuffer_ = unknown, read_framebuffer_ = unknown;
   GLuint renderbuffer_ = unknown;
   std::map<GLenum, GLuint> buffers_;
   std::array<GLuint, 8> textures_{};
+  std::array<GLuint, 8> samplers_{};
   GLuint active_unit_ = unknown;
 };
 
