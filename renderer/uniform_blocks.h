@@ -1,6 +1,6 @@
 #pragma once
-// C++ mirrors of the std140 uniform blocks in shaders/common.glsl. Only vec4/mat4 members are used, so the
-// std140 layout equals the natural C++ layout; the static_asserts pin it.
+// C++ mirrors of the std140 uniform blocks in shaders/common.glsl. Only vec4/mat4 members and arrays of vec4
+// (std140 stride 16) are used, so the std140 layout equals the natural C++ layout; the static_asserts pin it.
 #include <cstddef>
 #include <glm/glm.hpp>
 
@@ -11,21 +11,32 @@ struct FrameBlock {
 };
 static_assert(sizeof(FrameBlock) == 64);
 
+// A 3x3 texture-coordinate transform (KHR_texture_transform) as std140 stores a mat3: three columns, each
+// padded to a vec4.
+struct UvTransform {
+  glm::vec4 columns[3] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+};
+
 struct ObjectBlock {
   glm::mat4 model_view{1.0f};
   glm::mat4 normal_matrix{1.0f};
   glm::vec4 base_color{1.0f};
   glm::vec4 specular{0.0f};   // rgb colour, a shininess
   glm::vec4 emissive{0.0f};
+  UvTransform base_uv_transform;
+  UvTransform emissive_uv_transform;
+  glm::vec4 material_params{0.5f, -1.0f, 0.0f, 0.0f};  // x alpha cutoff, y ambient coefficient (< 0: the light's)
 };
-static_assert(sizeof(ObjectBlock) == 176);
+static_assert(sizeof(ObjectBlock) == 288);
 static_assert(offsetof(ObjectBlock, base_color) == 128);
+static_assert(offsetof(ObjectBlock, base_uv_transform) == 176);
+static_assert(offsetof(ObjectBlock, material_params) == 272);
 
 struct LightUniform {
   glm::vec4 position{0.0f};
   glm::vec4 direction{0.0f};
   glm::vec4 intensities{0.0f};
-  glm::vec4 params{0.0f};  // x attenuation, y ambient coefficient
+  glm::vec4 params{0.0f};  // x attenuation, y ambient coefficient, z ambient scale
 };
 static_assert(sizeof(LightUniform) == 64);
 

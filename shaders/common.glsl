@@ -11,11 +11,15 @@ layout(std140) uniform ObjectBlock {
   vec4 base_color;       // linear RGB, alpha
   vec4 specular;         // rgb: linear specular colour, a: shininess
   vec4 emissive;         // rgb: linear emissive colour
+  vec4 base_uv_transform[3];      // KHR_texture_transform: the columns of a mat3 acting on (u, v, 1)
+  vec4 emissive_uv_transform[3];
+  vec4 material_params;  // x: alpha cutoff (mask); y: ambient coefficient replacing every light's (< 0: none)
 };
 
 // A light in view space. position.xyz: point and spot; direction.xyz: the unit vector from the surface
 // towards a directional light, or a spot light's unit cone axis (the way the light travels);
-// direction.w: cos(cone half-angle) for spots; params.x: attenuation k, params.y: ambient coefficient.
+// direction.w: cos(cone half-angle) for spots; params.x: attenuation k, params.y: ambient coefficient,
+// params.z: ambient scale (glTF lights carry a falloff factor in their intensities that ambient must not see).
 struct Light {
   vec4 position;
   vec4 direction;

@@ -4,9 +4,19 @@
 in vec3 view_position;
 in vec3 view_normal;
 in vec2 uv;
+#ifdef GLINT_EMISSIVE_TEXTURED
+in vec2 emissive_uv;
+#endif
+#ifdef GLINT_VERTEX_COLOR
+in vec4 vertex_color;
+#endif
 
+// Both SRGB8_ALPHA8: the GPU decodes to linear.
 #ifdef GLINT_TEXTURED
-uniform sampler2D base_texture;  // SRGB8_ALPHA8: the GPU decodes to linear
+uniform sampler2D base_texture;  // unit 0
+#endif
+#ifdef GLINT_EMISSIVE_TEXTURED
+uniform sampler2D emissive_texture;  // unit 1
 #endif
 
 out vec4 frag_color;
@@ -41,10 +51,17 @@ float specular_lobe(vec3 reflected, vec3 to_camera, float shininess) {
 }
 #endif
 
+// a C L, where a is the material's coefficient if it replaces the lights' (extras.glint.phong), else the light's,
+// times the light's ambient scale.
+vec3 ambient_term(Light light, vec3 surface_color) {
+  float coefficient = material_params.y >= 0.0 ? material_params.y : light.params.y;
+  return coefficient * light.params.z * surface_color * light.intensities.rgb;
+}
+
 // One light's contribution. distance_factor scales diffuse and specular only: attenuation, times 0 outside
 // a spot's cone.
 vec3 shade(Light light, vec3 to_light, float distance_factor, vec3 normal, vec3 to_camera, vec3 surface_color) {
-  vec3 ambient = light.params.y * surface_color * light.intensities.rgb;
+  vec3 ambient = ambient_term(light, surface_color);
   float diffuse_coefficient = max(0.0, dot(normal, to_light));
   if (!(diffuse_coefficient > 0.0)) return ambient;
   vec3 lit = diffuse_coefficient * surface_color;
@@ -65,25 +82,32 @@ float attenuation(Light light, vec3 surface_to_light) {
 }
 #endif
 
-void main() {
-  vec3 surface_normal;
-  if (!safe_normalize(view_normal, surface_normal)) {
-    // Zero or cancelling vertex normals: fall back to the face normal from the screen-space derivatives.
+// The unit normal to light with. Zero or cancelling vertex normals fall back to the face normal from the
+// screen-space derivatives, which faces the camera whichever side is seen.
+vec3 surface_normal() {
+  vec3 interpolated = view_normal;
+#ifdef GLINT_FLIP_BACK_NORMALS
+  if (!gl_FrontFacing) interpolated = -interpolated;  // glTF: a double-sided back face lights as its front would
+#endif
+  vec3 normal;
+  if (!safe_normalize(interpolated, normal)) {
     vec3 face = cross(dFdx(view_position), dFdy(view_position));
-    if (!safe_normalize(face, surface_normal)) surface_normal = vec3(0.0, 0.0, 1.0);
+    if (!safe_normalize(face, normal)) normal = vec3(0.0, 0.0, 1.0);
   }
+  return normal;
+}
+
+vec3 direction_to_camera() {
   vec3 to_camera;
 #ifdef GLINT_ORTHOGRAPHIC
   to_camera = vec3(0.0, 0.0, 1.0);
 #else
   if (!safe_normalize(-view_position, to_camera)) to_camera = vec3(0.0, 0.0, 1.0);
 #endif
+  return to_camera;
+}
 
-  vec4 surface = base_color;
-#ifdef GLINT_TEXTURED
-  surface *= texture(base_texture, uv);
-#endif
-
+vec3 sum_of_lights(vec3 normal, vec3 to_camera, vec3 surface_color) {
   vec3 linear_color = vec3(0.0);
 #if GLINT_POINT_LIGHTS > 0
   for (int i = 0; i < GLINT_POINT_LIGHTS; ++i) {
@@ -91,17 +115,17 @@ void main() {
     vec3 surface_to_light = light.position.xyz - view_position;
     vec3 to_light;
     if (safe_normalize(surface_to_light, to_light)) {
-      linear_color += shade(light, to_light, attenuation(light, surface_to_light), surface_normal, to_camera,
-                            surface.rgb);
+      linear_color += shade(light, to_light, attenuation(light, surface_to_light), normal, to_camera,
+                            surface_color);
     } else {
-      linear_color += light.params.y * surface.rgb * light.intensities.rgb;  // light on the surface: ambient
+      linear_color += ambient_term(light, surface_color);  // light on the surface: ambient
     }
   }
 #endif
 #if GLINT_DIRECTIONAL_LIGHTS > 0
   for (int i = 0; i < GLINT_DIRECTIONAL_LIGHTS; ++i) {
     Light light = directional_lights[i];
-    linear_color += shade(light, light.direction.xyz, 1.0, surface_normal, to_camera, surface.rgb);
+    linear_color += shade(light, light.direction.xyz, 1.0, normal, to_camera, surface_color);
   }
 #endif
 #if GLINT_SPOT_LIGHTS > 0
@@ -112,15 +136,51 @@ void main() {
     if (safe_normalize(surface_to_light, to_light)) {
       // Outside the cone the light adds only its ambient term, as in the tutorial.
       float inside_cone = dot(-to_light, light.direction.xyz) >= light.direction.w ? 1.0 : 0.0;
-      linear_color += shade(light, to_light, inside_cone * attenuation(light, surface_to_light), surface_normal,
-                            to_camera, surface.rgb);
+      linear_color += shade(light, to_light, inside_cone * attenuation(light, surface_to_light), normal,
+                            to_camera, surface_color);
     } else {
-      linear_color += light.params.y * surface.rgb * light.intensities.rgb;
+      linear_color += ambient_term(light, surface_color);
     }
   }
 #endif
-#ifdef GLINT_EMISSIVE
-  linear_color += emissive.rgb;
+  return linear_color;
+}
+
+void main() {
+  // Everything that takes screen-space derivatives (the face normal, texture lookups) comes before the
+  // alpha mask's discard: derivatives are undefined once neighbouring fragments may have left.
+#ifndef GLINT_UNLIT
+  vec3 normal = surface_normal();
+  vec3 to_camera = direction_to_camera();
 #endif
+  vec4 surface = base_color;
+#ifdef GLINT_TEXTURED
+  surface *= texture(base_texture, uv);
+#endif
+#ifdef GLINT_VERTEX_COLOR
+  surface *= vertex_color;
+#endif
+#ifdef GLINT_EMISSIVE
+  vec3 emitted = emissive.rgb;
+#ifdef GLINT_EMISSIVE_TEXTURED
+  emitted *= texture(emissive_texture, emissive_uv).rgb;
+#endif
+#endif
+#ifdef GLINT_ALPHA_MASK
+  if (surface.a < material_params.x) discard;
+#endif
+
+#ifdef GLINT_UNLIT
+  vec3 linear_color = surface.rgb;
+#else
+  vec3 linear_color = sum_of_lights(normal, to_camera, surface.rgb);
+#endif
+#ifdef GLINT_EMISSIVE
+  linear_color += emitted;
+#endif
+#ifdef GLINT_ALPHA_BLEND
   frag_color = vec4(linear_color, surface.a);
+#else
+  frag_color = vec4(linear_color, 1.0);  // opaque and mask: alpha is coverage, never translucency
+#endif
 }

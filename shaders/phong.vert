@@ -3,15 +3,54 @@
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
+#if defined(GLINT_TEXTURE_UV1) || defined(GLINT_EMISSIVE_UV1)
+layout(location = 3) in vec2 in_uv1;
+#endif
+#ifdef GLINT_VERTEX_COLOR
+layout(location = 4) in vec4 in_color;
+#endif
 
 out vec3 view_position;
 out vec3 view_normal;
-out vec2 uv;
+out vec2 uv;  // the base colour texture's
+#ifdef GLINT_EMISSIVE_TEXTURED
+out vec2 emissive_uv;
+#endif
+#ifdef GLINT_VERTEX_COLOR
+out vec4 vertex_color;
+#endif
+
+#ifdef GLINT_UV_TRANSFORM
+// The transform is affine, so applying it per vertex gives exactly the interpolated per-fragment result.
+vec2 transform_uv(vec4 columns[3], vec2 st) {
+  return (mat3(columns[0].xyz, columns[1].xyz, columns[2].xyz) * vec3(st, 1.0)).xy;
+}
+#endif
 
 void main() {
   vec4 position = model_view * vec4(in_position, 1.0);
   view_position = position.xyz;
   view_normal = mat3(normal_matrix) * in_normal;
+#ifdef GLINT_TEXTURE_UV1
+  uv = in_uv1;
+#else
   uv = in_uv;
+#endif
+#ifdef GLINT_EMISSIVE_TEXTURED
+#ifdef GLINT_EMISSIVE_UV1
+  emissive_uv = in_uv1;
+#else
+  emissive_uv = in_uv;
+#endif
+#endif
+#ifdef GLINT_UV_TRANSFORM
+  uv = transform_uv(base_uv_transform, uv);
+#ifdef GLINT_EMISSIVE_TEXTURED
+  emissive_uv = transform_uv(emissive_uv_transform, emissive_uv);
+#endif
+#endif
+#ifdef GLINT_VERTEX_COLOR
+  vertex_color = in_color;
+#endif
   gl_Position = projection * position;
 }

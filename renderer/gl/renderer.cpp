@@ -40,6 +40,29 @@ struct GpuMesh {
   GLsizei count = 0;
   bool indexed = false;
   GLenum mode = GL_TRIANGLES;
+  glm::dvec3 box_centre{0.0};  // of the vertices' bounding box: the blend pass sorts by its view-space depth
+};
+
+struct GpuTexture {
+  gl::Texture texture;
+  bool mipmapped = false;  // the chain is built only once a use samples with mipmaps
+};
+
+// A texture as one draw samples it.
+struct BoundTexture {
+  GLuint texture = 0;
+  GLuint sampler = 0;
+};
+
+struct Draw {
+  const gl::Program* program = nullptr;
+  const GpuMesh* mesh = nullptr;
+  BoundTexture base, emissive;
+  std::size_t block = 0;  // the instance's ObjectBlock in the object buffer
+  bool cull_back_faces = false;
+  bool mirrored = false;  // negative determinant: its front faces wind clockwise on screen
+  bool blended = false;
+  double view_depth = 0.0;  // z of the mesh's box centre in view space; the camera looks down -z
 };
 
 // The off-screen framebuffer of one size, precision and sample count. With MSAA, `multisampled` is drawn
@@ -63,6 +86,8 @@ GLenum color_format(Precision precision) {
   return GL_RGBA32F;
 }
 
+// Points are one pixel and lines one pixel wide: GL's default sizes, which nothing changes (and
+// GL_PROGRAM_POINT_SIZE stays off, so no shader sets its own).
 GLenum gl_mode(PrimitiveMode mode) {
   switch (mode) {
     case PrimitiveMode::triangles: return GL_TRIANGLES;
@@ -73,6 +98,88 @@ GLenum gl_mode(PrimitiveMode mode) {
 }
 
 glm::vec4 to_vec4(const glm::dvec3& v, double w = 0.0) { return glm::vec4(glm::dvec4(v, w)); }
+
+glm::dvec3 box_centre(const Mesh& mesh) {
+  if (mesh.vertices.empty()) return glm::dvec3(0.0);
+  glm::dvec3 low(mesh.vertices.front().position), high = low;
+  for (const Vertex& vertex : mesh.vertices) {
+    low = glm::min(low, glm::dvec3(vertex.position));
+    high = glm::max(high, glm::dvec3(vertex.position));
+  }
+  return 0.5 * (low + high);
+}
+
+GLenum gl_wrap(Wrap wrap) {
+  switch (wrap) {
+    case Wrap::repeat:
+      return GL_REPEAT;
+    case Wrap::clamp_to_edge:
+      return GL_CLAMP_TO_EDGE;
+    case Wrap::mirrored_repeat:
+      return GL_MIRRORED_REPEAT;
+  }
+  return GL_REPEAT;
+}
+
+GLenum gl_filter(Filter filter) {
+  return filter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
+}
+
+GLenum gl_min_filter(const Sampler& sampler) {
+  if (!sampler.mipmaps) return gl_filter(sampler.min);
+  if (sampler.min == Filter::nearest) {
+    return sampler.mip_filter == Filter::nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST_MIPMAP_LINEAR;
+  }
+  return sampler.mip_filter == Filter::nearest ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_LINEAR;
+}
+
+std::uint32_t sampler_key(const Sampler& sampler) {
+  const auto field = [](auto value, int position) { return static_cast<std::uint32_t>(value) << position; };
+  return field(sampler.wrap_s, 0) | field(sampler.wrap_t, 4) | field(sampler.mag, 8) | field(sampler.min, 12) |
+         field(sampler.mipmaps, 16) | field(sampler.mip_filter, 20);
+}
+
+// Image rows are top first, and GL's t = 0 is the first row uploaded. JSON scenes follow the tutorial, UV
+// (0,0) at the picture's bottom-left corner, so their rows go up bottom first; glTF's (0,0) is the top-left.
+std::vector<unsigned char> rows_for_upload(const Rgba8Image& image, bool origin_bottom_left) {
+  if (!origin_bottom_left) return image.rgba;
+  const std::size_t row = static_cast<std::size_t>(image.width) * 4;
+  std::vector<unsigned char> bottom_up(image.rgba.size());
+  for (int y = 0; y < image.height; ++y) {
+    std::copy_n(image.rgba.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(image.height - 1 - y)),
+                row, bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
+  }
+  return bottom_up;
+}
+
+UvTransform uv_transform_columns(const glm::dmat3& transform) {
+  UvTransform columns;
+  for (int c = 0; c < 3; ++c) columns.columns[c] = to_vec4(transform[c]);
+  return columns;
+}
+
+ObjectBlock object_block(const Material& material, const glm::dmat4& model_view) {
+  ObjectBlock block;
+  block.model_view = glm::mat4(model_view);
+  block.normal_matrix = glm::mat4(glm::mat3(normal_matrix(glm::dmat3(model_view))));
+  block.base_color = to_vec4(material.color, material.alpha);
+  block.specular = to_vec4(material.specular_color, material.shininess);
+  block.emissive = to_vec4(material.emissive);
+  block.base_uv_transform = uv_transform_columns(material.texture_uv_transform);
+  if (material.emissive_texture)
+    block.emissive_uv_transform = uv_transform_columns(material.emissive_texture->uv_transform);
+  block.material_params.x = static_cast<float>(material.alpha_cutoff);
+  block.material_params.y = static_cast<float>(material.ambient_coefficient.value_or(-1.0));
+  return block;
+}
+
+// Opaque and masked draws first, in scene order; then the blended ones from the farthest to the nearest, so
+// each is composited over everything behind it (ties keep scene order).
+void order_for_blending(std::vector<Draw>& draws) {
+  const auto blended =
+      std::stable_partition(draws.begin(), draws.end(), [](const Draw& draw) { return !draw.blended; });
+  std::stable_sort(blended, draws.end(), [](const Draw& a, const Draw& b) { return a.view_depth < b.view_depth; });
+}
 
 std::uint64_t mesh_key(const Mesh& mesh) {
   ContentHash hash;
@@ -112,17 +219,25 @@ struct Renderer::Impl {
 
   const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
   const GpuMesh& mesh_for(const Mesh& mesh, FrameStats& stats);
+  BoundTexture bound_texture(const Scene& scene, std::size_t texture, FrameStats& stats);
   GLuint texture_for(const Scene& scene, const Texture& texture, FrameStats& stats);
+  void upload_texture_levels(const std::vector<Rgba8Image>& chain, std::size_t first_level, bool origin_bottom_left);
+  GLuint sampler_for(const Sampler& sampler);
+  Draw prepare_draw(const Scene& scene, std::size_t instance, const glm::dmat4& view, Projection projection,
+                    FrameStats& stats);
   RenderTarget& target_for(int width, int height, Precision precision, int samples);
   void upload_lights(const Scene& scene, const glm::dmat4& view);
+  void reset_draw_state();
+  void execute(const Draw& draw);
   Image read_back(RenderTarget& target);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
   gl::State state;
-  std::unordered_map<std::uint32_t, gl::Program> programs;
+  std::unordered_map<std::uint64_t, gl::Program> programs;
   std::unordered_map<std::uint64_t, GpuMesh> meshes;
-  std::unordered_map<std::uint64_t, gl::Texture> textures;
+  std::unordered_map<std::uint64_t, GpuTexture> textures;
+  std::unordered_map<std::uint32_t, gl::Sampler> samplers;
   std::unique_ptr<RenderTarget> target;
   gl::Buffer frame_buffer, object_buffer, light_buffer;
   std::size_t object_stride = 256;
@@ -165,6 +280,8 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, FrameStats& stats) {
   attribute(0, 3, offsetof(Vertex, position));
   attribute(1, 3, offsetof(Vertex, normal));
   attribute(2, 2, offsetof(Vertex, uv));
+  attribute(3, 2, offsetof(Vertex, uv1));
+  attribute(4, 4, offsetof(Vertex, color));
   gpu.indexed = !mesh.indices.empty();
   if (gpu.indexed) {
     gpu.indices = gl::Buffer(api);
@@ -176,75 +293,112 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, FrameStats& stats) {
   state.bind_vertex_array(0);
   gpu.count = static_cast<GLsizei>(gpu.indexed ? mesh.indices.size() : mesh.vertices.size());
   gpu.mode = gl_mode(mesh.mode);
+  gpu.box_centre = box_centre(mesh);
   stats.upload_ms += elapsed_ms(start);
   ++stats.meshes_uploaded;
   return meshes.emplace(key, std::move(gpu)).first->second;
 }
 
-GLuint Renderer::Impl::texture_for(const Scene& scene, const Texture& texture, FrameStats& stats) {
-  const auto start = Clock::now();
+namespace {
+
+// The texture cache's key: a hash of the image's bytes (so a file and an embedded copy of it share one
+// upload) and of the row order it is uploaded in.
+std::uint64_t texture_key(const Scene& scene, const Texture& texture) {
   ContentHash hash;
-  std::string file_bytes;
+  hash.add(texture.uv_origin_bottom_left ? "rows bottom-up|" : "rows top-down|");
   if (texture.builtin_crate) {
     hash.add("builtin:crate");
-  } else {
-    std::ifstream in(texture.file, std::ios::binary);
-    file_bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (!in.good() && !in.eof()) {
-      throw InputError(scene.file, texture.source_path + "/file", "cannot read " + texture.file.string());
-    }
-    if (!std::filesystem::is_regular_file(texture.file)) {
-      throw InputError(scene.file, texture.source_path + "/file", "no such file: " + texture.file.string());
-    }
-    hash.add("file:");
-    hash.add(file_bytes);
+    return hash.value();
   }
-  auto found = textures.find(hash.value());
-  if (found != textures.end()) {
-    ++stats.textures_reused;
-    return found->second.id();
+  hash.add("bytes:");
+  if (!texture.encoded.empty()) {
+    hash.add_values(std::span<const unsigned char>(texture.encoded));
+    return hash.value();
   }
-  Rgba8Image pixels;
-  if (texture.builtin_crate) {
-    pixels = make_crate_texture();
-  } else {
+  std::ifstream in(texture.file, std::ios::binary);
+  const std::string file_bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (!in.good() && !in.eof()) {
+    throw InputError(scene.file, texture.source_path + "/file", fmt::format("cannot read {}", texture.file.string()));
+  }
+  if (!std::filesystem::is_regular_file(texture.file)) {
+    throw InputError(scene.file, texture.source_path + "/file", fmt::format("no such file: {}", texture.file.string()));
+  }
+  hash.add(file_bytes);
+  return hash.value();
+}
+
+Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
+  if (texture.builtin_crate) return make_crate_texture();
+  if (!texture.encoded.empty()) {
     try {
-      pixels = read_texture_rgba8(texture.file);
+      return read_texture_rgba8_from_memory(texture.encoded, texture.mime_type);
     } catch (const InputError& failure) {
-      throw InputError(scene.file, texture.source_path + "/file", failure.message());
+      throw InputError(scene.file, texture.source_path, failure.message());
     }
   }
+  try {
+    return read_texture_rgba8(texture.file);
+  } catch (const InputError& failure) {
+    throw InputError(scene.file, texture.source_path + "/file", failure.message());
+  }
+}
+
+}  // namespace
+
+BoundTexture Renderer::Impl::bound_texture(const Scene& scene, std::size_t index, FrameStats& stats) {
+  const Texture& texture = scene.textures.at(index);
+  return {texture_for(scene, texture, stats), sampler_for(texture.sampler)};
+}
+
+GLuint Renderer::Impl::texture_for(const Scene& scene, const Texture& texture, FrameStats& stats) {
+  const auto start = Clock::now();
+  const std::uint64_t key = texture_key(scene, texture);
+  const bool needs_mipmaps = texture.sampler.mipmaps;
+  auto found = textures.find(key);
+  if (found != textures.end() && (found->second.mipmapped || !needs_mipmaps)) {
+    ++stats.textures_reused;
+    return found->second.texture.id();
+  }
+  const Rgba8Image pixels = decode_texture(scene, texture);
   const GlInfo& info = context->info();
   if (pixels.width > info.max_texture_size || pixels.height > info.max_texture_size) {
     throw BackendError(fmt::format("{}: {}: texture {}x{} exceeds GL_MAX_TEXTURE_SIZE {}", scene.file,
                                    texture.source_path, pixels.width, pixels.height, info.max_texture_size));
   }
-  gl::Texture gpu(api);
-  state.bind_texture_2d(0, gpu.id());
-  api.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const std::vector<Rgba8Image> chain = build_mip_chain(pixels);
-  std::vector<unsigned char> bottom_up;
-  for (std::size_t level = 0; level < chain.size(); ++level) {
-    // Image rows are top first; GL's t = 0 is the first row uploaded. JSON scenes follow the tutorial:
-    // UV (0,0) is the picture's bottom-left corner, so the rows go up bottom first.
-    const Rgba8Image& image = chain[level];
-    const std::size_t row = static_cast<std::size_t>(image.width) * 4;
-    bottom_up.resize(image.rgba.size());
-    for (int y = 0; y < image.height; ++y) {
-      std::copy_n(image.rgba.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(image.height - 1 - y)), row,
-                  bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
-    }
-    api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level), GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA,
-                   GL_UNSIGNED_BYTE, bottom_up.data());
-  }
+  // A texture first drawn without mipmaps keeps its level 0 and gets the rest of the chain added.
+  const bool upgrade = found != textures.end();
+  if (!upgrade) found = textures.emplace(key, GpuTexture{gl::Texture(api), false}).first;
+  GpuTexture& gpu = found->second;
+  state.bind_texture_2d(0, gpu.texture.id());
+  const std::vector<Rgba8Image> chain = needs_mipmaps ? build_mip_chain(pixels) : std::vector<Rgba8Image>{pixels};
+  upload_texture_levels(chain, upgrade ? 1 : 0, texture.uv_origin_bottom_left);
   api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(chain.size() - 1));
-  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  gpu.mipmapped = needs_mipmaps;
   stats.upload_ms += elapsed_ms(start);
   ++stats.textures_uploaded;
-  return textures.emplace(hash.value(), std::move(gpu)).first->second.id();
+  return gpu.texture.id();
+}
+
+void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& chain, std::size_t first_level,
+                                           bool origin_bottom_left) {
+  api.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (std::size_t level = first_level; level < chain.size(); ++level) {
+    const Rgba8Image& image = chain[level];
+    api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level), GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA,
+                   GL_UNSIGNED_BYTE, rows_for_upload(image, origin_bottom_left).data());
+  }
+}
+
+GLuint Renderer::Impl::sampler_for(const Sampler& sampler) {
+  const std::uint32_t key = sampler_key(sampler);
+  auto found = samplers.find(key);
+  if (found != samplers.end()) return found->second.id();
+  gl::Sampler gpu(api);
+  api.SamplerParameteri(gpu.id(), GL_TEXTURE_WRAP_S, static_cast<GLint>(gl_wrap(sampler.wrap_s)));
+  api.SamplerParameteri(gpu.id(), GL_TEXTURE_WRAP_T, static_cast<GLint>(gl_wrap(sampler.wrap_t)));
+  api.SamplerParameteri(gpu.id(), GL_TEXTURE_MAG_FILTER, static_cast<GLint>(gl_filter(sampler.mag)));
+  api.SamplerParameteri(gpu.id(), GL_TEXTURE_MIN_FILTER, static_cast<GLint>(gl_min_filter(sampler)));
+  return samplers.emplace(key, std::move(gpu)).first->second.id();
 }
 
 RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precision, int samples) {
@@ -304,10 +458,14 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view) {
     for (const Light& light : scene.lights) {
       if (light.type != type) continue;
       LightUniform uniform;
-      // Positions move to view space in double, so far-away scenes lose nothing before the float rounding.
-      uniform.position = glm::vec4(glm::dvec4(glm::dvec3(view * glm::dvec4(light.position, 1.0)), 1.0));
+      // Positions move to view space in double, so far-away scenes lose nothing before the float rounding. A
+      // headlight is at the eye, the origin of view space, wherever the camera has been moved to.
+      const glm::dvec3 position =
+          light.headlight ? glm::dvec3(0.0) : glm::dvec3(view * glm::dvec4(light.position, 1.0));
+      uniform.position = glm::vec4(glm::dvec4(position, 1.0));
       uniform.intensities = to_vec4(light.intensities);
-      uniform.params = glm::vec4(static_cast<float>(light.attenuation), static_cast<float>(light.ambient_coefficient), 0, 0);
+      uniform.params = glm::vec4(static_cast<float>(light.attenuation), static_cast<float>(light.ambient_coefficient),
+                                 static_cast<float>(light.ambient_scale), 0);
       if (type == LightType::directional) {
         uniform.direction = to_vec4(glm::normalize(rotation * -light.direction));
       } else if (type == LightType::spot) {
@@ -359,6 +517,63 @@ Image Renderer::Impl::read_back(RenderTarget& render_target) {
   return image;
 }
 
+Draw Renderer::Impl::prepare_draw(const Scene& scene, std::size_t index, const glm::dmat4& view, Projection projection,
+                                  FrameStats& stats) {
+  const Instance& instance = scene.instances[index];
+  const Material& material = scene.materials.at(instance.material);
+  const Mesh& mesh = scene.meshes.at(instance.mesh);
+  const ShaderKey key = shader_key(scene, material, mesh, projection);
+  if (std::find(stats.variants.begin(), stats.variants.end(), key) == stats.variants.end())
+    stats.variants.push_back(key);
+  Draw draw;
+  draw.program = &program_for(key, stats);
+  draw.mesh = &mesh_for(mesh, stats);
+  if (key.textured) draw.base = bound_texture(scene, *material.texture, stats);
+  if (key.emissive_textured) draw.emissive = bound_texture(scene, material.emissive_texture->texture, stats);
+  draw.block = index;
+  const glm::dmat4 model_view = view * instance.world;  // in double: camera-relative before rounding
+  draw.cull_back_faces = !material.double_sided;
+  draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
+  draw.blended = material.alpha_mode == AlphaMode::blend;
+  draw.view_depth = (model_view * glm::dvec4(draw.mesh->box_centre, 1.0)).z;
+  return draw;
+}
+
+// Everything a draw may change, back to GL's defaults. GL keeps state across frames while gl::State forgets
+// it at invalidate(), so this runs before the clears (a depth mask left off would stop the depth clear) and
+// after the last draw: no frame leaks state into the next. Culling, when on, removes GL_BACK faces, GL's
+// default, which nothing changes.
+void Renderer::Impl::reset_draw_state() {
+  state.enable(GL_BLEND, false);
+  state.depth_mask(true);
+  state.enable(GL_CULL_FACE, false);  // the tutorial draws both sides; lighting decides what a back face shows
+  state.front_face(GL_CCW);
+}
+
+void Renderer::Impl::execute(const Draw& draw) {
+  state.enable(GL_BLEND, draw.blended);
+  // A blended surface hides nothing: what lies behind it and is drawn later must still be composited.
+  state.depth_mask(!draw.blended);
+  state.enable(GL_CULL_FACE, draw.cull_back_faces);
+  state.front_face(draw.mirrored ? GL_CW : GL_CCW);
+  state.use_program(draw.program->id());
+  api.BindBufferRange(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::object), object_buffer.id(),
+                      static_cast<GLintptr>(draw.block * object_stride), sizeof(ObjectBlock));
+  const std::pair<const BoundTexture&, GLint> units[] = {{draw.base, gl::texture_unit_base},
+                                                         {draw.emissive, gl::texture_unit_emissive}};
+  for (const auto& [bound, unit] : units) {
+    if (!bound.texture) continue;
+    state.bind_texture_2d(static_cast<GLuint>(unit), bound.texture);
+    state.bind_sampler(static_cast<GLuint>(unit), bound.sampler);
+  }
+  state.bind_vertex_array(draw.mesh->vertex_array.id());
+  if (draw.mesh->indexed) {
+    api.DrawElements(draw.mesh->mode, draw.mesh->count, GL_UNSIGNED_INT, nullptr);
+  } else {
+    api.DrawArrays(draw.mesh->mode, 0, draw.mesh->count);
+  }
+}
+
 Image Renderer::Impl::render(const Scene& scene, const RenderSettings& settings, FrameStats& stats) {
   context->make_current();
   state.invalidate();
@@ -390,33 +605,17 @@ Image Renderer::Impl::render(const Scene& scene, const RenderSettings& settings,
   // Programs, meshes and textures for what the instances use, nothing else.
   const auto upload_start = Clock::now();
   std::vector<std::uint8_t> object_bytes(object_stride * scene.instances.size());
-  struct Draw {
-    const gl::Program* program;
-    const GpuMesh* mesh;
-    GLuint texture;
-  };
   std::vector<Draw> draws;
   double nested_ms = 0;  // compile and texture/mesh time measured inside this loop, not double-counted
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];
-    const Material& material = scene.materials.at(instance.material);
-    const ShaderKey key = shader_key(scene, material, camera.projection);
-    if (std::find(stats.variants.begin(), stats.variants.end(), key) == stats.variants.end()) stats.variants.push_back(key);
     const double before = stats.compile_ms + stats.upload_ms;
-    Draw draw{&program_for(key, stats), &mesh_for(scene.meshes.at(instance.mesh), stats), 0};
-    if (material.texture) draw.texture = texture_for(scene, scene.textures.at(*material.texture), stats);
+    draws.push_back(prepare_draw(scene, i, view, camera.projection, stats));
     nested_ms += stats.compile_ms + stats.upload_ms - before;
-    draws.push_back(draw);
-
-    ObjectBlock block;
-    const glm::dmat4 model_view = view * instance.world;  // in double: camera-relative before rounding
-    block.model_view = glm::mat4(model_view);
-    block.normal_matrix = glm::mat4(glm::mat3(normal_matrix(glm::dmat3(model_view))));
-    block.base_color = to_vec4(material.color, 1.0);
-    block.specular = to_vec4(material.specular_color, material.shininess);
-    block.emissive = to_vec4(material.emissive);
+    const ObjectBlock block = object_block(scene.materials.at(instance.material), view * instance.world);
     std::memcpy(object_bytes.data() + i * object_stride, &block, sizeof(block));
   }
+  order_for_blending(draws);
   state.bind_buffer(GL_UNIFORM_BUFFER, frame_buffer.id());
   api.BufferData(GL_UNIFORM_BUFFER, sizeof(frame_block), &frame_block, GL_DYNAMIC_DRAW);
   state.bind_buffer(GL_UNIFORM_BUFFER, object_buffer.id());
@@ -433,9 +632,11 @@ Image Renderer::Impl::render(const Scene& scene, const RenderSettings& settings,
   // rgba8: the GPU encodes linear fragment values to sRGB on write (and decodes for the MSAA resolve).
   state.enable(GL_FRAMEBUFFER_SRGB, settings.precision == Precision::rgba8);
   state.enable(GL_DEPTH_TEST, true);
-  state.enable(GL_CULL_FACE, false);  // the tutorial draws both sides; lighting decides what a back face shows
   state.depth_func(depth == DepthConvention::reversed_zero_to_one ? GL_GREATER : GL_LESS);
-  api.DepthMask(GL_TRUE);
+  reset_draw_state();
+  // Straight-alpha "over" for colour; alpha accumulates coverage, so a transparent background ends up with
+  // the alpha of what was composited onto it.
+  state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   const glm::dvec4 background = settings.background.value_or(scene.image.background);
   const GLfloat clear_color[4] = {static_cast<float>(background.x), static_cast<float>(background.y),
                                   static_cast<float>(background.z),
@@ -446,19 +647,8 @@ Image Renderer::Impl::render(const Scene& scene, const RenderSettings& settings,
   api.BindBufferRange(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::frame), frame_buffer.id(), 0, sizeof(FrameBlock));
   api.BindBufferRange(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::lights), light_buffer.id(), 0,
                       static_cast<GLsizeiptr>(sizeof(LightUniform) * (scene.lights.size() + 1)));
-  for (std::size_t i = 0; i < draws.size(); ++i) {
-    const Draw& draw = draws[i];
-    state.use_program(draw.program->id());
-    api.BindBufferRange(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::object), object_buffer.id(),
-                        static_cast<GLintptr>(i * object_stride), sizeof(ObjectBlock));
-    if (draw.texture) state.bind_texture_2d(0, draw.texture);
-    state.bind_vertex_array(draw.mesh->vertex_array.id());
-    if (draw.mesh->indexed) {
-      api.DrawElements(draw.mesh->mode, draw.mesh->count, GL_UNSIGNED_INT, nullptr);
-    } else {
-      api.DrawArrays(draw.mesh->mode, 0, draw.mesh->count);
-    }
-  }
+  for (const Draw& draw : draws) execute(draw);
+  reset_draw_state();
   api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
   stats.draw_ms += elapsed_ms(draw_start);
 
