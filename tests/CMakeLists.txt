@@ -25,5 +25,21 @@ target_compile_definitions(glint_gltf_tests PRIVATE
   GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(glint_gltf_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gltf)
 
+# The generated glTF fixtures: a generator that links nothing of glint (its expectations must not share the
+# code they check) writes them at build time; glint_gltf_tests renders them (gltf/fixtures_test.cpp, one
+# test per fixture, discovered from the folder's index.json) and the Khronos glTF-Validator checks them.
+set(GLINT_GLTF_FIXTURES_DIR ${PROJECT_BINARY_DIR}/gltf-fixtures)
+add_executable(glint_gltf_fixture_generator gltf/fixture_generator.cpp)
+target_link_libraries(glint_gltf_fixture_generator PRIVATE glm::glm nlohmann_json::nlohmann_json fmt::fmt glint_warnings)
+add_custom_command(OUTPUT ${GLINT_GLTF_FIXTURES_DIR}/index.json
+                   COMMAND glint_gltf_fixture_generator ${GLINT_GLTF_FIXTURES_DIR}
+                   DEPENDS glint_gltf_fixture_generator
+                   COMMENT "Generating the glTF fixtures in ${GLINT_GLTF_FIXTURES_DIR}")
+add_custom_target(glint_gltf_fixtures DEPENDS ${GLINT_GLTF_FIXTURES_DIR}/index.json)
+add_dependencies(glint_gltf_tests glint_gltf_fixtures)
+# A changed fixture list relinks the tests, so that gtest_discover_tests lists the new set.
+set_property(TARGET glint_gltf_tests APPEND PROPERTY LINK_DEPENDS ${GLINT_GLTF_FIXTURES_DIR}/index.json)
+target_compile_definitions(glint_gltf_tests PRIVATE GLINT_GLTF_FIXTURES_DIR="${GLINT_GLTF_FIXTURES_DIR}")
+
 include(cli_tests.cmake)
 include(golden_tests.cmake)
