@@ -45,6 +45,17 @@ case "$mode" in
     echo "glint setup: rendered the built-in crates scene to $here/glint.png"
     ;;
   test)
+    # The Khronos glTF-Validator for the generated glTF fixtures (tests/gltf/validate_fixtures.mjs), from npm
+    # into the build tree, pinned (npm has only pre-releases of 2.0). Without Node.js, or offline, that one
+    # test is skipped and says why.
+    validator=$build/tools/gltf-validator
+    validator_version=2.0.0-dev.3.10
+    if ! command -v npm >/dev/null; then
+      echo "glint setup: npm not found, the glTF-Validator test will be skipped (apt-get install nodejs npm)"
+    elif ! grep -qs "\"version\": \"$validator_version\"" "$validator/node_modules/gltf-validator/package.json"; then
+      npm install --prefix "$validator" --no-audit --no-fund --loglevel=error "gltf-validator@$validator_version" >/dev/null ||
+        echo "glint setup: could not install gltf-validator, the glTF-Validator test will be skipped" >&2
+    fi
     (cd "$build" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600)
     # The loaders again under AddressSanitizer and UndefinedBehaviorSanitizer, on every malformed input
     # (unit tests and the shared invalid glTF files). Mesa's own allocations are not glint's: no leak check.

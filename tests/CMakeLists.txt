@@ -41,5 +41,21 @@ add_dependencies(glint_gltf_tests glint_gltf_fixtures)
 set_property(TARGET glint_gltf_tests APPEND PROPERTY LINK_DEPENDS ${GLINT_GLTF_FIXTURES_DIR}/index.json)
 target_compile_definitions(glint_gltf_tests PRIVATE GLINT_GLTF_FIXTURES_DIR="${GLINT_GLTF_FIXTURES_DIR}")
 
+# Every generated fixture must pass the Khronos glTF-Validator without errors or warnings. The validator is
+# npm's gltf-validator, which scripts/setup.sh installs into the build tree; without Node.js or the package
+# the test is skipped (exit 77) with a message saying what is missing.
+set(GLINT_GLTF_VALIDATOR_DIR ${PROJECT_BINARY_DIR}/tools/gltf-validator CACHE PATH
+    "npm prefix holding node_modules/gltf-validator (scripts/setup.sh installs it there)")
+find_program(GLINT_NODE node)
+if(GLINT_NODE)
+  add_test(NAME gltf.fixtures_pass_gltf_validator
+           COMMAND ${GLINT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/gltf/validate_fixtures.mjs ${GLINT_GLTF_FIXTURES_DIR}
+                   ${GLINT_GLTF_VALIDATOR_DIR})
+else()
+  add_test(NAME gltf.fixtures_pass_gltf_validator
+           COMMAND sh -c "echo 'SKIP: node not found (apt-get install nodejs npm, then scripts/setup.sh test)'; exit 77")
+endif()
+set_tests_properties(gltf.fixtures_pass_gltf_validator PROPERTIES LABELS gltf SKIP_RETURN_CODE 77)
+
 include(cli_tests.cmake)
 include(golden_tests.cmake)
