@@ -30,6 +30,9 @@ function(glint_golden_test name scene)
                    $<TARGET_FILE:glint_golden_compare> ${GLINT_GOLDEN_DIR} ${GLINT_GOLDEN_WORK} ${name} ${GOLDEN_EXPECT}
                    "${GOLDEN_FORMATS}" "${GOLDEN_TOLERANCE}" ${scene_argument} ${GOLDEN_ARGS})
   set_tests_properties(golden.${name} PROPERTIES LABELS golden WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(scene MATCHES "^\\.\\./shared/assets/")
+    set_tests_properties(golden.${name} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT GLINT_GOLDEN_ASSET=${scene})
+  endif()
 endfunction()
 
 # The built-in crates scene at a small size, and the same through the rgba8 fast path.
@@ -48,4 +51,12 @@ list(FILTER GLINT_GOLDEN_SCENES EXCLUDE REGEX "schema\\.json$")
 foreach(scene IN LISTS GLINT_GOLDEN_SCENES)
   get_filename_component(stem ${scene} NAME_WE)
   glint_golden_test(scene_${stem} ${scene} ARGS -W 160 -H 120)
+endforeach()
+
+# A handful of the Khronos sample models in ../shared/assets (skipped where that folder is absent): the
+# container, texture orientation, samplers, vertex colours, a second UV set and a node-matrix camera.
+foreach(model IN ITEMS glb/Duck.glb gltf/TextureCoordinateTest.gltf glb/TextureSettingsTest.glb
+                       glb/VertexColorTest.glb glb/MultiUVTest.glb gltf/BoxTextured.gltf)
+  get_filename_component(stem ${model} NAME_WE)
+  glint_golden_test(gltf_${stem} ../shared/assets/${model} ARGS -W 160 -H 120)
 endforeach()

@@ -8,6 +8,11 @@
 set -u
 glint=$1 compare=$2 golden=$3 work=$4 name=$5 golden_name=$6 formats=$7 tolerance=$8
 shift 8
+# A case over ../shared/assets (made by others, never copied here) skips where that folder is absent.
+if [[ -n ${GLINT_GOLDEN_ASSET:-} && ! -f $GLINT_GOLDEN_ASSET ]]; then
+  echo "golden $name: skipped: $GLINT_GOLDEN_ASSET is absent (the shared assets are not here)"
+  exit 77
+fi
 mkdir -p "$work"
 outputs=()
 for extension in $formats; do
