@@ -135,6 +135,21 @@ void validate_materials(const Scene& scene) {
     check.non_negative("shininess", material.shininess);
     check.non_negative_rgb("specular_color", material.specular_color);
     check.non_negative_rgb("emissive", material.emissive);
+    const auto uv_set = [&check](std::string_view field, int set) {
+      if (set != 0 && set != 1) check.fail(field, fmt::format("UV set {} is not drawn (glint reads TEXCOORD_0 and _1)", set));
+    };
+    uv_set("texture_uv_set", material.texture_uv_set);
+    if (const auto& emissive = material.emissive_texture) {
+      if (emissive->texture >= scene.textures.size()) {
+        check.fail("emissiveTexture", fmt::format("texture index {} is out of range (the scene has {} textures)",
+                                                  emissive->texture, scene.textures.size()));
+      }
+      uv_set("emissiveTexture/texCoord", emissive->uv_set);
+    }
+    check.non_negative("alpha", material.alpha);
+    if (material.alpha > 1) check.fail("alpha", fmt::format("must be between 0 and 1, got {}", material.alpha));
+    check.non_negative("alphaCutoff", material.alpha_cutoff);
+    if (material.ambient_coefficient) check.non_negative("ambient_coefficient", *material.ambient_coefficient);
   }
 }
 
@@ -145,6 +160,10 @@ void validate_mesh(const std::string& file, const Mesh& mesh) {
     if (!finite(vertex.position)) check.fail(fmt::format("vertices/{}/position", i), "must be finite numbers");
     if (!finite(vertex.normal)) check.fail(fmt::format("vertices/{}/normal", i), "must be finite numbers");
     if (!finite(vertex.uv)) check.fail(fmt::format("vertices/{}/uv", i), "must be finite numbers");
+    if (!finite(vertex.uv1)) check.fail(fmt::format("vertices/{}/uv1", i), "must be finite numbers");
+    if (!finite(glm::vec3(vertex.color)) || !std::isfinite(vertex.color.w)) {
+      check.fail(fmt::format("vertices/{}/color", i), "must be finite numbers");
+    }
   }
   for (std::size_t i = 0; i < mesh.indices.size(); ++i) {
     if (mesh.indices[i] >= mesh.vertices.size()) {
@@ -170,6 +189,7 @@ void validate_light(const std::string& file, const Light& light) {
   check.non_negative_rgb("intensities", light.intensities);
   if (light.type != LightType::directional) check.non_negative("attenuation", light.attenuation);
   check.non_negative("ambient_coefficient", light.ambient_coefficient);
+  check.non_negative("ambient_scale", light.ambient_scale);
   if (light.type == LightType::spot) {
     check.finite_number("cone_angle_deg", light.cone_angle_deg);
     if (!(light.cone_angle_deg > 0 && light.cone_angle_deg <= 90)) {
