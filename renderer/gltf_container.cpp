@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <fstream>
 #include <system_error>
 
 #include "renderer/errors.h"
@@ -221,7 +222,9 @@ std::optional<DataUri> decode_data_uri(std::string_view uri) {
   return result;
 }
 
-std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, std::string& problem) {
+std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, std::string& problem,
+                                          std::size_t total_size) {
+  total_size = std::max(total_size, bytes.size());
   static constexpr std::array<unsigned char, 8> png_signature{0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
   if (bytes.size() >= 8 && std::equal(png_signature.begin(), png_signature.end(), bytes.begin())) {
     // Walk the chunks (length, type, data, CRC) to IEND without inflating anything.
@@ -230,12 +233,14 @@ std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, 
     bool seen_header = false, seen_data = false;
     while (true) {
       if (bytes.size() - offset < 12) {
+        // Beyond what was read of a longer stream: trust the rest once the header and data have begun.
+        if (total_size - offset >= 12 && seen_header && seen_data) return header;
         problem = "unexpected end of PNG stream";
         return std::nullopt;
       }
       const std::uint32_t length = big_endian_u32(bytes, offset);
       const std::string_view type(reinterpret_cast<const char*>(bytes.data() + offset + 4), 4);
-      if (length > bytes.size() - offset - 12) {
+      if (length > total_size - offset - 12) {
         problem = fmt::format("PNG chunk '{}' of {} bytes runs past the end of the stream", type, length);
         return std::nullopt;
       }
@@ -251,6 +256,11 @@ std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, 
       if (type == "IDAT") seen_data = true;
       if (type == "IEND") break;
       offset += 12 + static_cast<std::size_t>(length);
+      if (offset > bytes.size()) {
+        if (seen_header && seen_data) return header;  // the rest lies beyond what was read
+        problem = "PNG stream has no image data in its first chunks";
+        return std::nullopt;
+      }
     }
     if (!seen_data || header.width == 0 || header.height == 0) {
       problem = "PNG stream has no image data";
@@ -303,6 +313,27 @@ std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, 
   }
   problem = "not a PNG or JPEG image";
   return std::nullopt;
+}
+
+std::optional<ImageHeader> identify_image_file(const std::filesystem::path& file, std::string& problem) {
+  constexpr std::size_t prefix = 64 * 1024;
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(file, error);
+  std::ifstream in(file, std::ios::binary);
+  if (error || !in) {
+    problem = "cannot read the image file";
+    return std::nullopt;
+  }
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(std::min<std::uintmax_t>(size, prefix)));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  auto header = identify_image(bytes, problem, static_cast<std::size_t>(size));
+  if (!header && size > prefix) {
+    // Large segments (JPEG) or chunks (PNG) before the frame header or the image data: read it all.
+    bytes.resize(static_cast<std::size_t>(size));
+    in.read(reinterpret_cast<char*>(bytes.data() + prefix), static_cast<std::streamsize>(size - prefix));
+    header = identify_image(bytes, problem);
+  }
+  return header;
 }
 
 }  // namespace glint

@@ -44,7 +44,14 @@ struct ImageHeader {
   std::string mime_type;  // "image/png" or "image/jpeg"
   int width = 0, height = 0;
 };
-// Returns the header, or sets `problem` (e.g. "truncated PNG header") and returns nullopt.
-std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, std::string& problem);
+// Returns the header, or sets `problem` (e.g. "truncated PNG header") and returns nullopt. `total_size`,
+// when larger than `bytes`, says the bytes are the start of a longer stream: chunks that run past them but
+// not past the stream are taken on trust.
+std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, std::string& problem,
+                                          std::size_t total_size = 0);
+
+// The same for an image file, reading only its first 64 KiB (all of it when the header or the start of the
+// image data lies further in). A file that cannot be read is a problem too.
+std::optional<ImageHeader> identify_image_file(const std::filesystem::path& file, std::string& problem);
 
 }  // namespace glint

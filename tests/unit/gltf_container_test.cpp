@@ -187,3 +187,32 @@ TEST(ImageIdentificationTest, RejectsTruncatedAndUnknownData) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+TEST(ImageIdentificationTest, APrefixOfALongerPngIsTrustedOnlyWithinTheStreamsSize) {
+  std::string problem;
+  auto png = tiny_png();
+  const std::size_t idat_end = png.size() - 12;  // up to IEND
+  const std::span<const unsigned char> prefix(png.data(), idat_end - 4);  // cut inside the IDAT chunk
+  EXPECT_FALSE(identify_image(prefix, problem).has_value()) << "a complete stream that short is truncated";
+  EXPECT_TRUE(identify_image(prefix, problem, png.size()).has_value()) << problem;
+  EXPECT_FALSE(identify_image(prefix, problem, idat_end - 2).has_value()) << "the chunk runs past the stream";
+}
+
+TEST(ImageIdentificationTest, FilesAreIdentifiedFromTheirStart) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "glint-identify-test.png";
+  auto png = tiny_png();
+  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  std::string problem;
+  const auto header = identify_image_file(file, problem);
+  ASSERT_TRUE(header.has_value()) << problem;
+  EXPECT_EQ(header->width, 3);
+  std::filesystem::remove(file);
+  EXPECT_FALSE(identify_image_file(file, problem).has_value());
+  EXPECT_NE(problem.find("cannot read"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace glint
