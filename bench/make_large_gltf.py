@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Writes a .glb with one N x N quad grid (2 N^2 triangles, u32 indices, positions and normals): the large
-mesh of the glTF load benchmark. Usage: make_large_gltf.py OUT.glb [N]  (N = 708 gives 1,002,528 triangles)."""
+mesh of the glTF load benchmark. Usage: make_large_gltf.py OUT.glb [N]  (N = 708 gives 1,002,528 triangles).
+The file also has a second scene (`--scene 1`) holding only the grid's first triangle, through its own
+accessor over the same buffers: rendering it measures what skipping the unused large mesh saves."""
 import json
 import math
 import struct
@@ -44,10 +46,12 @@ def main():
              "max": [1, 1, max(struct.unpack_from("<f", positions, k * 12 + 8)[0] for k in range(count))]},
             {"bufferView": 1, "componentType": 5126, "count": count, "type": "VEC3"},
             {"bufferView": 2, "componentType": 5125, "count": 6 * n * n, "type": "SCALAR"},
+            {"bufferView": 2, "componentType": 5125, "count": 3, "type": "SCALAR"},
         ],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
-        "nodes": [{"mesh": 0}],
-        "scenes": [{"nodes": [0]}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]},
+                   {"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 3}]}],
+        "nodes": [{"mesh": 0}, {"mesh": 1}],
+        "scenes": [{"nodes": [0]}, {"nodes": [1]}],
         "scene": 0,
     }
     text = json.dumps(doc).encode()

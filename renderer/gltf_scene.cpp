@@ -650,6 +650,7 @@ class SceneBuilder {
       for (std::size_t i = 0; i < count; ++i) order[i] = static_cast<std::uint32_t>(i);
     }
     expand_mode(primitive.mode < 0 ? mode_triangles : primitive.mode, order, mesh);
+    drop_unreferenced_vertices(mesh);
     if (!normals && mesh.mode == PrimitiveMode::triangles) make_flat_normals(mesh);
     mesh.has_normals = normals.has_value() || mesh.mode == PrimitiveMode::triangles;
     return mesh;
@@ -733,6 +734,24 @@ class SceneBuilder {
         out.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n / 3 * 3));
         break;
     }
+  }
+
+  // Primitives may index a few vertices of a large shared accessor; only those are kept (and uploaded).
+  static void drop_unreferenced_vertices(Mesh& mesh) {
+    if (mesh.indices.empty()) return;
+    constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> remap(mesh.vertices.size(), unused);
+    std::size_t kept = 0;
+    for (std::uint32_t index : mesh.indices) {
+      if (remap[index] == unused) remap[index] = static_cast<std::uint32_t>(kept++);
+    }
+    if (kept == mesh.vertices.size()) return;
+    std::vector<Vertex> vertices(kept);
+    for (std::size_t i = 0; i < remap.size(); ++i) {
+      if (remap[i] != unused) vertices[remap[i]] = mesh.vertices[i];
+    }
+    for (std::uint32_t& index : mesh.indices) index = remap[index];
+    mesh.vertices = std::move(vertices);
   }
 
   // glTF: "When normals are not specified, client implementations MUST calculate flat normals": every
