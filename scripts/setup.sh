@@ -61,8 +61,9 @@ case "$mode" in
     # (unit tests and the shared invalid glTF files). Mesa's own allocations are not glint's: no leak check.
     # Without -Werror: GCC 12's -Wmaybe-uninitialized misfires inside libstdc++ when sanitizers instrument it.
     sanitized=${SANITIZE_BUILD_DIR:-$build-sanitize}
-    cmake -S "$here" -B "$sanitized" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGLINT_WERROR=OFF \
-      -DGLINT_SANITIZE=ON >/dev/null
+    # -O1 -g1: line numbers in the reports at a fraction of a full debug build's compile time.
+    cmake -S "$here" -B "$sanitized" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+      -DGLINT_WERROR=OFF -DGLINT_SANITIZE=ON >/dev/null
     cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
     (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets')

@@ -122,7 +122,8 @@ TEST_F(GltfSceneTest, PointLightFalloffMapsOntoTheTutorialsAttenuation) {
   EXPECT_NEAR(light.intensities.x / (1 + light.attenuation * d * d), 2.0 / (d * d), 1e-6 * 2.0 / (d * d));
   GltfOptions phong;
   phong.falloff = LightFalloff::phong;
-  const Light& tutorial = load(doc, phong).lights.at(0);
+  const Scene tutorial_scene = load(doc, phong);
+  const Light& tutorial = tutorial_scene.lights.at(0);
   EXPECT_DOUBLE_EQ(tutorial.attenuation, 0.01);  // 1 / range^2
   EXPECT_DOUBLE_EQ(tutorial.intensities.x, 2.0);
 }
@@ -131,7 +132,8 @@ TEST_F(GltfSceneTest, ExtrasGlintPhongOverridesTheMapping) {
   json doc = triangle_document();
   doc["materials"][0]["extras"] = {{"glint", {{"phong", {{"shininess", 80}, {"specular_color", {1, 1, 1}},
                                                           {"ambient_coefficient", 0.005}}}}}};
-  const Material& material = load(doc).materials.at(0);
+  const Scene scene = load(doc);
+  const Material& material = scene.materials.at(0);
   EXPECT_DOUBLE_EQ(material.shininess, 80.0);
   EXPECT_EQ(material.specular_color, glm::dvec3(1.0));
   EXPECT_EQ(material.ambient_coefficient, 0.005);
