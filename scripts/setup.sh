@@ -58,7 +58,8 @@ case "$mode" in
     fi
     (cd "$build" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600)
     # The loaders again under AddressSanitizer and UndefinedBehaviorSanitizer, on every malformed input
-    # (unit tests and the shared invalid glTF files). Mesa's own allocations are not glint's: no leak check.
+    # (unit tests, the shared invalid glTF files, corruptions, the generated fixtures). Mesa's own allocations
+    # are not glint's: no leak check.
     # Without -Werror: GCC 12's -Wmaybe-uninitialized misfires inside libstdc++ when sanitizers instrument it.
     sanitized=${SANITIZE_BUILD_DIR:-$build-sanitize}
     # -O1 -g1: line numbers in the reports at a fraction of a full debug build's compile time.
@@ -66,7 +67,7 @@ case "$mode" in
       -DGLINT_WERROR=OFF -DGLINT_SANITIZE=ON >/dev/null
     cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
     (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets')
+      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture')
     ;;
   *)
     echo "usage: scripts/setup.sh demo|test" >&2

@@ -156,7 +156,9 @@ std::vector<std::pair<glm::dvec2, glm::dvec2>> polygon_edges(const std::vector<g
 std::vector<std::pair<glm::dvec2, glm::dvec2>> union_outline(const std::vector<std::vector<glm::dvec2>>& triangles) {
   const auto key = [](glm::dvec2 a, glm::dvec2 b) {
     auto k = [](glm::dvec2 p) { return std::make_pair(std::llround(p.x * 1e6), std::llround(p.y * 1e6)); };
-    return std::minmax(k(a), k(b));
+    // By value: std::minmax would return references to the two temporaries.
+    const auto ka = k(a), kb = k(b);
+    return ka < kb ? std::make_pair(ka, kb) : std::make_pair(kb, ka);
   };
   std::map<decltype(key({}, {})), int> count;
   for (const auto& t : triangles) {
