@@ -584,8 +584,7 @@ class DocumentChecker {
     }
     for (std::size_t i = 0; i < channels->size(); ++i) {
       const std::string at = join(join(pointer, "channels"), i);
-      const auto sampler = integer((*channels)[i], at, "sampler", 0, static_cast<std::int64_t>(samplers->size()) - 1, true);
-      (void)sampler;
+      integer((*channels)[i], at, "sampler", 0, static_cast<std::int64_t>(samplers->size()) - 1, true);
       const json* target = find((*channels)[i], "target");
       if (!target || !target->is_object()) fail(at, "property 'target' must be an object");
       reference(*target, join(at, "target"), "node", "nodes");

@@ -306,11 +306,12 @@ class DataChecker {
   void check_primitive(std::size_t mesh, std::size_t index) {
     const tinygltf::Primitive& primitive = model_.meshes[mesh].primitives[index];
     const std::string path = fmt::format("/meshes/{}/primitives/{}", mesh, index);
+    // The document checker has made every attribute's count equal.
     std::optional<std::size_t> vertex_count;
     for (const auto& [semantic, accessor_index] : primitive.attributes) {
       const tinygltf::Accessor& accessor = model_.accessors[static_cast<std::size_t>(accessor_index)];
       const std::string at = fmt::format("{}/attributes/{}", path, semantic);
-      vertex_count = accessor.count;
+      if (!vertex_count) vertex_count = accessor.count;
       if ((semantic == "NORMAL" || semantic == "TANGENT") && has_data(accessor)) {
         check_unit_vectors(static_cast<std::size_t>(accessor_index), at, semantic);
       }

@@ -1,29 +1,22 @@
 include(GoogleTest)
 
+# One GoogleTest executable per folder of *_test.cpp files, its tests discovered into CTest under LABEL.
+function(glint_test_executable name folder label)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE glint_renderer glint_warnings GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endfunction()
+
 # Unit tests: one *_test.cpp per renderer module, all in one executable; no GL context needed.
-file(GLOB GLINT_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-add_executable(glint_unit_tests ${GLINT_UNIT_TEST_SOURCES})
-target_link_libraries(glint_unit_tests PRIVATE glint_renderer glint_warnings GTest::gtest_main)
-target_compile_definitions(glint_unit_tests PRIVATE
-  GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-gtest_discover_tests(glint_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
-
+glint_test_executable(glint_unit_tests unit unit)
 # Rendering tests through the library: these create GL contexts (llvmpipe on a machine without a GPU).
-file(GLOB GLINT_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp)
-add_executable(glint_render_tests ${GLINT_RENDER_TEST_SOURCES})
-target_link_libraries(glint_render_tests PRIVATE glint_renderer glint_warnings GTest::gtest_main)
-target_compile_definitions(glint_render_tests PRIVATE
-  GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-gtest_discover_tests(glint_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
-
+glint_test_executable(glint_render_tests render render)
 # glTF through the library: the shared sample models and invalid inputs (skipped where ../shared/assets is
 # absent) and the generated fixtures.
-file(GLOB GLINT_GLTF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gltf/*_test.cpp)
-add_executable(glint_gltf_tests ${GLINT_GLTF_TEST_SOURCES})
-target_link_libraries(glint_gltf_tests PRIVATE glint_renderer glint_warnings GTest::gtest_main)
-target_compile_definitions(glint_gltf_tests PRIVATE
-  GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-gtest_discover_tests(glint_gltf_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gltf)
+glint_test_executable(glint_gltf_tests gltf gltf)
 
 # The generated glTF fixtures: a generator that links nothing of glint (its expectations must not share the
 # code they check) writes them at build time; glint_gltf_tests renders them (gltf/fixtures_test.cpp, one
