@@ -70,6 +70,12 @@ add_test(NAME cli.atomic_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/atomic)
 set_tests_properties(cli.atomic_outputs PROPERTIES LABELS cli)
 
+# One alpha convention (README, "Alpha"): checked against oiiotool's reader, its --over and its own straight PNG.
+add_test(NAME cli.alpha_convention
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/alpha_cli_test.sh $<TARGET_FILE:glint> ${GLINT_GLTF_FIXTURES_DIR}
+                 ${GLINT_CLI_WORK}/alpha)
+set_tests_properties(cli.alpha_convention PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+
 add_test(NAME cli.gltf
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/gltf)
 set_tests_properties(cli.gltf PROPERTIES LABELS cli)

@@ -27,25 +27,30 @@ std::string channel_description(const ImageFileInfo& info) {
                      info.color_channels == 1 ? "gray" : "RGB", info.has_alpha ? " and alpha" : "");
 }
 
-// How one image's linear values become the numbers that are compared.
+// How one image's premultiplied linear values (docs/architecture.md, "Alpha") become the numbers that are
+// compared: premultiplied colour in the linear space; in the encoded space the straight colour encoded (and snapped
+// to the file's codes where the file stores it so), then multiplied by alpha.
 struct Conversion {
   ErrorSpace space;
-  bool quantise;      // snap encoded colour and alpha to the file's own codes (integer files)
-  double max_code;    // 255 or 65535
-  Transfer transfer;  // the encoding curve in the encoded space
+  bool quantise;        // snap alpha, and straight encoded colour, to the file's own codes (integer files)
+  bool straight_codes;  // the file's colour codes are straight (PNG, unassociated TIFF): they are snapped
+  double max_code;      // 255 or 65535
+  Transfer transfer;    // the encoding curve in the encoded space
   double gamma;
 
-  double colour(double linear) const {
-    if (space == ErrorSpace::linear) return linear;
-    const double clamped = std::clamp(linear, 0.0, 1.0);
+  // `alpha` as read; `snapped_alpha` is alpha(alpha).
+  double colour(double premultiplied, double alpha, double snapped_alpha) const {
+    if (space == ErrorSpace::linear) return premultiplied;
+    const double straight = alpha > 0.0 ? premultiplied / alpha : 0.0;
+    const double clamped = std::clamp(straight, 0.0, 1.0);
     const double encoded = transfer == Transfer::srgb ? srgb_encode(clamped) : gamma_encode(clamped, gamma);
-    return quantise ? std::round(encoded * max_code) / max_code : encoded;
+    return (quantise && straight_codes ? std::round(encoded * max_code) / max_code : encoded) * snapped_alpha;
   }
   double alpha(double value) const { return quantise ? std::round(value * max_code) / max_code : value; }
 };
 
 Conversion conversion_for(const ImageFileInfo& self, const ImageFileInfo& other, ErrorSpace space) {
-  Conversion conversion{space, false, 255.0, Transfer::srgb, 2.2};
+  Conversion conversion{space, false, !self.associated_alpha, 255.0, Transfer::srgb, 2.2};
   if (!self.floating_point) {
     conversion.quantise = true;
     conversion.max_code = self.bits == 16 ? 65535.0 : 255.0;
@@ -208,13 +213,15 @@ PixelOutcome measure_pixel(const PixelComparison& comparison, int x, int y, cons
     return exceeds(error, absolute) && (relative <= 0.0 || exceeds(error, relative * mean));
   };
   const auto finite_or_zero = [](float v) { return std::isfinite(v) ? static_cast<double>(v) : 0.0; };
-  const double alpha_a = comparison.to_actual.alpha(finite_or_zero(pa[3]));
-  const double alpha_e = comparison.to_expected.alpha(finite_or_zero(pe[3]));
+  const double read_alpha_a = finite_or_zero(pa[3]);
+  const double read_alpha_e = finite_or_zero(pe[3]);
+  const double alpha_a = comparison.to_actual.alpha(read_alpha_a);
+  const double alpha_e = comparison.to_expected.alpha(read_alpha_e);
   bool fails = false, warns = false, hard_fails = false, hard_warns = false;
   double worst = 0.0;
   for (int c = 0; c < 3; ++c) {
-    const double va = comparison.to_actual.colour(finite_or_zero(pa[c])) * alpha_a;
-    const double ve = comparison.to_expected.colour(finite_or_zero(pe[c])) * alpha_e;
+    const double va = comparison.to_actual.colour(finite_or_zero(pa[c]), read_alpha_a, alpha_a);
+    const double ve = comparison.to_expected.colour(finite_or_zero(pe[c]), read_alpha_e, alpha_e);
     const double error = std::abs(va - ve);
     const double mean = 0.5 * (std::abs(va) + std::abs(ve));
     sums.sum += error;
@@ -442,12 +449,11 @@ Image failure_mask(const CompareResult& result, const Image& expected) {
         out[1] = out[2] = 0.0f;
         continue;
       }
-      // The expected image at a third of its display brightness, composited over black.
+      // The expected image (premultiplied: composited over black) at a third of its display brightness.
       const float* in = expected.pixel(x, y);
-      const double alpha = std::clamp(static_cast<double>(std::isfinite(in[3]) ? in[3] : 0.0f), 0.0, 1.0);
       for (int c = 0; c < 3; ++c) {
         const double linear = std::isfinite(in[c]) ? std::clamp(static_cast<double>(in[c]), 0.0, 1.0) : 0.0;
-        out[c] = static_cast<float>(srgb_decode(srgb_encode(linear * alpha) / 3.0));
+        out[c] = static_cast<float>(srgb_decode(srgb_encode(linear) / 3.0));
       }
     }
   }

@@ -17,8 +17,8 @@ struct DisplayImage {
   std::vector<float> rgb;  // width * height * 3
 };
 
-// From a linear float RGBA Image: colour premultiplied by alpha (composited over black), clamped to [0,1],
-// sRGB-encoded with the exact curve (srgb_encode).
+// From a linear float RGBA Image, whose colour is premultiplied by alpha (the image composited over black):
+// clamped to [0,1], sRGB-encoded with the exact curve (srgb_encode).
 DisplayImage to_display(const Image& linear);
 
 // Mean SSIM (Wang, Bovik, Sheikh, Simoncelli 2004) over the luma Y' = 0.2126R' + 0.7152G' + 0.0722B' of the

@@ -1,8 +1,11 @@
 #include "renderer/image/color.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "renderer/base/errors.h"
+#include "renderer/image/image.h"
 
 namespace glint {
 namespace {
@@ -37,6 +40,31 @@ double gamma_encode(double linear, double gamma) {
 double gamma_decode(double encoded, double gamma) {
   GLINT_CHECK(gamma > 0.0);
   return std::pow(clamp_unit(encoded), gamma);
+}
+
+void premultiply_alpha(Image& image) {
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    const float alpha = image.rgba[i + 3];
+    for (std::size_t c = 0; c < 3; ++c) image.rgba[i + c] *= alpha;
+  }
+}
+
+Image unpremultiplied(const Image& image) {
+  Image straight = image;
+  constexpr double largest = std::numeric_limits<float>::max();
+  for (std::size_t i = 0; i + 3 < straight.rgba.size(); i += 4) {
+    const double alpha = straight.rgba[i + 3];
+    for (std::size_t c = 0; c < 3; ++c) {
+      float& value = straight.rgba[i + c];
+      if (!(alpha > 0.0)) {
+        value = 0.0f;
+        continue;
+      }
+      const double quotient = static_cast<double>(value) / alpha;
+      value = static_cast<float>(std::isfinite(quotient) ? std::clamp(quotient, -largest, largest) : quotient);
+    }
+  }
+  return straight;
 }
 
 }  // namespace glint

@@ -4,9 +4,19 @@
 // by up to 8.5 levels at 8 bits).
 namespace glint {
 
+struct Image;
+
 double srgb_encode(double linear);   // [0,1] -> [0,1]; inputs outside are clamped
 double srgb_decode(double encoded);  // [0,1] -> [0,1]; inputs outside are clamped
 double gamma_encode(double linear, double gamma);
 double gamma_decode(double encoded, double gamma);
+
+// Alpha (docs/architecture.md, "Alpha"): an Image holds premultiplied (associated) linear colour, as GL blending
+// and the MSAA resolve produce it and as OpenEXR stores it. PNG, TIFF and JPEG store straight colour: their
+// writers un-premultiply, their readers premultiply.
+void premultiply_alpha(Image& image);
+// Colour divided by alpha, in double; alpha 0 gives colour 0 (what a straight file stores where nothing is), and
+// a quotient beyond the float range saturates to the largest float.
+Image unpremultiplied(const Image& image);
 
 }  // namespace glint

@@ -49,8 +49,8 @@ Image read_exr_pixels(const fs::path& file, ImageFileInfo* info) {
   if (info) {
     const Imf::Channel* first = channels.begin() != channels.end() ? &channels.begin().channel() : nullptr;
     const int bits = first && first->type == Imf::HALF ? 16 : 32;
-    *info = ImageFileInfo{
-        "exr", luminance_only ? 1 : 3, channels.findChannel("A") != nullptr, bits, true, Transfer::gamma, 1.0};
+    const bool alpha = channels.findChannel("A") != nullptr;
+    *info = ImageFileInfo{"exr", luminance_only ? 1 : 3, alpha, bits, true, Transfer::gamma, 1.0, alpha};
   }
 
   constexpr std::size_t x_stride = 4 * sizeof(float);

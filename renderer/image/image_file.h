@@ -37,5 +37,9 @@ struct ImageFileInfo {
   bool floating_point = false;  // float data is linear; integer colour was decoded with `transfer`
   Transfer transfer = Transfer::srgb;
   double gamma = 2.2;  // the decoding exponent when transfer is gamma (1: linear integer data)
+  // How the file stores colour where it has alpha: associated (premultiplied: EXR, an associated TIFF) or straight
+  // (PNG, TIFF marked unassociated). read_image returns premultiplied colour either way (docs/architecture.md,
+  // "Alpha").
+  bool associated_alpha = false;
 };
 }  // namespace glint

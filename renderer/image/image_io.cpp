@@ -103,7 +103,12 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
       if (i % 4 != 3) exposed.rgba[i] *= scale;
     }
   }
-  const Image& encoded = options.exposure != 0.0 ? exposed : image;
+  const Image& scaled = options.exposure != 0.0 ? exposed : image;
+  // The image is premultiplied; EXR stores it so, the others straight (docs/architecture.md, "Alpha"). Without an
+  // alpha channel every format stores the colour as it is: the image composited over black.
+  Image straight;
+  if (options.write_alpha && format != ImageFormat::exr) straight = unpremultiplied(scaled);
+  const Image& encoded = straight.empty() ? scaled : straight;
   // Before the file is opened, so that a refused image leaves nothing behind (libpng would write NaN as 0,
   // OpenEXR would keep it: both are silent).
   image_io_detail::check_finite(encoded, channels, file);

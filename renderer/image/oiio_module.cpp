@@ -6,7 +6,8 @@
 //
 // Choices made here:
 // - TIFF follows EncodeOptions::bit_depth like PNG (8 or 16-bit, the same encoded codes), with alpha marked
-//   unassociated (straight, as glint renders it). JPEG is always 8-bit RGB; alpha in a JPEG is a UsageError.
+//   unassociated (write_image un-premultiplies for it, docs/architecture.md "Alpha"). JPEG is always 8-bit RGB; alpha
+//   in a JPEG is a UsageError.
 // - Neither format stores arbitrary metadata: "Software" goes to the Software tag and every other key into
 //   ImageDescription as one JSON object, which read_oiio_metadata expands again.
 // - Reading: integer data is taken as sRGB-encoded (or as the file's own gamma or linear space when it names
@@ -22,6 +23,7 @@
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/image/color.h"
 #include "renderer/image/oiio_codec.h"
 #include "renderer/image/quantize.h"
 
@@ -81,8 +83,8 @@ struct OpenedInput {
 OpenedInput open_input(const std::string& format_name, std::string name, std::string failure,
                        std::unique_ptr<OIIO::Filesystem::IOMemReader> memory) {
   ImageSpec config;
-  // OpenImageIO otherwise premultiplies PNG/TIFF colour by alpha on read (docs/numerics.md, "Platform facts"); glint
-  // keeps it straight.
+  // OpenImageIO otherwise premultiplies PNG/TIFF colour by alpha on read (docs/numerics.md, "Platform facts") in
+  // 8 or 16 bits; glint premultiplies the decoded linear values itself, in float, and textures stay straight.
   config.attribute("oiio:UnassociatedAlpha", 1);
   if (memory) {
     // With a config, OpenImageIO 2.4's open() did not hand its proxy argument to the PNG reader; this it does.
@@ -233,6 +235,10 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
 Image read_oiio(const fs::path& file, ImageFileInfo* info) {
   OpenedInput opened = open_input(file);
   const TypeDesc format = opened.spec.format;
+  // With oiio:UnassociatedAlpha set on open, OpenImageIO leaves straight samples as they are and says so with the
+  // same attribute; samples it does not mark are associated, as a TIFF with associated ExtraSamples stores them.
+  const bool has_alpha = map_channels(opened.spec).source[3] >= 0;
+  const bool straight = has_alpha && opened.spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0;
   if (info) {
     const ChannelMap map = map_channels(opened.spec);
     const FileTransfer transfer = file_transfer(opened.spec);
@@ -242,15 +248,23 @@ Image read_oiio(const fs::path& file, ImageFileInfo* info) {
                           static_cast<int>(format.size() * 8),
                           format.is_floating_point(),
                           transfer.kind == FileTransfer::srgb ? Transfer::srgb : Transfer::gamma,
-                          transfer.kind == FileTransfer::srgb ? 2.2 : transfer.exponent};
+                          transfer.kind == FileTransfer::srgb ? 2.2 : transfer.exponent,
+                          has_alpha && !straight};
     if (info->floating_point) {
       info->transfer = Transfer::gamma;
       info->gamma = 1.0;
     }
   }
-  if (format.is_floating_point()) return decode_float(read_all<float>(opened, TypeDesc::FLOAT), opened.spec);
-  if (format.size() == 1) return decode_integer(read_all<std::uint8_t>(opened, TypeDesc::UINT8), opened.spec, 8);
-  return decode_integer(read_all<std::uint16_t>(opened, TypeDesc::UINT16), opened.spec, 16);
+  Image image;
+  if (format.is_floating_point()) {
+    image = decode_float(read_all<float>(opened, TypeDesc::FLOAT), opened.spec);
+  } else if (format.size() == 1) {
+    image = decode_integer(read_all<std::uint8_t>(opened, TypeDesc::UINT8), opened.spec, 8);
+  } else {
+    image = decode_integer(read_all<std::uint16_t>(opened, TypeDesc::UINT16), opened.spec, 16);
+  }
+  if (straight) premultiply_alpha(image);
+  return image;
 }
 
 std::map<std::string, std::string> read_oiio_metadata(const fs::path& file) {

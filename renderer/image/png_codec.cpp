@@ -19,6 +19,7 @@
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/image/color.h"
 #include "renderer/image/quantize.h"
 
 namespace glint::image_io_detail {
@@ -327,8 +328,8 @@ Image read_png(const fs::path& file, ImageFileInfo* info) {
   const Transfer transfer = header.srgb ? Transfer::srgb : Transfer::gamma;
   const double exponent = header.srgb ? 1.0 : exponent_from_file_gamma(header.file_gamma);
   if (info) {
-    *info = ImageFileInfo{"png",    header.gray ? 1 : 3,         header.alpha, header.bit_depth, false,
-                          transfer, header.srgb ? 2.2 : exponent};
+    *info = ImageFileInfo{"png",    header.gray ? 1 : 3,          header.alpha, header.bit_depth, false,
+                          transfer, header.srgb ? 2.2 : exponent, false};
   }
   const std::vector<float> colour = decode_table(header.bit_depth, transfer, exponent);
   const float alpha_scale = header.bit_depth == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
@@ -352,6 +353,7 @@ Image read_png(const fs::path& file, ImageFileInfo* info) {
       }
     }
   }
+  if (header.alpha) premultiply_alpha(image);  // PNG's alpha is straight (docs/architecture.md, "Alpha")
   return image;
 }
 

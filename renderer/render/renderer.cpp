@@ -644,13 +644,15 @@ void Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
   state.enable(GL_DEPTH_TEST, true);
   state.depth_func(view.depth == DepthConvention::reversed_zero_to_one ? GL_GREATER : GL_LESS);
   reset_draw_state();
-  // Straight-alpha "over" for colour; alpha accumulates coverage, so a transparent background ends up with
-  // the alpha of what was composited onto it.
+  // The framebuffer holds premultiplied colour (docs/architecture.md, "Alpha"): a fragment's straight colour is
+  // multiplied by its alpha and composited "over" what is there, colour and alpha alike, which is what the MSAA
+  // resolve's average and OpenEXR expect. The clear colour is the straight background premultiplied.
   state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  const glm::dvec4 background = settings.frame.background.value_or(scene.image.background);
+  const glm::dvec4 straight_background = settings.frame.background.value_or(scene.image.background);
+  const double background_alpha = settings.frame.transparent ? 0.0 : straight_background.w;
+  const glm::dvec3 background = glm::dvec3(straight_background) * background_alpha;
   const GLfloat clear_color[4] = {static_cast<float>(background.x), static_cast<float>(background.y),
-                                  static_cast<float>(background.z),
-                                  settings.frame.transparent ? 0.0f : static_cast<float>(background.w)};
+                                  static_cast<float>(background.z), static_cast<float>(background_alpha)};
   const GLfloat clear_depth = view.depth == DepthConvention::reversed_zero_to_one ? 0.0f : 1.0f;
   api.ClearBufferfv(GL_COLOR, 0, clear_color);
   api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);

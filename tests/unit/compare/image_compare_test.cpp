@@ -18,10 +18,10 @@ namespace {
 
 // What an 8-bit sRGB PNG holding these codes reads as.
 ImageFileInfo png8(bool alpha = false) {
-  return ImageFileInfo{"png", 3, alpha, 8, false, Transfer::srgb, 2.2};
+  return ImageFileInfo{"png", 3, alpha, 8, false, Transfer::srgb, 2.2, false};
 }
 ImageFileInfo exr_half(bool alpha = false) {
-  return ImageFileInfo{"exr", 3, alpha, 16, true, Transfer::gamma, 1.0};
+  return ImageFileInfo{"exr", 3, alpha, 16, true, Transfer::gamma, 1.0, alpha};
 }
 
 using test::gradient;
@@ -188,24 +188,51 @@ TEST(ImageCompareTest, RgbAgainstRgbaWithTransparentPixelsFails) {
   EXPECT_EQ(result.metrics.alpha_coverage_flips, 32);
 }
 
-TEST(ImageCompareTest, ColourUnderZeroAlphaIsIgnoredBecauseColourIsPremultiplied) {
+TEST(ImageCompareTest, StraightColourUnderZeroAlphaIsNothing) {
+  // A straight file (PNG) cannot hold colour where alpha is 0: in the encoded space it compares as 0.
   Image actual = gradient(), expected = gradient();
   for (Image* image : {&actual, &expected}) image->pixel(9, 9)[3] = 0.0f;
-  actual.pixel(9, 9)[0] = 1.0f;  // whatever straight colour hides under alpha 0
+  actual.pixel(9, 9)[0] = 1.0f;
   expected.pixel(9, 9)[0] = 0.0f;
   const CompareResult result = compare_images(as_png(actual, true), as_png(expected, true), fast_defaults());
   EXPECT_EQ(result.verdict, Verdict::pass);
   EXPECT_EQ(result.metrics.max_colour.error, 0.0);
 }
 
+TEST(ImageCompareTest, PremultipliedColourUnderZeroAlphaCounts) {
+  // In an EXR, colour at alpha 0 is light added without covering (premultiplied): compared as it is.
+  Image actual = gradient(), expected = gradient();
+  for (Image* image : {&actual, &expected}) image->pixel(9, 9)[3] = 0.0f;
+  actual.pixel(9, 9)[0] = 0.5f;
+  expected.pixel(9, 9)[0] = 0.0f;
+  const CompareResult result = compare_images(as_exr(actual, true), as_exr(expected, true), fast_defaults());
+  EXPECT_EQ(result.verdict, Verdict::fail);
+  EXPECT_FLOAT_EQ(result.metrics.max_colour.error, 0.5);
+}
+
+TEST(ImageCompareTest, HalfCoveredExrIsNotMultipliedByAlphaAgain) {
+  // EXR colour is premultiplied already: 0.5 at alpha 0.5 against 0.25 at alpha 0.5 differs by 0.25, not 0.125.
+  Image actual = gradient(), expected = gradient();
+  for (Image* image : {&actual, &expected}) image->pixel(3, 3)[3] = 0.5f;
+  actual.pixel(3, 3)[0] = 0.5f;
+  expected.pixel(3, 3)[0] = 0.25f;
+  const CompareResult result = compare_images(as_exr(actual, true), as_exr(expected, true), fast_defaults());
+  EXPECT_FLOAT_EQ(result.metrics.max_colour.error, 0.25);
+}
+
 TEST(ImageCompareTest, HalfCoverageComparesColourTimesAlpha) {
   // Straight colour 200 at alpha 128/255 against 204 at the same alpha: premultiplied the difference is
   // 4 * 128 / 255 = 2.01 levels, under --fail 3/255; straight it would be 4 levels and fail.
+  // Images are premultiplied (docs/architecture.md, "Alpha"), as read_image returns a straight PNG.
   Image actual = gradient(), expected = gradient();
   const float alpha = 128.0f / 255.0f;
-  for (Image* image : {&actual, &expected}) image->pixel(2, 2)[3] = alpha;
-  actual.pixel(2, 2)[0] = linear_of(200);
-  expected.pixel(2, 2)[0] = linear_of(204);
+  for (Image* image : {&actual, &expected}) {
+    float* p = image->pixel(2, 2);
+    for (int c = 0; c < 3; ++c) p[c] *= alpha;
+    p[3] = alpha;
+  }
+  actual.pixel(2, 2)[0] = linear_of(200) * alpha;
+  expected.pixel(2, 2)[0] = linear_of(204) * alpha;
   CompareThresholds thresholds = fast_defaults();
   thresholds.fail_percent = 0.0;
   const CompareResult result = compare_images(as_png(actual, true), as_png(expected, true), thresholds);

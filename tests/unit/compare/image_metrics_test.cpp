@@ -77,12 +77,12 @@ DisplayImage random_colors(int w, int h, std::uint32_t seed) {
 
 // ---------------------------------------------------------------------------------------------------------
 
-TEST(ImageMetricsToDisplay, PremultipliesClampsAndEncodes) {
+TEST(ImageMetricsToDisplay, TakesPremultipliedColourClampsAndEncodes) {
   Image linear(3, 1);
   const std::array<float, 12> values = {0.18f, 0.5f,  1.0f,
                                         1.0f,  // opaque
-                                        1.0f,  1.0f,  0.25f,
-                                        0.5f,  // half covered
+                                        0.5f,  0.5f,  0.125f,
+                                        0.5f,  // half covered: straight (1, 1, 0.25) premultiplied
                                         2.0f,  -1.0f, std::numeric_limits<float>::quiet_NaN(),
                                         1.0f};  // out of range
   std::copy(values.begin(), values.end(), linear.rgba.begin());

@@ -46,6 +46,45 @@ Image quantisation_probe(int width, int height) {
   return image;
 }
 
+// The probe with every alpha 1: its colour is then the same premultiplied and straight, so the codes written are
+// those of the probe's values themselves.
+Image opaque(Image image) {
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 1.0f;
+  return image;
+}
+
+// Premultiplied images (docs/architecture.md, "Alpha") whose straight colour is the probe's and whose alpha sits on
+// 8-bit codes 0..255 in turn.
+Image premultiplied_probe(int width, int height) {
+  Image image = quantisation_probe(width, height);
+  for (std::size_t i = 0, pixel = 0; i < image.rgba.size(); i += 4, ++pixel) {
+    const float alpha = static_cast<float>(static_cast<double>(pixel % 256) / 255.0);
+    for (std::size_t c = 0; c < 3; ++c) image.rgba[i + c] *= alpha;
+    image.rgba[i + 3] = alpha;
+  }
+  return image;
+}
+
+// What a straight-alpha integer file holds for one premultiplied pixel, and what reading it returns: the colour
+// divided by alpha (in double, rounded to float; 0 where alpha is 0) encoded to its code, decoded and multiplied by
+// alpha again.
+void expect_straight_round_trip(const Image& original, const Image& back, int max_code, const std::string& what) {
+  ASSERT_EQ(back.rgba.size(), original.rgba.size()) << what;
+  for (std::size_t i = 0; i < original.rgba.size(); i += 4) {
+    const double alpha = original.rgba[i + 3];
+    const int alpha_code = static_cast<int>(std::floor(alpha * max_code + 0.5));
+    const auto read_alpha = static_cast<float>(static_cast<double>(alpha_code) / max_code);
+    ASSERT_FLOAT_EQ(back.rgba[i + 3], read_alpha) << what << " pixel " << i / 4;
+    for (std::size_t c = 0; c < 3; ++c) {
+      // The quotient is a float again before it is quantised, as every Image value is.
+      const double straight = alpha > 0.0 ? static_cast<float>(original.rgba[i + c] / alpha) : 0.0;
+      const int code = srgb_code(straight, max_code);
+      const float expected = static_cast<float>(srgb_decode(static_cast<double>(code) / max_code)) * read_alpha;
+      ASSERT_FLOAT_EQ(back.rgba[i + c], expected) << what << " sample " << i + c << " straight " << straight;
+    }
+  }
+}
+
 Image ramp(int width, int height, float alpha) {
   Image image(width, height);
   for (int y = 0; y < height; ++y) {
@@ -142,7 +181,7 @@ TEST(ImageIoFormat, UnknownExtensionIsAUsageError) {
 // ---------------------------------------------------------------- PNG
 
 TEST_F(ImageIoTest, Png8RoundTripIsExactToTheLevel) {
-  const Image original = quantisation_probe(64, 20);
+  const Image original = opaque(quantisation_probe(64, 20));
   EncodeOptions options;
   options.write_alpha = true;
   write_image(original, file("probe.png"), ImageFormat::png, options);
@@ -151,9 +190,8 @@ TEST_F(ImageIoTest, Png8RoundTripIsExactToTheLevel) {
   ASSERT_EQ(back.height, original.height);
   for (std::size_t i = 0; i < original.rgba.size(); ++i) {
     const bool alpha = i % 4 == 3;
-    const int expected =
-        alpha ? static_cast<int>(std::floor(original.rgba[i] * 255.0 + 0.5)) : srgb_code(original.rgba[i], 255);
-    const double decoded = alpha ? expected / 255.0 : srgb_decode(expected / 255.0);
+    const int expected = alpha ? 255 : srgb_code(original.rgba[i], 255);
+    const double decoded = alpha ? 1.0 : srgb_decode(expected / 255.0);
     ASSERT_FLOAT_EQ(back.rgba[i], static_cast<float>(decoded)) << "sample " << i << " value " << original.rgba[i];
   }
   // Written again, the decoded image gives the same file: codes survive the float round trip.
@@ -161,8 +199,22 @@ TEST_F(ImageIoTest, Png8RoundTripIsExactToTheLevel) {
   EXPECT_EQ(read_bytes(file("again.png")), read_bytes(file("probe.png")));
 }
 
+TEST_F(ImageIoTest, PngStoresStraightColourAndReadsBackPremultiplied) {
+  const Image original = premultiplied_probe(64, 20);
+  EncodeOptions options;
+  options.write_alpha = true;
+  write_image(original, file("probe.png"), ImageFormat::png, options);
+  expect_straight_round_trip(original, read_image(file("probe.png")), 255, "8-bit");
+  // Premultiplied on read and divided again on write, every code survives: the same file.
+  write_image(read_image(file("probe.png")), file("again.png"), ImageFormat::png, options);
+  EXPECT_EQ(read_bytes(file("again.png")), read_bytes(file("probe.png")));
+  options.bit_depth = 16;
+  write_image(original, file("probe16.png"), ImageFormat::png, options);
+  expect_straight_round_trip(original, read_image(file("probe16.png")), 65535, "16-bit");
+}
+
 TEST_F(ImageIoTest, Png16RoundTripIsExactToTheLevel) {
-  const Image original = quantisation_probe(64, 20);
+  const Image original = opaque(quantisation_probe(64, 20));
   EncodeOptions options;
   options.bit_depth = 16;
   options.write_alpha = true;
@@ -172,9 +224,8 @@ TEST_F(ImageIoTest, Png16RoundTripIsExactToTheLevel) {
   const Image back = read_image(file("probe16.png"));
   for (std::size_t i = 0; i < original.rgba.size(); ++i) {
     const bool alpha = i % 4 == 3;
-    const int expected =
-        alpha ? static_cast<int>(std::floor(original.rgba[i] * 65535.0 + 0.5)) : srgb_code(original.rgba[i], 65535);
-    const double decoded = alpha ? expected / 65535.0 : srgb_decode(expected / 65535.0);
+    const int expected = alpha ? 65535 : srgb_code(original.rgba[i], 65535);
+    const double decoded = alpha ? 1.0 : srgb_decode(expected / 65535.0);
     ASSERT_FLOAT_EQ(back.rgba[i], static_cast<float>(decoded)) << "sample " << i;
     if (!alpha) {
       ASSERT_EQ(srgb_code(back.rgba[i], 65535), expected) << "sample " << i;
@@ -212,25 +263,48 @@ TEST_F(ImageIoTest, PngIsTaggedSrgbOrGamma) {
   }
 }
 
+// The codes of one 8-bit RGBA PNG's pixels as libpng's simplified API reads them, apart from glint's reader.
+std::vector<unsigned char> png_rgba8_codes(const fs::path& file) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  EXPECT_TRUE(png_image_begin_read_from_file(&image, file.c_str())) << image.message;
+  image.format = PNG_FORMAT_RGBA;  // 8-bit sRGB: libpng returns the stored codes, not premultiplied
+  std::vector<unsigned char> codes(PNG_IMAGE_SIZE(image));
+  EXPECT_TRUE(png_image_finish_read(&image, nullptr, codes.data(), 0, nullptr)) << image.message;
+  return codes;
+}
+
 TEST_F(ImageIoTest, AlphaIsWrittenOnlyWhenAsked) {
-  const Image image = ramp(8, 8, 0.25f);
+  // Premultiplied (docs/architecture.md, "Alpha"): the ramp's straight colour times alpha 0.25.
+  Image image = ramp(8, 8, 0.25f);
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    for (std::size_t c = 0; c < 3; ++c) image.rgba[i + c] *= 0.25f;
+  }
   write_image(image, file("opaque.png"), ImageFormat::png, {});
   EXPECT_EQ(png_facts(file("opaque.png")).format & PNG_FORMAT_FLAG_ALPHA, 0u);
   EXPECT_EQ(read_image(file("opaque.png")).pixel(3, 3)[3], 1.0f);
+  // Without alpha the colour is stored as it is: the image over black.
+  EXPECT_EQ(srgb_code(read_image(file("opaque.png")).pixel(7, 0)[0], 255), srgb_code(0.25, 255));
 
   EncodeOptions with_alpha;
   with_alpha.write_alpha = true;
   write_image(image, file("alpha.png"), ImageFormat::png, with_alpha);
   EXPECT_NE(png_facts(file("alpha.png")).format & PNG_FORMAT_FLAG_ALPHA, 0u);
+  // PNG alpha is straight: pixel (7, 0) is straight red 1 at alpha 0.25 * 255 = 63.75, rounded to 64.
+  const std::vector<unsigned char> codes = png_rgba8_codes(file("alpha.png"));
+  EXPECT_EQ(codes[7 * 4 + 0], 255);
+  EXPECT_EQ(codes[7 * 4 + 2], srgb_code(0.25, 255));  // the ramp's straight blue
+  EXPECT_EQ(codes[7 * 4 + 3], 64);
   const Image back = read_image(file("alpha.png"));
-  EXPECT_NEAR(back.pixel(3, 3)[3], 64.0 / 255.0, 1e-7) << "alpha is linear: 0.25 * 255 rounds to 64";
-  // Straight alpha: the colour is not premultiplied.
-  EXPECT_EQ(srgb_code(back.pixel(7, 0)[0], 255), 255);
+  EXPECT_NEAR(back.pixel(3, 3)[3], 64.0 / 255.0, 1e-7);
+  EXPECT_NEAR(back.pixel(7, 0)[0], 64.0 / 255.0, 1e-7) << "read back premultiplied";
 
   write_image(image, file("opaque.exr"), ImageFormat::exr, {});
   EXPECT_EQ(read_image(file("opaque.exr")).pixel(3, 3)[3], 1.0f);
   write_image(image, file("alpha.exr"), ImageFormat::exr, with_alpha);
+  // OpenEXR's alpha is associated: the premultiplied values are stored as they are.
   EXPECT_EQ(read_image(file("alpha.exr")).pixel(3, 3)[3], 0.25f);
+  EXPECT_EQ(read_image(file("alpha.exr")).pixel(7, 0)[0], 0.25f);
 }
 
 TEST_F(ImageIoTest, MetadataIsStoredAsPngText) {
@@ -527,8 +601,8 @@ TEST_F(ImageIoTest, GrayAndPalettePngsAreExpandedToRgba) {
   const Image palette_back = read_image(file("palette.png"));
   EXPECT_EQ(srgb_code(palette_back.pixel(0, 0)[0], 255), 255);
   EXPECT_EQ(palette_back.pixel(0, 0)[3], 1.0f);
-  EXPECT_EQ(srgb_code(palette_back.pixel(1, 0)[1], 255), 20);
   EXPECT_NEAR(palette_back.pixel(1, 0)[3], 128 / 255.0, 1e-7) << "tRNS became alpha";
+  EXPECT_EQ(srgb_code(palette_back.pixel(1, 0)[1] / palette_back.pixel(1, 0)[3], 255), 20) << "premultiplied";
 
   const Rgba8Image texture = read_texture_rgba8(file("gray.png"));
   ASSERT_EQ(texture.rgba.size(), 8u);
@@ -541,12 +615,12 @@ TEST_F(ImageIoTest, GrayAndPalettePngsAreExpandedToRgba) {
 // ---------------------------------------------------------------- textures and OpenImageIO formats
 
 TEST_F(ImageIoTest, TextureAlphaIsNotPremultiplied) {
-  Image image(2, 2);
+  Image image(2, 2);  // premultiplied: straight (0.5, 0.2, 1) at alpha 0.5
   for (std::size_t i = 0; i < 4; ++i) {
     float* p = image.rgba.data() + i * 4;
-    p[0] = 0.5f;
-    p[1] = 0.2f;
-    p[2] = 1.0f;
+    p[0] = 0.25f;
+    p[1] = 0.1f;
+    p[2] = 0.5f;
     p[3] = 0.5f;
   }
   EncodeOptions options;
@@ -582,7 +656,7 @@ TEST_F(ImageIoTest, FloatTexturesAreEncodedToSrgb) {
 }
 
 TEST_F(ImageIoTest, TiffRoundTripsLikePng) {
-  const Image original = quantisation_probe(40, 10);
+  const Image original = opaque(quantisation_probe(40, 10));
   for (const int bits : {8, 16}) {
     EncodeOptions options;
     options.bit_depth = bits;
@@ -604,6 +678,12 @@ TEST_F(ImageIoTest, TiffRoundTripsLikePng) {
     const auto metadata = read_image_metadata(target);
     EXPECT_EQ(metadata.at("Software"), "glint 0.1.0");
     EXPECT_EQ(metadata.at("scene"), "crates.json");
+    // Alpha is stored straight (marked unassociated) and read back premultiplied, like PNG's.
+    const Image translucent = premultiplied_probe(40, 10);
+    write_image(translucent, target, ImageFormat::other, options);
+    ImageFileInfo info;
+    expect_straight_round_trip(translucent, read_image(target, &info), max_code, std::to_string(bits) + "-bit TIFF");
+    EXPECT_FALSE(info.associated_alpha);
   }
 }
 
