@@ -21,7 +21,22 @@ Camera effective_camera(const Camera& camera, const CameraSettings& settings) {
   if (settings.look_at) result.look_at = *settings.look_at;
   if (settings.up) result.up = *settings.up;
   if (settings.fov) result.fov_y_deg = *settings.fov;
+  if (settings.look_from && result.derived_clip != Camera::DerivedClip::none) {
+    const ClipPlanes planes = clip_planes_around(result.position, result.bounds_center, result.bounds_radius);
+    if (result.derived_clip == Camera::DerivedClip::near_and_far) {
+      result.near_plane = planes.near_plane;
+      result.far_plane = planes.far_plane;
+    } else {
+      result.far_plane = std::max(result.near_plane * 1e4, planes.far_plane);
+    }
+  }
   return result;
+}
+
+ClipPlanes clip_planes_around(const glm::dvec3& eye, const glm::dvec3& center, double radius) {
+  const double distance = glm::length(eye - center);
+  const double far_side = distance + radius;
+  return {std::max((distance - radius) * 0.5, far_side * 1e-4), far_side * 2.0};
 }
 
 glm::dmat4 view_matrix(const Camera& camera) {

@@ -12,8 +12,19 @@ namespace glint {
 // are small, i.e. far away; standard is the fallback for GL without clip control (docs/numerics.md, "Depth").
 enum class DepthConvention { reversed_zero_to_one, standard };
 
-// The scene's camera with the command line's --look-from/--look-at/--up/--fov applied.
+// The scene's camera with the command line's --look-from/--look-at/--up/--fov applied. Clip planes glint derived
+// (Camera::derived_clip) are derived again for the eye it ends with, so that a camera moved away, close up or into
+// the model still sees all of it.
 Camera effective_camera(const Camera& camera, const CameraSettings& settings);
+
+// Near and far planes that hold a sphere seen from `eye`: half the distance to its surface and twice the distance
+// to its far side. From inside the sphere (or on it) near is 1e-4 of the far side's distance, which reversed-Z
+// depth resolves (docs/numerics.md, "Depth").
+struct ClipPlanes {
+  double near_plane;
+  double far_plane;
+};
+ClipPlanes clip_planes_around(const glm::dvec3& eye, const glm::dvec3& center, double radius);
 
 // view = Rx(pitch) Ry(yaw) T(-position) as in the tutorial's camera (docs/shading.md, "The tutorial"), or
 // lookAt(position, look_at, up).

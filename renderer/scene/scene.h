@@ -141,6 +141,12 @@ struct Camera {
   // glTF cameras are nodes: camera-to-world in double. When set it replaces position/yaw/pitch/look_at
   // (unless the command line overrides the camera); position is kept equal to its translation.
   std::optional<glm::dmat4> camera_to_world;
+  // Where glint chose the clip planes itself rather than the file: from the bounding sphere of what is drawn and
+  // the eye, so that effective_camera derives them again for an eye the command line moves (camera.h).
+  enum class DerivedClip { none, near_and_far, far };  // far: glTF's infinite projection, znear the file's
+  DerivedClip derived_clip = DerivedClip::none;
+  glm::dvec3 bounds_center{0.0};  // the bounding sphere, when derived_clip is not none
+  double bounds_radius = 0.0;
 };
 
 struct Instance {

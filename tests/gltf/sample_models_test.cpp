@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "renderer/base/errors.h"
 #include "renderer/scene/camera.h"
@@ -82,6 +83,38 @@ TEST(SharedAssets, CamerasAreSelectableByIndexAndAFileWithoutCameraIsFramed) {
   const Scene duck = load_scene(assets_dir() / "glb" / "Avocado" / "Avocado.gltf", LoadOptions{});
   ASSERT_TRUE(duck.camera.look_at.has_value()) << "no camera in the file: auto-framed";
   EXPECT_TRUE(duck.lights.at(0).headlight) << "no light in the file: a headlight";
+}
+
+// Box.gltf has no camera: its auto-framed near and far must follow the eye that --look-from moves (README, "Camera
+// overrides"). At every distance the box (0.5 on a side around the origin) covers the pixel at the centre of the
+// view, and nothing is clipped; from inside its bounding sphere (radius 0.87), 0.25 in front of a face, too.
+TEST(SharedAssets, ACameraOverrideNeverLosesTheModel) {
+  SKIP_WITHOUT_ASSETS();
+  const Scene box = load_scene(assets_dir() / "gltf" / "Box.gltf", LoadOptions{});
+  ASSERT_EQ(box.camera.derived_clip, Camera::DerivedClip::near_and_far);
+  const double framing = glm::length(box.camera.position - *box.camera.look_at);
+  std::vector<glm::dvec3> eyes;
+  for (const double times : {1.0, 2.0, 10.0, 100.0}) eyes.emplace_back(0.0, 0.0, framing * times);
+  eyes.emplace_back(0.0, 0.0, 0.75);
+  eyes.emplace_back(0.3, 0.6, -0.75);  // from behind, off axis
+  for (const glm::dvec3& eye : eyes) {
+    SCOPED_TRACE(testing::Message() << "look-from " << eye.x << "," << eye.y << "," << eye.z);
+    RenderSettings settings;
+    settings.frame.width = 33;
+    settings.frame.height = 33;
+    settings.frame.msaa = 1;
+    settings.frame.transparent = true;
+    settings.camera.look_from = eye;
+    settings.camera.look_at = glm::dvec3(0.0);
+    const Image image = shared_renderer().render(box, settings);
+    EXPECT_EQ(image.pixel(16, 16)[3], 1.0f) << "the box is not drawn at the centre of the view";
+    const Camera camera = effective_camera(box.camera, settings.camera);
+    const double distance = glm::length(eye);
+    // Outside the sphere, near stops short of it; inside, short of the face 0.25 away.
+    const double nearest_surface = distance > 0.87 ? distance - 0.87 : 0.25;
+    EXPECT_LT(camera.near_plane, nearest_surface) << "near cuts into the model";
+    EXPECT_GT(camera.far_plane, distance + 0.87) << "far cuts into the bounding sphere";
+  }
 }
 
 TEST(SharedAssets, UnusedImagesAreNeverDecoded) {

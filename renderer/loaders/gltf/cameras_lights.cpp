@@ -9,6 +9,7 @@
 
 #include "renderer/base/errors.h"
 #include "renderer/base/settings.h"
+#include "renderer/scene/camera.h"
 
 namespace glint::gltf {
 namespace {
@@ -57,8 +58,12 @@ void frame_automatically(Scene& scene) {
   const double distance = radius / std::sin(std::min(half_x, half_y));
   camera.position = center + glm::dvec3(0, 0, distance);
   camera.look_at = center;
-  camera.near_plane = (distance - radius) * 0.5;
-  camera.far_plane = (distance + radius) * 2.0;
+  const ClipPlanes planes = clip_planes_around(camera.position, center, radius);
+  camera.near_plane = planes.near_plane;
+  camera.far_plane = planes.far_plane;
+  camera.derived_clip = Camera::DerivedClip::near_and_far;
+  camera.bounds_center = center;
+  camera.bounds_radius = radius;
 }
 
 glm::dmat4 without_scale(const glm::dmat4& m) {
@@ -140,6 +145,11 @@ void apply_camera(const tinygltf::Camera& source, const glm::dmat4& world, std::
         }
       }
       camera.far_plane = reach;
+      if (!bounds.empty()) {
+        camera.derived_clip = Camera::DerivedClip::far;
+        camera.bounds_center = (bounds.low + bounds.high) * 0.5;
+        camera.bounds_radius = glm::length(bounds.high - bounds.low) * 0.5;
+      }
     }
     if (source.perspective.aspectRatio > 0) aspect = source.perspective.aspectRatio;
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -80,6 +81,47 @@ TEST(Camera, OverridesReplaceSceneValues) {
   EXPECT_EQ(result.position, glm::dvec3(1, 2, 3));
   ASSERT_TRUE(result.look_at.has_value());
   EXPECT_EQ(result.fov_y_deg, 30);
+}
+
+// Clip planes glint derived from a bounding sphere follow the eye that --look-from moves; the file's own do not.
+TEST(Camera, DerivedClipPlanesFollowTheOverriddenEye) {
+  Camera framed;
+  framed.position = {0, 0, 10};
+  framed.look_at = glm::dvec3(1, 2, 3);
+  framed.derived_clip = Camera::DerivedClip::near_and_far;
+  framed.bounds_center = {1, 2, 3};
+  framed.bounds_radius = 2.0;
+  const ClipPlanes original = clip_planes_around(framed.position, framed.bounds_center, framed.bounds_radius);
+  framed.near_plane = original.near_plane;
+  framed.far_plane = original.far_plane;
+  const double framing = glm::length(framed.position - framed.bounds_center);
+  for (const double times : {1.0, 2.0, 10.0, 100.0, 0.5, 0.1, 0.0}) {  // 0.5 and below: inside the sphere
+    SCOPED_TRACE(times);
+    CameraSettings settings;
+    settings.look_from = framed.bounds_center + glm::dvec3(0, 0, framing * times);
+    const Camera moved = effective_camera(framed, settings);
+    const double distance = framing * times;
+    EXPECT_GT(moved.near_plane, 0.0);
+    EXPECT_LE(moved.near_plane, std::max(distance - 2.0, 0.0) + 1e-4 * (distance + 2.0));
+    EXPECT_GE(moved.far_plane, distance + 2.0);
+    EXPECT_LE(moved.far_plane / moved.near_plane, 2.0e4 + 1e-6) << "depth precision";
+  }
+  // Without --look-from nothing is derived again; a file's own clip planes are never touched.
+  CameraSettings aim_only;
+  aim_only.look_at = glm::dvec3(0.0);
+  EXPECT_EQ(effective_camera(framed, aim_only).near_plane, framed.near_plane);
+  Camera from_file = framed;
+  from_file.derived_clip = Camera::DerivedClip::none;
+  CameraSettings far_away;
+  far_away.look_from = glm::dvec3(0, 0, 1e4);
+  EXPECT_EQ(effective_camera(from_file, far_away).far_plane, framed.far_plane);
+  // glTF's infinite projection keeps the file's znear and derives only far.
+  Camera infinite = framed;
+  infinite.derived_clip = Camera::DerivedClip::far;
+  infinite.near_plane = 0.01;
+  const Camera moved = effective_camera(infinite, far_away);
+  EXPECT_EQ(moved.near_plane, 0.01);
+  EXPECT_GE(moved.far_plane, 1e4 + 2.0);
 }
 
 TEST(NormalMatrix, MatchesInverseTransposeDirectionForScaleAndRotation) {
