@@ -63,9 +63,7 @@ int run_render(const RenderArguments& arguments) {
   const RenderOptions command_line = arguments.options->layer();
   const Scene scene = load_scene(scene_path(arguments.scene), command_line);
   for (const std::string& warning : scene.warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
-  RenderOptions options = scene.render_defaults;
-  options.merge(command_line);
-  const RenderSettings settings = resolve_settings(options);
+  const RenderSettings settings = settings_for_scene(scene, command_line);
   const double load_ms = elapsed_ms(load_start);
 
   std::vector<std::pair<std::string, ImageFormat>> outputs;

@@ -96,6 +96,35 @@ glint_cli_test(attenuation_is_deprecated 0 "glint: warning: --attenuation is dep
 glint_cli_test(exposure_out_of_range 2 "glint: error: --exposure: must be between -64 and 64 EV"
                render --exposure 200 -o ${GLINT_CLI_WORK}/never.png)
 
+# Camera overrides go through the scene's camera checks, and an override the scene's camera cannot take is an error
+# (README, "Camera overrides"); these rendered only background with exit 0 before.
+set(GLINT_SCENES ${PROJECT_SOURCE_DIR}/scenes)
+glint_cli_test(look_at_parallel_to_up 2 "glint: error: --look-at 0,10,7: the camera's up would be invalid: .*parallel"
+               render ${GLINT_SCENES}/three_lights.json --look-at 0,10,7 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(up_parallel_to_view 2 "glint: error: --up 0,1.9,7: .*parallel to the view direction"
+               render ${GLINT_SCENES}/three_lights.json --up 0,1.9,7 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(render_block_up_parallel_to_view 3 "three_lights.json: /render/up: .*parallel to the view direction"
+               render ${GLINT_SCENES}/three_lights.json --set render.up=[0,1.9,7] -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(look_from_look_at_up_parallel 2
+               "glint: error: --look-from 0,0,12 --look-at 0,0,0 --up 0,0,1: .*parallel to the view direction"
+               render ${GLINT_SCENES}/crates.json --look-from 0,0,12 --look-at 0,0,0 --up 0,0,1
+               -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(fov_on_orthographic_camera 2 "glint: error: --fov 30: the camera .* is orthographic"
+               render ${GLINT_SCENES}/orthographic.json --fov 30 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(up_on_yaw_pitch_camera 2 "glint: error: --up 0,0,1: the camera .* is aimed by yaw and pitch"
+               render ${GLINT_SCENES}/crates.json --up 0,0,1 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(up_with_look_at_on_yaw_pitch_camera 0 "wrote"
+               render ${GLINT_SCENES}/crates.json --look-at -4,0,0 --up 1,1,0 -W 16 -H 16 -o ${GLINT_CLI_WORK}/up.png)
+# -W or -H alone keeps the scene's aspect ratio: a JSON scene's image (320x240), the built-in scene's (800x600), a
+# glTF camera's xmag/ymag (the alpha_modes fixture: 1.5 by 1).
+glint_cli_test(width_alone_keeps_aspect 0 "wrote .* \\(160x120\\)"
+               render ${GLINT_SCENES}/three_lights.json -W 160 -o ${GLINT_CLI_WORK}/aspect.png)
+glint_cli_test(height_alone_keeps_aspect 0 "wrote .* \\(133x100\\)" render -H 100 -o ${GLINT_CLI_WORK}/aspect.png)
+glint_cli_test(height_alone_keeps_gltf_aspect 0 "wrote .* \\(150x100\\)"
+               render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf -H 100 -o ${GLINT_CLI_WORK}/aspect.png)
+glint_cli_test(both_sizes_win 0 "wrote .* \\(90x10\\)"
+               render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf -W 90 -H 10 -o ${GLINT_CLI_WORK}/aspect.png)
+
 # glint compare's exit codes on the repository's own goldens: 0 pass, 1 differ, 2 usage, 3 unreadable input.
 set(GLINT_GOLDEN ${PROJECT_SOURCE_DIR}/golden)
 glint_cli_test(compare_help 0 "--failpercent" compare --help)

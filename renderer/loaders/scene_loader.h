@@ -20,4 +20,15 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
 // apply to this kind of scene is a UsageError, never ignored.
 Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderOptions& options);
 
+// The settings of one render of `scene`: its render block with `command_line` over it, resolved and checked
+// against the scene, so that no option is silently ignored and no override leaves a camera the scene's own
+// checks would refuse (README, "Camera overrides"):
+// - --fov on an orthographic camera, --up on a yaw/pitch camera without --look-at: an error;
+// - the overridden camera (effective_camera) passes validate_camera: up not parallel to the view, eye not on
+//   the target;
+// - -W or -H alone keeps the scene's aspect ratio (a glTF camera's aspectRatio or xmag/ymag, a JSON scene's image).
+// Errors are UsageErrors naming the options and their values, or InputErrors at /render/NAME when the scene's own
+// render block set them.
+RenderSettings settings_for_scene(const Scene& scene, const RenderOptions& command_line);
+
 }  // namespace glint

@@ -91,9 +91,10 @@ void validate_image(const Scene& scene) {
   }
 }
 
-void validate_camera(const Scene& scene) {
-  const Camera& camera = scene.camera;
-  const ElementChecker check(scene.file, camera.source_path);
+}  // namespace
+
+void validate_camera(const Camera& camera, const std::string& file) {
+  const ElementChecker check(file, camera.source_path);
   check.finite_vector("position", camera.position);
   check.finite_number("yaw_deg", camera.yaw_deg);
   check.finite_number("pitch_deg", camera.pitch_deg);
@@ -126,6 +127,8 @@ void validate_camera(const Scene& scene) {
     check.fail("far", fmt::format("must be greater than near ({}), got {}", camera.near_plane, camera.far_plane));
   }
 }
+
+namespace {
 
 void validate_textures(const Scene& scene) {
   for (const Texture& texture : scene.textures) {
@@ -261,7 +264,7 @@ std::size_t flush_denormals(Scene& scene) {
 
 void validate_scene(const Scene& scene) {
   validate_image(scene);
-  validate_camera(scene);
+  validate_camera(scene.camera, scene.file);
   validate_textures(scene);
   validate_materials(scene);
   for (const Mesh& mesh : scene.meshes) validate_mesh(scene.file, mesh);

@@ -5,6 +5,7 @@
 // sections before it say what NaN, inf or a zero vector would do on the GPU). Errors are InputError(scene.file, element
 // source path + "/field", message), e.g. "/materials/crate/shininess: must be >= 0, got -1".
 #include <cstddef>
+#include <string>
 
 #include "renderer/scene/scene.h"
 
@@ -12,6 +13,10 @@ namespace glint {
 
 // Throws InputError at the first problem found; returns normally when the scene is usable.
 void validate_scene(const Scene& scene);
+
+// The camera checks of validate_scene on their own, for a camera the command line has changed
+// (effective_camera): InputError(file, camera.source_path + "/field", message).
+void validate_camera(const Camera& camera, const std::string& file);
 
 // Sets every colour, intensity and coefficient whose magnitude is below the smallest normal float (~1.18e-38) to
 // exactly 0: on the GPU it would be a float denormal, which llvmpipe flushes in shaders and softpipe does not,
