@@ -62,7 +62,8 @@ int run_render(const RenderArguments& arguments) {
   const auto load_start = Clock::now();
   const RenderOptions command_line = arguments.options->layer();
   const Scene scene = load_scene(scene_path(arguments.scene), command_line);
-  for (const std::string& warning : scene.warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
+  std::vector<std::string> warnings = scene.warnings;
+  for (const std::string& warning : warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
   const RenderSettings settings = settings_for_scene(scene, command_line);
   const double load_ms = elapsed_ms(load_start);
 
@@ -81,6 +82,13 @@ int run_render(const RenderArguments& arguments) {
   Renderer renderer(settings.backend);
   const double context_ms = elapsed_ms(context_start);
   const Image image = renderer.render(scene, settings, &frame);
+  if (!frame.anything_drawn) {
+    // An empty view can be intended (a background plate), so the image is still written; but never silently.
+    warnings.emplace_back(
+        "nothing was drawn: no geometry reaches the view (outside the frustum or culled), every pixel is the "
+        "background; check the camera (glint info shows it)");
+    std::fprintf(stderr, "glint: warning: %s\n", warnings.back().c_str());
+  }
 
   const auto encode_start = Clock::now();
   EncodeOptions encode(settings.output);
@@ -101,7 +109,8 @@ int run_render(const RenderArguments& arguments) {
   written.reserve(outputs.size());
   for (const auto& output : outputs) written.push_back(output.first);
   if (arguments.json) {
-    std::printf("%s\n", render_report(scene, settings, renderer.gl_info(), frame, timings, written).dump(2).c_str());
+    std::printf("%s\n",
+                render_report(scene, settings, renderer.gl_info(), frame, timings, written, warnings).dump(2).c_str());
   } else {
     for (const std::string& path : written) std::printf("wrote %s (%dx%d)\n", path.c_str(), frame.width, frame.height);
   }

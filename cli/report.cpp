@@ -41,11 +41,13 @@ nlohmann::json gl_info_json(const GlInfo& info) {
 }
 
 nlohmann::json render_report(const Scene& scene, const RenderSettings& settings, const GlInfo& info,
-                             const FrameStats& frame, const Timings& t, const std::vector<std::string>& outputs) {
+                             const FrameStats& frame, const Timings& t, const std::vector<std::string>& outputs,
+                             const std::vector<std::string>& warnings) {
   nlohmann::json variants = nlohmann::json::array();
   for (const ShaderKey& key : frame.variants) variants.push_back(key.describe());
   return {{"scene", scene.file},
           {"outputs", outputs},
+          {"warnings", warnings},
           {"width", frame.width},
           {"height", frame.height},
           {"samples", frame.samples},

@@ -22,6 +22,7 @@ std::string settings_summary(const RenderSettings& settings, const FrameStats& f
 void print_stats(std::FILE* out, const Timings& timings, const FrameStats& frame);
 nlohmann::json gl_info_json(const GlInfo& info);
 nlohmann::json render_report(const Scene& scene, const RenderSettings& settings, const GlInfo& info,
-                             const FrameStats& frame, const Timings& timings, const std::vector<std::string>& outputs);
+                             const FrameStats& frame, const Timings& timings, const std::vector<std::string>& outputs,
+                             const std::vector<std::string>& warnings);
 
 }  // namespace glint::cli

@@ -124,6 +124,12 @@ glint_cli_test(height_alone_keeps_gltf_aspect 0 "wrote .* \\(150x100\\)"
                render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf -H 100 -o ${GLINT_CLI_WORK}/aspect.png)
 glint_cli_test(both_sizes_win 0 "wrote .* \\(90x10\\)"
                render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf -W 90 -H 10 -o ${GLINT_CLI_WORK}/aspect.png)
+# An empty view is written, but never silently: a warning on stderr and under "warnings" in --json.
+glint_cli_test(empty_view_warns 0 "glint: warning: nothing was drawn: no geometry reaches the view"
+               render --look-from 0,0,17 --look-at 0,0,100 -W 16 -H 16 -o ${GLINT_CLI_WORK}/empty.png)
+glint_cli_test(empty_view_warning_in_json 0 "\"nothing was drawn: no geometry reaches the view"
+               render --look-from 0,0,17 --look-at 0,0,100 -W 16 -H 16 --json -o ${GLINT_CLI_WORK}/empty.png)
+glint_cli_test(drawn_view_has_no_warnings 0 "\"warnings\": \\[\\]" render -W 16 -H 16 --json -o ${GLINT_CLI_WORK}/drawn.png)
 
 # glint compare's exit codes on the repository's own goldens: 0 pass, 1 differ, 2 usage, 3 unreadable input.
 set(GLINT_GOLDEN ${PROJECT_SOURCE_DIR}/golden)

@@ -78,7 +78,12 @@ namespace glint::gl {
   X(GetUniformLocation, PFNGLGETUNIFORMLOCATIONPROC)                         \
   X(Uniform1i, PFNGLUNIFORM1IPROC)                                           \
   X(DrawArrays, PFNGLDRAWARRAYSPROC)                                         \
-  X(DrawElements, PFNGLDRAWELEMENTSPROC)
+  X(DrawElements, PFNGLDRAWELEMENTSPROC)                                     \
+  X(GenQueries, PFNGLGENQUERIESPROC)                                         \
+  X(DeleteQueries, PFNGLDELETEQUERIESPROC)                                   \
+  X(BeginQuery, PFNGLBEGINQUERYPROC)                                         \
+  X(EndQuery, PFNGLENDQUERYPROC)                                             \
+  X(GetQueryObjectuiv, PFNGLGETQUERYOBJECTUIVPROC)
 
 #define GLINT_GL_OPTIONAL_FUNCTIONS(X) \
   X(ClipControl, PFNGLCLIPCONTROLPROC) \

@@ -12,6 +12,7 @@ Object<Kind>::Object(const Api& api, GLenum shader_type) : api_(&api) {
   if constexpr (Kind == ObjectKind::framebuffer) api.GenFramebuffers(1, &id_);
   if constexpr (Kind == ObjectKind::shader) id_ = api.CreateShader(shader_type);
   if constexpr (Kind == ObjectKind::program) id_ = api.CreateProgram();
+  if constexpr (Kind == ObjectKind::query) api.GenQueries(1, &id_);
 }
 
 template <ObjectKind Kind>
@@ -25,6 +26,7 @@ void Object<Kind>::destroy() noexcept {
   if constexpr (Kind == ObjectKind::framebuffer) api_->DeleteFramebuffers(1, &id_);
   if constexpr (Kind == ObjectKind::shader) api_->DeleteShader(id_);
   if constexpr (Kind == ObjectKind::program) api_->DeleteProgram(id_);
+  if constexpr (Kind == ObjectKind::query) api_->DeleteQueries(1, &id_);
   id_ = 0;
 }
 
@@ -36,5 +38,6 @@ template class Object<ObjectKind::renderbuffer>;
 template class Object<ObjectKind::framebuffer>;
 template class Object<ObjectKind::shader>;
 template class Object<ObjectKind::program>;
+template class Object<ObjectKind::query>;
 
 }  // namespace glint::gl

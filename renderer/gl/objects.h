@@ -8,7 +8,7 @@
 
 namespace glint::gl {
 
-enum class ObjectKind { buffer, vertex_array, texture, sampler, renderbuffer, framebuffer, shader, program };
+enum class ObjectKind { buffer, vertex_array, texture, sampler, renderbuffer, framebuffer, shader, program, query };
 
 template <ObjectKind Kind>
 class Object {
@@ -46,5 +46,6 @@ using Renderbuffer = Object<ObjectKind::renderbuffer>;
 using Framebuffer = Object<ObjectKind::framebuffer>;
 using Shader = Object<ObjectKind::shader>;
 using Program = Object<ObjectKind::program>;
+using Query = Object<ObjectKind::query>;
 
 }  // namespace glint::gl

@@ -213,6 +213,7 @@ struct Renderer::Impl {
     frame_buffer = gl::Buffer(api);
     object_buffer = gl::Buffer(api);
     light_buffer = gl::Buffer(api);
+    drawn_query = gl::Query(api);
   }
 
   // The GL objects below are deleted after this body runs, so their context must be the current one.
@@ -265,6 +266,7 @@ struct Renderer::Impl {
   std::unordered_map<std::uint32_t, gl::Sampler> samplers;
   std::unique_ptr<RenderTarget> target;
   gl::Buffer frame_buffer, object_buffer, light_buffer;
+  gl::Query drawn_query;  // GL_ANY_SAMPLES_PASSED over the frame's draws: was anything drawn at all
   std::size_t object_stride = 256;
 };
 
@@ -660,7 +662,9 @@ void Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
                           sizeof(FrameBlock));
   state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::lights), light_buffer.id(), 0,
                           static_cast<GLsizeiptr>(sizeof(LightUniform) * (scene.lights.size() + 1)));
+  api.BeginQuery(GL_ANY_SAMPLES_PASSED, drawn_query.id());
   for (const Draw& draw : draws) execute(draw);
+  api.EndQuery(GL_ANY_SAMPLES_PASSED);
   reset_draw_state();
   api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
 }
@@ -683,6 +687,10 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   const auto draw_start = Clock::now();
   draw_frame(draws, scene, settings, view, render_target);
   stats.draw_ms += elapsed_ms(draw_start);
+
+  GLuint any_sample_drawn = GL_FALSE;
+  api.GetQueryObjectuiv(drawn_query.id(), GL_QUERY_RESULT, &any_sample_drawn);
+  stats.anything_drawn = any_sample_drawn != GL_FALSE;
 
   const auto readback_start = Clock::now();
   Image image = read_back(render_target);

@@ -24,6 +24,9 @@ struct FrameStats {
   int samples = 1;  // the MSAA sample count the GL actually allocated (GL_RENDERBUFFER_SAMPLES)
   Precision precision = Precision::rgba32f;
   std::vector<ShaderKey> variants;  // the programs this frame used
+  // Whether any sample of any draw passed the depth test (GL_ANY_SAMPLES_PASSED): false when no geometry reaches
+  // the view (outside the frustum, culled, clipped or discarded), so every pixel is the background.
+  bool anything_drawn = false;
 };
 
 class Renderer {

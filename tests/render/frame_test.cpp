@@ -2,6 +2,7 @@
 // requires".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "renderer/base/errors.h"
@@ -122,6 +123,21 @@ TEST(Frame, NoMsaaMeansOneSample) {
   settings.frame.msaa = 4;
   shared_renderer().render(small_crates(32, 24), settings, &stats);
   EXPECT_GE(stats.samples, 2);
+}
+
+// FrameStats::anything_drawn is GL_ANY_SAMPLES_PASSED over the draws: true when the crates are in view, false
+// when the camera looks away from all of them (glint render warns then).
+TEST(Frame, ReportsWhetherAnythingWasDrawn) {
+  RenderSettings settings;
+  FrameStats stats;
+  shared_renderer().render(small_crates(32, 24), settings, &stats);
+  EXPECT_TRUE(stats.anything_drawn);
+  settings.camera.look_at = small_crates(32, 24).camera.position + glm::dvec3(0, 0, 1);  // behind the camera
+  const Image image = shared_renderer().render(small_crates(32, 24), settings, &stats);
+  EXPECT_FALSE(stats.anything_drawn);
+  const float* first = image.pixel(0, 0);
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4)
+    ASSERT_TRUE(std::equal(first, first + 4, image.rgba.data() + i)) << "an empty view shows only the background";
 }
 
 TEST(Frame, TransparentBackgroundHasZeroAlpha) {
