@@ -1,6 +1,10 @@
 // Declarations shared by both stages. Each uniform block is mirrored by a C++ struct with the same std140
 // layout in renderer/gl/uniform_blocks.h (static_asserts there keep the two in step).
 
+// The largest value a fragment writes: the float maximum over 16, so that the MSAA resolve, which sums up to 16
+// samples before it divides, stays finite (docs/numerics.md, "Saturation"). renderer.cpp clears to no more either.
+const float largest_output = 2.12676467e37;
+
 layout(std140) uniform FrameBlock {
   mat4 projection;
 };

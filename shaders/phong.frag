@@ -179,6 +179,8 @@ void main() {
 #ifdef GLINT_EMISSIVE
   linear_color += emitted;
 #endif
+  // Saturated where the MSAA resolve, which sums up to 16 samples, stays finite (common.glsl).
+  linear_color = min(linear_color, vec3(largest_output));
 #ifdef GLINT_ALPHA_BLEND
   frag_color = vec4(linear_color, surface.a);
 #else

@@ -95,6 +95,16 @@ glint_cli_test(attenuation_is_deprecated 0 "glint: warning: --attenuation is dep
                -o ${GLINT_CLI_WORK}/deprecated.png)
 glint_cli_test(exposure_out_of_range 2 "glint: error: --exposure: must be between -64 and 64 EV"
                render --exposure 200 -o ${GLINT_CLI_WORK}/never.png)
+# User input never reaches "this is a bug" (exit 5): a background beyond float is refused where it is given, one
+# within it saturates under MSAA instead of summing to +Inf (README, "Numerical robustness").
+glint_cli_test(background_beyond_float 2 "glint: error: --background: colour components must be at most"
+               render --background 1e39,0,0 -o ${GLINT_CLI_WORK}/never.exr)
+glint_cli_test(scene_background_beyond_float 3 "glint: error: builtin:crates: /image/background: .*at most"
+               render --set image.background=[1e39,0,0] -o ${GLINT_CLI_WORK}/never.exr)
+glint_cli_test(background_at_1e38_under_msaa 0 "wrote"
+               render --background 1e38,0,0 --msaa 4 --exr-type float -W 16 -H 16 -o ${GLINT_CLI_WORK}/bright.exr)
+glint_cli_test(exposure_64_is_finite 0 "wrote"
+               render --background 1e38,0,0 --exposure 64 --exr-type float -W 16 -H 16 -o ${GLINT_CLI_WORK}/bright.exr)
 
 # Camera overrides go through the scene's camera checks, and an override the scene's camera cannot take is an error
 # (README, "Camera overrides"); these rendered only background with exit 0 before.

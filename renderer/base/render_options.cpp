@@ -267,6 +267,10 @@ Problem linear_color(const glm::dvec4& c, const RenderOptions&) {
   }
   if (c.x < 0 || c.y < 0 || c.z < 0) return "colour components must be >= 0 (linear RGB)";
   if (c.w < 0 || c.w > 1) return fmt::format("alpha must be between 0 and 1, got {}", c.w);
+  if (std::max({c.x, c.y, c.z}) > static_cast<double>(std::numeric_limits<float>::max())) {
+    return fmt::format("colour components must be at most {:g}, the largest float",
+                       static_cast<double>(std::numeric_limits<float>::max()));
+  }
   return std::nullopt;
 }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <system_error>
 
 #include "renderer/base/atomic_file.h"
@@ -97,10 +98,16 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
   const int channels = options.write_alpha ? 4 : 3;
   Image exposed;
   if (options.exposure != 0.0) {
+    // In double, saturated at the float range: a finite value stays finite at any exposure, and 0 stays 0 (a
+    // float scale of 2^128 would be Inf, and 0 x Inf NaN).
     exposed = image;
-    const float scale = static_cast<float>(std::exp2(options.exposure));
+    const double scale = std::exp2(options.exposure);
+    constexpr double largest = std::numeric_limits<float>::max();
     for (std::size_t i = 0; i < exposed.rgba.size(); ++i) {
-      if (i % 4 != 3) exposed.rgba[i] *= scale;
+      if (i % 4 == 3) continue;
+      const double value = static_cast<double>(exposed.rgba[i]) * scale;
+      exposed.rgba[i] =
+          static_cast<float>(std::isfinite(exposed.rgba[i]) ? std::clamp(value, -largest, largest) : value);
     }
   }
   const Image& scaled = options.exposure != 0.0 ? exposed : image;

@@ -652,7 +652,10 @@ void Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
   state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   const glm::dvec4 straight_background = settings.frame.background.value_or(scene.image.background);
   const double background_alpha = settings.frame.transparent ? 0.0 : straight_background.w;
-  const glm::dvec3 background = glm::dvec3(straight_background) * background_alpha;
+  // Saturated like every fragment (shaders/common.glsl, largest_output), so that the resolve's sum stays finite.
+  constexpr double largest_output = std::numeric_limits<float>::max() / 16.0;
+  const glm::dvec3 background =
+      glm::min(glm::dvec3(straight_background) * background_alpha, glm::dvec3(largest_output));
   const GLfloat clear_color[4] = {static_cast<float>(background.x), static_cast<float>(background.y),
                                   static_cast<float>(background.z), static_cast<float>(background_alpha)};
   const GLfloat clear_depth = view.depth == DepthConvention::reversed_zero_to_one ? 0.0f : 1.0f;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -88,6 +89,11 @@ void validate_image(const Scene& scene) {
   }
   if (background.w < 0 || background.w > 1) {
     check.fail("background", fmt::format("alpha must be between 0 and 1, got {}", background.w));
+  }
+  // The clear colour is a float: beyond the float range it has no value (README, "Numerical robustness").
+  constexpr double largest_float = std::numeric_limits<float>::max();
+  if (std::max({background.x, background.y, background.z}) > largest_float) {
+    check.fail("background", fmt::format("colour components must be at most {:g}, the largest float", largest_float));
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "renderer/base/errors.h"
 #include "renderer/scene/builtin_meshes.h"
@@ -154,6 +155,46 @@ TEST(Stability, HdrIntensitiesThroughPngAndHalfAndFloatExr) {
     std::printf("HDR %g: lowest value %.6g, %d channel values clamped to 65504 in half EXR\n", intensity, lowest,
                 clamped);
   }
+}
+
+// Case 12b: user input at the top of the float range never reaches "this is a bug" (README, "Numerical
+// robustness"). A background of 1e38 under 4x MSAA (the resolve sums four samples: 4e38 is beyond float), lights
+// of intensity 3e38 (three of them sum beyond float in the shader), and exposure +64 EV on all of it: every value
+// finite, saturated at the framebuffer's largest value (the float maximum / 16), through a float EXR.
+TEST(Stability, ValuesAtTheTopOfTheFloatRangeSaturateInsteadOfOverflowing) {
+  constexpr int n = 16;
+  constexpr double largest_output = std::numeric_limits<float>::max() / 16.0;
+  Scene scene = square_view(n);
+  scene.file = "float-range";
+  for (int i = 0; i < 3; ++i) {
+    Light& light = add_point_light(scene, {0.0, 0.0, 0.5}, 0.0, 0.0);
+    light.intensities = glm::dvec3(3e38);
+    light.source_path = fmt::format("/lights/{}", i);
+  }
+  Material material;
+  material.color = {1.0, 1.0, 1.0};
+  // Half the view: the plane covers x < 0, the background the rest.
+  add_instance(scene, add_mesh(scene, make_plane(), "plane"), add_material(scene, material, "plane"),
+               translation(-1.0, 0.0, 0.0));
+  RenderSettings settings = exact_settings();
+  settings.frame.msaa = 4;
+  settings.frame.background = glm::dvec4(1e38, 0.0, 0.0, 1.0);
+  const Image image = render_checked(scene, settings);  // no NaN or Inf: checked inside
+  EXPECT_FLOAT_EQ(image.pixel(n - 1, n / 2)[0], static_cast<float>(largest_output)) << "the background saturates";
+  EXPECT_FLOAT_EQ(image.pixel(0, n / 2)[1], static_cast<float>(largest_output)) << "the lit plane saturates";
+  const Image exact = through_float_exr(image);
+  // Exposure in double, saturated: +64 EV keeps every value finite and 0 at 0 (2^128 as a float scale was
+  // Inf, and 0 x Inf NaN).
+  const TempFolder folder;
+  EncodeOptions exposed;
+  exposed.exr_type = ExrType::float32;
+  exposed.exposure = 64.0;
+  write_image(image, folder.path() / "exposed.exr", ImageFormat::exr, exposed);
+  const Image bright = read_image(folder.path() / "exposed.exr");
+  EXPECT_EQ(non_finite_pixels(bright), 0);
+  EXPECT_EQ(bright.pixel(n - 1, n / 2)[0], std::numeric_limits<float>::max());
+  EXPECT_EQ(bright.pixel(n - 1, n / 2)[1], 0.0f);
+  EXPECT_EQ(exact.rgba, image.rgba);
 }
 
 // Case 14: the smallest image, 1x1, whose single pixel centre is the view's centre.
