@@ -1,11 +1,13 @@
 // `glint info SCENE`: what the scene contains and what rendering it requires (shader variants, textures),
 // without creating a GL context.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
@@ -41,8 +43,52 @@ std::string texture_name(const Texture& texture) {
                                    : fmt::format("{} ({})", texture.source_path, texture.mime_type);
 }
 
+nlohmann::json item_json(const FileItem& item, std::string_view used_key) {
+  nlohmann::json entry = {{"index", item.index}, {"name", item.name}};
+  if (!item.type.empty()) entry["type"] = item.type;
+  entry["nodes"] = item.nodes;
+  entry[used_key] = item.used;
+  return entry;
+}
+
+// "0 \"front\"", or "0" for an unnamed item.
+std::string item_label(const FileItem& item) {
+  return item.name.empty() ? std::to_string(item.index) : fmt::format("{} \"{}\"", item.index, item.name);
+}
+
+std::string node_list(const std::vector<std::string>& nodes, std::string_view none) {
+  if (nodes.empty()) return std::string(none);
+  return fmt::format("node{} {}", nodes.size() == 1 ? "" : "s", fmt::join(nodes, ", "));
+}
+
+// The glTF file's every scene, camera, animation and light (README, "glint info"), as text lines.
+void print_file_contents(const FileContents& contents, const std::optional<double>& time) {
+  for (const FileItem& scene : contents.scenes) {
+    std::printf("scene      %s: %s%s\n", item_label(scene).c_str(), node_list(scene.nodes, "no nodes").c_str(),
+                scene.used ? " (rendered)" : "");
+  }
+  for (const FileItem& camera : contents.cameras) {
+    std::printf("camera     %s %s, %s%s\n", item_label(camera).c_str(), camera.type.c_str(),
+                node_list(camera.nodes, "placed by no node of the rendered scene").c_str(),
+                camera.used ? " (rendered from)" : "");
+  }
+  for (const FileItem& animation : contents.animations) {
+    const std::string applied = !animation.used
+                                    ? (time ? " (not applied: --animation chose another)" : " (not applied: no --time)")
+                                    : fmt::format(" (applied at --time {:g})", *time);
+    std::printf("animation  %s: %g s, %zu channel%s%s\n", item_label(animation).c_str(), animation.duration,
+                animation.channels, animation.channels == 1 ? "" : "s", applied.c_str());
+  }
+  for (const FileItem& light : contents.lights) {
+    std::printf("light      %s %s, %s%s\n", item_label(light).c_str(), light.type.c_str(),
+                node_list(light.nodes, "placed by no node of the rendered scene").c_str(),
+                light.used ? " (placed)" : "");
+  }
+}
+
 int run_info(const InfoArguments& arguments) {
-  const Scene scene = load_scene(scene_path(arguments.scene), arguments.options->layer());
+  const RenderOptions options = arguments.options->layer();
+  const Scene scene = load_scene(scene_path(arguments.scene), options);
   std::set<std::size_t> used_meshes, used_materials;
   for (const Instance& instance : scene.instances) {
     used_meshes.insert(instance.mesh);
@@ -56,7 +102,25 @@ int run_info(const InfoArguments& arguments) {
   report["image"] = {{"width", scene.image.width}, {"height", scene.image.height}};
   report["camera"] = {
       {"projection", scene.camera.projection == Projection::perspective ? "perspective" : "orthographic"},
-      {"position", {scene.camera.position.x, scene.camera.position.y, scene.camera.position.z}}};
+      {"position", {scene.camera.position.x, scene.camera.position.y, scene.camera.position.z}},
+      {"source", scene.camera.source_path}};
+  const FileContents& contents = scene.contents;
+  report["file"] = nlohmann::json::object();
+  for (const auto& [key, items, used] :
+       {std::tuple{"scenes", &contents.scenes, "rendered"}, std::tuple{"cameras", &contents.cameras, "rendered_from"},
+        std::tuple{"animations", &contents.animations, "applied"}, std::tuple{"lights", &contents.lights, "placed"}}) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const FileItem& item : *items) {
+      nlohmann::json entry = item_json(item, used);
+      if (items == &contents.animations) {
+        entry.erase("nodes");
+        entry["duration"] = item.duration;
+        entry["channels"] = item.channels;
+      }
+      list.push_back(std::move(entry));
+    }
+    report["file"][key] = std::move(list);
+  }
   for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
     const Mesh& mesh = scene.meshes[i];
     const std::size_t elements = mesh.indices.empty() ? mesh.vertices.size() : mesh.indices.size();
@@ -87,10 +151,12 @@ int run_info(const InfoArguments& arguments) {
     std::printf("%s\n", report.dump(2).c_str());
     return 0;
   }
-  std::printf("scene      %s\n", scene.file.c_str());
+  std::printf("file       %s\n", scene.file.c_str());
   std::printf("image      %dx%d\n", scene.image.width, scene.image.height);
-  std::printf("camera     %s at (%g, %g, %g)\n", report["camera"]["projection"].get<std::string>().c_str(),
-              scene.camera.position.x, scene.camera.position.y, scene.camera.position.z);
+  std::printf("view       %s camera at (%g, %g, %g), %s\n", report["camera"]["projection"].get<std::string>().c_str(),
+              scene.camera.position.x, scene.camera.position.y, scene.camera.position.z,
+              scene.camera.source_path == "/cameras" ? "framed automatically" : scene.camera.source_path.c_str());
+  print_file_contents(contents, options.time);
   for (const auto& mesh : report["meshes"]) {
     std::printf("mesh       %s: %zu vertices, %zu triangles%s\n", mesh["name"].get<std::string>().c_str(),
                 mesh["vertices"].get<std::size_t>(), mesh["triangles"].get<std::size_t>(),
@@ -105,8 +171,12 @@ int run_info(const InfoArguments& arguments) {
                 texture["file"].get<std::string>().c_str(),
                 texture["decoded"].get<bool>() ? "" : " (unused: not decoded)");
   }
-  for (const Light& light : scene.lights)
-    std::printf("light      %s\n", std::string(light_type_name(light.type)).c_str());
+  if (contents.lights.empty()) {  // a JSON scene, or a glTF file without lights: the lights that shade the render
+    for (const Light& light : scene.lights) {
+      std::printf("light      %s%s\n", std::string(light_type_name(light.type)).c_str(),
+                  light.headlight ? " (headlight: the file has no lights)" : "");
+    }
+  }
   std::printf("instances  %zu\n", scene.instances.size());
   for (const std::string& line : scene.load_report) std::printf("loaded     %s\n", line.c_str());
   for (const std::string& line : scene.warnings) std::printf("warning    %s\n", line.c_str());

@@ -63,6 +63,25 @@ glint_cli_test(info_builtin 0 "variant +textured specular attenuation \\| 1 poin
 glint_cli_test(info_counts_emissive_textures 0 "\"decoded\": true" info ${GLINT_GLTF_FIXTURES_DIR}/emissive.gltf --json)
 glint_cli_test(info_names_unnamed_images 0 "texture +/images/0 \\(image/png\\): embedded"
                info ${GLINT_GLTF_FIXTURES_DIR}/images_data_uri.gltf)
+# info lists every scene, camera, animation and light of a glTF file, not only the chosen camera (README, "glint
+# info"); before, it printed one "camera" line for the camera rendered from.
+glint_cli_test(info_lists_every_camera 0 "camera +2 \"top\" perspective, node 2 \"top camera\""
+               info ${GLINT_GLTF_FIXTURES_DIR}/cameras.gltf)
+glint_cli_test(info_lists_every_scene 0 "scene +0 \"zero\": nodes 0 \"camera\", 1 \"in scene 0\""
+               info ${GLINT_GLTF_FIXTURES_DIR}/scenes.gltf)
+glint_cli_test(info_lists_animations 0 "animation +0 \"raise left\": 1 s, 1 channel \\(not applied: --animation"
+               info ${GLINT_GLTF_FIXTURES_DIR}/two_animations.gltf --time 1 --animation 1)
+glint_cli_test(info_lists_lights 0 "light +0 point, node 1 \"light\" \\(placed\\)"
+               info ${GLINT_GLTF_FIXTURES_DIR}/lights_point.gltf)
+glint_cli_test(info_json_lists_animations 0 "\"duration\": 1.0"
+               info ${GLINT_GLTF_FIXTURES_DIR}/two_animations.gltf --json)
+# --animation chooses which animation --time samples (two_animations' render cases check the pictures).
+glint_cli_test(unknown_animation 2 "glint: error: --animation 7: .*two_animations.gltf has no such animation \\(2"
+               render ${GLINT_GLTF_FIXTURES_DIR}/two_animations.gltf --time 1 --animation 7 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(animation_without_time 2 "glint: error: --animation: chooses which animation --time samples"
+               render ${GLINT_GLTF_FIXTURES_DIR}/two_animations.gltf --animation 1 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(time_without_animations_warns 0 "glint: warning: .*alpha_modes.gltf: --time 1: the file has no animations"
+               render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf --time 1 -W 8 -H 8 -o ${GLINT_CLI_WORK}/still.png)
 glint_cli_test(probe 0 "egl-surfaceless +works" probe)
 glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
 

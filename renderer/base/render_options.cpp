@@ -261,6 +261,11 @@ Problem finite_seconds(const double& value, const RenderOptions&) {
   return std::nullopt;
 }
 
+Problem with_time(const std::string&, const RenderOptions& options) {
+  if (!options.time) return "chooses which animation --time samples: give --time too";
+  return std::nullopt;
+}
+
 Problem linear_color(const glm::dvec4& c, const RenderOptions&) {
   for (int i = 0; i < 4; ++i) {
     if (!std::isfinite(c[i])) return "components must be finite numbers";
@@ -397,6 +402,13 @@ const std::vector<OptionRow>& table() {
                                                                            .default_text = "no animation",
                                                                            .scope = OptionScope::gltf,
                                                                            .before_load = true}),
+      row<&O::animation, &S::load, &LoadOptions::animation, Text, with_time>(
+          {.name = "animation",
+           .help = "glTF: which animation --time samples, by name or index",
+           .value_name = "NAME|INDEX",
+           .default_text = "all of them",
+           .scope = OptionScope::gltf,
+           .before_load = true}),
       // The frame and the camera.
       row<&O::width, &S::frame, &FrameSettings::width, Integer, image_size>({.name = "width",
                                                                              .short_name = 'W',

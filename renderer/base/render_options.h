@@ -29,6 +29,7 @@ struct RenderOptions {
   std::optional<bool> allow_external;
   std::optional<LightFalloff> light_falloff;
   std::optional<double> time;
+  std::optional<std::string> animation;
   // The camera, the frame, the outputs, the back-end.
   std::optional<int> width, height;
   std::optional<glm::dvec3> look_from, look_at, up;

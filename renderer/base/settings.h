@@ -48,6 +48,7 @@ struct LoadOptions {
   bool allow_external = false;                      // --allow-external: let glTF URIs leave the scene's folder
   LightFalloff light_falloff = LightFalloff::gltf;  // --light-falloff (glTF point and spot lights)
   std::optional<double> time;                       // --time T: glTF animations sampled at T seconds
+  std::optional<std::string> animation;             // --animation NAME|INDEX: only that one (default: all)
 };
 
 // Overrides of the scene's camera; unset members keep the scene's.

@@ -163,6 +163,22 @@ struct ImageSpec {
   std::string source_path = "/image";         // where the validator's messages point
 };
 
+// One thing a file holds, listed by `glint info` whether it is rendered or not (glTF: its scenes, cameras,
+// animations and lights).
+struct FileItem {
+  std::size_t index = 0;
+  std::string name;
+  std::string type;                // camera: perspective|orthographic; light: point|spot|directional
+  std::vector<std::string> nodes;  // scene: its root nodes; camera, light: the rendered scene's nodes placing it
+  double duration = 0.0;           // animation: seconds
+  std::size_t channels = 0;        // animation
+  bool used = false;               // scene: rendered; camera: rendered from; animation: applied; light: placed
+};
+
+struct FileContents {
+  std::vector<FileItem> scenes, cameras, animations, lights;
+};
+
 struct Scene {
   std::string file;  // what error messages call the scene ("builtin:crates" for the default)
   ImageSpec image;
@@ -178,6 +194,7 @@ struct Scene {
   std::vector<std::string> warnings;
   // What the loader read and what it skipped, for `glint info` ("images: 4 in the file, 1 used, ...").
   std::vector<std::string> load_report;
+  FileContents contents;  // glTF: everything the file holds; empty for JSON scenes
 };
 
 }  // namespace glint

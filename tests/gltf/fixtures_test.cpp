@@ -366,6 +366,7 @@ LoadOptions load_options(const json& options) {
   if (options.contains("scene")) load.scene_index = options["scene"].get<int>();
   if (options.contains("camera")) load.camera = options["camera"].get<std::string>();
   if (options.contains("time")) load.time = options["time"].get<double>();
+  if (options.contains("animation")) load.animation = options["animation"].get<std::string>();
   return load;
 }
 

@@ -231,6 +231,64 @@ std::vector<GltfPart> place_meshes(const tinygltf::Model& model, const std::vect
   return parts;
 }
 
+std::string node_label(const tinygltf::Model& model, std::size_t node) {
+  const std::string& name = model.nodes[node].name;
+  return name.empty() ? std::to_string(node) : fmt::format("{} \"{}\"", node, name);
+}
+
+// Everything the file holds, for `glint info`: each scene, camera, animation and light, with what of it is used.
+FileContents file_contents(const LoadedGltf& loaded, const gltf::AccessorReader& reader,
+                           const std::vector<std::size_t>& nodes, const Scene& scene, const LoadOptions& options,
+                           std::optional<std::size_t> only_animation) {
+  const tinygltf::Model& model = loaded.model;
+  FileContents contents;
+  const std::optional<std::size_t> rendered_scene = gltf::chosen_scene(loaded, options.scene_index);
+  for (std::size_t i = 0; i < model.scenes.size(); ++i) {
+    FileItem& item = contents.scenes.emplace_back();
+    item.index = i;
+    item.name = model.scenes[i].name;
+    for (int root : model.scenes[i].nodes) item.nodes.push_back(node_label(model, static_cast<std::size_t>(root)));
+    item.used = rendered_scene == i;
+  }
+  for (std::size_t i = 0; i < model.cameras.size(); ++i) {
+    FileItem& item = contents.cameras.emplace_back();
+    item.index = i;
+    item.name = model.cameras[i].name;
+    item.type = model.cameras[i].type;
+    for (std::size_t node : nodes) {
+      if (model.nodes[node].camera == static_cast<int>(i)) item.nodes.push_back(node_label(model, node));
+    }
+    item.used = scene.camera.source_path == fmt::format("/cameras/{}", i);
+  }
+  for (std::size_t i = 0; i < model.animations.size(); ++i) {
+    FileItem& item = contents.animations.emplace_back();
+    item.index = i;
+    item.name = model.animations[i].name;
+    item.duration = gltf::animation_duration(model, reader, i);
+    item.channels = model.animations[i].channels.size();
+    item.used = options.time.has_value() && (!only_animation || *only_animation == i);
+  }
+  const nlohmann::json& doc = loaded.doc;
+  if (doc.contains("extensions") && doc["extensions"].contains("KHR_lights_punctual")) {
+    const nlohmann::json& lights = doc["extensions"]["KHR_lights_punctual"]["lights"];
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      FileItem& item = contents.lights.emplace_back();
+      item.index = i;
+      item.name = lights[i].value("name", std::string());
+      item.type = lights[i].value("type", std::string());
+      for (std::size_t node : nodes) {
+        const nlohmann::json& node_json = doc["nodes"][node];
+        if (node_json.contains("extensions") && node_json["extensions"].contains("KHR_lights_punctual") &&
+            node_json["extensions"]["KHR_lights_punctual"].value("light", -1) == static_cast<int>(i)) {
+          item.nodes.push_back(node_label(model, node));
+        }
+      }
+      item.used = !item.nodes.empty();
+    }
+  }
+  return contents;
+}
+
 }  // namespace
 
 Scene load_gltf_scene(const fs::path& file, const LoadOptions& options) {
@@ -241,7 +299,15 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options) {
   Scene scene;
   scene.file = loaded.file;
   std::vector<gltf::NodePose> poses = gltf::node_poses(loaded.model);
-  if (options.time) gltf::apply_animations(loaded.model, reader, *options.time, loaded.file, poses);
+  std::optional<std::size_t> only_animation;
+  if (options.animation) only_animation = gltf::chosen_animation(loaded, *options.animation);
+  if (options.time) {
+    if (loaded.model.animations.empty()) {
+      scene.warnings.push_back(fmt::format("{}: --time {:g}: the file has no animations; it is rendered as it is",
+                                           loaded.file, *options.time));
+    }
+    gltf::apply_animations(loaded.model, reader, *options.time, loaded.file, poses, only_animation);
+  }
   gltf::NodeGraph graph(loaded.model, std::move(poses));
   gltf::MeshBuilder meshes(loaded.model, reader, graph, scene);
   gltf::MaterialBuilder materials(loaded.model, loaded.doc, scene, loaded.base_dir, options.allow_external);
@@ -256,6 +322,7 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options) {
   }
   gltf::place_camera(loaded, nodes, graph, options.camera, scene);
   gltf::place_lights(loaded, nodes, graph, options.light_falloff, scene);
+  scene.contents = file_contents(loaded, reader, nodes, scene, options, only_animation);
   const std::size_t images = loaded.model.images.size();
   const std::size_t used = materials.images_decoded_later();
   std::size_t bytes = 0;

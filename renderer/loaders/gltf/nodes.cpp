@@ -42,9 +42,32 @@ std::vector<NodePose> node_poses(const tinygltf::Model& model) {
   return poses;
 }
 
+std::size_t chosen_animation(const LoadedGltf& loaded, const std::string& requested) {
+  const auto& animations = loaded.model.animations;
+  const bool numeric = !requested.empty() &&
+                       std::all_of(requested.begin(), requested.end(), [](char c) { return c >= '0' && c <= '9'; });
+  for (std::size_t i = 0; i < animations.size(); ++i) {
+    if (numeric ? std::to_string(i) == requested : animations[i].name == requested) return i;
+  }
+  throw UsageError(fmt::format("--animation {}: {} has no such animation ({} animation(s))", requested, loaded.file,
+                               animations.size()),
+                   "name an animation by its index or its name; `glint info` lists them");
+}
+
+double animation_duration(const tinygltf::Model& model, const AccessorReader& reader, std::size_t animation) {
+  double duration = 0.0;
+  for (const tinygltf::AnimationSampler& sampler : model.animations[animation].samplers) {
+    if (sampler.input < 0) continue;
+    const AccessorData input = reader.read(static_cast<std::size_t>(sampler.input));
+    for (double key : input.values) duration = std::max(duration, key);
+  }
+  return duration;
+}
+
 void apply_animations(const tinygltf::Model& model, const AccessorReader& reader, double time, const std::string& file,
-                      std::vector<NodePose>& poses) {
+                      std::vector<NodePose>& poses, std::optional<std::size_t> only) {
   for (std::size_t a = 0; a < model.animations.size(); ++a) {
+    if (only && a != *only) continue;
     const tinygltf::Animation& animation = model.animations[a];
     for (std::size_t c = 0; c < animation.channels.size(); ++c) {
       const tinygltf::AnimationChannel& channel = animation.channels[c];

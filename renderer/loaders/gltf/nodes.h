@@ -25,9 +25,16 @@ struct NodePose {
 // Every node's pose as the file declares it; a node without morph weights takes its mesh's.
 std::vector<NodePose> node_poses(const tinygltf::Model& model);
 
-// Samples every animation channel at `time` (clamped to each sampler's key range) into the poses.
+// Samples every channel of the animations at `time` (clamped to each sampler's key range) into the poses: all of
+// them, or only animation `only` (--animation).
 void apply_animations(const tinygltf::Model& model, const AccessorReader& reader, double time, const std::string& file,
-                      std::vector<NodePose>& poses);
+                      std::vector<NodePose>& poses, std::optional<std::size_t> only = std::nullopt);
+
+// The animation --animation names (its index, or its name), a UsageError naming the file when there is none.
+std::size_t chosen_animation(const LoadedGltf& loaded, const std::string& requested);
+
+// An animation's length: the largest key time of its samplers' inputs (the accessors' max where given).
+double animation_duration(const tinygltf::Model& model, const AccessorReader& reader, std::size_t animation);
 
 // The scene to render: `requested` (--scene, a UsageError when out of range), else the file's `scene`, else
 // the first; nullopt when the file has none.
