@@ -22,6 +22,7 @@ json every_option() {
           {"allow_external", true},
           {"light_falloff", "phong"},
           {"time", 0.25},
+          {"animation", "walk"},
           {"width", 64},
           {"height", 48},
           {"look_from", {1, 2, 3}},
