@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
@@ -45,14 +46,25 @@ void check_outputs(const RenderSettings& settings, const std::vector<std::pair<s
         "--bit-depth 16 needs a float32 framebuffer: --precision rgba16f would cost up to 11 of its levels",
         "use --precision rgba32f (the default)");
   }
+  // The same file twice would be written twice and renamed over itself: a mistake, never what was meant.
+  std::set<std::filesystem::path> seen;
+  for (const auto& [path, format] : outputs) {
+    std::error_code ignored;
+    const std::filesystem::path file = std::filesystem::weakly_canonical(path, ignored);
+    if (!seen.insert(file.empty() ? std::filesystem::path(path) : file).second)
+      throw UsageError(fmt::format("-o {} is given twice", path), "give each output file once");
+  }
   if (frame.precision != Precision::rgba8) return;
   for (const auto& [path, format] : outputs) {
     if (format == ImageFormat::exr || output.bit_depth != 8 || output.transfer != Transfer::srgb) {
+      // The hint offers only what works: 16-bit output needs float32 (a half framebuffer costs 16-bit levels).
+      const bool sixteen_bit = format != ImageFormat::exr && output.bit_depth != 8;
       throw UsageError(fmt::format("--precision rgba8 stores sRGB-encoded 8-bit pixels and cannot give {} ({})", path,
                                    format == ImageFormat::exr ? "EXR is linear float"
-                                   : output.bit_depth != 8    ? "16-bit output"
+                                   : sixteen_bit              ? "16-bit output"
                                                               : "--transfer gamma"),
-                       "use --precision rgba16f or rgba32f (the default) for EXR, 16-bit or gamma outputs");
+                       sixteen_bit ? "use --precision rgba32f (the default) for 16-bit output"
+                                   : "use --precision rgba16f or rgba32f (the default) for EXR or gamma outputs");
     }
   }
 }

@@ -82,6 +82,13 @@ glint_cli_test(animation_without_time 2 "glint: error: --animation: chooses whic
                render ${GLINT_GLTF_FIXTURES_DIR}/two_animations.gltf --animation 1 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(time_without_animations_warns 0 "glint: warning: .*alpha_modes.gltf: --time 1: the file has no animations"
                render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf --time 1 -W 8 -H 8 -o ${GLINT_CLI_WORK}/still.png)
+# No option silently ignored: --device with a back-end that has no devices, the same output twice.
+glint_cli_test(device_without_devices 2 "glint: error: --device: chooses an EGL device, and --backend osmesa has none"
+               render --backend osmesa --device 2 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(duplicate_output 2 "glint: error: -o .*/twice.png is given twice"
+               render -W 8 -H 8 -o ${GLINT_CLI_WORK}/twice.png -o ${GLINT_CLI_WORK}/./twice.png)
+glint_cli_test(rgba8_16_bit_hint_offers_what_works 2 "glint: hint: use --precision rgba32f \\(the default\\) for 16-bit"
+               render --precision rgba8 --bit-depth 16 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(probe 0 "egl-surfaceless +works" probe)
 glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
 

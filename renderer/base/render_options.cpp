@@ -261,6 +261,17 @@ Problem finite_seconds(const double& value, const RenderOptions&) {
   return std::nullopt;
 }
 
+// Only egl-device (and auto, which tries it first) chooses among devices: elsewhere --device would be ignored.
+Problem device_index(const int& value, const RenderOptions& options) {
+  if (value < 0) return fmt::format("must be >= 0, got {}", value);
+  const BackendKind backend = options.backend.value_or(BackendKind::automatic);
+  if (backend != BackendKind::automatic && backend != BackendKind::egl_device) {
+    return fmt::format("chooses an EGL device, and --backend {} has none (use --backend egl-device or auto)",
+                       to_string(backend));
+  }
+  return std::nullopt;
+}
+
 Problem with_time(const std::string&, const RenderOptions& options) {
   if (!options.time) return "chooses which animation --time samples: give --time too";
   return std::nullopt;
@@ -479,8 +490,8 @@ const std::vector<OptionRow>& table() {
           {.name = "backend",
            .help = "GL back-end: auto, egl-device, egl-surfaceless, egl-pbuffer, osmesa",
            .reported = true}),
-      row<&O::device, &S::backend, &BackendSettings::device, Integer, non_negative>(
-          {.name = "device", .help = "EGL device index for egl-device", .reported = true}),
+      row<&O::device, &S::backend, &BackendSettings::device, Integer, device_index>(
+          {.name = "device", .help = "EGL device index for egl-device (and auto)", .reported = true}),
   };
   return rows;
 }
