@@ -39,7 +39,7 @@ json every_option() {
           {"exposure", -1},
           {"background", {0.1, 0.2, 0.3, 0.5}},
           {"transparent", true},
-          {"backend", "osmesa"},
+          {"backend", "egl-device"},
           {"device", 2}};
 }
 
@@ -55,6 +55,11 @@ TEST(RenderOptionsTable, EveryRowIsComplete) {
     EXPECT_EQ(find_render_option(row.name), &row);
   }
   EXPECT_EQ(find_render_option("no_such_option"), nullptr);
+}
+
+TEST(RenderOptionsTable, DeviceNeedsABackendWithDevices) {
+  EXPECT_THROW(parse_render_block({{"backend", "osmesa"}, {"device", 1}}, "job.json", ""), InputError);
+  EXPECT_NO_THROW(parse_render_block({{"backend", "auto"}, {"device", 1}}, "job.json", ""));
 }
 
 TEST(RenderOptionsTable, EveryOptionHasASample) {
@@ -77,7 +82,7 @@ TEST(RenderOptionsTable, MergeResolveAndReportCoverEveryRow) {
   EXPECT_EQ(resolved.load.set_overrides, std::vector<std::string>{"lights[0].attenuation=0.5"});
   EXPECT_EQ(resolved.frame.msaa, 8);
   EXPECT_EQ(resolved.output.bit_depth, 16);
-  EXPECT_EQ(resolved.backend.kind, BackendKind::osmesa);
+  EXPECT_EQ(resolved.backend.kind, BackendKind::egl_device);
   EXPECT_EQ(report["exr_type"], "float");
   EXPECT_EQ(report["look_from"], json({1.0, 2.0, 3.0}));
 }

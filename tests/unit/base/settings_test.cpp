@@ -102,7 +102,7 @@ TEST(Settings, ResolvingCopiesEverySetValue) {
   o.exposure = -1.5;
   o.background = glm::dvec4(0.1, 0.2, 0.3, 0.5);
   o.transparent = true;
-  o.backend = BackendKind::osmesa;
+  o.backend = BackendKind::egl_device;
   o.device = 2;
   o.dither = false;
   o.set = std::vector<std::string>{"a=1", "b=2"};
@@ -128,7 +128,7 @@ TEST(Settings, ResolvingCopiesEverySetValue) {
   EXPECT_FALSE(s.output.dither);
   EXPECT_EQ(s.frame.background, glm::dvec4(0.1, 0.2, 0.3, 0.5));
   EXPECT_TRUE(s.frame.transparent);
-  EXPECT_EQ(s.backend.kind, BackendKind::osmesa);
+  EXPECT_EQ(s.backend.kind, BackendKind::egl_device);
   EXPECT_EQ(s.backend.device, 2);
   EXPECT_EQ(s.load.set_overrides, (std::vector<std::string>{"a=1", "b=2"}));
   EXPECT_EQ(s.load.scene_index, 1);

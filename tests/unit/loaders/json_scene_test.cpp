@@ -716,7 +716,7 @@ TEST(JsonSceneRender, EveryOptionIsRead) {
   doc["render"] = json::parse(R"({
     "width": 320, "height": 240, "look_from": [1, 2, 3], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov": 30,
     "msaa": 16, "precision": "rgba16f", "transfer": "gamma", "gamma": 2.4, "bit_depth": 16, "exr_type": "float",
-    "exposure": -1, "background": [0.5, 0.5, 0.5], "transparent": true, "backend": "egl-surfaceless", "device": 1
+    "exposure": -1, "background": [0.5, 0.5, 0.5], "transparent": true, "backend": "egl-device", "device": 1
   })");
   const RenderOptions r = load_doc(doc).render_defaults;
   EXPECT_EQ(r.width, 320);
@@ -734,7 +734,7 @@ TEST(JsonSceneRender, EveryOptionIsRead) {
   EXPECT_EQ(r.exposure, -1.0);
   EXPECT_EQ(r.background, glm::dvec4(0.5, 0.5, 0.5, 1));
   EXPECT_EQ(r.transparent, true);
-  EXPECT_EQ(r.backend, BackendKind::egl_surfaceless);
+  EXPECT_EQ(r.backend, BackendKind::egl_device);
   EXPECT_EQ(r.device, 1);
 }
 
