@@ -2,9 +2,13 @@
 // one line on stderr and the exit code of docs/coding-style.md, "Errors and exit codes". This is the only place that
 // catches.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "renderer/base/errors.h"
@@ -32,6 +36,16 @@ int main(int argc, char** argv) {
     glint::cli::add_compare_command(app, run);
     glint::cli::add_probe_command(app, run);
 
+    // CLI11 would say only "A subcommand is required" for `glint foo`: name what was given and what exists.
+    if (argc > 1 && argv[1][0] != '-') {
+      std::vector<std::string> names;
+      for (const CLI::App* command : app.get_subcommands({})) names.push_back(command->get_name());
+      if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+        print_error(fmt::format("unknown subcommand '{}' (glint has {})", argv[1], fmt::join(names, ", ")),
+                    "run `glint --help` for what each does");
+        return static_cast<int>(glint::ExitCode::usage);
+      }
+    }
     try {
       app.parse(argc, argv);
     } catch (const CLI::CallForHelp& request) {

@@ -13,14 +13,26 @@ glint_cli_test(help 0 "render" --help)
 glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 glint_cli_test(render_help 0 "--msaa" render --help)
 glint_cli_test(no_subcommand 2 "glint: error:")
-glint_cli_test(unknown_subcommand 2 "glint: error:" paint)
+glint_cli_test(unknown_subcommand 2 "glint: error: unknown subcommand 'paint' \\(glint has render, info, compare, probe\\)" paint)
 glint_cli_test(unknown_option 2 "glint: error:.*--bogus" render --bogus)
 glint_cli_test(bad_precision 2 "glint: error:.*precision" render --precision rgba9)
 glint_cli_test(bad_msaa 2 "glint: error:.*msaa" render --msaa 3 -o ${GLINT_CLI_WORK}/bad_msaa.png)
 glint_cli_test(bad_vector 2 "glint: error: --look-from" render --look-from 1,2 -o ${GLINT_CLI_WORK}/bad_vector.png)
 glint_cli_test(unknown_extension 2 "glint: error:.*\\.bmpx" render -o ${GLINT_CLI_WORK}/out.bmpx)
 glint_cli_test(rgba8_refuses_exr 2 "glint: error:.*rgba8" render --precision rgba8 -o ${GLINT_CLI_WORK}/x.exr)
-glint_cli_test(missing_scene 3 "glint: error: [^ ]*no-such-scene.json: " render ${GLINT_CLI_WORK}/no-such-scene.json)
+glint_cli_test(missing_scene 3 "glint: error: [^ ]*no-such-scene.json: cannot read: No such file or directory"
+               render ${GLINT_CLI_WORK}/no-such-scene.json)
+# A missing glTF file reads like a missing JSON scene: the system's reason.
+glint_cli_test(missing_gltf 3 "glint: error: [^ ]*no-such-model.gltf: cannot read: No such file or directory"
+               render ${GLINT_CLI_WORK}/no-such-model.gltf)
+# A missing texture is reported at load, with the system's reason and the --set that named it.
+glint_cli_test(missing_texture_from_set 3 "/textures/crate/file: cannot open no-such.png: No such file or directory"
+               render --set textures.crate.file=no-such.png -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(missing_texture_from_set_says_so 3 "glint: hint: the value comes from --set textures.crate.file=no-such.png"
+               render --set textures.crate.file=no-such.png -o ${GLINT_CLI_WORK}/never.png)
+# A number beyond a double is out of range in --set as in a file, never the string "1e999".
+glint_cli_test(set_number_out_of_range 2 "glint: error: --set lights\\[0\\].attenuation=1e999: number 1e999 is out of range"
+               render --set lights[0].attenuation=1e999 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(unknown_scene_key 3 "glint: error: builtin:crates: /lights/0/atenuation: "
                render --set lights[0].atenuation=1 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(negative_shininess 3 "glint: error: builtin:crates: /materials/crate/shininess: "

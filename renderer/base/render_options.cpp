@@ -149,7 +149,13 @@ struct OnOff {
     if (text == "off") return false;
     throw UsageError(fmt::format("{}: expected on or off, got '{}'", flag, text));
   }
+  // A boolean, or the command line's own words "on" and "off", so that a render block can be written either way.
   static bool read(const Reader& reader, const json& value, const std::string& pointer) {
+    if (value.is_string() && (value == "on" || value == "off")) return value == "on";
+    if (value.is_string()) {
+      reader.fail(pointer,
+                  fmt::format("expected true, false, \"on\" or \"off\", got \"{}\"", value.get<std::string>()));
+    }
     return reader.boolean(value, pointer);
   }
   static json to_json(bool value) { return value; }
@@ -158,6 +164,9 @@ struct OnOff {
 
 // A flag on the command line (present: true), true/false in JSON.
 struct Flag : OnOff {
+  static bool read(const Reader& reader, const json& value, const std::string& pointer) {
+    return reader.boolean(value, pointer);
+  }
   static constexpr std::string_view value_name = "";
   static bool parse(const std::string& /*flag*/, const std::string& /*text*/) { return true; }
 };

@@ -480,8 +480,16 @@ std::string apply_override(json& doc, const std::string& assignment, const std::
   }
   const std::vector<PathStep> steps = parse_set_path(std::string_view(assignment).substr(0, equals), assignment);
   const std::string text = assignment.substr(equals + 1);
-  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = text;
+  // A JSON value, else the text as a string ("--set textures.crate.file=wood.png"); but a number too large for a
+  // double is out of range, as it is in a file, never the string "1e999".
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::out_of_range&) {
+    throw UsageError(fmt::format("--set {}: number {} is out of range (beyond a double)", assignment, text));
+  } catch (const json::parse_error&) {
+    value = text;
+  }
 
   // Work on a copy so that a failed assignment leaves the document untouched (a key step creates keys).
   json updated = doc;

@@ -3,8 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <system_error>
 
 #include "renderer/base/errors.h"
 #include "renderer/base/render_options.h"
@@ -141,6 +145,18 @@ void validate_textures(const Scene& scene) {
     const ElementChecker check(scene.file, texture.source_path);
     if (!texture.builtin_crate && texture.file.empty() && texture.encoded.empty()) {
       check.fail("file", "must name an image file or builtin:crate");
+    }
+    // Opened (not decoded: that waits until a draw samples it) so that a missing file is reported with the
+    // system's reason before any work, and with the --set that named it where one did.
+    if (!texture.builtin_crate && !texture.file.empty()) {
+      std::error_code status;
+      if (std::filesystem::is_directory(texture.file, status))
+        check.fail("file", fmt::format("cannot open {}: it is a directory", texture.file.string()));
+      std::ifstream probe(texture.file, std::ios::binary);
+      if (!probe) {
+        check.fail("file",
+                   fmt::format("cannot open {}: {}", texture.file.string(), std::generic_category().message(errno)));
+      }
     }
   }
 }

@@ -6,8 +6,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <fstream>
 #include <numeric>
+#include <system_error>
 #include <utility>
 
 #include "renderer/base/errors.h"
@@ -31,13 +33,16 @@ using nlohmann::json;
 
 // The whole file in one read (istreambuf_iterator goes byte by byte: 10x slower on a 24 MB .glb).
 std::vector<unsigned char> read_file_bytes(const fs::path& path, const std::string& file) {
+  // The same words as a JSON scene's (read_text_file): the system's reason.
+  std::error_code status;
+  if (fs::is_directory(path, status)) throw InputError(file, "", "cannot read: it is a directory");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(file, "", "cannot read the file");
+  if (!in) throw InputError(file, "", "cannot read: " + std::generic_category().message(errno));
   const std::streamoff size = in.tellg();
   std::vector<unsigned char> bytes(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)));
   in.seekg(0);
   if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
-    throw InputError(file, "", "cannot read the file");
+    throw InputError(file, "", "cannot read: " + std::generic_category().message(errno));
   }
   return bytes;
 }

@@ -3,6 +3,7 @@
 #include "renderer/loaders/json_scene.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -315,11 +316,19 @@ TEST(JsonScene, NamedElementsAreSortedByName) {
 }
 
 TEST(JsonScene, TexturePathsAreRelativeToTheSceneFolder) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("glint-texture-path-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder / "images");
+  std::ofstream(folder / "images" / "wood.png") << "not decoded at load";
   json doc = minimal_document();
   doc["textures"]["wood"] = {{"file", "images/wood.png"}};
-  const Scene scene = load_doc(doc);
+  const Scene scene = load_json_scene_text(doc.dump(), "test.json", folder, {});
   EXPECT_FALSE(scene.textures[0].builtin_crate);
-  EXPECT_EQ(scene.textures[0].file, std::filesystem::path("/scenes/here/images/wood.png"));
+  EXPECT_EQ(scene.textures[0].file, folder / "images" / "wood.png");
+  // A texture file that does not exist is refused at load, with the system's reason.
+  std::filesystem::remove_all(folder);
+  expect_input_error([&] { load_json_scene_text(doc.dump(), "test.json", folder, {}); }, "/textures/wood/file",
+                     "No such file or directory");
 }
 
 TEST(JsonScene, PointerTokensAreEscaped) {
@@ -736,6 +745,24 @@ TEST(JsonSceneRender, EveryOptionIsRead) {
   EXPECT_EQ(r.transparent, true);
   EXPECT_EQ(r.backend, BackendKind::egl_device);
   EXPECT_EQ(r.device, 1);
+}
+
+// dither is on|off on the command line: a render block may say it the same way, or as a boolean.
+TEST(JsonSceneRender, DitherTakesOnAndOffAsWellAsABoolean) {
+  EXPECT_EQ(parse_render_block(json::parse(R"({"dither": "off"})"), "s.json", "/render").dither, false);
+  EXPECT_EQ(parse_render_block(json::parse(R"({"dither": "on"})"), "s.json", "/render").dither, true);
+  EXPECT_EQ(parse_render_block(json::parse(R"({"dither": false})"), "s.json", "/render").dither, false);
+  expect_crates_rejected(
+      [](json& d) {
+        d["render"] = {{"dither", "maybe"}};
+      },
+      "/render/dither", "expected true, false, \"on\" or \"off\"");
+  // Flags stay booleans: transparent is a flag on the command line, with no on/off.
+  expect_crates_rejected(
+      [](json& d) {
+        d["render"] = {{"transparent", "on"}};
+      },
+      "/render/transparent", "expected true or false");
 }
 
 TEST(JsonSceneRender, UnsetOptionsStayUnset) {
