@@ -6,10 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
+#include <utility>
 
 #include "cli/commands.h"
 #include "renderer/base/atomic_file.h"
@@ -36,18 +39,20 @@ struct CompareArguments {
   bool json = false;
 };
 
-// "0.004", "1e-3", "3/255" or "inf", non-negative.
+// "0.004", "1e-3", "3/255" or "inf", non-negative. Decimal only: std::stod would also take "0x1p-8" and "nan".
 double parse_threshold(const std::string& option, const std::string& text) {
+  static const std::regex decimal(R"([+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?|[+]?inf(inity)?)");
   const auto number = [&](const std::string& part) {
     std::size_t used = 0;
     double value = 0.0;
+    const bool written_as_decimal = std::regex_match(part, decimal);
     try {
-      value = std::stod(part, &used);
+      if (written_as_decimal) value = std::stod(part, &used);
     } catch (const std::exception&) {
       used = 0;
     }
     if (used == 0 || used != part.size() || std::isnan(value))
-      throw UsageError(fmt::format("{}: '{}' is not a number (write e.g. 0.004, 1e-3 or 3/255)", option, text));
+      throw UsageError(fmt::format("{}: '{}' is not a decimal number (write e.g. 0.004, 1e-3 or 3/255)", option, text));
     return value;
   };
   const std::size_t slash = text.find('/');
@@ -73,6 +78,13 @@ CompareThresholds thresholds_from(const CompareArguments& arguments) {
   thresholds.warn_relative = parse_threshold("--warnrelative", arguments.warn_relative);
   thresholds.warn_percent = parse_threshold("--warnpercent", arguments.warn_percent);
   thresholds.hard_warn = parse_threshold("--hardwarn", arguments.hard_warn);
+  for (const auto& [option, percent] :
+       {std::pair{"--failpercent", thresholds.fail_percent}, std::pair{"--warnpercent", thresholds.warn_percent}}) {
+    if (percent > 100.0) throw UsageError(fmt::format("{}: {:g} is not a percentage (0 to 100)", option, percent));
+  }
+  if (arguments.allow_failures < 0) {
+    throw UsageError(fmt::format("--allowfailures: {} is negative (a number of pixels)", arguments.allow_failures));
+  }
   thresholds.allow_failures = arguments.allow_failures;
   thresholds.space = arguments.space == "linear"    ? ErrorSpace::linear
                      : arguments.space == "encoded" ? ErrorSpace::encoded
@@ -106,6 +118,32 @@ void write_text_atomically(const std::string& file, const std::string& text) {
   outputs.commit();
 }
 
+// The --junit and --report files of a comparison that could not start: a failing case naming the file and why.
+void write_unreadable_case(const CompareArguments& arguments, const InputError& error,
+                           std::chrono::steady_clock::time_point started) {
+  const bool missing = !error.file().empty() && !std::filesystem::exists(error.file());
+  const std::string reason = missing ? "missing_input" : "unreadable_input";
+  if (!arguments.junit.empty()) {
+    JunitCase test;
+    test.name = arguments.name.empty() ? arguments.actual : arguments.name;
+    test.classname = "glint.compare";
+    test.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    test.failed = true;
+    test.failure_type = reason;
+    test.failure_message = error.what();
+    test.output = std::string(error.what()) + "\n";
+    write_text_atomically(arguments.junit, junit_xml("glint compare", {test}));
+  }
+  if (!arguments.report.empty()) {
+    const nlohmann::json report = {{"verdict", "fail"},
+                                   {"reason", reason},
+                                   {"message", error.what()},
+                                   {"actual", arguments.actual},
+                                   {"expected", arguments.expected}};
+    write_text_atomically(arguments.report, report.dump(2) + "\n");
+  }
+}
+
 int run_compare(const CompareArguments& arguments) {
   const auto started = std::chrono::steady_clock::now();
   const CompareThresholds thresholds = thresholds_from(arguments);
@@ -120,13 +158,27 @@ int run_compare(const CompareArguments& arguments) {
     output_format(arguments.mask);
     mask_temporary = outputs.reserve(arguments.mask);
   }
-  const ComparedImage actual = read_compared(arguments.actual);
-  const ComparedImage expected = read_compared(arguments.expected);
+  ComparedImage actual, expected;
+  try {
+    actual = read_compared(arguments.actual);
+    expected = read_compared(arguments.expected);
+  } catch (const InputError& error) {
+    // A missing or unreadable golden is still a test case CI must show: the --junit and --report files say so.
+    write_unreadable_case(arguments, error, started);
+    throw;
+  }
   const CompareResult result = compare_images(actual, expected, thresholds);
 
   nlohmann::json artefacts = nlohmann::json::object();
   const bool write_artefacts =
       result.pixels_compared && (!arguments.artefacts_on_failure_only || result.verdict == Verdict::fail);
+  // Why --diff and --mask were not written, when they were asked for and are not.
+  std::string skipped;
+  if (!write_artefacts && (!arguments.diff.empty() || !arguments.mask.empty())) {
+    skipped = !result.pixels_compared ? "no pixels were compared (" + std::string(to_string(result.reason)) + ")"
+                                      : "the images pass and --artefacts-on-failure is set";
+    artefacts["skipped"] = skipped;
+  }
   if (write_artefacts) {
     if (!arguments.diff.empty()) {
       write_image(heat_map(result, arguments.color_map), diff_temporary, output_format(arguments.diff),
@@ -163,6 +215,7 @@ int run_compare(const CompareArguments& arguments) {
     for (const std::string& warning : result.warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
   } else {
     std::fputs(text.c_str(), stdout);
+    if (!skipped.empty()) std::printf("  --diff/--mask not written: %s\n", skipped.c_str());
     if (write_artefacts) {
       for (const auto& [kind, file] : artefacts.items()) {
         if (kind == "diff" || kind == "mask")

@@ -200,6 +200,14 @@ glint_cli_test(compare_bad_threshold 2 "glint: error: --fail: '3/0' divides by z
                compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.png --fail 3/0)
 glint_cli_test(compare_negative_threshold 2 "glint: error: --hardfail: '-1' is negative"
                compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.png --hardfail -1)
+glint_cli_test(compare_failpercent_beyond_100 2 "glint: error: --failpercent: 150 is not a percentage"
+               compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.png --failpercent 150)
+glint_cli_test(compare_negative_allowfailures 2 "glint: error: --allowfailures: -1 is negative"
+               compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.png --allowfailures -1)
+glint_cli_test(compare_hexadecimal_threshold 2 "glint: error: --fail: '0x10' is not a decimal number"
+               compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.png --fail 0x10)
+glint_cli_test(compare_skipped_diff_says_why 1 "--diff/--mask not written: no pixels were compared \\(size_mismatch\\)"
+               compare ${GLINT_GOLDEN}/scene_crates.png ${GLINT_GOLDEN}/crates.png --diff ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(compare_bad_space 2 "glint: error:.*--space" compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.png --space log)
 glint_cli_test(compare_one_image 2 "glint: error:.*EXPECTED" compare ${GLINT_GOLDEN}/crates.png)
 glint_cli_test(compare_unwritable_diff 5 "glint: error: [^ ]*no-such-folder/diff.png: "

@@ -59,6 +59,22 @@ rm -f "$work/diff.png"
 [[ ! -e $work/diff.png ]] || fail "--artefacts-on-failure wrote a diff for a pass"
 ls -A "$work" | grep -q glint- && fail "temporary files left behind: $(ls -A "$work")"
 
+# A missing golden is still a test case: exit 3, and the --junit and --report files say which file and why.
+"$glint" compare "$work/good.png" "$work/no-such-golden.png" --junit "$work/missing.xml" --report "$work/missing.json" \
+  --name case.missing >/dev/null 2>&1
+code=$?
+[[ $code -eq 3 ]] || fail "a missing golden exited $code, expected 3"
+[[ $(json_field "$work/missing.json" reason) == missing_input ]] || fail "report reason: $(cat "$work/missing.json")"
+python3 -c 'import sys, xml.dom.minidom as m; c=m.parse(sys.argv[1]).getElementsByTagName("testcase")[0]
+assert c.getAttribute("name") == "case.missing"
+f=c.getElementsByTagName("failure"); assert f and "no-such-golden.png" in f[0].getAttribute("message")' "$work/missing.xml" ||
+  fail "the JUnit file of a missing golden: $(cat "$work/missing.xml" 2>&1)"
+
+# Skipped artefacts are said to be skipped, and why.
+"$glint" compare "$work/good.png" "$work/good.png" --diff "$work/diff.png" --artefacts-on-failure |
+  grep -q -- "--diff/--mask not written: the images pass and --artefacts-on-failure is set" ||
+  fail "a skipped diff is not reported"
+
 # An unwritable artefact (exit 5) is found before anything is written: an existing diff stays as it was.
 printf 'keep me' >"$work/keep.png"
 "$glint" compare "$work/moved.png" "$work/good.png" --diff "$work/keep.png" --mask "$work/no-such-folder/mask.png" >/dev/null 2>&1
