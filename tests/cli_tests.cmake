@@ -10,6 +10,11 @@ function(glint_cli_test name exit_code regex)
 endfunction()
 
 glint_cli_test(help 0 "render" --help)
+# --help's defaults are the README's (its options table).
+add_test(NAME cli.help_defaults_match_the_readme
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/help_defaults_test.py $<TARGET_FILE:glint>
+                 ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(cli.help_defaults_match_the_readme PROPERTIES LABELS cli)
 glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 glint_cli_test(render_help 0 "--msaa" render --help)
 glint_cli_test(no_subcommand 2 "glint: error:")

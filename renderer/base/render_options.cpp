@@ -393,13 +393,13 @@ const std::vector<OptionRow>& table() {
       row<&O::scene, &S::load, &LoadOptions::scene_index, Integer, non_negative>(
           {.name = "scene",
            .help = "glTF: which of the file's scenes",
-           .default_text = "its `scene`, else 0",
+           .default_text = "the file's `scene`, else 0",
            .scope = OptionScope::gltf,
            .before_load = true}),
       row<&O::camera, &S::load, &LoadOptions::camera, Text>({.name = "camera",
                                                              .help = "glTF: camera by name or index",
                                                              .value_name = "NAME|INDEX",
-                                                             .default_text = "the first, else auto-framed",
+                                                             .default_text = "its first camera, else auto-framed",
                                                              .scope = OptionScope::gltf,
                                                              .before_load = true}),
       // JSON scenes may hold glTF meshes, whose URIs this governs too.
@@ -430,21 +430,24 @@ const std::vector<OptionRow>& table() {
            .scope = OptionScope::gltf,
            .before_load = true}),
       // The frame and the camera.
-      row<&O::width, &S::frame, &FrameSettings::width, Integer, image_size>({.name = "width",
-                                                                             .short_name = 'W',
-                                                                             .help = "image width in pixels",
-                                                                             .default_text = "the scene's, else 800"}),
-      row<&O::height, &S::frame, &FrameSettings::height, Integer, image_size>({.name = "height",
-                                                                               .short_name = 'H',
-                                                                               .help = "image height in pixels",
-                                                                               .default_text = "the scene's, else "
-                                                                                               "600"}),
+      row<&O::width, &S::frame, &FrameSettings::width, Integer, image_size>(
+          {.name = "width",
+           .short_name = 'W',
+           .help = "image width in pixels; alone, "
+                   "it keeps the aspect ratio",
+           .default_text = "the scene's, else 800x600"}),
+      row<&O::height, &S::frame, &FrameSettings::height, Integer, image_size>(
+          {.name = "height",
+           .short_name = 'H',
+           .help = "image height in pixels; alone, "
+                   "it keeps the aspect ratio",
+           .default_text = "the scene's, else 800x600"}),
       row<&O::look_from, &S::camera, &CameraSettings::look_from, Vector3, finite_vector>(
           {.name = "look_from", .help = "camera position X,Y,Z (overrides the scene's)", .reported = true}),
       row<&O::look_at, &S::camera, &CameraSettings::look_at, Vector3, look_at_target>(
           {.name = "look_at", .help = "point the camera looks at X,Y,Z", .reported = true}),
       row<&O::up, &S::camera, &CameraSettings::up, Vector3, up_vector>(
-          {.name = "up", .help = "camera up vector X,Y,Z", .default_text = "0,1,0", .reported = true}),
+          {.name = "up", .help = "camera up vector X,Y,Z", .default_text = "the scene's", .reported = true}),
       row<&O::fov, &S::camera, &CameraSettings::fov, Number, field_of_view>(
           {.name = "fov", .help = "vertical field of view in degrees", .value_name = "DEG", .reported = true}),
       row<&O::msaa, &S::frame, &FrameSettings::msaa, Integer, sample_count>(
@@ -480,7 +483,7 @@ const std::vector<OptionRow>& table() {
           {.name = "exr_type", .help = "EXR channels: half or float", .reported = true, .summarised = true}),
       row<&O::exposure, &S::output, &OutputSettings::exposure, Number, exposure_range>(
           {.name = "exposure",
-           .help = "exposure in EV: linear values times 2^EV",
+           .help = "exposure in EV: linear values times 2^EV, -64 to 64",
            .value_name = "EV",
            .reported = true,
            .summarised = true}),

@@ -168,7 +168,7 @@ TEST(RenderOptionsTable, HelpDefaultsComeFromTheDefaultSettings) {
   EXPECT_EQ(option_default_text(*find_render_option("gamma")), "2.2");
   EXPECT_EQ(option_default_text(*find_render_option("dither")), "on");
   EXPECT_EQ(option_default_text(*find_render_option("light_falloff")), "gltf");
-  EXPECT_EQ(option_default_text(*find_render_option("width")), "the scene's, else 800");
+  EXPECT_EQ(option_default_text(*find_render_option("width")), "the scene's, else 800x600");
   EXPECT_EQ(option_default_text(*find_render_option("transparent")), "");
   EXPECT_EQ(option_default_text(*find_render_option("look_from")), "");
 }
