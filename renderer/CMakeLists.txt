@@ -19,15 +19,15 @@ target_link_libraries(glint_base PUBLIC glm::glm nlohmann_json::nlohmann_json fm
 set_target_properties(glint_base PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # image: the Image type, colour curves and quantisation (image_core, shared with the OpenImageIO module), and the
-# codecs behind image_io.h: libpng and OpenEXR only here.
+# codecs behind image_io.h: libpng, libjpeg and OpenEXR only here.
 add_library(glint_image_core STATIC image/color.cpp image/quantize.cpp)
 target_link_libraries(glint_image_core PUBLIC glint_base PRIVATE glint_warnings)
 set_target_properties(glint_image_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(glint_image STATIC image/crate_texture.cpp image/mipmap.cpp image/image_io.cpp image/png_codec.cpp
-                               image/exr_codec.cpp image/oiio_codec.cpp)
-target_link_libraries(glint_image PUBLIC glint_image_core PRIVATE glint_warnings PkgConfig::PNG OpenEXR::OpenEXR
-                                                                  ${CMAKE_DL_LIBS})
+                               image/jpeg_codec.cpp image/exr_codec.cpp image/oiio_codec.cpp)
+target_link_libraries(glint_image PUBLIC glint_image_core PRIVATE glint_warnings PkgConfig::PNG PkgConfig::JPEG
+                                                                  OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 
 # libglint_oiio.so beside the glint executable, loaded on first use (image/oiio_codec.cpp): it carries its own
 # copy of what it needs of glint (image_core, base), so executables need not export their symbols to it. Only

@@ -13,7 +13,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libosmesa6 libosmesa6-dev
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libopenimageio-dev openimageio-tools libpng-dev libopenexr-dev
+  libopenimageio-dev openimageio-tools libpng-dev libjpeg-dev libopenexr-dev
   libcli11-dev libfmt-dev libgtest-dev googletest libbenchmark-dev
   python3-numpy clang-format clang-tidy
 )

@@ -19,6 +19,7 @@
 #include "renderer/base/errors.h"
 #include "renderer/image/color.h"
 #include "renderer/image/exr_codec.h"
+#include "renderer/image/jpeg_codec.h"
 #include "renderer/image/oiio_codec.h"
 #include "renderer/image/png_codec.h"
 #include "renderer/image/quantize.h"
@@ -171,8 +172,18 @@ std::string read_image_file_bytes(const std::filesystem::path& file) {
   return bytes;
 }
 
+// PNG and JPEG textures are decoded by libpng and libjpeg directly, the libraries OpenImageIO itself uses for
+// them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load (docs/architecture.md,
+// "image"); every other format goes to OpenImageIO.
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file) {
-  image_io_detail::sniff(file);  // the same "cannot open" message as every other reader
+  const image_io_detail::FileKind kind = image_io_detail::sniff(file);  // the same "cannot open" as every reader
+  if (kind == image_io_detail::FileKind::png || kind == image_io_detail::FileKind::other) {
+    const std::string bytes = read_image_file_bytes(file);
+    const std::span<const unsigned char> data(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+    const std::string_view extension = image_io_detail::memory_image_extension(data, "");
+    if (extension == "png") return image_io_detail::read_png_texture(data, file.string());
+    if (extension == "jpg") return image_io_detail::read_jpeg_texture(data, file.string());
+  }
   return image_io_detail::read_texture_oiio(file);
 }
 
@@ -186,6 +197,8 @@ Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, 
                                  "image/jpeg)",
                                  mime_type));
   }
+  if (extension == "png") return image_io_detail::read_png_texture(bytes, "");
+  if (extension == "jpg") return image_io_detail::read_jpeg_texture(bytes, "");
   return image_io_detail::read_texture_oiio_memory(bytes, extension);
 }
 

@@ -13,8 +13,10 @@
 #include <bit>
 #include <cerrno>
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <span>
 #include <system_error>
 
 #include "renderer/base/atomic_file.h"
@@ -154,9 +156,27 @@ struct PngHeader {
   bool alpha;         // before the transforms: an alpha channel or a tRNS chunk
 };
 
-bool run_png_read_info(png_structp png, png_infop info, FILE* file, PngHeader* header) {
+// Bytes in memory (a glTF bufferView or data: URI, or a texture file read whole) as libpng's input.
+struct MemorySource {
+  std::span<const unsigned char> bytes;
+  std::size_t at = 0;
+};
+
+void read_from_memory(png_structp png, png_bytep out, png_size_t length) {
+  auto* source = static_cast<MemorySource*>(png_get_io_ptr(png));
+  if (length > source->bytes.size() - source->at) png_error(png, "the data ends before the image does");
+  std::memcpy(out, source->bytes.data() + source->at, length);
+  source->at += length;
+}
+
+// `file` or, when it is null, `memory`.
+bool run_png_read_info(png_structp png, png_infop info, FILE* file, MemorySource* memory, PngHeader* header) {
   if (setjmp(png_jmpbuf(png))) return false;
-  png_init_io(png, file);
+  if (file) {
+    png_init_io(png, file);
+  } else {
+    png_set_read_fn(png, memory, read_from_memory);
+  }
   png_read_info(png, info);
   const png_byte color_type = png_get_color_type(png, info);
   const png_byte bit_depth = png_get_bit_depth(png, info);
@@ -236,29 +256,34 @@ void collect_text(png_structp png, png_infop info, std::map<std::string, std::st
   }
 }
 
-DecodedPng decode_png(const fs::path& file) {
-  FILE* stream = std::fopen(file.c_str(), "rb");
-  if (!stream) throw InputError(file.string(), "", "cannot open: " + errno_message(errno));
+// From `stream` (owned: closed here) or, when it is null, from `memory`; `name` is what errors call the image.
+DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& name) {
   PngErrorState state{};
   PngReadHandle handle(stream, &state);
-  if (!handle.valid()) throw InputError(file.string(), "", "cannot read PNG: out of memory");
+  if (!handle.valid()) throw InputError(name, "", "cannot read PNG: out of memory");
 
   DecodedPng decoded;
-  if (!run_png_read_info(handle.png(), handle.info(), handle.file(), &decoded.header))
-    throw InputError(file.string(), "", fmt::format("cannot read PNG: {}", state.message));
+  if (!run_png_read_info(handle.png(), handle.info(), handle.file(), memory, &decoded.header))
+    throw InputError(name, "", fmt::format("cannot read PNG: {}", state.message));
   const PngHeader& header = decoded.header;
   if (header.channels != 4 || (header.bit_depth != 8 && header.bit_depth != 16))
-    throw InputError(file.string(), "", "cannot read PNG: unexpected layout after expansion");
+    throw InputError(name, "", "cannot read PNG: unexpected layout after expansion");
 
   decoded.pixels.resize(header.row_bytes * header.height);
   std::vector<png_bytep> rows(header.height);
   for (png_uint_32 y = 0; y < header.height; ++y) rows[y] = decoded.pixels.data() + header.row_bytes * y;
   if (!run_png_read_rows(handle.png(), handle.end_info(), rows.data()))
-    throw InputError(file.string(), "", fmt::format("cannot read PNG: {}", state.message));
+    throw InputError(name, "", fmt::format("cannot read PNG: {}", state.message));
 
   collect_text(handle.png(), handle.info(), decoded.text);
   collect_text(handle.png(), handle.end_info(), decoded.text);
   return decoded;
+}
+
+DecodedPng decode_png(const fs::path& file) {
+  FILE* stream = std::fopen(file.c_str(), "rb");
+  if (!stream) throw InputError(file.string(), "", "cannot open: " + errno_message(errno));
+  return decode_png(stream, nullptr, file.string());
 }
 
 }  // namespace
@@ -359,6 +384,35 @@ Image read_png(const fs::path& file, ImageFileInfo* info) {
 
 std::map<std::string, std::string> read_png_metadata(const fs::path& file) {
   return decode_png(file).text;
+}
+
+Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name) {
+  MemorySource memory{bytes};
+  DecodedPng decoded;
+  try {
+    decoded = decode_png(nullptr, &memory, name);
+  } catch (const InputError& error) {
+    throw InputError(name, "", "cannot decode image: " + error.message());  // as every texture decoder words it
+  }
+  const PngHeader& header = decoded.header;
+  Rgba8Image texture{static_cast<int>(header.width), static_cast<int>(header.height),
+                     std::vector<unsigned char>(static_cast<std::size_t>(header.width) * header.height * 4)};
+  // The stored codes, taken as sRGB-encoded as the texture format expects (a gAMA chunk is not applied, as
+  // OpenImageIO does not apply it either); 16-bit codes are rounded to 8-bit ones as OpenImageIO rounds them.
+  for (png_uint_32 y = 0; y < header.height; ++y) {
+    const unsigned char* row = decoded.pixels.data() + header.row_bytes * y;
+    unsigned char* out = texture.rgba.data() + static_cast<std::size_t>(y) * header.width * 4;
+    if (header.bit_depth == 8) {
+      std::memcpy(out, row, static_cast<std::size_t>(header.width) * 4);
+      continue;
+    }
+    for (std::size_t i = 0; i < static_cast<std::size_t>(header.width) * 4; ++i) {
+      std::uint16_t code = 0;
+      std::memcpy(&code, row + i * 2, sizeof code);
+      out[i] = static_cast<unsigned char>((static_cast<std::uint32_t>(code) * 255u + 32767u) / 65535u);
+    }
+  }
+  return texture;
 }
 
 }  // namespace glint::image_io_detail

@@ -2,6 +2,7 @@
 // PNG through libpng (png_codec.cpp): the hot path of 8- and 16-bit output.
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
 
 #include "renderer/image/image.h"
@@ -13,4 +14,7 @@ namespace glint::image_io_detail {
 void write_png(const Image& image, const std::filesystem::path& file, const EncodeOptions& options);
 Image read_png(const std::filesystem::path& file, ImageFileInfo* info);
 std::map<std::string, std::string> read_png_metadata(const std::filesystem::path& file);
+// A texture: the file's 8-bit codes as RGBA (gray spread, palettes and tRNS expanded, 16-bit rounded to 8), the
+// same pixels OpenImageIO gives, without loading it (docs/architecture.md, "image"). `name` is what errors call it.
+Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name);
 }  // namespace glint::image_io_detail
