@@ -70,6 +70,7 @@ void check_outputs(const RenderSettings& settings, const std::vector<std::pair<s
 }
 
 int run_render(const RenderArguments& arguments) {
+  const double startup_ms = ms_since_process_start();
   FrameStats frame;
   const auto load_start = Clock::now();
   const RenderOptions command_line = arguments.options->layer();
@@ -91,9 +92,10 @@ int run_render(const RenderArguments& arguments) {
   for (const auto& output : outputs) temporaries.push_back(files.reserve(output.first));
 
   const auto context_start = Clock::now();
-  Renderer renderer(settings.backend);
+  std::optional<Renderer> renderer(std::in_place, settings.backend);
   const double context_ms = elapsed_ms(context_start);
-  const Image image = renderer.render(scene, settings, &frame);
+  const GlInfo gl_info = renderer->gl_info();
+  const Image image = renderer->render(scene, settings, &frame);
   if (!frame.anything_drawn) {
     // An empty view can be intended (a background plate), so the image is still written; but never silently.
     warnings.emplace_back(
@@ -109,20 +111,22 @@ int run_render(const RenderArguments& arguments) {
   encode.metadata = {{"Software", fmt::format("glint {}", GLINT_VERSION)},
                      {"glint:scene", scene.file},
                      {"glint:settings", settings_summary(settings, frame)},
-                     {"glint:gl_renderer", renderer.gl_info().renderer}};
+                     {"glint:gl_renderer", gl_info.renderer}};
   for (std::size_t i = 0; i < outputs.size(); ++i) write_image(image, temporaries[i], outputs[i].second, encode);
   files.commit();
   const double encode_ms = elapsed_ms(encode_start);
+  const auto teardown_start = Clock::now();
+  renderer.reset();  // every output is in place: the context goes now, and its cost is reported
+  const double teardown_ms = elapsed_ms(teardown_start);
 
-  const Timings timings{context_ms,    load_ms,           frame.compile_ms, frame.upload_ms,
-                        frame.draw_ms, frame.readback_ms, encode_ms};
+  const Timings timings{startup_ms,    context_ms,        load_ms,   frame.compile_ms, frame.upload_ms,
+                        frame.draw_ms, frame.readback_ms, encode_ms, teardown_ms};
   if (arguments.stats) print_stats(stderr, timings, frame);
   std::vector<std::string> written;
   written.reserve(outputs.size());
   for (const auto& output : outputs) written.push_back(output.first);
   if (arguments.json) {
-    std::printf("%s\n",
-                render_report(scene, settings, renderer.gl_info(), frame, timings, written, warnings).dump(2).c_str());
+    std::printf("%s\n", render_report(scene, settings, gl_info, frame, timings, written, warnings).dump(2).c_str());
   } else {
     for (const std::string& path : written) std::printf("wrote %s (%dx%d)\n", path.c_str(), frame.width, frame.height);
   }

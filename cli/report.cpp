@@ -1,6 +1,12 @@
 #include "cli/report.h"
 
 #include <fmt/format.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include "renderer/image/image_io.h"
 
@@ -11,10 +17,32 @@ std::string settings_summary(const RenderSettings& settings, const FrameStats& f
   return fmt::format("{}x{} {}", frame.width, frame.height, glint::settings_summary(allocated));
 }
 
+double ms_since_process_start() {
+  // Field 22 of /proc/self/stat is the start time in clock ticks since boot; CLOCK_BOOTTIME counts from the same
+  // instant. The command name (field 2) may hold spaces and is parenthesised: count from its closing bracket.
+  std::ifstream stat("/proc/self/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return -1.0;
+  const std::size_t close = line.rfind(')');
+  if (close == std::string::npos) return -1.0;
+  std::istringstream fields(line.substr(close + 2));
+  std::string field;
+  for (int i = 3; i < 22 && fields >> field; ++i) {
+  }
+  unsigned long long start_ticks = 0;
+  if (!(fields >> start_ticks)) return -1.0;
+  timespec now{};
+  if (clock_gettime(CLOCK_BOOTTIME, &now) != 0) return -1.0;
+  const double ticks_per_second = static_cast<double>(sysconf(_SC_CLK_TCK));
+  const double now_ms = static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
+  return now_ms - static_cast<double>(start_ticks) * 1e3 / ticks_per_second;
+}
+
 void print_stats(std::FILE* out, const Timings& t, const FrameStats& frame) {
   const std::pair<const char*, double> phases[] = {
-      {"context", t.context_ms}, {"load", t.load_ms},         {"compile", t.compile_ms}, {"upload", t.upload_ms},
-      {"draw", t.draw_ms},       {"readback", t.readback_ms}, {"encode", t.encode_ms}};
+      {"startup", t.startup_ms},   {"context", t.context_ms}, {"load", t.load_ms},
+      {"compile", t.compile_ms},   {"upload", t.upload_ms},   {"draw", t.draw_ms},
+      {"readback", t.readback_ms}, {"encode", t.encode_ms},   {"teardown", t.teardown_ms}};
   double total = 0;
   for (const auto& [name, ms] : phases) {
     std::fprintf(out, "glint: stats: %-9s %8.2f ms\n", name, ms);
@@ -64,13 +92,15 @@ nlohmann::json render_report(const Scene& scene, const RenderSettings& settings,
             {"textures_uploaded", frame.textures_uploaded},
             {"textures_reused", frame.textures_reused}}},
           {"timings_ms",
-           {{"context", t.context_ms},
+           {{"startup", t.startup_ms},
+            {"context", t.context_ms},
             {"load", t.load_ms},
             {"compile", t.compile_ms},
             {"upload", t.upload_ms},
             {"draw", t.draw_ms},
             {"readback", t.readback_ms},
-            {"encode", t.encode_ms}}}};
+            {"encode", t.encode_ms},
+            {"teardown", t.teardown_ms}}}};
 }
 
 }  // namespace glint::cli

@@ -13,9 +13,16 @@
 
 namespace glint::cli {
 
+// Every phase of one `glint render` process. startup: exec to the start of the command (the dynamic loader
+// mapping Mesa, LLVM and the rest), from /proc/self/stat at the kernel clock tick (10 ms on Linux); teardown: the
+// GL context and its objects released after the last output was renamed into place (what is left after it is the
+// C runtime's exit, which no process can time itself).
 struct Timings {
-  double context_ms, load_ms, compile_ms, upload_ms, draw_ms, readback_ms, encode_ms;
+  double startup_ms, context_ms, load_ms, compile_ms, upload_ms, draw_ms, readback_ms, encode_ms, teardown_ms;
 };
+
+// Milliseconds from this process's exec to now, or a negative value where /proc does not say.
+double ms_since_process_start();
 
 // "800x600 msaa=4 precision=rgba32f ...": the frame as allocated and the summarised settings, for image metadata.
 std::string settings_summary(const RenderSettings& settings, const FrameStats& frame);

@@ -53,6 +53,11 @@ glint_cli_test(scene_after_output 0 "wrote .*after.png \\(320x240\\)"
                render -o ${GLINT_CLI_WORK}/after.png ${PROJECT_SOURCE_DIR}/scenes/three_lights.json)
 glint_cli_test(render_json 0 "\"timings_ms\"" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/json.png)
 glint_cli_test(render_stats 0 "stats: readback" render -W 32 -H 24 --stats -o ${GLINT_CLI_WORK}/stats.png)
+# Every phase of the process, from exec to the context's teardown after the last write (issue 11.6).
+glint_cli_test(render_stats_startup 0 "stats: startup +[0-9]" render -W 32 -H 24 --stats -o ${GLINT_CLI_WORK}/stats.png)
+glint_cli_test(render_stats_teardown 0 "stats: teardown +[0-9]" render -W 32 -H 24 --stats -o ${GLINT_CLI_WORK}/stats.png)
+glint_cli_test(render_json_startup 0 "\"startup\": [0-9]" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/json.png)
+glint_cli_test(render_json_teardown 0 "\"teardown\": [0-9]" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/json.png)
 glint_cli_test(render_osmesa 0 "wrote" render --backend osmesa -W 32 -H 24 -o ${GLINT_CLI_WORK}/osmesa.png)
 glint_cli_test(render_egl_device 0 "wrote" render --backend egl-device -W 32 -H 24 -o ${GLINT_CLI_WORK}/device.png)
 glint_cli_test(missing_egl_device 4 "glint: error: .*--device 99 does not exist"

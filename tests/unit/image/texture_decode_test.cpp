@@ -195,7 +195,7 @@ class MadeHere : public ::testing::Test {
     image.height = static_cast<png_uint_32>(height);
     image.format = format;
     image.colormap_entries = static_cast<png_uint_32>(colormap.size() / 4);
-    const fs::path file = folder_ / name;
+    fs::path file = folder_ / name;
     EXPECT_TRUE(png_image_write_to_file(&image, file.c_str(), 0, pixels.data(), 0,
                                         colormap.empty() ? nullptr : colormap.data()))
         << image.message;
@@ -211,14 +211,14 @@ std::vector<unsigned char> ramp_bytes(std::size_t count, unsigned step) {
 }
 
 TEST_F(MadeHere, PngLayoutsTheSampleModelsLack) {
-  expect_same_pixels(write_png("rgba8.png", PNG_FORMAT_RGBA, 17, 5, ramp_bytes(17 * 5 * 4, 7)));
-  expect_same_pixels(write_png("rgb8.png", PNG_FORMAT_RGB, 9, 4, ramp_bytes(9 * 4 * 3, 13)));
+  expect_same_pixels(write_png("rgba8.png", PNG_FORMAT_RGBA, 17, 5, ramp_bytes(std::size_t{17} * 5 * 4, 7)));
+  expect_same_pixels(write_png("rgb8.png", PNG_FORMAT_RGB, 9, 4, ramp_bytes(std::size_t{9} * 4 * 3, 13)));
   expect_same_pixels(write_png("gray.png", PNG_FORMAT_GRAY, 16, 16, ramp_bytes(256, 1)));
   expect_same_pixels(write_png("gray_alpha.png", PNG_FORMAT_GA, 8, 8, ramp_bytes(128, 3)));
   expect_same_pixels(write_png("palette.png", PNG_FORMAT_RGBA_COLORMAP, 4, 2, {0, 1, 2, 3, 3, 2, 1, 0},
                                {255, 0, 0, 255, 10, 20, 30, 128, 0, 200, 0, 0, 90, 90, 90, 255}));
   // 16-bit (libpng's linear formats): codes rounded to 8 bits alike by both.
-  std::vector<unsigned char> wide(6 * 3 * 4 * 2);
+  std::vector<unsigned char> wide(std::size_t{6} * 3 * 4 * 2);
   for (std::size_t i = 0; i < wide.size() / 2; ++i) {
     const auto code = static_cast<std::uint16_t>(i * 2749u);
     std::memcpy(wide.data() + i * 2, &code, 2);
