@@ -69,6 +69,9 @@ set_tests_properties(cli.render_egl_pbuffer PROPERTIES ENVIRONMENT EGL_PLATFORM=
 glint_cli_test(render_dither_off 0 "\"dither\": false" render -W 32 -H 24 --dither off --json -o ${GLINT_CLI_WORK}/undithered.png)
 glint_cli_test(render_dither_default_on 0 "\"dither\": true" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/dithered.png)
 glint_cli_test(bad_dither 2 "glint: error:.*--dither" render --dither maybe -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(bad_png_level 2 "glint: error: --png-level: must be a zlib level from 0 to 9, got 10"
+               render --png-level 10 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(png_level_reported 0 "\"png_level\": 9" render -W 16 -H 16 --png-level 9 --json -o ${GLINT_CLI_WORK}/level.png)
 glint_cli_test(half_framebuffer_for_16_bit 2 "glint: error: --bit-depth 16 needs a float32 framebuffer"
                render --precision rgba16f --bit-depth 16 -o ${GLINT_CLI_WORK}/never.png)
 # OpenImageIO (libglint_oiio.so) is loaded only where needed (docs/architecture.md, "image"): not for PNG and EXR of the

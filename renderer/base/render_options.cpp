@@ -258,6 +258,11 @@ Problem png_bit_depth(const int& bits, const RenderOptions&) {
 }
 
 // 2^EV must stay a float with room to spare: beyond +-64 EV every pixel would overflow or vanish.
+Problem zlib_level(const int& value, const RenderOptions&) {
+  if (value < 0 || value > 9) return fmt::format("must be a zlib level from 0 to 9, got {}", value);
+  return std::nullopt;
+}
+
 Problem exposure_range(const double& value, const RenderOptions&) {
   if (!(std::isfinite(value) && std::abs(value) <= 64)) {
     return fmt::format("must be between -64 and 64 EV, got {}", value);
@@ -474,6 +479,10 @@ const std::vector<OptionRow>& table() {
            .summarised = true}),
       row<&O::bit_depth, &S::output, &OutputSettings::bit_depth, Integer, png_bit_depth>(
           {.name = "bit_depth", .help = "PNG bits per channel: 8 or 16", .reported = true, .summarised = true}),
+      row<&O::png_level, &S::output, &OutputSettings::png_level, Integer, zlib_level>(
+          {.name = "png_level",
+           .help = "PNG zlib compression level, 0 (stored) to 9 (smallest, slowest)",
+           .reported = true}),
       row<&O::dither, &S::output, &OutputSettings::dither, OnOff>(
           {.name = "dither",
            .help = "seeded dither before 8-bit quantisation (PNG, TIFF, JPEG): deterministic; off rounds to nearest",

@@ -39,6 +39,7 @@ struct RenderOptions {
   std::optional<Transfer> transfer;
   std::optional<double> gamma;
   std::optional<int> bit_depth;
+  std::optional<int> png_level;
   std::optional<bool> dither;
   std::optional<ExrType> exr_type;
   std::optional<double> exposure;

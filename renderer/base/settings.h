@@ -70,6 +70,9 @@ struct OutputSettings {
   Transfer transfer = Transfer::srgb;
   double gamma = 2.2;
   int bit_depth = 8;
+  // zlib level of PNG output, 0 (stored) to 9; 1 by measurement (README, "Speed"): the built-in scene's 800x600
+  // PNG is 153 KB in ~20 ms at 1, 125 KB in ~65 ms at 6 and 121 KB in ~180 ms at 9.
+  int png_level = 1;
   bool dither = true;  // 8-bit outputs: seeded dither before quantisation, deterministic (docs/numerics.md, "Dither")
   ExrType exr_type = ExrType::half;
   double exposure = 0.0;  // EV: linear values are scaled by 2^exposure before encoding

@@ -28,10 +28,8 @@ namespace glint::image_io_detail {
 namespace {
 namespace fs = std::filesystem;
 
-// zlib level 1 with the Paeth filter on every row: measured on an 800x600 textured frame, 10 ms against 15 ms
-// for libpng's adaptive filter choice (same size) and 20 ms at level 3 (8 % smaller). Renders are written far
-// more often than they are kept.
-constexpr int png_compression_level = 1;
+// The Paeth filter on every row: measured on an 800x600 textured frame at zlib level 1, 10 ms against 15 ms for
+// libpng's adaptive filter choice (same size). The level is EncodeOptions::png_level (--png-level, default 1).
 
 constexpr bool host_is_little_endian = std::endian::native == std::endian::little;
 
@@ -67,12 +65,13 @@ struct PngWriteJob {
   png_text* texts;
   int text_count;
   png_bytep* rows;
+  int level;  // zlib, 0-9
 };
 
 bool run_png_write(const PngWriteJob& job) {
   if (setjmp(png_jmpbuf(job.png))) return false;
   png_init_io(job.png, job.file);
-  png_set_compression_level(job.png, png_compression_level);
+  png_set_compression_level(job.png, job.level);
   png_set_filter(job.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
   png_set_IHDR(job.png, job.info, job.width, job.height, job.bit_depth, job.color_type, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -337,6 +336,7 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   job.width = static_cast<png_uint_32>(image.width);
   job.height = static_cast<png_uint_32>(image.height);
   job.bit_depth = options.bit_depth;
+  job.level = options.png_level;
   job.color_type = channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB;
   job.srgb = options.transfer == Transfer::srgb;
   job.file_gamma = 1.0 / options.gamma;

@@ -34,6 +34,7 @@ json every_option() {
           {"transfer", "gamma"},
           {"gamma", 1.8},
           {"bit_depth", 16},
+          {"png_level", 6},
           {"dither", false},
           {"exr_type", "float"},
           {"exposure", -1},

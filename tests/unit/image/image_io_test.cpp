@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -305,6 +306,27 @@ TEST_F(ImageIoTest, AlphaIsWrittenOnlyWhenAsked) {
   // OpenEXR's alpha is associated: the premultiplied values are stored as they are.
   EXPECT_EQ(read_image(file("alpha.exr")).pixel(3, 3)[3], 0.25f);
   EXPECT_EQ(read_image(file("alpha.exr")).pixel(7, 0)[0], 0.25f);
+}
+
+// --png-level trades size for time only: every level decodes to the same pixels; 0 stores (the largest file)
+// and 9 is no larger than 1. (zlib is not monotonic level by level on small data: 6 can beat 9 by a few bytes.)
+TEST_F(ImageIoTest, PngLevelChangesTheSizeNotThePixels) {
+  const Image image = ramp(256, 128, 1.0f);
+  std::map<int, std::uintmax_t> sizes;
+  std::vector<float> pixels;
+  for (const int level : {0, 1, 6, 9}) {
+    EncodeOptions options;
+    options.png_level = level;
+    const fs::path target = file("level" + std::to_string(level) + ".png");
+    write_image(image, target, ImageFormat::png, options);
+    const Image back = read_image(target);
+    if (pixels.empty()) pixels = back.rgba;
+    EXPECT_EQ(back.rgba, pixels) << "level " << level;
+    sizes[level] = fs::file_size(target);
+  }
+  EXPECT_GT(sizes[0], sizes[1]);
+  EXPECT_GT(sizes[0], 256u * 128u * 3u) << "level 0 stores the rows uncompressed";
+  EXPECT_LE(sizes[9], sizes[1]);
 }
 
 TEST_F(ImageIoTest, MetadataIsStoredAsPngText) {
