@@ -183,6 +183,15 @@ glint_cli_test(width_alone_keeps_aspect 0 "wrote .* \\(160x120\\)"
 glint_cli_test(height_alone_keeps_aspect 0 "wrote .* \\(133x100\\)" render -H 100 -o ${GLINT_CLI_WORK}/aspect.png)
 glint_cli_test(height_alone_keeps_gltf_aspect 0 "wrote .* \\(150x100\\)"
                render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf -H 100 -o ${GLINT_CLI_WORK}/aspect.png)
+# The issue's own cases on the shared sample models (where ../shared/assets is present): a perspective camera's
+# aspectRatio (Duck, 1.5) and an orthographic camera's xmag/ymag (Cameras.gltf camera 1, 1:1).
+set(GLINT_SHARED_ASSETS ${PROJECT_SOURCE_DIR}/../shared/assets)
+if(EXISTS ${GLINT_SHARED_ASSETS}/glb/Duck.glb AND EXISTS ${GLINT_SHARED_ASSETS}/gltf/Cameras.gltf)
+  glint_cli_test(height_alone_keeps_perspective_aspect 0 "wrote .* \\(300x200\\)"
+                 render ${GLINT_SHARED_ASSETS}/glb/Duck.glb -H 200 -o ${GLINT_CLI_WORK}/aspect.png)
+  glint_cli_test(height_alone_keeps_orthographic_aspect 0 "wrote .* \\(240x240\\)"
+                 render ${GLINT_SHARED_ASSETS}/gltf/Cameras.gltf --camera 1 -H 240 -o ${GLINT_CLI_WORK}/aspect.png)
+endif()
 glint_cli_test(both_sizes_win 0 "wrote .* \\(90x10\\)"
                render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf -W 90 -H 10 -o ${GLINT_CLI_WORK}/aspect.png)
 # An empty view is written, but never silently: a warning on stderr and under "warnings" in --json.

@@ -63,7 +63,6 @@ class OptionSources {
   OptionSources(const Scene& scene, const RenderOptions& command_line, const RenderSettings& settings)
       : scene_(scene), command_line_(command_line), settings_(settings) {}
 
-  bool set(std::string_view name) const { return from_command_line(name) || from_scene(name); }
   bool from_command_line(std::string_view name) const { return row(name).is_set(command_line_); }
   bool from_scene(std::string_view name) const { return row(name).is_set(scene_.render_defaults); }
 
