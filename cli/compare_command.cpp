@@ -118,22 +118,27 @@ void write_text_atomically(const std::string& file, const std::string& text) {
   outputs.commit();
 }
 
+// The --junit file: one test case, named by --name (default ACTUAL), timed from `started`.
+void write_junit_case(const CompareArguments& arguments, std::chrono::steady_clock::time_point started, bool failed,
+                      std::string failure_type, std::string failure_message, std::string output) {
+  JunitCase test;
+  test.name = arguments.name.empty() ? arguments.actual : arguments.name;
+  test.classname = "glint.compare";
+  test.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  test.failed = failed;
+  test.failure_type = std::move(failure_type);
+  test.failure_message = std::move(failure_message);
+  test.output = std::move(output);
+  write_text_atomically(arguments.junit, junit_xml("glint compare", {test}));
+}
+
 // The --junit and --report files of a comparison that could not start: a failing case naming the file and why.
 void write_unreadable_case(const CompareArguments& arguments, const InputError& error,
                            std::chrono::steady_clock::time_point started) {
   const bool missing = !error.file().empty() && !std::filesystem::exists(error.file());
   const std::string reason = missing ? "missing_input" : "unreadable_input";
-  if (!arguments.junit.empty()) {
-    JunitCase test;
-    test.name = arguments.name.empty() ? arguments.actual : arguments.name;
-    test.classname = "glint.compare";
-    test.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    test.failed = true;
-    test.failure_type = reason;
-    test.failure_message = error.what();
-    test.output = std::string(error.what()) + "\n";
-    write_text_atomically(arguments.junit, junit_xml("glint compare", {test}));
-  }
+  if (!arguments.junit.empty())
+    write_junit_case(arguments, started, true, reason, error.what(), error.what() + std::string("\n"));
   if (!arguments.report.empty()) {
     const nlohmann::json report = {{"verdict", "fail"},
                                    {"reason", reason},
@@ -198,16 +203,8 @@ int run_compare(const CompareArguments& arguments) {
   report["artefacts"] = artefacts;
   const std::string text = compare_text_report(result, thresholds, actual, expected);
   if (!arguments.junit.empty()) {
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    JunitCase test;
-    test.name = arguments.name.empty() ? arguments.actual : arguments.name;
-    test.classname = "glint.compare";
-    test.seconds = seconds;
-    test.failed = result.verdict == Verdict::fail;
-    test.failure_type = std::string(to_string(result.reason));
-    test.failure_message = result.message;
-    test.output = text;
-    write_text_atomically(arguments.junit, junit_xml("glint compare", {test}));
+    write_junit_case(arguments, started, result.verdict == Verdict::fail, std::string(to_string(result.reason)),
+                     result.message, text);
   }
   if (!arguments.report.empty()) write_text_atomically(arguments.report, report.dump(2) + "\n");
   if (arguments.json) {

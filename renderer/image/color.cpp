@@ -49,13 +49,12 @@ void premultiply_alpha(Image& image) {
   }
 }
 
-Image unpremultiplied(const Image& image) {
-  Image straight = image;
+void unpremultiply_alpha(Image& image) {
   constexpr double largest = std::numeric_limits<float>::max();
-  for (std::size_t i = 0; i + 3 < straight.rgba.size(); i += 4) {
-    const double alpha = straight.rgba[i + 3];
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    const double alpha = image.rgba[i + 3];
     for (std::size_t c = 0; c < 3; ++c) {
-      float& value = straight.rgba[i + c];
+      float& value = image.rgba[i + c];
       if (!(alpha > 0.0)) {
         value = 0.0f;
         continue;
@@ -64,7 +63,6 @@ Image unpremultiplied(const Image& image) {
       value = static_cast<float>(std::isfinite(quotient) ? std::clamp(quotient, -largest, largest) : quotient);
     }
   }
-  return straight;
 }
 
 }  // namespace glint

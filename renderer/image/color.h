@@ -17,6 +17,6 @@ double gamma_decode(double encoded, double gamma);
 void premultiply_alpha(Image& image);
 // Colour divided by alpha, in double; alpha 0 gives colour 0 (what a straight file stores where nothing is), and
 // a quotient beyond the float range saturates to the largest float.
-Image unpremultiplied(const Image& image);
+void unpremultiply_alpha(Image& image);
 
 }  // namespace glint

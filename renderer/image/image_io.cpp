@@ -97,26 +97,25 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
   GLINT_CHECK(image.rgba.size() == static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4);
   if (image.empty()) throw OutputError(output_display_name(file), "the image is empty");
   const int channels = options.write_alpha ? 4 : 3;
-  Image exposed;
+  // The image is premultiplied; EXR stores it so, the others straight (docs/architecture.md, "Alpha"). Without an
+  // alpha channel every format stores the colour as it is: the image composited over black.
+  const bool to_straight = options.write_alpha && format != ImageFormat::exr;
+  Image adjusted;  // one copy, only when exposure or un-premultiplying changes the values
+  if (options.exposure != 0.0 || to_straight) adjusted = image;
   if (options.exposure != 0.0) {
     // In double, saturated at the float range: a finite value stays finite at any exposure, and 0 stays 0 (a
     // float scale of 2^128 would be Inf, and 0 x Inf NaN).
-    exposed = image;
     const double scale = std::exp2(options.exposure);
     constexpr double largest = std::numeric_limits<float>::max();
-    for (std::size_t i = 0; i < exposed.rgba.size(); ++i) {
+    for (std::size_t i = 0; i < adjusted.rgba.size(); ++i) {
       if (i % 4 == 3) continue;
-      const double value = static_cast<double>(exposed.rgba[i]) * scale;
-      exposed.rgba[i] =
-          static_cast<float>(std::isfinite(exposed.rgba[i]) ? std::clamp(value, -largest, largest) : value);
+      const double value = static_cast<double>(adjusted.rgba[i]) * scale;
+      adjusted.rgba[i] =
+          static_cast<float>(std::isfinite(adjusted.rgba[i]) ? std::clamp(value, -largest, largest) : value);
     }
   }
-  const Image& scaled = options.exposure != 0.0 ? exposed : image;
-  // The image is premultiplied; EXR stores it so, the others straight (docs/architecture.md, "Alpha"). Without an
-  // alpha channel every format stores the colour as it is: the image composited over black.
-  Image straight;
-  if (options.write_alpha && format != ImageFormat::exr) straight = unpremultiplied(scaled);
-  const Image& encoded = straight.empty() ? scaled : straight;
+  if (to_straight) unpremultiply_alpha(adjusted);
+  const Image& encoded = adjusted.empty() ? image : adjusted;
   // Before the file is opened, so that a refused image leaves nothing behind (libpng would write NaN as 0,
   // OpenEXR would keep it: both are silent).
   image_io_detail::check_finite(encoded, channels, file);

@@ -82,11 +82,8 @@ std::optional<std::size_t> camera_node(const LoadedGltf& loaded, const std::vect
   std::optional<std::size_t> wanted;
   if (requested) {
     const std::string& text = *requested;
-    const bool numeric =
-        !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-    for (std::size_t i = 0; i < model.cameras.size() && !wanted; ++i) {
-      if (numeric ? std::to_string(i) == text : model.cameras[i].name == text) wanted = i;
-    }
+    wanted = find_by_index_or_name(model.cameras, text);
+    const bool numeric = names_an_index(text);
     for (std::size_t node : nodes) {
       if (!wanted && !numeric && model.nodes[node].name == text && model.nodes[node].camera >= 0) {
         wanted = static_cast<std::size_t>(model.nodes[node].camera);
@@ -163,9 +160,9 @@ void add_lights(const LoadedGltf& loaded, const std::vector<std::size_t>& nodes,
   if (!doc.contains("extensions") || !doc["extensions"].contains("KHR_lights_punctual")) return;
   const json& lights = doc["extensions"]["KHR_lights_punctual"]["lights"];
   for (std::size_t node : nodes) {
-    const json& node_json = doc["nodes"][node];
-    if (!node_json.contains("extensions") || !node_json["extensions"].contains("KHR_lights_punctual")) continue;
-    const auto index = node_json["extensions"]["KHR_lights_punctual"]["light"].get<std::size_t>();
+    const std::optional<std::size_t> placed = node_light(loaded, node);
+    if (!placed) continue;
+    const std::size_t index = *placed;
     const json& source = lights[index];
     const glm::dmat4& world = graph.world(node);
     Light light;
@@ -207,6 +204,13 @@ void place_camera(const LoadedGltf& loaded, const std::vector<std::size_t>& node
   } else {
     frame_automatically(scene);
   }
+}
+
+std::optional<std::size_t> node_light(const LoadedGltf& loaded, std::size_t node) {
+  const json& node_json = loaded.doc["nodes"][node];
+  if (!node_json.contains("extensions") || !node_json["extensions"].contains("KHR_lights_punctual"))
+    return std::nullopt;
+  return node_json["extensions"]["KHR_lights_punctual"]["light"].get<std::size_t>();
 }
 
 void place_lights(const LoadedGltf& loaded, const std::vector<std::size_t>& nodes, NodeGraph& graph,

@@ -20,6 +20,9 @@ namespace glint::gltf {
 void place_camera(const LoadedGltf& loaded, const std::vector<std::size_t>& nodes, NodeGraph& graph,
                   const std::optional<std::string>& requested, Scene& scene);
 
+// The KHR_lights_punctual light node `node` places, if any (the document checker made the index valid).
+std::optional<std::size_t> node_light(const LoadedGltf& loaded, std::size_t node);
+
 // Adds the lights of `nodes`, or a headlight at the camera when they have none: call after place_camera.
 void place_lights(const LoadedGltf& loaded, const std::vector<std::size_t>& nodes, NodeGraph& graph,
                   LightFalloff falloff, Scene& scene);

@@ -282,11 +282,7 @@ FileContents file_contents(const LoadedGltf& loaded, const gltf::AccessorReader&
       item.name = lights[i].value("name", std::string());
       item.type = lights[i].value("type", std::string());
       for (std::size_t node : nodes) {
-        const nlohmann::json& node_json = doc["nodes"][node];
-        if (node_json.contains("extensions") && node_json["extensions"].contains("KHR_lights_punctual") &&
-            node_json["extensions"]["KHR_lights_punctual"].value("light", -1) == static_cast<int>(i)) {
-          item.nodes.push_back(node_label(model, node));
-        }
+        if (gltf::node_light(loaded, node) == i) item.nodes.push_back(node_label(model, node));
       }
       item.used = !item.nodes.empty();
     }

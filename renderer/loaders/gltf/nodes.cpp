@@ -44,11 +44,7 @@ std::vector<NodePose> node_poses(const tinygltf::Model& model) {
 
 std::size_t chosen_animation(const LoadedGltf& loaded, const std::string& requested) {
   const auto& animations = loaded.model.animations;
-  const bool numeric = !requested.empty() &&
-                       std::all_of(requested.begin(), requested.end(), [](char c) { return c >= '0' && c <= '9'; });
-  for (std::size_t i = 0; i < animations.size(); ++i) {
-    if (numeric ? std::to_string(i) == requested : animations[i].name == requested) return i;
-  }
+  if (const auto found = find_by_index_or_name(animations, requested)) return *found;
   throw UsageError(fmt::format("--animation {}: {} has no such animation ({} animation(s))", requested, loaded.file,
                                animations.size()),
                    "name an animation by its index or its name; `glint info` lists them");
