@@ -72,6 +72,10 @@ glint_cli_test(bad_dither 2 "glint: error:.*--dither" render --dither maybe -o $
 glint_cli_test(bad_png_level 2 "glint: error: --png-level: must be a zlib level from 0 to 9, got 10"
                render --png-level 10 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(png_level_reported 0 "\"png_level\": 9" render -W 16 -H 16 --png-level 9 --json -o ${GLINT_CLI_WORK}/level.png)
+glint_cli_test(bad_texture_lod_bias 2 "glint: error: --texture-lod-bias: must be between -15 and 15 mip levels, got 16"
+               render --texture-lod-bias 16 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(texture_lod_bias_reported 0 "\"texture_lod_bias\": -2.0"
+               render -W 16 -H 16 --texture-lod-bias -2 --json -o ${GLINT_CLI_WORK}/bias.png)
 glint_cli_test(half_framebuffer_for_16_bit 2 "glint: error: --bit-depth 16 needs a float32 framebuffer"
                render --precision rgba16f --bit-depth 16 -o ${GLINT_CLI_WORK}/never.png)
 # OpenImageIO (libglint_oiio.so) is loaded only where needed (docs/architecture.md, "image"): not for PNG and EXR of the

@@ -247,6 +247,14 @@ Problem sample_count(const int& samples, const RenderOptions&) {
   return std::nullopt;
 }
 
+// GL clamps the bias to its GL_MAX_TEXTURE_LOD_BIAS (15.0 in Mesa, 2.0 at the least): beyond +-15 it means nothing.
+Problem lod_bias_range(const double& value, const RenderOptions&) {
+  if (!(std::isfinite(value) && std::abs(value) <= 15)) {
+    return fmt::format("must be between -15 and 15 mip levels, got {}", value);
+  }
+  return std::nullopt;
+}
+
 Problem positive_gamma(const double& gamma, const RenderOptions&) {
   if (!(std::isfinite(gamma) && gamma > 0)) return fmt::format("must be a finite number greater than 0, got {}", gamma);
   return std::nullopt;
@@ -463,6 +471,12 @@ const std::vector<OptionRow>& table() {
       row<&O::precision, &S::frame, &FrameSettings::precision, Choice<Precision>>(
           {.name = "precision",
            .help = "framebuffer: rgba32f, rgba16f, or rgba8 (GPU sRGB encoding, 8-bit outputs only)",
+           .reported = true,
+           .summarised = true}),
+      row<&O::texture_lod_bias, &S::frame, &FrameSettings::texture_lod_bias, Number, lod_bias_range>(
+          {.name = "texture_lod_bias",
+           .help = "added to the mip level of every minified texture lookup: < 0 sharper, > 0 blurrier",
+           .value_name = "LEVELS",
            .reported = true,
            .summarised = true}),
       // The outputs.

@@ -36,6 +36,7 @@ struct RenderOptions {
   std::optional<double> fov;
   std::optional<int> msaa;
   std::optional<Precision> precision;
+  std::optional<double> texture_lod_bias;
   std::optional<Transfer> transfer;
   std::optional<double> gamma;
   std::optional<int> bit_depth;

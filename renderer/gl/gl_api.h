@@ -45,6 +45,7 @@ namespace glint::gl {
   X(DeleteSamplers, PFNGLDELETESAMPLERSPROC)                                 \
   X(BindSampler, PFNGLBINDSAMPLERPROC)                                       \
   X(SamplerParameteri, PFNGLSAMPLERPARAMETERIPROC)                           \
+  X(SamplerParameterf, PFNGLSAMPLERPARAMETERFPROC)                           \
   X(GenRenderbuffers, PFNGLGENRENDERBUFFERSPROC)                             \
   X(DeleteRenderbuffers, PFNGLDELETERENDERBUFFERSPROC)                       \
   X(BindRenderbuffer, PFNGLBINDRENDERBUFFERPROC)                             \

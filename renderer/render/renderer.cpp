@@ -231,7 +231,8 @@ struct Renderer::Impl {
     int width = 0, height = 0;
     int samples = 1;  // MSAA samples to ask for: the settings' within the GL's maximum
     DepthConvention depth = DepthConvention::standard;
-    double unit = 1.0;  // view_space_unit of the camera
+    double unit = 1.0;              // view_space_unit of the camera
+    float texture_lod_bias = 0.0f;  // added to every minified texture's level of detail
     glm::dmat4 view{1.0}, projection{1.0};
   };
 
@@ -245,11 +246,12 @@ struct Renderer::Impl {
 
   const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
   const GpuMesh& mesh_for(const Mesh& mesh, std::uint64_t key, FrameStats& stats);
-  BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, FrameStats& stats);
+  BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, float lod_bias, FrameStats& stats);
   GLuint texture_for(const Scene& scene, const Texture& texture, std::uint64_t key, FrameStats& stats);
   void upload_texture_levels(const std::vector<Rgba8Image>& chain, std::size_t first_level, bool origin_bottom_left);
-  GLuint sampler_for(const Sampler& sampler);
-  Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view,
+  GLuint sampler_for(const Sampler& sampler, float lod_bias);
+  gl::Sampler make_sampler(const Sampler& sampler);
+  Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view, float lod_bias,
                     FrameStats& stats);
   RenderTarget& target_for(int width, int height, Precision precision, int samples);
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
@@ -263,7 +265,11 @@ struct Renderer::Impl {
   std::unordered_map<std::uint64_t, gl::Program> programs;
   std::unordered_map<std::uint64_t, GpuMesh> meshes;
   std::unordered_map<std::uint64_t, GpuTexture> textures;
-  std::unordered_map<std::uint32_t, gl::Sampler> samplers;
+  struct GpuSampler {
+    gl::Sampler sampler;
+    float lod_bias = 0.0f;  // GL's initial GL_TEXTURE_LOD_BIAS
+  };
+  std::unordered_map<std::uint32_t, GpuSampler> samplers;
   std::unique_ptr<RenderTarget> target;
   gl::Buffer frame_buffer, object_buffer, light_buffer;
   gl::Query drawn_query;  // GL_ANY_SAMPLES_PASSED over the frame's draws: was anything drawn at all
@@ -345,9 +351,11 @@ Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
 
 }  // namespace
 
-BoundTexture Renderer::Impl::bound_texture(const PreparedScene& prepared, std::size_t index, FrameStats& stats) {
+BoundTexture Renderer::Impl::bound_texture(const PreparedScene& prepared, std::size_t index, float lod_bias,
+                                           FrameStats& stats) {
   const Texture& texture = prepared.scene->textures.at(index);
-  return {texture_for(*prepared.scene, texture, prepared.texture_keys.at(index), stats), sampler_for(texture.sampler)};
+  return {texture_for(*prepared.scene, texture, prepared.texture_keys.at(index), stats),
+          sampler_for(texture.sampler, lod_bias)};
 }
 
 GLuint Renderer::Impl::texture_for(const Scene& scene, const Texture& texture, std::uint64_t key, FrameStats& stats) {
@@ -388,16 +396,25 @@ void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& chain,
   }
 }
 
-GLuint Renderer::Impl::sampler_for(const Sampler& sampler) {
+GLuint Renderer::Impl::sampler_for(const Sampler& sampler, float lod_bias) {
   const std::uint32_t key = sampler_key(sampler);
   auto found = samplers.find(key);
-  if (found != samplers.end()) return found->second.id();
+  if (found == samplers.end()) found = samplers.emplace(key, GpuSampler{make_sampler(sampler), 0.0f}).first;
+  GpuSampler& gpu = found->second;
+  if (gpu.lod_bias != lod_bias) {
+    api.SamplerParameterf(gpu.sampler.id(), GL_TEXTURE_LOD_BIAS, lod_bias);
+    gpu.lod_bias = lod_bias;
+  }
+  return gpu.sampler.id();
+}
+
+gl::Sampler Renderer::Impl::make_sampler(const Sampler& sampler) {
   gl::Sampler gpu(api);
   api.SamplerParameteri(gpu.id(), GL_TEXTURE_WRAP_S, static_cast<GLint>(gl_wrap(sampler.wrap_s)));
   api.SamplerParameteri(gpu.id(), GL_TEXTURE_WRAP_T, static_cast<GLint>(gl_wrap(sampler.wrap_t)));
   api.SamplerParameteri(gpu.id(), GL_TEXTURE_MAG_FILTER, static_cast<GLint>(gl_filter(sampler.mag)));
   api.SamplerParameteri(gpu.id(), GL_TEXTURE_MIN_FILTER, static_cast<GLint>(gl_min_filter(sampler)));
-  return samplers.emplace(key, std::move(gpu)).first->second.id();
+  return gpu;
 }
 
 RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precision, int samples) {
@@ -508,10 +525,10 @@ Image Renderer::Impl::read_back(RenderTarget& render_target) {
       }
     }
   } else {
-    std::vector<float> floats(image.rgba.size());
-    api.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, floats.data());
-    for (int y = 0; y < height; ++y) {
-      std::copy_n(floats.data() + row_floats * static_cast<std::size_t>(height - 1 - y), row_floats, image.pixel(0, y));
+    // Straight into the image and flipped in place: a second frame-sized buffer would cost its page faults.
+    api.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, image.rgba.data());
+    for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
+      std::swap_ranges(image.pixel(0, top), image.pixel(0, top) + row_floats, image.pixel(0, bottom));
     }
   }
   const GLenum error = api.GetError();
@@ -520,7 +537,7 @@ Image Renderer::Impl::read_back(RenderTarget& render_target) {
 }
 
 Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t index, const glm::dmat4& model_view,
-                                  FrameStats& stats) {
+                                  float lod_bias, FrameStats& stats) {
   const Scene& scene = *prepared.scene;
   const Instance& instance = scene.instances[index];
   const Material& material = scene.materials.at(instance.material);
@@ -531,8 +548,8 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   draw.program = &program_for(key, stats);
   draw.mesh = &mesh_for(scene.meshes.at(instance.mesh), prepared.mesh_keys.at(instance.mesh), stats);
   const MaterialTextures sampled = sampled_textures(material, key);
-  if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, stats);
-  if (sampled.emissive) draw.emissive = bound_texture(prepared, *sampled.emissive, stats);
+  if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, lod_bias, stats);
+  if (sampled.emissive) draw.emissive = bound_texture(prepared, *sampled.emissive, lod_bias, stats);
   draw.block = index;
   draw.cull_back_faces = !material.double_sided;
   draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
@@ -598,6 +615,7 @@ Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const R
     }
   }
   view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, std::max(1, info.max_samples)) : 1;
+  view.texture_lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
   const Camera camera = effective_camera(scene.camera, settings.camera);
   view.depth = info.clip_control ? DepthConvention::reversed_zero_to_one : DepthConvention::standard;
   // Camera-relative view space in double, in units of view_space_unit (a power of two): see camera.h.
@@ -617,7 +635,7 @@ std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, c
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];
     const glm::dmat4 model_view = view.view * instance.world;  // in double: camera-relative before rounding
-    draws.push_back(prepare_draw(prepared, i, model_view, stats));
+    draws.push_back(prepare_draw(prepared, i, model_view, view.texture_lod_bias, stats));
     const ObjectBlock block = object_block(scene.materials.at(instance.material), model_view);
     std::memcpy(object_bytes.data() + i * object_stride, &block, sizeof(block));
   }

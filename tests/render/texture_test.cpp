@@ -253,6 +253,24 @@ TEST(Texture, MipmapsAreBuiltWhenASamplerFirstAsksForThem) {
   EXPECT_EQ(again.rgba, without.rgba) << "a sampler without mipmaps reads level 0 only";
 }
 
+// The checkerboard is minified 8 times (level of detail 3), and every level from 1 on is one grey. A bias of -3
+// brings the lookup back to level 0 (magnification: the nearest texel); -2.4 (level of detail 0.6) to level 1.
+TEST(Texture, LodBiasShiftsTheMipLevel) {
+  Sampler sampler = nearest_sampler();
+  const Image level0 = shared_renderer().render(minified_checkerboard(sampler), exact_settings());
+  sampler.mipmaps = true;
+  sampler.mip_filter = Filter::nearest;  // one level per lookup
+  const Scene mipmapped = minified_checkerboard(sampler);
+  RenderSettings settings = exact_settings();
+  settings.frame.texture_lod_bias = -3.0;
+  EXPECT_EQ(shared_renderer().render(mipmapped, settings).rgba, level0.rgba);
+  settings.frame.texture_lod_bias = -2.4;
+  const Image level1 = shared_renderer().render(mipmapped, settings);
+  settings.frame.texture_lod_bias = 0.0;
+  EXPECT_EQ(shared_renderer().render(mipmapped, settings).rgba, level1.rgba);
+  EXPECT_NE(level1.rgba, level0.rgba);
+}
+
 TEST(Texture, TextureTransformAppliesToUvBeforeWrapping) {
   const int size = 32;
   Scene scene = textured_plane(size, plane_with_uv_range(0, 1), nearest_sampler(Wrap::repeat), quad_texels, quad_size);

@@ -31,6 +31,7 @@ json every_option() {
           {"fov", 30},
           {"msaa", 8},
           {"precision", "rgba16f"},
+          {"texture_lod_bias", -1.5},
           {"transfer", "gamma"},
           {"gamma", 1.8},
           {"bit_depth", 16},
@@ -176,7 +177,8 @@ TEST(RenderOptionsTable, HelpDefaultsComeFromTheDefaultSettings) {
 
 TEST(RenderOptionsTable, TheSummaryIsTheOneImageMetadataHasAlwaysCarried) {
   EXPECT_EQ(settings_summary(RenderSettings{}),
-            "msaa=4 precision=rgba32f transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half exposure=0");
+            "msaa=4 precision=rgba32f texture_lod_bias=0 transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half "
+            "exposure=0");
 }
 
 TEST(RenderOptionsTable, AnOptionForAnotherKindOfSceneIsAnError) {
