@@ -61,7 +61,9 @@ struct FrameSettings {
   std::optional<int> width, height;  // unset: the scene's image size
   int msaa = 4;                      // GL samples per pixel; 1 = no MSAA target is allocated
   Precision precision = Precision::rgba32f;
-  double texture_lod_bias = 0.0;         // added to the level of detail of every minified texture lookup
+  // Added to the level of detail of every minified texture lookup: -0.5 by measurement against 16x16
+  // supersampled renders (README, --texture-lod-bias).
+  double texture_lod_bias = -0.5;
   std::optional<glm::dvec4> background;  // unset: the scene's
   bool transparent = false;
 };

@@ -176,9 +176,10 @@ TEST(RenderOptionsTable, HelpDefaultsComeFromTheDefaultSettings) {
 }
 
 TEST(RenderOptionsTable, TheSummaryIsTheOneImageMetadataHasAlwaysCarried) {
-  EXPECT_EQ(settings_summary(RenderSettings{}),
-            "msaa=4 precision=rgba32f texture_lod_bias=0 transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half "
-            "exposure=0");
+  EXPECT_EQ(
+      settings_summary(RenderSettings{}),
+      "msaa=4 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half "
+      "exposure=0");
 }
 
 TEST(RenderOptionsTable, AnOptionForAnotherKindOfSceneIsAnError) {
