@@ -8,9 +8,11 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/memory.h"
 #include "renderer/base/errors.h"
 
 namespace {
@@ -23,6 +25,10 @@ void print_error(const std::string& message, const std::string& hint) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First, before any allocation worth the name; only for the commands that allocate images (an exec costs ~12 ms).
+  if (argc > 1 && (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "compare")) {
+    glint::cli::reexec_with_huge_pages(argv);
+  }
   // The set-up of the command line is inside the handlers below too: what it throws (CLI11's ConstructionError
   // for an option declared twice, std::bad_alloc) is a bug or out of memory, reported as such, not an abort.
   try {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli/memory.h"
 #include "renderer/image/image_io.h"
 
 namespace glint::cli {
@@ -68,6 +69,19 @@ nlohmann::json gl_info_json(const GlInfo& info) {
           {"max_viewport", {info.max_viewport_width, info.max_viewport_height}}};
 }
 
+namespace {
+
+// Taken when the report is made, after the context is released: the peak is the whole render's, the huge pages
+// are what the heap still maps.
+nlohmann::json memory_json() {
+  const MemoryReport memory = memory_report();
+  return {{"peak_rss_kb", memory.peak_rss_kb},
+          {"anon_huge_pages_kb", memory.anon_huge_pages_kb},
+          {"malloc_huge_pages", memory.malloc_huge_pages}};
+}
+
+}  // namespace
+
 nlohmann::json render_report(const Scene& scene, const RenderSettings& settings, const GlInfo& info,
                              const FrameStats& frame, const Timings& t, const std::vector<std::string>& outputs,
                              const std::vector<std::string>& warnings) {
@@ -84,6 +98,7 @@ nlohmann::json render_report(const Scene& scene, const RenderSettings& settings,
           {"variants", variants},
           // OpenImageIO is loaded only by what needs it (image textures, TIFF/JPEG outputs).
           {"openimageio_loaded", openimageio_loaded()},
+          {"memory", memory_json()},
           {"cache",
            {{"programs_compiled", frame.programs_compiled},
             {"programs_reused", frame.programs_reused},

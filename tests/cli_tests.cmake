@@ -131,6 +131,11 @@ add_test(NAME cli.alpha_convention
                  ${GLINT_CLI_WORK}/alpha)
 set_tests_properties(cli.alpha_convention PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 
+# The heap in transparent huge pages (README, "Speed"): on by default, off on request, the same image.
+add_test(NAME cli.huge_pages COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/huge_pages_test.sh $<TARGET_FILE:glint>
+                                     ${GLINT_CLI_WORK}/huge_pages)
+set_tests_properties(cli.huge_pages PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+
 add_test(NAME cli.gltf
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/gltf)
 set_tests_properties(cli.gltf PROPERTIES LABELS cli)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -17,7 +18,8 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double unit_length_tolerance = 0.01;  // looser than the validator's, so every file it accepts loads
+constexpr double unit_length_tolerance = 0.01;
+constexpr std::size_t max_components = 16;  // MAT4  // looser than the validator's, so every file it accepts loads
 
 double read_component(const unsigned char* p, int component_type) {
   switch (component_type) {
@@ -90,13 +92,6 @@ std::string type_name(int type) {
   }
 }
 
-// How one element's components lie in memory: matrix columns start on 4-byte boundaries.
-struct ElementLayout {
-  int component_type = 0;
-  std::size_t components = 0, rows = 0, component_size = 0, column_bytes = 0;
-  bool matrix = false;
-};
-
 ElementLayout layout_of(const tinygltf::Accessor& accessor) {
   ElementLayout layout;
   const int type = accessor.type;
@@ -112,13 +107,45 @@ ElementLayout layout_of(const tinygltf::Accessor& accessor) {
   return layout;
 }
 
-void read_element(const unsigned char* p, const ElementLayout& layout, bool normalized, double* out) {
+template <class Component>
+void read_components(const unsigned char* p, const ElementLayout& layout, double* out) {
   for (std::size_t c = 0; c < layout.components; ++c) {
     const std::size_t offset = layout.matrix
                                    ? (c / layout.rows) * layout.column_bytes + (c % layout.rows) * layout.component_size
-                                   : c * layout.component_size;
-    const double value = read_component(p + offset, layout.component_type);
-    out[c] = normalized ? normalize_component(value, layout.component_type) : value;
+                                   : c * sizeof(Component);
+    Component value;
+    std::memcpy(&value, p + offset, sizeof(Component));
+    out[c] = static_cast<double>(value);
+  }
+}
+
+// One switch per element, not per component: the loader reads millions of them.
+void read_element(const unsigned char* p, const ElementLayout& layout, bool normalized, double* out) {
+  switch (layout.component_type) {
+    case 5120:
+      read_components<std::int8_t>(p, layout, out);
+      break;
+    case 5121:
+      read_components<std::uint8_t>(p, layout, out);
+      break;
+    case 5122:
+      read_components<std::int16_t>(p, layout, out);
+      break;
+    case 5123:
+      read_components<std::uint16_t>(p, layout, out);
+      break;
+    case 5125:
+      read_components<std::uint32_t>(p, layout, out);
+      break;
+    case 5126:
+      read_components<float>(p, layout, out);
+      break;
+    default:
+      std::fill_n(out, layout.components, 0.0);
+      return;
+  }
+  if (normalized) {
+    for (std::size_t c = 0; c < layout.components; ++c) out[c] = normalize_component(out[c], layout.component_type);
   }
 }
 
@@ -145,32 +172,38 @@ class DataChecker {
     return accessor.bufferView >= 0 || accessor.sparse.isSparse;
   }
 
+  // One pass over the elements in place: finiteness, then the bounds of every component.
   void check_accessor(std::size_t index) {
     const tinygltf::Accessor& accessor = model_.accessors[index];
     if (!has_data(accessor)) return;
     const std::string path = fmt::format("/accessors/{}", index);
-    const AccessorData data = reader_.read(index, /*raw=*/true);
-    if (accessor.componentType == 5126) {
-      for (std::size_t i = 0; i < data.values.size(); ++i) {
-        if (!std::isfinite(data.values[i])) {
-          fail(path, fmt::format("element {} component {} is {}", i / data.components, i % data.components,
-                                 std::isnan(data.values[i]) ? "NaN"
-                                 : data.values[i] > 0       ? "Infinity"
-                                                            : "-Infinity"));
+    const AccessorElements elements = reader_.elements(index, /*raw=*/true);
+    const json& source = doc_["accessors"][index];
+    const bool floats = accessor.componentType == 5126;
+    std::array<double, max_components> lowest, highest, element;
+    lowest.fill(std::numeric_limits<double>::infinity());
+    highest.fill(-std::numeric_limits<double>::infinity());
+    for (std::size_t e = 0; e < elements.count; ++e) {
+      elements.get(e, element.data());
+      for (std::size_t c = 0; c < elements.components; ++c) {
+        const double value = element[c];
+        if (floats && !std::isfinite(value)) {
+          fail(path, fmt::format("element {} component {} is {}", e, c,
+                                 std::isnan(value) ? "NaN"
+                                 : value > 0       ? "Infinity"
+                                                   : "-Infinity"));
         }
+        lowest[c] = std::min(lowest[c], value);
+        highest[c] = std::max(highest[c], value);
       }
     }
-    const json& source = doc_["accessors"][index];
     for (const char* bound : {"min", "max"}) {
       if (!source.contains(bound)) continue;
-      for (std::size_t c = 0; c < data.components; ++c) {
-        double actual =
-            bound[1] == 'i' ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
-        for (std::size_t e = 0; e < data.count; ++e) {
-          actual = bound[1] == 'i' ? std::min(actual, data.at(e, c)) : std::max(actual, data.at(e, c));
-        }
+      const std::array<double, max_components>& found = bound[1] == 'i' ? lowest : highest;
+      for (std::size_t c = 0; c < elements.components; ++c) {
+        const double actual = found[c];
         double declared = source[bound][c].get<double>();
-        if (accessor.componentType == 5126) declared = static_cast<float>(declared);
+        if (floats) declared = static_cast<float>(declared);
         if (std::abs(declared - actual) > 1e-6 * std::max(1.0, std::abs(actual))) {
           fail(fmt::format("{}/{}/{}", path, bound, c),
                fmt::format("declared {} {} does not match the data's {}", bound, declared, actual));
@@ -196,9 +229,10 @@ class DataChecker {
       const std::string at = path + "/indices";
       const int c = model_.accessors[static_cast<std::size_t>(primitive.indices)].componentType;
       const double restart = c == 5121 ? 255.0 : c == 5123 ? 65535.0 : 4294967295.0;
-      const AccessorData indices = reader_.read(static_cast<std::size_t>(primitive.indices), true);
+      const AccessorElements indices = reader_.elements(static_cast<std::size_t>(primitive.indices), true);
       for (std::size_t i = 0; i < indices.count; ++i) {
-        const double value = indices.values[i];
+        double value = 0.0;
+        indices.get(i, &value);
         if (value == restart) {
           fail(at, fmt::format("element {} is the primitive restart value {}, which glTF forbids", i, value));
         }
@@ -210,15 +244,16 @@ class DataChecker {
   }
 
   void check_unit_vectors(std::size_t accessor, const std::string& at, const std::string& semantic) const {
-    const AccessorData data = reader_.read(accessor);
-    for (std::size_t e = 0; e < data.count; ++e) {
-      const double length =
-          std::sqrt(data.at(e, 0) * data.at(e, 0) + data.at(e, 1) * data.at(e, 1) + data.at(e, 2) * data.at(e, 2));
+    const AccessorElements elements = reader_.elements(accessor);
+    std::array<double, max_components> v{};
+    for (std::size_t e = 0; e < elements.count; ++e) {
+      elements.get(e, v.data());
+      const double length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
       if (std::abs(length - 1.0) > unit_length_tolerance) {
         fail(at, fmt::format("{} {} is not of unit length ({})", semantic, e, length));
       }
-      if (semantic == "TANGENT" && std::abs(std::abs(data.at(e, 3)) - 1.0) > unit_length_tolerance) {
-        fail(at, fmt::format("tangent {} has w = {}; it must be 1 or -1", e, data.at(e, 3)));
+      if (semantic == "TANGENT" && std::abs(std::abs(v[3]) - 1.0) > unit_length_tolerance) {
+        fail(at, fmt::format("tangent {} has w = {}; it must be 1 or -1", e, v[3]));
       }
     }
   }
@@ -231,30 +266,63 @@ class DataChecker {
 
 }  // namespace
 
-AccessorData AccessorReader::read(std::size_t index, bool raw) const {
+void AccessorElements::get(std::size_t e, double* out) const {
+  if (sparse_) {
+    std::copy_n(materialised_.begin() + static_cast<std::ptrdiff_t>(e * components), components, out);
+  } else if (bytes_) {
+    read_element(bytes_ + e * stride_, layout_, normalized_, out);
+  } else {
+    std::fill_n(out, components, 0.0);
+  }
+}
+
+AccessorElements AccessorReader::elements(std::size_t index, bool raw) const {
   const tinygltf::Accessor& accessor = model_.accessors.at(index);
-  const std::string path = fmt::format("/accessors/{}", index);
-  AccessorData data;
-  data.count = accessor.count;
-  data.components = static_cast<std::size_t>(gltf_component_count(type_name(accessor.type)));
-  const std::size_t element_size = gltf_element_size(accessor.componentType, type_name(accessor.type));
-  data.values.assign(data.count * data.components, 0.0);
-  const bool normalized = accessor.normalized && !raw;
+  if (!accessor.sparse.isSparse) return dense_elements(index, raw);
+  AccessorElements elements = dense_elements(index, raw);
+  elements.sparse_ = true;
+  elements.materialised_ = read(index, raw).values;
+  return elements;
+}
+
+// The elements of the accessor's bufferView, without its sparse substitutions.
+AccessorElements AccessorReader::dense_elements(std::size_t index, bool raw) const {
+  const tinygltf::Accessor& accessor = model_.accessors.at(index);
+  AccessorElements elements;
+  elements.count = accessor.count;
+  elements.components = static_cast<std::size_t>(gltf_component_count(type_name(accessor.type)));
+  elements.component_type = accessor.componentType;
+  elements.layout_ = layout_of(accessor);
+  elements.normalized_ = accessor.normalized && !raw;
   if (accessor.bufferView >= 0) {
+    const std::string path = fmt::format("/accessors/{}", index);
     const tinygltf::BufferView& view = model_.bufferViews.at(static_cast<std::size_t>(accessor.bufferView));
+    const std::size_t element_size = gltf_element_size(accessor.componentType, type_name(accessor.type));
     const std::size_t stride = view.byteStride ? view.byteStride : element_size;
     const std::span<const unsigned char> bytes = view_bytes(view, path);
     const std::size_t start = accessor.byteOffset;
-    if (data.count > 0 && (start > bytes.size() || element_size > bytes.size() - start ||
-                           (data.count - 1) > (bytes.size() - start - element_size) / stride)) {
+    if (elements.count > 0 && (start > bytes.size() || element_size > bytes.size() - start ||
+                               (elements.count - 1) > (bytes.size() - start - element_size) / stride)) {
       throw InputError(file_, path, "accessor runs past the end of its bufferView");
     }
-    const ElementLayout layout = layout_of(accessor);
-    for (std::size_t e = 0; e < data.count; ++e) {
-      read_element(bytes.data() + start + e * stride, layout, normalized, &data.values[e * data.components]);
-    }
+    elements.bytes_ = bytes.data() + start;
+    elements.stride_ = stride;
   }
-  if (accessor.sparse.isSparse) apply_sparse(accessor, path, normalized, element_size, data);
+  return elements;
+}
+
+AccessorData AccessorReader::read(std::size_t index, bool raw) const {
+  const tinygltf::Accessor& accessor = model_.accessors.at(index);
+  const AccessorElements dense = dense_elements(index, raw);  // zeros without a bufferView
+  AccessorData data;
+  data.count = dense.count;
+  data.components = dense.components;
+  data.values.resize(data.count * data.components);
+  for (std::size_t e = 0; e < data.count; ++e) dense.get(e, &data.values[e * data.components]);
+  if (accessor.sparse.isSparse) {
+    const std::size_t element_size = gltf_element_size(accessor.componentType, type_name(accessor.type));
+    apply_sparse(accessor, fmt::format("/accessors/{}", index), accessor.normalized && !raw, element_size, data);
+  }
   return data;
 }
 

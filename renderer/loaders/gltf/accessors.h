@@ -19,6 +19,35 @@ struct AccessorData {
   double at(std::size_t element, std::size_t component) const { return values[element * components + component]; }
 };
 
+// How one element's components lie in a bufferView: matrix columns start on 4-byte boundaries.
+struct ElementLayout {
+  int component_type = 0;
+  std::size_t components = 0, rows = 0, component_size = 0, column_bytes = 0;
+  bool matrix = false;
+};
+
+// One accessor's elements where they are, in the buffer tinygltf holds: reading element e converts its
+// components without copying the accessor. A sparse accessor is the exception: its substituted elements are
+// materialised once (sparse accessors are morph targets and small corrections, not bulk geometry).
+class AccessorElements {
+ public:
+  std::size_t count = 0;
+  std::size_t components = 0;
+  int component_type = 0;
+
+  // Element e's components into out[0 .. components), normalised unless the elements were asked for raw.
+  void get(std::size_t e, double* out) const;
+
+ private:
+  friend class AccessorReader;
+  bool sparse_ = false;
+  const unsigned char* bytes_ = nullptr;  // element 0; null: all zeros (no bufferView)
+  std::size_t stride_ = 0;
+  ElementLayout layout_;
+  bool normalized_ = false;
+  std::vector<double> materialised_;  // sparse accessors only
+};
+
 class AccessorReader {
  public:
   AccessorReader(const tinygltf::Model& model, const std::string& file) : model_(model), file_(file) {}
@@ -26,11 +55,14 @@ class AccessorReader {
   // Every element of accessor `index`, sparse substitution applied; raw (not normalised) when `raw`.
   // The byte ranges were checked against the declared lengths by the document checker, and the buffers
   // against those lengths when they were read; the checks here guard what tinygltf itself produced.
+  AccessorElements elements(std::size_t index, bool raw = false) const;
+  // The same, copied out as doubles: for the small accessors of animations and skins.
   AccessorData read(std::size_t index, bool raw = false) const;
 
   std::span<const unsigned char> view_bytes(const tinygltf::BufferView& view, const std::string& path) const;
 
  private:
+  AccessorElements dense_elements(std::size_t index, bool raw) const;
   void apply_sparse(const tinygltf::Accessor& accessor, const std::string& path, bool normalized,
                     std::size_t element_size, AccessorData& data) const;
 

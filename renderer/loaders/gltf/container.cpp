@@ -65,7 +65,7 @@ GltfContainer split_glb(std::span<const unsigned char> bytes, const std::string&
       if (type != glb_json_chunk) throw fail("GLB: the first chunk must be the JSON chunk");
       container.json_text.assign(data.begin(), data.end());
     } else if (chunk == 1 && type == glb_bin_chunk) {
-      container.binary_chunk.emplace(data.begin(), data.end());
+      container.binary_chunk = data;
     } else if (type == glb_json_chunk || type == glb_bin_chunk) {
       throw fail(fmt::format("GLB: unexpected second {} chunk", type == glb_json_chunk ? "JSON" : "BIN"));
     }  // chunks of other types are skipped, as the specification says

@@ -13,9 +13,10 @@
 namespace glint {
 
 struct GltfContainer {
-  std::string json_text;                                   // the JSON chunk of a .glb, or the whole .gltf
-  std::optional<std::vector<unsigned char>> binary_chunk;  // a .glb's BIN chunk, when it has one
-  bool binary = false;                                     // the file is a GLB (by its magic, not its extension)
+  std::string json_text;  // the JSON chunk of a .glb, or the whole .gltf
+  // A .glb's BIN chunk, when it has one: a view into the bytes read_gltf_container was given, not a copy.
+  std::optional<std::span<const unsigned char>> binary_chunk;
+  bool binary = false;  // the file is a GLB (by its magic, not its extension)
 };
 
 // Splits a .glb (GLB_* checks: magic, version, declared length, chunk headers and sizes, JSON first) or takes

@@ -18,13 +18,14 @@ namespace {
 constexpr int mode_points = 0, mode_lines = 1, mode_line_loop = 2, mode_line_strip = 3, mode_triangles = 4,
               mode_triangle_strip = 5, mode_triangle_fan = 6;
 
-void expand_mode(int mode, const std::vector<std::uint32_t>& order, Mesh& mesh) {
+// `order` is taken, so that triangle lists and points (nearly every mesh) move into the mesh without a copy.
+void expand_mode(int mode, std::vector<std::uint32_t> order, Mesh& mesh) {
   std::vector<std::uint32_t>& out = mesh.indices;
   const std::size_t n = order.size();
   switch (mode) {
     case mode_points:
       mesh.mode = PrimitiveMode::points;
-      out = order;
+      out = std::move(order);
       break;
     case mode_lines:
       mesh.mode = PrimitiveMode::lines;
@@ -50,7 +51,8 @@ void expand_mode(int mode, const std::vector<std::uint32_t>& order, Mesh& mesh) 
       for (std::size_t i = 1; i + 1 < n; ++i) out.insert(out.end(), {order[0], order[i], order[i + 1]});
       break;
     default:
-      out.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n / 3 * 3));
+      order.resize(n / 3 * 3);
+      out = std::move(order);
       break;
   }
 }
@@ -120,30 +122,60 @@ std::optional<std::size_t> MeshBuilder::mesh_for(std::size_t node, std::size_t m
   return result;
 }
 
-std::optional<AccessorData> MeshBuilder::attribute(const tinygltf::Primitive& primitive, const char* semantic) const {
+std::optional<AccessorElements> MeshBuilder::attribute(const tinygltf::Primitive& primitive,
+                                                       const char* semantic) const {
   auto found = primitive.attributes.find(semantic);
   if (found == primitive.attributes.end()) return std::nullopt;
-  return reader_.read(static_cast<std::size_t>(found->second));
+  return reader_.elements(static_cast<std::size_t>(found->second));
 }
 
-Mesh MeshBuilder::build_mesh(const tinygltf::Primitive& primitive, const AccessorData& positions,
+bool MeshBuilder::has_active_morph_targets(const tinygltf::Primitive& primitive,
+                                           const std::vector<double>& weights) const {
+  for (std::size_t t = 0; t < primitive.targets.size() && t < weights.size(); ++t) {
+    if (weights[t] != 0.0) return true;
+  }
+  return false;
+}
+
+Mesh MeshBuilder::build_mesh(const tinygltf::Primitive& primitive, const AccessorElements& positions,
                              const std::string& path, std::size_t node, bool skinned) {
   Mesh mesh;
   mesh.source_path = path;
   const std::size_t count = positions.count;
-  std::vector<glm::dvec3> position(count), normal(count, glm::dvec3(0.0));
-  for (std::size_t i = 0; i < count; ++i) position[i] = {positions.at(i, 0), positions.at(i, 1), positions.at(i, 2)};
   const auto normals = attribute(primitive, "NORMAL");
-  if (normals) {
-    for (std::size_t i = 0; i < count; ++i) normal[i] = {normals->at(i, 0), normals->at(i, 1), normals->at(i, 2)};
-  }
-  apply_morph_targets(primitive, graph_.pose(node).weights, position, normal, normals.has_value());
-  if (skinned && has_skin_attributes(primitive)) apply_skin(primitive, node, position, normal);
-
+  const std::vector<double>& weights = graph_.pose(node).weights;
+  const bool deformed = has_active_morph_targets(primitive, weights) || (skinned && has_skin_attributes(primitive));
   mesh.vertices.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    mesh.vertices[i].position = glm::vec3(position[i]);
-    mesh.vertices[i].normal = glm::vec3(normal[i]);
+  double element[16] = {};
+  if (deformed) {
+    // Morph targets and skins move the vertices in double, then round once.
+    std::vector<glm::dvec3> position(count), normal(count, glm::dvec3(0.0));
+    for (std::size_t i = 0; i < count; ++i) {
+      positions.get(i, element);
+      position[i] = {element[0], element[1], element[2]};
+      if (normals) {
+        normals->get(i, element);
+        normal[i] = {element[0], element[1], element[2]};
+      }
+    }
+    apply_morph_targets(primitive, weights, position, normal, normals.has_value());
+    if (skinned && has_skin_attributes(primitive)) apply_skin(primitive, node, position, normal);
+    for (std::size_t i = 0; i < count; ++i) {
+      mesh.vertices[i].position = glm::vec3(position[i]);
+      mesh.vertices[i].normal = glm::vec3(normal[i]);
+    }
+  } else {
+    // Straight from the buffer into the vertices: a 1M-triangle mesh is read once, with no copy in between.
+    for (std::size_t i = 0; i < count; ++i) {
+      positions.get(i, element);
+      mesh.vertices[i].position = glm::vec3(glm::dvec3(element[0], element[1], element[2]));
+      if (normals) {
+        normals->get(i, element);
+        mesh.vertices[i].normal = glm::vec3(glm::dvec3(element[0], element[1], element[2]));
+      } else {
+        mesh.vertices[i].normal = glm::vec3(0.0f);  // as the deformed path leaves it: flat normals come later
+      }
+    }
   }
   const auto uv0 = attribute(primitive, "TEXCOORD_0");
   const auto uv1 = attribute(primitive, "TEXCOORD_1");
@@ -153,23 +185,32 @@ Mesh MeshBuilder::build_mesh(const tinygltf::Primitive& primitive, const Accesso
   mesh.has_vertex_colors = colors.has_value();
   for (std::size_t i = 0; i < count; ++i) {
     Vertex& v = mesh.vertices[i];
-    if (uv0) v.uv = glm::vec2(uv0->at(i, 0), uv0->at(i, 1));
-    if (uv1) v.uv1 = glm::vec2(uv1->at(i, 0), uv1->at(i, 1));
+    if (uv0) {
+      uv0->get(i, element);
+      v.uv = glm::vec2(element[0], element[1]);
+    }
+    if (uv1) {
+      uv1->get(i, element);
+      v.uv1 = glm::vec2(element[0], element[1]);
+    }
     if (colors) {
-      v.color = glm::vec4(colors->at(i, 0), colors->at(i, 1), colors->at(i, 2),
-                          colors->components == 4 ? colors->at(i, 3) : 1.0);
+      colors->get(i, element);
+      v.color = glm::vec4(element[0], element[1], element[2], colors->components == 4 ? element[3] : 1.0);
     }
   }
   std::vector<std::uint32_t> order;
   if (primitive.indices >= 0) {
-    const AccessorData indices = reader_.read(static_cast<std::size_t>(primitive.indices), true);
-    order.reserve(indices.count);
-    for (double index : indices.values) order.push_back(static_cast<std::uint32_t>(index));
+    const AccessorElements indices = reader_.elements(static_cast<std::size_t>(primitive.indices), true);
+    order.resize(indices.count);
+    for (std::size_t i = 0; i < indices.count; ++i) {
+      indices.get(i, element);
+      order[i] = static_cast<std::uint32_t>(element[0]);
+    }
   } else {
     order.resize(count);
     for (std::size_t i = 0; i < count; ++i) order[i] = static_cast<std::uint32_t>(i);
   }
-  expand_mode(primitive.mode < 0 ? mode_triangles : primitive.mode, order, mesh);
+  expand_mode(primitive.mode < 0 ? mode_triangles : primitive.mode, std::move(order), mesh);
   drop_unreferenced_vertices(mesh);
   if (!normals && mesh.mode == PrimitiveMode::triangles) make_flat_normals(mesh);
   mesh.has_normals = normals.has_value() || mesh.mode == PrimitiveMode::triangles;

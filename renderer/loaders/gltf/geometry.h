@@ -32,9 +32,10 @@ class MeshBuilder {
                                       bool skinned, bool morphed);
 
  private:
-  std::optional<AccessorData> attribute(const tinygltf::Primitive& primitive, const char* semantic) const;
-  Mesh build_mesh(const tinygltf::Primitive& primitive, const AccessorData& positions, const std::string& path,
+  std::optional<AccessorElements> attribute(const tinygltf::Primitive& primitive, const char* semantic) const;
+  Mesh build_mesh(const tinygltf::Primitive& primitive, const AccessorElements& positions, const std::string& path,
                   std::size_t node, bool skinned);
+  bool has_active_morph_targets(const tinygltf::Primitive& primitive, const std::vector<double>& weights) const;
   void apply_morph_targets(const tinygltf::Primitive& primitive, const std::vector<double>& weights,
                            std::vector<glm::dvec3>& position, std::vector<glm::dvec3>& normal, bool has_normals) const;
   void apply_skin(const tinygltf::Primitive& primitive, std::size_t node, std::vector<glm::dvec3>& position,

@@ -129,7 +129,8 @@ bool rewrite_external_buffer_uris(json& doc, const fs::path& base_dir, const std
   return changed;
 }
 
-std::vector<unsigned char> make_glb(std::string json_text, const std::optional<std::vector<unsigned char>>& binary) {
+std::vector<unsigned char> make_glb(std::string json_text,
+                                    const std::optional<std::span<const unsigned char>>& binary) {
   while (json_text.size() % 4 != 0) json_text += ' ';
   std::vector<unsigned char> out;
   const auto put = [&out](std::uint32_t v) {
