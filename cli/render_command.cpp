@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <set>
 
 #include "cli/commands.h"
@@ -92,10 +92,10 @@ int run_render(const RenderArguments& arguments) {
   for (const auto& output : outputs) temporaries.push_back(files.reserve(output.first));
 
   const auto context_start = Clock::now();
-  std::optional<Renderer> renderer(std::in_place, settings.backend);
+  Renderer renderer(settings.backend);
   const double context_ms = elapsed_ms(context_start);
-  const GlInfo gl_info = renderer->gl_info();
-  const Image image = renderer->render(scene, settings, &frame);
+  const GlInfo gl_info = renderer.gl_info();
+  const Image image = renderer.render(scene, settings, &frame);
   if (!frame.anything_drawn) {
     // An empty view can be intended (a background plate), so the image is still written; but never silently.
     warnings.emplace_back(
@@ -115,9 +115,8 @@ int run_render(const RenderArguments& arguments) {
   for (std::size_t i = 0; i < outputs.size(); ++i) write_image(image, temporaries[i], outputs[i].second, encode);
   files.commit();
   const double encode_ms = elapsed_ms(encode_start);
-  const auto teardown_start = Clock::now();
-  renderer.reset();  // every output is in place: the context goes now, and its cost is reported
-  const double teardown_ms = elapsed_ms(teardown_start);
+  // The context is not released: see the end of this function.
+  const double teardown_ms = 0.0;
 
   const Timings timings{startup_ms,    context_ms,        load_ms,   frame.compile_ms, frame.upload_ms,
                         frame.draw_ms, frame.readback_ms, encode_ms, teardown_ms};
@@ -130,7 +129,10 @@ int run_render(const RenderArguments& arguments) {
   } else {
     for (const std::string& path : written) std::printf("wrote %s (%dx%d)\n", path.c_str(), frame.width, frame.height);
   }
-  return 0;
+  // Every output is renamed into place and reported: the GL context, llvmpipe's threads and LLVM's static state
+  // are left to the kernel, which frees them at exit ~30 ms sooner than their destructors do (README, "Speed").
+  std::fflush(nullptr);
+  std::_Exit(0);
 }
 
 }  // namespace

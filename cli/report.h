@@ -14,9 +14,9 @@
 namespace glint::cli {
 
 // Every phase of one `glint render` process. startup: exec to the start of the command (the dynamic loader
-// mapping Mesa, LLVM and the rest), from /proc/self/stat at the kernel clock tick (10 ms on Linux); teardown: the
-// GL context and its objects released after the last output was renamed into place (what is left after it is the
-// C runtime's exit, which no process can time itself).
+// mapping Mesa, LLVM and the rest), from /proc/self/stat at the kernel clock tick (10 ms on Linux); teardown: what
+// releasing the GL context costs, 0 for `glint render`, which leaves the context to the kernel's exit once every
+// output is in place (the exit itself no process can time).
 struct Timings {
   double startup_ms, context_ms, load_ms, compile_ms, upload_ms, draw_ms, readback_ms, encode_ms, teardown_ms;
 };

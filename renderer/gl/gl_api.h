@@ -40,6 +40,8 @@ namespace glint::gl {
   X(BindTexture, PFNGLBINDTEXTUREPROC)                                       \
   X(ActiveTexture, PFNGLACTIVETEXTUREPROC)                                   \
   X(TexImage2D, PFNGLTEXIMAGE2DPROC)                                         \
+  X(TexImage2DMultisample, PFNGLTEXIMAGE2DMULTISAMPLEPROC)                   \
+  X(GetTexLevelParameteriv, PFNGLGETTEXLEVELPARAMETERIVPROC)                 \
   X(TexParameteri, PFNGLTEXPARAMETERIPROC)                                   \
   X(GenSamplers, PFNGLGENSAMPLERSPROC)                                       \
   X(DeleteSamplers, PFNGLDELETESAMPLERSPROC)                                 \
@@ -56,6 +58,7 @@ namespace glint::gl {
   X(DeleteFramebuffers, PFNGLDELETEFRAMEBUFFERSPROC)                         \
   X(BindFramebuffer, PFNGLBINDFRAMEBUFFERPROC)                               \
   X(FramebufferRenderbuffer, PFNGLFRAMEBUFFERRENDERBUFFERPROC)               \
+  X(FramebufferTexture2D, PFNGLFRAMEBUFFERTEXTURE2DPROC)                     \
   X(CheckFramebufferStatus, PFNGLCHECKFRAMEBUFFERSTATUSPROC)                 \
   X(BlitFramebuffer, PFNGLBLITFRAMEBUFFERPROC)                               \
   X(ReadBuffer, PFNGLREADBUFFERPROC)                                         \

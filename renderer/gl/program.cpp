@@ -63,7 +63,8 @@ Program build_program(const Api& api, State& state, const std::string& vertex_so
   // bound through the state cache, which the next draw's use_program then finds current or changes.
   state.use_program(program.id());
   for (const auto& [name, unit] : {std::pair<const char*, GLint>{"base_texture", texture_unit_base},
-                                   {"emissive_texture", texture_unit_emissive}}) {
+                                   {"emissive_texture", texture_unit_emissive},
+                                   {"multisampled_color", texture_unit_base}}) {
     const GLint sampler = api.GetUniformLocation(program.id(), name);
     if (sampler >= 0) api.Uniform1i(sampler, unit);
   }

@@ -6,6 +6,8 @@ namespace glint::shaders {
 extern const std::string_view common_glsl;
 extern const std::string_view phong_vert;
 extern const std::string_view phong_frag;
+extern const std::string_view resolve_vert;
+extern const std::string_view resolve_frag;
 }  // namespace glint::shaders
 
 namespace glint {
@@ -52,6 +54,12 @@ std::string shader_source(const ShaderKey& key, bool fragment_stage) {
   source += shaders::common_glsl;
   source += fragment_stage ? "\n#line 1 3\n" : "\n#line 1 2\n";
   source += fragment_stage ? shaders::phong_frag : shaders::phong_vert;
+  return source;
+}
+
+std::string resolve_shader_source(int samples, bool fragment_stage) {
+  std::string source = fmt::format("#version 330 core\n#define GLINT_SAMPLES {}\n#line 1 1\n", samples);
+  source += fragment_stage ? shaders::resolve_frag : shaders::resolve_vert;
   return source;
 }
 

@@ -84,4 +84,7 @@ struct ShaderKey {
 // The full source of one stage: "#version 330 core", the defines, common.glsl, then the stage's file.
 std::string shader_source(const ShaderKey& key, bool fragment_stage);
 
+// The MSAA resolve program's stages (shaders/resolve.*) for `samples` samples per pixel.
+std::string resolve_shader_source(int samples, bool fragment_stage);
+
 }  // namespace glint

@@ -13,6 +13,7 @@ void State::invalidate() {
   program_ = vertex_array_ = draw_framebuffer_ = read_framebuffer_ = renderbuffer_ = unknown;
   buffers_.clear();
   textures_.fill(unknown);
+  multisample_textures_.fill(unknown);
   samplers_.fill(unknown);
   active_unit_ = unknown;
 }
@@ -100,15 +101,27 @@ void State::bind_framebuffer(GLenum target, GLuint framebuffer) {
   bound = framebuffer;
 }
 
+void State::activate_unit(GLuint unit) {
+  if (active_unit_ == unit) return;
+  api_.ActiveTexture(GL_TEXTURE0 + unit);
+  active_unit_ = unit;
+}
+
 void State::bind_texture_2d(GLuint unit, GLuint texture) {
   GLINT_CHECK(unit < textures_.size());
   if (textures_[unit] == texture) return;
-  if (active_unit_ != unit) {
-    api_.ActiveTexture(GL_TEXTURE0 + unit);
-    active_unit_ = unit;
-  }
+  activate_unit(unit);
   api_.BindTexture(GL_TEXTURE_2D, texture);
   textures_[unit] = texture;
+}
+
+// A unit has one binding per target: GL_TEXTURE_2D_MULTISAMPLE's is its own.
+void State::bind_texture_2d_multisample(GLuint unit, GLuint texture) {
+  GLINT_CHECK(unit < multisample_textures_.size());
+  if (multisample_textures_[unit] == texture) return;
+  activate_unit(unit);
+  api_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, texture);
+  multisample_textures_[unit] = texture;
 }
 
 void State::bind_sampler(GLuint unit, GLuint sampler) {

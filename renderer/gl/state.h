@@ -29,10 +29,12 @@ class State {
   void bind_element_buffer(GLuint buffer);
   void bind_framebuffer(GLenum target, GLuint framebuffer);  // GL_DRAW_FRAMEBUFFER / GL_READ_FRAMEBUFFER
   void bind_texture_2d(GLuint unit, GLuint texture);
+  void bind_texture_2d_multisample(GLuint unit, GLuint texture);
   void bind_sampler(GLuint unit, GLuint sampler);  // overrides the bound texture's own sampling parameters
   void bind_renderbuffer(GLuint renderbuffer);
 
  private:
+  void activate_unit(GLuint unit);
   static constexpr GLuint unknown = 0xffffffffu;
   const Api& api_;
   std::map<GLenum, bool> capabilities_;
@@ -44,7 +46,7 @@ class State {
   GLuint program_ = unknown, vertex_array_ = unknown, draw_framebuffer_ = unknown, read_framebuffer_ = unknown;
   GLuint renderbuffer_ = unknown;
   std::map<GLenum, GLuint> buffers_;
-  std::array<GLuint, 8> textures_{};
+  std::array<GLuint, 8> textures_{}, multisample_textures_{};
   std::array<GLuint, 8> samplers_{};
   GLuint active_unit_ = unknown;
 };

@@ -74,7 +74,8 @@ struct RenderTarget {
   int samples = 1;            // what the GL allocated (GL_RENDERBUFFER_SAMPLES)
   Precision precision = Precision::rgba32f;
   gl::Framebuffer multisampled, resolved;
-  gl::Renderbuffer multisampled_color, multisampled_depth, resolved_color, resolved_depth;
+  gl::Texture multisampled_color;  // a texture, so that glint's own resolve program reads its samples
+  gl::Renderbuffer multisampled_depth, resolved_color, resolved_depth;
 };
 
 GLenum color_format(Precision precision) {
@@ -258,6 +259,7 @@ struct Renderer::Impl {
   void reset_draw_state();
   void execute(const Draw& draw);
   Image read_back(RenderTarget& target);
+  void resolve(const RenderTarget& target);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
@@ -273,6 +275,10 @@ struct Renderer::Impl {
   std::unique_ptr<RenderTarget> target;
   gl::Buffer frame_buffer, object_buffer, light_buffer;
   gl::Query drawn_query;  // GL_ANY_SAMPLES_PASSED over the frame's draws: was anything drawn at all
+  // The MSAA resolve (shaders/resolve.*): one program per sample count, and the empty vertex array its
+  // attribute-less triangle needs in a core profile.
+  std::unordered_map<int, gl::Program> resolve_programs;
+  gl::VertexArray resolve_vertex_array;
   std::size_t object_stride = 256;
 };
 
@@ -437,24 +443,35 @@ RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precis
       api.RenderbufferStorage(GL_RENDERBUFFER, internal_format, w, h);
     }
   };
-  const auto attach = [this](gl::Framebuffer& framebuffer, const gl::Renderbuffer& color,
-                             const gl::Renderbuffer* depth) {
-    framebuffer = gl::Framebuffer(api);
-    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, framebuffer.id());
-    api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color.id());
-    if (depth) api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
+  const auto check_complete = [this] {
     const GLenum status = api.CheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       throw BackendError(fmt::format("framebuffer incomplete (status 0x{:x})", status));
     }
   };
+  const auto attach = [this, &check_complete](gl::Framebuffer& framebuffer, const gl::Renderbuffer& color,
+                                              const gl::Renderbuffer* depth) {
+    framebuffer = gl::Framebuffer(api);
+    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, framebuffer.id());
+    api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color.id());
+    if (depth) api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
+    check_complete();
+  };
   if (samples > 1) {
-    storage(made->multisampled_color, format, samples, width, height);
+    made->multisampled_color = gl::Texture(api);
+    state.bind_texture_2d_multisample(gl::texture_unit_base, made->multisampled_color.id());
+    api.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, width, height, GL_TRUE);
     GLint allocated = samples;
-    api.GetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &allocated);
+    api.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
     made->samples = std::max(1, static_cast<int>(allocated));
-    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, samples, width, height);
-    attach(made->multisampled, made->multisampled_color, &made->multisampled_depth);
+    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, width, height);
+    made->multisampled = gl::Framebuffer(api);
+    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->multisampled.id());
+    api.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE,
+                             made->multisampled_color.id(), 0);
+    api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                made->multisampled_depth.id());
+    check_complete();
     storage(made->resolved_color, format, 1, width, height);
     attach(made->resolved, made->resolved_color, nullptr);
   } else {
@@ -499,14 +516,35 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
                  GL_DYNAMIC_DRAW);
 }
 
+// Every pixel the mean of its samples, drawn by glint's own program into the single-sample target
+// (docs/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
+// was too; Mesa's disk cache makes it a lookup after the first run.
+void Renderer::Impl::resolve(const RenderTarget& render_target) {
+  auto program = resolve_programs.find(render_target.samples);
+  if (program == resolve_programs.end()) {
+    program = resolve_programs
+                  .emplace(render_target.samples,
+                           gl::build_program(api, state, resolve_shader_source(render_target.samples, false),
+                                             resolve_shader_source(render_target.samples, true), "MSAA resolve"))
+                  .first;
+  }
+  if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
+  state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
+  state.viewport(render_target.width, render_target.height);
+  reset_draw_state();
+  state.enable(GL_DEPTH_TEST, false);
+  state.enable(GL_BLEND, false);
+  state.use_program(program->second.id());
+  state.bind_texture_2d_multisample(gl::texture_unit_base, render_target.multisampled_color.id());
+  state.bind_sampler(gl::texture_unit_base, 0);
+  state.bind_vertex_array(resolve_vertex_array.id());
+  api.DrawArrays(GL_TRIANGLES, 0, 3);
+}
+
 Image Renderer::Impl::read_back(RenderTarget& render_target) {
   const int width = render_target.width;
   const int height = render_target.height;
-  if (render_target.samples > 1) {
-    state.bind_framebuffer(GL_READ_FRAMEBUFFER, render_target.multisampled.id());
-    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
-    api.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  }
+  if (render_target.samples > 1) resolve(render_target);
   state.bind_framebuffer(GL_READ_FRAMEBUFFER, render_target.resolved.id());
   api.ReadBuffer(GL_COLOR_ATTACHMENT0);
   api.PixelStorei(GL_PACK_ALIGNMENT, 1);

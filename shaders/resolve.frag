@@ -1,0 +1,13 @@
+// The MSAA resolve as glint's own draw (docs/architecture.md, "MSAA resolve"): each pixel is the mean of its
+// GLINT_SAMPLES samples, what glBlitFramebuffer computes, but in a program that Mesa's disk cache keeps, where
+// llvmpipe compiles the blit's internal shader again in every process. An sRGB target's samples are decoded by the
+// fetch and the mean encoded again on write (GL_FRAMEBUFFER_SRGB), as the blit does.
+uniform sampler2DMS multisampled_color;
+out vec4 resolved;
+
+void main() {
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  vec4 sum = vec4(0.0);
+  for (int i = 0; i < GLINT_SAMPLES; ++i) sum += texelFetch(multisampled_color, pixel, i);
+  resolved = sum * (1.0 / float(GLINT_SAMPLES));
+}
