@@ -4,6 +4,7 @@
 // consumes them: LoadOptions (the loaders), CameraSettings (camera maths), FrameSettings (the GL frame),
 // OutputSettings (the encoders) and BackendSettings (context creation). In-class defaults are glint's defaults;
 // the --help texts are derived from them.
+#include <cstddef>
 #include <glm/glm.hpp>
 #include <optional>
 #include <string>
@@ -64,6 +65,9 @@ struct FrameSettings {
   // Added to the level of detail of every minified texture lookup: -0.5 by measurement against 16x16
   // supersampled renders (README, --texture-lod-bias).
   double texture_lod_bias = -0.5;
+  // Largest multisample colour and depth storage of one band of rows (docs/architecture.md, "MSAA in bands"): a
+  // library setting, no render option.
+  std::size_t multisample_band_bytes = std::size_t{6} << 20;
   std::optional<glm::dvec4> background;  // unset: the scene's
   bool transparent = false;
 };

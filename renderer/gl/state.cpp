@@ -9,7 +9,7 @@ void State::invalidate() {
   depth_func_ = front_face_ = 0;
   depth_mask_ = -1;
   blend_func_.fill(unknown);
-  viewport_ = {-1, -1};
+  viewport_ = {-1, -1, -1, -1};
   program_ = vertex_array_ = draw_framebuffer_ = read_framebuffer_ = renderbuffer_ = unknown;
   buffers_.clear();
   textures_.fill(unknown);
@@ -55,10 +55,11 @@ void State::front_face(GLenum winding) {
   front_face_ = winding;
 }
 
-void State::viewport(int width, int height) {
-  if (viewport_[0] == width && viewport_[1] == height) return;
-  api_.Viewport(0, 0, width, height);
-  viewport_ = {width, height};
+void State::viewport(int x, int y, int width, int height) {
+  const std::array<int, 4> wanted{x, y, width, height};
+  if (viewport_ == wanted) return;
+  api_.Viewport(x, y, width, height);
+  viewport_ = wanted;
 }
 
 void State::use_program(GLuint program) {

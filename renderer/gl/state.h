@@ -19,7 +19,8 @@ class State {
   void depth_mask(bool write);  // also decides whether a depth clear writes
   void blend_func_separate(GLenum source_rgb, GLenum destination_rgb, GLenum source_alpha, GLenum destination_alpha);
   void front_face(GLenum winding);
-  void viewport(int width, int height);
+  void viewport(int width, int height) { viewport(0, 0, width, height); }
+  void viewport(int x, int y, int width, int height);
   void use_program(GLuint program);
   void bind_vertex_array(GLuint vertex_array);
   void bind_buffer(GLenum target, GLuint buffer);  // not GL_ELEMENT_ARRAY_BUFFER: that belongs to the VAO
@@ -42,7 +43,7 @@ class State {
   int depth_mask_ = -1;  // -1: unknown
   // Not zeros for "unknown": GL_ZERO is 0, a valid factor.
   std::array<GLenum, 4> blend_func_{unknown, unknown, unknown, unknown};
-  std::array<int, 2> viewport_{-1, -1};
+  std::array<int, 4> viewport_{-1, -1, -1, -1};
   GLuint program_ = unknown, vertex_array_ = unknown, draw_framebuffer_ = unknown, read_framebuffer_ = unknown;
   GLuint renderbuffer_ = unknown;
   std::map<GLenum, GLuint> buffers_;

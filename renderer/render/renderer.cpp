@@ -71,12 +71,44 @@ struct Draw {
 struct RenderTarget {
   int width = 0, height = 0;
   int requested_samples = 1;  // the cache key
-  int samples = 1;            // what the GL allocated (GL_RENDERBUFFER_SAMPLES)
+  int samples = 1;            // what the GL allocated (GL_TEXTURE_SAMPLES)
+  int band_rows = 0;          // rows of the multisample storage: the frame is drawn in bands of this height
   Precision precision = Precision::rgba32f;
+  int bands() const { return (height + band_rows - 1) / band_rows; }
   gl::Framebuffer multisampled, resolved;
   gl::Texture multisampled_color;  // a texture, so that glint's own resolve program reads its samples
   gl::Renderbuffer multisampled_depth, resolved_color, resolved_depth;
 };
+
+// MSAA in bands (docs/architecture.md, "MSAA in bands"): multisample colour and depth are allocated for a band of
+// rows of at most FrameSettings::multisample_band_bytes, and the frame is drawn and resolved band by band, each
+// band drawing every instance again. Above this many triangles, drawing the geometry again costs more than the
+// memory saves.
+constexpr std::size_t banding_triangle_limit = 200000;
+
+std::size_t color_bytes(Precision precision) {
+  switch (precision) {
+    case Precision::rgba8:
+      return 4;
+    case Precision::rgba16f:
+      return 8;
+    case Precision::rgba32f:
+      return 16;
+  }
+  return 16;
+}
+
+// Equal bands of at most band_bytes each, or the whole height.
+int band_rows_for(int width, int height, int samples, Precision precision, std::size_t triangles,
+                  std::size_t band_bytes) {
+  if (samples <= 1 || triangles > banding_triangle_limit) return height;
+  const std::size_t row_bytes =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(samples) * (color_bytes(precision) + 4);
+  const auto rows_that_fit = static_cast<int>(std::max<std::size_t>(1, band_bytes / row_bytes));
+  if (rows_that_fit >= height) return height;
+  const int bands = (height + rows_that_fit - 1) / rows_that_fit;
+  return (height + bands - 1) / bands;
+}
 
 GLenum color_format(Precision precision) {
   switch (precision) {
@@ -214,7 +246,6 @@ struct Renderer::Impl {
     frame_buffer = gl::Buffer(api);
     object_buffer = gl::Buffer(api);
     light_buffer = gl::Buffer(api);
-    drawn_query = gl::Query(api);
   }
 
   // The GL objects below are deleted after this body runs, so their context must be the current one.
@@ -242,7 +273,7 @@ struct Renderer::Impl {
   FrameView frame_view(const Scene& scene, const RenderSettings& settings) const;
   std::vector<Draw> prepare_draws(const PreparedScene& prepared, const FrameView& view, FrameStats& stats);
   void upload_frame_blocks(const Scene& scene, const FrameView& view);
-  void draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
+  bool draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
                   const FrameView& view, const RenderTarget& render_target);
 
   const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
@@ -254,12 +285,12 @@ struct Renderer::Impl {
   gl::Sampler make_sampler(const Sampler& sampler);
   Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view, float lod_bias,
                     FrameStats& stats);
-  RenderTarget& target_for(int width, int height, Precision precision, int samples);
+  RenderTarget& target_for(int width, int height, Precision precision, int samples, int band_rows);
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
   void execute(const Draw& draw);
   Image read_back(RenderTarget& target);
-  void resolve(const RenderTarget& target);
+  void resolve(const RenderTarget& target, int first_row, int rows);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
@@ -274,10 +305,14 @@ struct Renderer::Impl {
   std::unordered_map<std::uint32_t, GpuSampler> samplers;
   std::unique_ptr<RenderTarget> target;
   gl::Buffer frame_buffer, object_buffer, light_buffer;
-  gl::Query drawn_query;  // GL_ANY_SAMPLES_PASSED over the frame's draws: was anything drawn at all
+  std::vector<gl::Query> drawn_queries;  // per band, GL_ANY_SAMPLES_PASSED over its draws: was anything drawn
   // The MSAA resolve (shaders/resolve.*): one program per sample count, and the empty vertex array its
   // attribute-less triangle needs in a core profile.
-  std::unordered_map<int, gl::Program> resolve_programs;
+  struct ResolveProgram {
+    gl::Program program;
+    GLint first_row = -1;  // uniform location: the band's first row in the resolved target
+  };
+  std::unordered_map<int, ResolveProgram> resolve_programs;
   gl::VertexArray resolve_vertex_array;
   std::size_t object_stride = 256;
 };
@@ -423,15 +458,16 @@ gl::Sampler Renderer::Impl::make_sampler(const Sampler& sampler) {
   return gpu;
 }
 
-RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precision, int samples) {
+RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precision, int samples, int band_rows) {
   if (target && target->width == width && target->height == height && target->precision == precision &&
-      target->requested_samples == samples) {
+      target->requested_samples == samples && target->band_rows == band_rows) {
     return *target;
   }
   target.reset();  // frees the old storage before allocating the new
   auto made = std::make_unique<RenderTarget>();
   made->width = width;
   made->height = height;
+  made->band_rows = samples > 1 ? band_rows : height;
   made->precision = precision;
   const GLenum format = color_format(precision);
   const auto storage = [this](gl::Renderbuffer& buffer, GLenum internal_format, int sample_count, int w, int h) {
@@ -460,11 +496,11 @@ RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precis
   if (samples > 1) {
     made->multisampled_color = gl::Texture(api);
     state.bind_texture_2d_multisample(gl::texture_unit_base, made->multisampled_color.id());
-    api.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, width, height, GL_TRUE);
+    api.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, width, made->band_rows, GL_TRUE);
     GLint allocated = samples;
     api.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
     made->samples = std::max(1, static_cast<int>(allocated));
-    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, width, height);
+    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, width, made->band_rows);
     made->multisampled = gl::Framebuffer(api);
     state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->multisampled.id());
     api.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE,
@@ -519,22 +555,23 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
 // Every pixel the mean of its samples, drawn by glint's own program into the single-sample target
 // (docs/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
 // was too; Mesa's disk cache makes it a lookup after the first run.
-void Renderer::Impl::resolve(const RenderTarget& render_target) {
-  auto program = resolve_programs.find(render_target.samples);
-  if (program == resolve_programs.end()) {
-    program = resolve_programs
-                  .emplace(render_target.samples,
-                           gl::build_program(api, state, resolve_shader_source(render_target.samples, false),
-                                             resolve_shader_source(render_target.samples, true), "MSAA resolve"))
-                  .first;
+void Renderer::Impl::resolve(const RenderTarget& render_target, int first_row, int rows) {
+  auto found = resolve_programs.find(render_target.samples);
+  if (found == resolve_programs.end()) {
+    ResolveProgram made;
+    made.program = gl::build_program(api, state, resolve_shader_source(render_target.samples, false),
+                                     resolve_shader_source(render_target.samples, true), "MSAA resolve");
+    made.first_row = api.GetUniformLocation(made.program.id(), "first_row");
+    found = resolve_programs.emplace(render_target.samples, std::move(made)).first;
   }
   if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
   state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
-  state.viewport(render_target.width, render_target.height);
+  state.viewport(0, first_row, render_target.width, rows);
   reset_draw_state();
   state.enable(GL_DEPTH_TEST, false);
   state.enable(GL_BLEND, false);
-  state.use_program(program->second.id());
+  state.use_program(found->second.program.id());
+  api.Uniform1i(found->second.first_row, first_row);
   state.bind_texture_2d_multisample(gl::texture_unit_base, render_target.multisampled_color.id());
   state.bind_sampler(gl::texture_unit_base, 0);
   state.bind_vertex_array(resolve_vertex_array.id());
@@ -544,7 +581,6 @@ void Renderer::Impl::resolve(const RenderTarget& render_target) {
 Image Renderer::Impl::read_back(RenderTarget& render_target) {
   const int width = render_target.width;
   const int height = render_target.height;
-  if (render_target.samples > 1) resolve(render_target);
   state.bind_framebuffer(GL_READ_FRAMEBUFFER, render_target.resolved.id());
   api.ReadBuffer(GL_COLOR_ATTACHMENT0);
   api.PixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -692,20 +728,14 @@ void Renderer::Impl::upload_frame_blocks(const Scene& scene, const FrameView& vi
   upload_lights(scene, view.view, view.unit);
 }
 
-void Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
+// Band by band (one band without MSAA or below the band size): each band's rows are drawn into the multisample
+// storage through a viewport shifted down by the band's first row, which moves every sample by whole pixels and
+// so leaves the rasterisation as it is, then resolved into those rows of the single-sample target.
+bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
                                 const FrameView& view, const RenderTarget& render_target) {
-  state.bind_framebuffer(GL_DRAW_FRAMEBUFFER,
-                         render_target.samples > 1 ? render_target.multisampled.id() : render_target.resolved.id());
-  state.viewport(view.width, view.height);
-  // rgba8: the GPU encodes linear fragment values to sRGB on write (and decodes for the MSAA resolve).
-  state.enable(GL_FRAMEBUFFER_SRGB, settings.frame.precision == Precision::rgba8);
-  state.enable(GL_DEPTH_TEST, true);
-  state.depth_func(view.depth == DepthConvention::reversed_zero_to_one ? GL_GREATER : GL_LESS);
-  reset_draw_state();
   // The framebuffer holds premultiplied colour (docs/architecture.md, "Alpha"): a fragment's straight colour is
   // multiplied by its alpha and composited "over" what is there, colour and alpha alike, which is what the MSAA
   // resolve's average and OpenEXR expect. The clear colour is the straight background premultiplied.
-  state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   const glm::dvec4 straight_background = settings.frame.background.value_or(scene.image.background);
   const double background_alpha = settings.frame.transparent ? 0.0 : straight_background.w;
   // Saturated like every fragment (shaders/common.glsl, largest_output), so that the resolve's sum stays finite.
@@ -715,17 +745,42 @@ void Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
   const GLfloat clear_color[4] = {static_cast<float>(background.x), static_cast<float>(background.y),
                                   static_cast<float>(background.z), static_cast<float>(background_alpha)};
   const GLfloat clear_depth = view.depth == DepthConvention::reversed_zero_to_one ? 0.0f : 1.0f;
-  api.ClearBufferfv(GL_COLOR, 0, clear_color);
-  api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);
-  state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::frame), frame_buffer.id(), 0,
-                          sizeof(FrameBlock));
-  state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::lights), light_buffer.id(), 0,
-                          static_cast<GLsizeiptr>(sizeof(LightUniform) * (scene.lights.size() + 1)));
-  api.BeginQuery(GL_ANY_SAMPLES_PASSED, drawn_query.id());
-  for (const Draw& draw : draws) execute(draw);
-  api.EndQuery(GL_ANY_SAMPLES_PASSED);
-  reset_draw_state();
+  const int bands = render_target.bands();
+  while (drawn_queries.size() < static_cast<std::size_t>(bands)) drawn_queries.emplace_back(api);
+  // rgba8: the GPU encodes linear fragment values to sRGB on write (and decodes for the MSAA resolve).
+  state.enable(GL_FRAMEBUFFER_SRGB, settings.frame.precision == Precision::rgba8);
+  for (int band = 0; band < bands; ++band) {
+    const int first_row = band * render_target.band_rows;  // GL's rows, from the bottom
+    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER,
+                           render_target.samples > 1 ? render_target.multisampled.id() : render_target.resolved.id());
+    state.viewport(0, -first_row, view.width, view.height);
+    state.enable(GL_DEPTH_TEST, true);
+    state.depth_func(view.depth == DepthConvention::reversed_zero_to_one ? GL_GREATER : GL_LESS);
+    reset_draw_state();
+    state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    api.ClearBufferfv(GL_COLOR, 0, clear_color);
+    api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);
+    state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::frame), frame_buffer.id(), 0,
+                            sizeof(FrameBlock));
+    state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::lights), light_buffer.id(), 0,
+                            static_cast<GLsizeiptr>(sizeof(LightUniform) * (scene.lights.size() + 1)));
+    const GLuint query = drawn_queries[static_cast<std::size_t>(band)].id();
+    api.BeginQuery(GL_ANY_SAMPLES_PASSED, query);
+    for (const Draw& draw : draws) execute(draw);
+    api.EndQuery(GL_ANY_SAMPLES_PASSED);
+    reset_draw_state();
+    if (render_target.samples > 1) {
+      resolve(render_target, first_row, std::min(render_target.band_rows, view.height - first_row));
+    }
+  }
   api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
+  bool anything_drawn = false;
+  for (int band = 0; band < bands; ++band) {
+    GLuint any_sample_drawn = GL_FALSE;
+    api.GetQueryObjectuiv(drawn_queries[static_cast<std::size_t>(band)].id(), GL_QUERY_RESULT, &any_sample_drawn);
+    anything_drawn = anything_drawn || any_sample_drawn != GL_FALSE;
+  }
+  return anything_drawn;
 }
 
 Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats) {
@@ -740,16 +795,17 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   // Compile and texture/mesh time are measured inside prepare_draws: not counted twice.
   const double nested_ms = stats.compile_ms + stats.upload_ms - nested_before;
   upload_frame_blocks(scene, view);
-  RenderTarget& render_target = target_for(view.width, view.height, settings.frame.precision, view.samples);
+  std::size_t triangles = 0;
+  for (const Draw& draw : draws) triangles += static_cast<std::size_t>(draw.mesh->count) / 3;
+  RenderTarget& render_target =
+      target_for(view.width, view.height, settings.frame.precision, view.samples,
+                 band_rows_for(view.width, view.height, view.samples, settings.frame.precision, triangles,
+                               settings.frame.multisample_band_bytes));
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;
 
   const auto draw_start = Clock::now();
-  draw_frame(draws, scene, settings, view, render_target);
+  stats.anything_drawn = draw_frame(draws, scene, settings, view, render_target);
   stats.draw_ms += elapsed_ms(draw_start);
-
-  GLuint any_sample_drawn = GL_FALSE;
-  api.GetQueryObjectuiv(drawn_query.id(), GL_QUERY_RESULT, &any_sample_drawn);
-  stats.anything_drawn = any_sample_drawn != GL_FALSE;
 
   const auto readback_start = Clock::now();
   Image image = read_back(render_target);
@@ -757,6 +813,7 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   stats.width = view.width;
   stats.height = view.height;
   stats.samples = render_target.samples;
+  stats.bands = render_target.bands();
   stats.precision = settings.frame.precision;
   return image;
 }

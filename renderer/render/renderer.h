@@ -21,7 +21,8 @@ struct FrameStats {
   int meshes_uploaded = 0, meshes_reused = 0;
   int textures_uploaded = 0, textures_reused = 0;
   int width = 0, height = 0;
-  int samples = 1;  // the MSAA sample count the GL actually allocated (GL_RENDERBUFFER_SAMPLES)
+  int samples = 1;  // the MSAA sample count the GL actually allocated (GL_TEXTURE_SAMPLES)
+  int bands = 1;    // bands of rows the frame was drawn in (docs/architecture.md, "MSAA in bands")
   Precision precision = Precision::rgba32f;
   std::vector<ShaderKey> variants;  // the programs this frame used
   // Whether any sample of any draw passed the depth test (GL_ANY_SAMPLES_PASSED): false when no geometry reaches

@@ -125,6 +125,37 @@ TEST(Frame, NoMsaaMeansOneSample) {
   EXPECT_GE(stats.samples, 2);
 }
 
+// MSAA in bands (docs/architecture.md, "MSAA in bands"): the same frame drawn and resolved in bands of rows
+// equals it drawn whole, up to the rare edge sample that the shifted viewport's float rounding moves; and the
+// default band size splits an 800x600 4x RGBA32F frame (38 MB of samples) into bands.
+TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
+  RenderSettings settings;
+  settings.frame.msaa = 4;
+  const Scene scene = small_crates(160, 120);
+  FrameStats whole_stats, banded_stats;
+  settings.frame.multisample_band_bytes = std::size_t{1} << 40;
+  const Image whole = shared_renderer().render(scene, settings, &whole_stats);
+  settings.frame.multisample_band_bytes = std::size_t{160} * 4 * 20 * 7;  // 7 rows a band: 18, the last of 1 row
+  const Image banded = shared_renderer().render(scene, settings, &banded_stats);
+  ASSERT_GE(whole_stats.samples, 2);
+  EXPECT_EQ(whole_stats.bands, 1);
+  EXPECT_EQ(banded_stats.bands, 18);
+  EXPECT_TRUE(banded_stats.anything_drawn);
+  int differing = 0;
+  double largest = 0;
+  for (std::size_t i = 0; i < whole.rgba.size(); ++i) {
+    const double difference = std::abs(srgb_encode(whole.rgba[i]) - srgb_encode(banded.rgba[i])) * 255.0;
+    largest = std::max(largest, difference);
+    if (difference > 1.0) ++differing;
+  }
+  EXPECT_LE(differing, 40) << "of " << whole.rgba.size() << " channel values; largest " << largest;
+
+  RenderSettings full_size;
+  FrameStats default_stats;
+  shared_renderer().render(small_crates(800, 600), full_size, &default_stats);
+  EXPECT_GT(default_stats.bands, 1);
+}
+
 // FrameStats::anything_drawn is GL_ANY_SAMPLES_PASSED over the draws: true when the crates are in view, false
 // when the camera looks away from all of them (glint render warns then).
 TEST(Frame, ReportsWhetherAnythingWasDrawn) {
