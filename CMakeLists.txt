@@ -10,6 +10,7 @@ endif()
 
 option(GLINT_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(GLINT_BUILD_TESTS "Build the test suite" ON)
+option(GLINT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" ON)
 # AddressSanitizer + UndefinedBehaviorSanitizer for everything built here (the test command builds such a
 # tree to run the loaders' tests on malformed input: no crash, no out-of-bounds read, no UB).
 option(GLINT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
@@ -33,6 +34,9 @@ endif()
 add_subdirectory(shaders)
 add_subdirectory(renderer)
 add_subdirectory(cli)
+if(GLINT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 if(GLINT_BUILD_TESTS)
   enable_testing()

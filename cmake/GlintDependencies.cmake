@@ -38,6 +38,8 @@ glint_find_config(OpenEXR libopenexr-dev)
 # path, which does not exist unless libopencv-dev is installed, and CMake then refuses the target.
 glint_find_pkgconfig(OIIO OpenImageIO libopenimageio-dev)
 
+find_package(Threads REQUIRED)  # the frame loop's encoding worker
+
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h)
 if(NOT TINYGLTF_INCLUDE_DIR)
   glint_missing("tiny_gltf.h" libtinygltf-dev)
@@ -45,6 +47,10 @@ endif()
 
 if(NOT EXISTS /usr/include/GL/glcorearb.h)
   glint_missing("GL/glcorearb.h" libgl-dev)
+endif()
+
+if(GLINT_BUILD_BENCHMARKS)
+  glint_find_config(benchmark libbenchmark-dev)
 endif()
 
 if(GLINT_BUILD_TESTS)

@@ -71,4 +71,4 @@ target_include_directories(glint_gl PRIVATE ${OSMESA_INCLUDE_DIRS})
 
 # render: a validated Scene + settings -> GPU resources -> frame -> linear Image.
 glint_wing(glint_render render)
-target_link_libraries(glint_render PUBLIC glint_gl glint_scene glint_image)
+target_link_libraries(glint_render PUBLIC glint_gl glint_scene glint_image PRIVATE Threads::Threads)

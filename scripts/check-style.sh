@@ -74,7 +74,7 @@ start=$SECONDS
 if ((run_format)); then
   clang_format=${CLANG_FORMAT:-$(pick clang-format-14 clang-format)}
   mapfile -t format_files < <(git ls-files -- 'renderer/*.h' 'renderer/*.cpp' 'cli/*.h' 'cli/*.cpp' 'tests/*.h' \
-    'tests/*.cpp')
+    'tests/*.cpp' 'bench/*.h' 'bench/*.cpp')
   format_log=$(mktemp)
   trap 'rm -f "$format_log"' EXIT
   "$clang_format" --dry-run --Werror "${format_files[@]}" >"$format_log" 2>&1 || true
@@ -107,7 +107,7 @@ if ((run_tidy)); then
       "and pass BUILD" >&2
     exit 2
   fi
-  mapfile -t sources < <(git ls-files -- 'renderer/*.cpp' 'cli/*.cpp' 'tests/*.cpp')
+  mapfile -t sources < <(git ls-files -- 'renderer/*.cpp' 'cli/*.cpp' 'tests/*.cpp' 'bench/*.cpp')
   if [[ -n $since ]]; then
     git rev-parse --verify --quiet "$since^{commit}" >/dev/null || {
       echo "check-style: --changed $since: no such commit" >&2

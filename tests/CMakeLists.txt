@@ -101,3 +101,9 @@ include(golden_tests.cmake)
 # glint compare against OpenImageIO's idiff on the same generated pairs (tests/compare/): runs the real glint.
 glint_test_executable(glint_compare_tests compare compare LIBRARIES glint_compare)
 add_dependencies(glint_compare_tests glint)
+
+# The benchmarks in bench/, each run once in a smoke mode: they build and run; their timings are not judged.
+if(TARGET glint_frame_loop_benchmark)
+  add_test(NAME bench.frame_loop_smoke COMMAND glint_frame_loop_benchmark --benchmark_min_time=0.01)
+  set_tests_properties(bench.frame_loop_smoke PROPERTIES LABELS bench)
+endif()

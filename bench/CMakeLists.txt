@@ -1,0 +1,4 @@
+# Google Benchmark targets: measurements, never pass/fail tests (CTest runs each once in a smoke mode).
+add_executable(glint_frame_loop_benchmark frame_loop_benchmark.cpp)
+target_link_libraries(glint_frame_loop_benchmark PRIVATE glint_render glint_loaders glint_warnings
+                                                         benchmark::benchmark)
