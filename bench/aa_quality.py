@@ -44,7 +44,8 @@ def score(glint, actual, reference):
         sys.exit(f"aa_quality.py: glint compare failed: {result.stderr.strip()}")
     metrics = json.loads(result.stdout)["metrics"]
     # glint compare gives no PSNR for identical images: infinite.
-    return float("inf") if metrics["psnr"] is None else metrics["psnr"], metrics["max_error"]["levels"], metrics["over_threshold"]["fail"]["percent"]
+    psnr = float("inf") if metrics["psnr"] is None else metrics["psnr"]
+    return psnr, metrics["max_error"]["levels"], metrics["over_threshold"]["fail"]["percent"]
 
 
 def main():
@@ -73,7 +74,8 @@ def main():
                 actual = os.path.join(work, "actual.exr")
                 render(options.glint, scene, width, height, shlex.split(candidate), actual)
                 psnr, max_levels, fail_percent = score(options.glint, actual, reference)
-                rows.append({"scene": scene, "size": f"{width}x{height}", "reference": f"{options.scale}x{options.scale}",
+                rows.append({"scene": scene, "size": f"{width}x{height}",
+                             "reference": f"{options.scale}x{options.scale}",
                              "candidate": candidate, "psnr_db": f"{psnr:.2f}", "max_error_levels": f"{max_levels:.1f}",
                              "pixels_over_3_levels_percent": f"{fail_percent:.3f}"})
                 print(f"{scene:40} {width}x{height}  {candidate:36} {psnr:6.2f} dB  max {max_levels:5.1f} levels",

@@ -107,3 +107,10 @@ if(TARGET glint_frame_loop_benchmark)
   add_test(NAME bench.frame_loop_smoke COMMAND glint_frame_loop_benchmark --benchmark_min_time=0.01)
   set_tests_properties(bench.frame_loop_smoke PROPERTIES LABELS bench)
 endif()
+add_test(NAME bench.speed_smoke
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/speed.py --smoke --tools glint --glint $<TARGET_FILE:glint>
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/bench/speed --cache ${CMAKE_CURRENT_BINARY_DIR}/bench/cache)
+add_test(NAME bench.aa_quality_smoke
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/aa_quality.py $<TARGET_FILE:glint> builtin@40x30 --scale 2
+                 --candidate "--msaa 4" --csv ${CMAKE_CURRENT_BINARY_DIR}/bench/aa_quality.csv)
+set_tests_properties(bench.speed_smoke bench.aa_quality_smoke PROPERTIES LABELS bench)
