@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <limits>
@@ -85,6 +86,9 @@ struct RenderTarget {
 // band drawing every instance again. Above this many triangles, drawing the geometry again costs more than the
 // memory saves.
 constexpr std::size_t banding_triangle_limit = 200000;
+
+// Vertices (indices) of one piece of a large draw: 65536 triangles, and a whole number of lines too.
+constexpr GLsizei draw_piece_vertices = 3 * 65536;
 
 std::size_t color_bytes(Precision precision) {
   switch (precision) {
@@ -660,10 +664,19 @@ void Renderer::Impl::execute(const Draw& draw) {
     state.bind_sampler(static_cast<GLuint>(unit), bound.sampler);
   }
   state.bind_vertex_array(draw.mesh->vertex_array.id());
-  if (draw.mesh->indexed) {
-    api.DrawElements(draw.mesh->mode, draw.mesh->count, GL_UNSIGNED_INT, nullptr);
-  } else {
-    api.DrawArrays(draw.mesh->mode, 0, draw.mesh->count);
+  // Large meshes in pieces, each finished before the next is set up (docs/architecture.md, "Large draws"): llvmpipe
+  // bins a whole draw before its threads rasterise it, and 1M triangles in one draw binned ~100 MB.
+  for (GLsizei first = 0; first < draw.mesh->count; first += draw_piece_vertices) {
+    const GLsizei count = std::min(draw_piece_vertices, draw.mesh->count - first);
+    if (draw.mesh->indexed) {
+      // GL takes the offset into the element buffer as a pointer.
+      const std::uintptr_t offset = static_cast<std::uintptr_t>(first) * sizeof(GLuint);
+      api.DrawElements(draw.mesh->mode, count, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(offset));  // NOLINT(performance-no-int-to-ptr)
+    } else {
+      api.DrawArrays(draw.mesh->mode, first, count);
+    }
+    if (count < draw.mesh->count) api.Finish();
   }
 }
 

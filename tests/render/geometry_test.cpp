@@ -57,6 +57,54 @@ bool all_background(const Image& image) {
   return true;
 }
 
+// The square [-1,1]^2 as an n x n grid of quads (2 n^2 triangles), indexed or not.
+Mesh grid_plane(int n, bool indexed) {
+  Mesh mesh;
+  const auto corner = [n](int i, int j) {
+    Vertex vertex;
+    vertex.position = {-1.0f + 2.0f * static_cast<float>(i) / static_cast<float>(n),
+                       -1.0f + 2.0f * static_cast<float>(j) / static_cast<float>(n), 0.0f};
+    return vertex;
+  };
+  if (indexed) {
+    for (int j = 0; j <= n; ++j) {
+      for (int i = 0; i <= n; ++i) mesh.vertices.push_back(corner(i, j));
+    }
+  }
+  const auto index = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      for (const auto& [a, b] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}) {
+        if (indexed) {
+          mesh.indices.push_back(index(i + a, j + b));
+        } else {
+          mesh.vertices.push_back(corner(i + a, j + b));
+        }
+      }
+    }
+  }
+  return mesh;
+}
+
+// Meshes above 65536 triangles are drawn in pieces (docs/architecture.md, "Large draws"): a 200x200 grid (80 000
+// triangles, two pieces) still covers every pixel of the view, each with the plane's colour, indexed or not.
+TEST(LargeDraws, AMeshDrawnInPiecesCoversEveryPixel) {
+  for (bool indexed : {true, false}) {
+    Scene scene = square_view(size);
+    scene.lights.push_back(ambient_only_light());
+    Material material;
+    material.color = {0.5, 0.25, 0.125};
+    add_instance(scene, add_mesh(scene, grid_plane(200, indexed), "grid"), add_material(scene, material, "flat"));
+    const Image image = shared_renderer().render(scene, exact_settings());
+    for (int y = 0; y < size; ++y) {
+      for (int x = 0; x < size; ++x) {
+        ASSERT_EQ(pixel(image, x, y), glm::vec4(0.5f, 0.25f, 0.125f, 1.0f))
+            << "pixel (" << x << ", " << y << ")" << (indexed ? " indexed" : " not indexed");
+      }
+    }
+  }
+}
+
 TEST(Faces, ASingleSidedPlaneSeenFromBehindIsNotDrawn) {
   EXPECT_TRUE(all_background(shared_renderer().render(lit_plane(shiny(false), turned_around), exact_settings())));
   EXPECT_FALSE(all_background(shared_renderer().render(lit_plane(shiny(true), turned_around), exact_settings())))
