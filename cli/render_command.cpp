@@ -2,7 +2,6 @@
 // and rename them into place together.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,17 +14,13 @@
 #include "cli/report.h"
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/stopwatch.h"
 #include "renderer/image/image_io.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/render/renderer.h"
 
 namespace glint::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double elapsed_ms(Clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-}
 
 struct RenderArguments {
   std::string scene;

@@ -247,12 +247,17 @@ Problem sample_count(const int& samples, const RenderOptions&) {
   return std::nullopt;
 }
 
-// GL clamps the bias to its GL_MAX_TEXTURE_LOD_BIAS (15.0 in Mesa, 2.0 at the least): beyond +-15 it means nothing.
-Problem lod_bias_range(const double& value, const RenderOptions&) {
-  if (!(std::isfinite(value) && std::abs(value) <= 15)) {
-    return fmt::format("must be between -15 and 15 mip levels, got {}", value);
+// A finite value within [-limit, limit], in `unit`.
+Problem within_plus_minus(double value, int limit, std::string_view unit) {
+  if (!(std::isfinite(value) && std::abs(value) <= limit)) {
+    return fmt::format("must be between -{} and {} {}, got {}", limit, limit, unit, value);
   }
   return std::nullopt;
+}
+
+// GL clamps the bias to its GL_MAX_TEXTURE_LOD_BIAS (15.0 in Mesa, 2.0 at the least): beyond +-15 it means nothing.
+Problem lod_bias_range(const double& value, const RenderOptions&) {
+  return within_plus_minus(value, 15, "mip levels");
 }
 
 Problem positive_gamma(const double& gamma, const RenderOptions&) {
@@ -265,17 +270,14 @@ Problem png_bit_depth(const int& bits, const RenderOptions&) {
   return std::nullopt;
 }
 
-// 2^EV must stay a float with room to spare: beyond +-64 EV every pixel would overflow or vanish.
 Problem zlib_level(const int& value, const RenderOptions&) {
   if (value < 0 || value > 9) return fmt::format("must be a zlib level from 0 to 9, got {}", value);
   return std::nullopt;
 }
 
+// 2^EV must stay a float with room to spare: beyond +-64 EV every pixel would overflow or vanish.
 Problem exposure_range(const double& value, const RenderOptions&) {
-  if (!(std::isfinite(value) && std::abs(value) <= 64)) {
-    return fmt::format("must be between -64 and 64 EV, got {}", value);
-  }
-  return std::nullopt;
+  return within_plus_minus(value, 64, "EV");
 }
 
 Problem finite_seconds(const double& value, const RenderOptions&) {

@@ -102,27 +102,24 @@ void State::bind_framebuffer(GLenum target, GLuint framebuffer) {
   bound = framebuffer;
 }
 
-void State::activate_unit(GLuint unit) {
-  if (active_unit_ == unit) return;
-  api_.ActiveTexture(GL_TEXTURE0 + unit);
-  active_unit_ = unit;
+// A unit has one binding per target (GL_TEXTURE_2D, GL_TEXTURE_2D_MULTISAMPLE), each cached in its own array.
+void State::bind_texture(GLenum target, std::array<GLuint, 8>& bound, GLuint unit, GLuint texture) {
+  GLINT_CHECK(unit < bound.size());
+  if (bound[unit] == texture) return;
+  if (active_unit_ != unit) {
+    api_.ActiveTexture(GL_TEXTURE0 + unit);
+    active_unit_ = unit;
+  }
+  api_.BindTexture(target, texture);
+  bound[unit] = texture;
 }
 
 void State::bind_texture_2d(GLuint unit, GLuint texture) {
-  GLINT_CHECK(unit < textures_.size());
-  if (textures_[unit] == texture) return;
-  activate_unit(unit);
-  api_.BindTexture(GL_TEXTURE_2D, texture);
-  textures_[unit] = texture;
+  bind_texture(GL_TEXTURE_2D, textures_, unit, texture);
 }
 
-// A unit has one binding per target: GL_TEXTURE_2D_MULTISAMPLE's is its own.
 void State::bind_texture_2d_multisample(GLuint unit, GLuint texture) {
-  GLINT_CHECK(unit < multisample_textures_.size());
-  if (multisample_textures_[unit] == texture) return;
-  activate_unit(unit);
-  api_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, texture);
-  multisample_textures_[unit] = texture;
+  bind_texture(GL_TEXTURE_2D_MULTISAMPLE, multisample_textures_, unit, texture);
 }
 
 void State::bind_sampler(GLuint unit, GLuint sampler) {

@@ -35,7 +35,7 @@ class State {
   void bind_renderbuffer(GLuint renderbuffer);
 
  private:
-  void activate_unit(GLuint unit);
+  void bind_texture(GLenum target, std::array<GLuint, 8>& bound, GLuint unit, GLuint texture);
   static constexpr GLuint unknown = 0xffffffffu;
   const Api& api_;
   std::map<GLenum, bool> capabilities_;

@@ -1,19 +1,13 @@
 #include "renderer/render/frame_loop.h"
 
-#include <chrono>
 #include <future>
 #include <utility>
 
 #include "renderer/base/atomic_file.h"
+#include "renderer/base/stopwatch.h"
 
 namespace glint {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-}
 
 // On the worker: every output of one frame, all or none renamed into place.
 void write_frame(const Image& image, const LoopFrame& frame) {

@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -14,6 +13,7 @@
 #include <unordered_map>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/stopwatch.h"
 #include "renderer/gl/context.h"
 #include "renderer/gl/objects.h"
 #include "renderer/gl/program.h"
@@ -28,12 +28,6 @@
 
 namespace glint {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-}
 
 struct GpuMesh {
   gl::VertexArray vertex_array;
@@ -571,9 +565,8 @@ void Renderer::Impl::resolve(const RenderTarget& render_target, int first_row, i
   if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
   state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
   state.viewport(0, first_row, render_target.width, rows);
-  reset_draw_state();
+  reset_draw_state();  // blending off
   state.enable(GL_DEPTH_TEST, false);
-  state.enable(GL_BLEND, false);
   state.use_program(found->second.program.id());
   api.Uniform1i(found->second.first_row, first_row);
   state.bind_texture_2d_multisample(gl::texture_unit_base, render_target.multisampled_color.id());

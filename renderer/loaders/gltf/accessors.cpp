@@ -18,42 +18,8 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double unit_length_tolerance = 0.01;
-constexpr std::size_t max_components = 16;  // MAT4  // looser than the validator's, so every file it accepts loads
-
-double read_component(const unsigned char* p, int component_type) {
-  switch (component_type) {
-    case 5120: {
-      std::int8_t v;
-      std::memcpy(&v, p, 1);
-      return v;
-    }
-    case 5121:
-      return *p;
-    case 5122: {
-      std::int16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case 5123: {
-      std::uint16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case 5125: {
-      std::uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case 5126: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    default:
-      return 0;
-  }
-}
+constexpr double unit_length_tolerance = 0.01;  // looser than the validator's, so every file it accepts loads
+constexpr std::size_t max_components = 16;      // MAT4
 
 // glTF 2.0, "Animations" / "Meshes": the normalised integer to float conversions.
 double normalize_component(double raw, int component_type) {
@@ -291,7 +257,6 @@ AccessorElements AccessorReader::dense_elements(std::size_t index, bool raw) con
   AccessorElements elements;
   elements.count = accessor.count;
   elements.components = static_cast<std::size_t>(gltf_component_count(type_name(accessor.type)));
-  elements.component_type = accessor.componentType;
   elements.layout_ = layout_of(accessor);
   elements.normalized_ = accessor.normalized && !raw;
   if (accessor.bufferView >= 0) {
@@ -352,10 +317,16 @@ void AccessorReader::apply_sparse(const tinygltf::Accessor& accessor, const std:
       value_offset > value_bytes.size() || count > (value_bytes.size() - value_offset) / element_size) {
     throw InputError(file_, path + "/sparse", "sparse data runs past the end of its bufferView");
   }
+  ElementLayout index_layout;  // one unsigned integer
+  index_layout.component_type = sparse.indices.componentType;
+  index_layout.components = index_layout.rows = 1;
+  index_layout.component_size = index_size;
+  const ElementLayout value_layout = layout_of(accessor);
   std::int64_t previous = -1;
   for (std::size_t i = 0; i < count; ++i) {
-    const auto target = static_cast<std::int64_t>(
-        read_component(index_bytes.data() + index_offset + i * index_size, sparse.indices.componentType));
+    double index = 0.0;
+    read_element(index_bytes.data() + index_offset + i * index_size, index_layout, false, &index);
+    const auto target = static_cast<std::int64_t>(index);
     if (target <= previous) {
       throw InputError(file_, path + "/sparse/indices",
                        fmt::format("index {} at position {} does not increase strictly", target, i));
@@ -365,7 +336,7 @@ void AccessorReader::apply_sparse(const tinygltf::Accessor& accessor, const std:
                        fmt::format("index {} at position {} is out of range (count {})", target, i, data.count));
     }
     previous = target;
-    read_element(value_bytes.data() + value_offset + i * element_size, layout_of(accessor), normalized,
+    read_element(value_bytes.data() + value_offset + i * element_size, value_layout, normalized,
                  &data.values[static_cast<std::size_t>(target) * data.components]);
   }
 }

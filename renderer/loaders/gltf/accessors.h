@@ -33,7 +33,6 @@ class AccessorElements {
  public:
   std::size_t count = 0;
   std::size_t components = 0;
-  int component_type = 0;
 
   // Element e's components into out[0 .. components), normalised unless the elements were asked for raw.
   void get(std::size_t e, double* out) const;
