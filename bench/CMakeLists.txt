@@ -2,3 +2,6 @@
 add_executable(glint_frame_loop_benchmark frame_loop_benchmark.cpp)
 target_link_libraries(glint_frame_loop_benchmark PRIVATE glint_render glint_loaders glint_warnings
                                                          benchmark::benchmark)
+
+add_executable(glint_mipmap_benchmark mipmap_benchmark.cpp)
+target_link_libraries(glint_mipmap_benchmark PRIVATE glint_gl glint_image glint_warnings benchmark::benchmark)

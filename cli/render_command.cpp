@@ -18,6 +18,7 @@
 #include "renderer/image/image_io.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/render/renderer.h"
+#include "renderer/render/texture_levels.h"
 
 namespace glint::cli {
 namespace {
@@ -86,11 +87,15 @@ int run_render(const RenderArguments& arguments) {
   temporaries.reserve(outputs.size());
   for (const auto& output : outputs) temporaries.push_back(files.reserve(output.first));
 
+  // The textures decode on worker threads while this thread starts the context (docs/architecture.md, "Textures
+  // decoded ahead"); the renderer waits for each where it uploads it.
+  PreparedScene prepared = prepare_scene(scene);
+  decode_textures_ahead(prepared);
   const auto context_start = Clock::now();
   Renderer renderer(settings.backend);
   const double context_ms = elapsed_ms(context_start);
   const GlInfo gl_info = renderer.gl_info();
-  const Image image = renderer.render(scene, settings, &frame);
+  const Image image = renderer.render(prepared, settings, &frame);
   if (!frame.anything_drawn) {
     // An empty view can be intended (a background plate), so the image is still written; but never silently.
     warnings.emplace_back(

@@ -3,11 +3,11 @@
 // llvmpipe compiles the blit's internal shader again in every process. An sRGB target's samples are decoded by the
 // fetch and the mean encoded again on write (GL_FRAMEBUFFER_SRGB), as the blit does.
 uniform sampler2DMS multisampled_color;
-uniform int first_row;  // of the band the multisample storage holds (docs/architecture.md, "MSAA in bands")
 out vec4 resolved;
 
 void main() {
-  ivec2 pixel = ivec2(gl_FragCoord.xy) - ivec2(0, first_row);
+  // The target holds the same band of rows as the multisample storage (docs/architecture.md, "MSAA in bands").
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 sum = vec4(0.0);
   for (int i = 0; i < GLINT_SAMPLES; ++i) sum += texelFetch(multisampled_color, pixel, i);
   resolved = sum * (1.0 / float(GLINT_SAMPLES));

@@ -65,9 +65,9 @@ struct FrameSettings {
   // Added to the level of detail of every minified texture lookup: -0.5 by measurement against 16x16
   // supersampled renders (README, --texture-lod-bias).
   double texture_lod_bias = -0.5;
-  // Largest multisample colour and depth storage of one band of rows (docs/architecture.md, "MSAA in bands"): a
-  // library setting, no render option.
-  std::size_t multisample_band_bytes = std::size_t{6} << 20;
+  // Multisample colour and depth storage of one band of rows (docs/architecture.md, "MSAA in bands"). 0, the
+  // default, lets the renderer choose by its cost model, at most 6 MiB. A library setting, no render option.
+  std::size_t multisample_band_bytes = 0;
   std::optional<glm::dvec4> background;  // unset: the scene's
   bool transparent = false;
 };

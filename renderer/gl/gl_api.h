@@ -89,9 +89,11 @@ namespace glint::gl {
   X(EndQuery, PFNGLENDQUERYPROC)                                             \
   X(GetQueryObjectuiv, PFNGLGETQUERYOBJECTUIVPROC)
 
-#define GLINT_GL_OPTIONAL_FUNCTIONS(X) \
-  X(ClipControl, PFNGLCLIPCONTROLPROC) \
-  X(GetInternalformativ, PFNGLGETINTERNALFORMATIVPROC)
+#define GLINT_GL_OPTIONAL_FUNCTIONS(X)                 \
+  X(ClipControl, PFNGLCLIPCONTROLPROC)                 \
+  X(GetInternalformativ, PFNGLGETINTERNALFORMATIVPROC) \
+  X(GenerateMipmap, PFNGLGENERATEMIPMAPPROC)           \
+  X(GetTexImage, PFNGLGETTEXIMAGEPROC)
 
 struct Api {
 #define GLINT_DECLARE(name, type) type name = nullptr;

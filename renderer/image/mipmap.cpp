@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "renderer/image/color.h"
 
@@ -17,11 +18,41 @@ struct DecodeTable {
   }
 };
 
-unsigned char encode(double linear) {
+unsigned char encode_exactly(double linear) {
   return static_cast<unsigned char>(std::lround(std::clamp(srgb_encode(linear), 0.0, 1.0) * 255.0));
 }
 
-Rgba8Image half_size(const Rgba8Image& source, const DecodeTable& table) {
+// encode_exactly without a pow per channel (docs/architecture.md, "Textures decoded ahead"). first_linear[c - 1]
+// is the least double that encodes to c or more: found from the curve's inverse and corrected ulp by ulp against
+// encode_exactly itself, so the two agree wherever encode_exactly is monotonic (tested over a dense sweep and
+// every threshold's neighbourhood). The thresholds are at least 3e-4 apart (the linear segment's code width), so a
+// bucket of 1/4096 holds at most one: a bucket's count of thresholds below it and one comparison give the code.
+struct EncodeTable {
+  static constexpr int buckets = 4096;
+  std::array<double, 255> first_linear{};
+  std::array<unsigned char, buckets> codes_below{};
+  EncodeTable() {
+    for (int code = 1; code <= 255; ++code) {
+      double x = srgb_decode((code - 0.5) / 255.0);
+      while (encode_exactly(x) >= code) x = std::nextafter(x, -1.0);
+      while (encode_exactly(x) < code) x = std::nextafter(x, 2.0);
+      first_linear[static_cast<std::size_t>(code - 1)] = x;
+    }
+    for (int bucket = 0; bucket < buckets; ++bucket) {
+      const double start = static_cast<double>(bucket) / buckets;
+      codes_below[static_cast<std::size_t>(bucket)] = static_cast<unsigned char>(
+          std::upper_bound(first_linear.begin(), first_linear.end(), start) - first_linear.begin());
+    }
+  }
+  unsigned char encode(double linear) const {
+    if (!(linear > 0.0)) return 0;
+    if (linear >= 1.0) return 255;
+    const unsigned char below = codes_below[static_cast<std::size_t>(linear * buckets)];
+    return static_cast<unsigned char>(below + (below < 255 && linear >= first_linear[below]));
+  }
+};
+
+Rgba8Image half_size(const Rgba8Image& source, const DecodeTable& table, const EncodeTable& encoding) {
   Rgba8Image result;
   result.width = std::max(1, source.width / 2);
   result.height = std::max(1, source.height / 2);
@@ -49,7 +80,7 @@ Rgba8Image half_size(const Rgba8Image& source, const DecodeTable& table) {
       unsigned char* out = &result.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(result.width) +
                                          static_cast<std::size_t>(x)) *
                                         4];
-      for (int c = 0; c < 3; ++c) out[c] = encode(sum[c] / count);
+      for (int c = 0; c < 3; ++c) out[c] = encoding.encode(sum[c] / count);
       out[3] = static_cast<unsigned char>(std::lround(std::clamp(sum[3] / count, 0.0, 1.0) * 255.0));
     }
   }
@@ -58,11 +89,20 @@ Rgba8Image half_size(const Rgba8Image& source, const DecodeTable& table) {
 
 }  // namespace
 
-std::vector<Rgba8Image> build_mip_chain(const Rgba8Image& base) {
-  static const DecodeTable table;  // immutable after construction
-  std::vector<Rgba8Image> chain{base};
-  while (chain.back().width > 1 || chain.back().height > 1) chain.push_back(half_size(chain.back(), table));
+std::vector<Rgba8Image> build_mip_chain(Rgba8Image base) {
+  static const DecodeTable table;  // immutable after construction (thread-safe: textures decode on a worker)
+  static const EncodeTable encoding;
+  std::vector<Rgba8Image> chain;
+  chain.push_back(std::move(base));
+  while (chain.back().width > 1 || chain.back().height > 1) {
+    chain.push_back(half_size(chain.back(), table, encoding));
+  }
   return chain;
+}
+
+unsigned char mip_encode(double linear) {
+  static const EncodeTable encoding;
+  return encoding.encode(linear);
 }
 
 }  // namespace glint

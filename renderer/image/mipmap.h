@@ -10,6 +10,10 @@ namespace glint {
 
 // Level 0 is `base` itself; the last level is 1x1. Odd sizes round down (GL's rule), and the texels a
 // halving drops are folded into their neighbours' average.
-std::vector<Rgba8Image> build_mip_chain(const Rgba8Image& base);
+std::vector<Rgba8Image> build_mip_chain(Rgba8Image base);  // by value: a caller done with it moves it in
+
+// The 8-bit sRGB code the chain stores for a linear value: lround(srgb_encode(clamped) * 255), found by a table
+// search rather than a pow (exposed for its test).
+unsigned char mip_encode(double linear);
 
 }  // namespace glint

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <png.h>
 
+#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <csetjmp>
@@ -18,6 +19,7 @@
 #include <cstring>
 #include <span>
 #include <system_error>
+#include <thread>
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
@@ -53,6 +55,66 @@ std::string errno_message(int error) {
 
 // ---------------------------------------------------------------- writing
 
+// The image's codes, quantised on a worker thread in blocks of rows while libpng filters and compresses the rows
+// already done (docs/architecture.md, "Encoding"): at 800x600 the 8-bit quantisation takes as long as zlib at
+// level 1, so the two together take little more than the longer of them. The codes are quantize8/16's.
+class RowsQuantizedAhead {
+ public:
+  RowsQuantizedAhead(const Image& image, const EncodeOptions& options, int channels)
+      : image_(image),
+        channels_(channels),
+        sixteen_bit_(options.bit_depth == 16),
+        quantizer_(options.transfer, options.gamma, options.dither && !sixteen_bit_),
+        row_values_(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels)) {
+    if (sixteen_bit_) {
+      codes16_.resize(row_values_ * static_cast<std::size_t>(image.height));
+    } else {
+      codes8_.resize(row_values_ * static_cast<std::size_t>(image.height));
+    }
+    worker_ = std::thread([this] { quantize(); });
+  }
+  ~RowsQuantizedAhead() { finish(); }
+  RowsQuantizedAhead(const RowsQuantizedAhead&) = delete;
+  RowsQuantizedAhead& operator=(const RowsQuantizedAhead&) = delete;
+
+  // Row y's codes once they are done (16-bit ones in host byte order). Holds no object with a destructor, so
+  // that it may be called between libpng calls inside a run_* function.
+  png_bytep row(int y) {
+    for (int done = rows_done_.load(); done <= y; done = rows_done_.load()) rows_done_.wait(done);
+    const std::size_t offset = row_values_ * static_cast<std::size_t>(y);
+    return sixteen_bit_ ? reinterpret_cast<png_bytep>(codes16_.data() + offset) : codes8_.data() + offset;
+  }
+  void finish() {
+    if (worker_.joinable()) worker_.join();
+  }
+
+ private:
+  static constexpr int block_rows = 16;
+  void quantize() {
+    for (int first = 0; first < image_.height; first += block_rows) {
+      const int last = std::min(image_.height, first + block_rows);
+      const std::size_t offset = row_values_ * static_cast<std::size_t>(first);
+      if (sixteen_bit_) {
+        quantize16_rows(quantizer_, image_, channels_, first, last, codes16_.data() + offset);
+      } else {
+        quantize8_rows(quantizer_, image_, channels_, first, last, codes8_.data() + offset);
+      }
+      rows_done_.store(last);
+      rows_done_.notify_all();
+    }
+  }
+
+  const Image& image_;
+  int channels_;
+  bool sixteen_bit_;
+  ColorQuantizer quantizer_;
+  std::size_t row_values_;
+  std::vector<std::uint8_t> codes8_;
+  std::vector<std::uint16_t> codes16_;
+  std::atomic<int> rows_done_{0};
+  std::thread worker_;
+};
+
 struct PngWriteJob {
   png_structp png;
   png_infop info;
@@ -64,7 +126,7 @@ struct PngWriteJob {
   double file_gamma;  // gAMA value when !srgb: 1 / the encoding exponent
   png_text* texts;
   int text_count;
-  png_bytep* rows;
+  RowsQuantizedAhead* rows;
   int level;  // zlib, 0-9
 };
 
@@ -84,7 +146,7 @@ bool run_png_write(const PngWriteJob& job) {
   if (job.text_count > 0) png_set_text(job.png, job.info, job.texts, job.text_count);
   png_write_info(job.png, job.info);
   if (job.bit_depth == 16 && host_is_little_endian) png_set_swap(job.png);  // PNG samples are big-endian
-  png_write_image(job.png, job.rows);
+  for (png_uint_32 y = 0; y < job.height; ++y) png_write_row(job.png, job.rows->row(static_cast<int>(y)));
   png_write_end(job.png, nullptr);
   return true;
 }
@@ -292,23 +354,6 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   if (options.bit_depth != 8 && options.bit_depth != 16)
     throw UsageError(fmt::format("PNG cannot be written with bit depth {} (use 8 or 16)", options.bit_depth));
   const int channels = options.write_alpha ? 4 : 3;
-  const auto width = static_cast<std::size_t>(image.width);
-  const auto height = static_cast<std::size_t>(image.height);
-  const std::size_t row_bytes = width * static_cast<std::size_t>(channels) * (options.bit_depth == 16 ? 2 : 1);
-
-  std::vector<std::uint8_t> codes8;
-  std::vector<std::uint16_t> codes16;
-  unsigned char* pixels = nullptr;
-  if (options.bit_depth == 8) {
-    codes8 = quantize8(image, options, channels);
-    pixels = codes8.data();
-  } else {
-    codes16 = quantize16(image, options, channels);
-    pixels = reinterpret_cast<unsigned char*>(codes16.data());
-  }
-  std::vector<png_bytep> rows(height);
-  for (std::size_t y = 0; y < height; ++y) rows[y] = pixels + row_bytes * y;
-
   std::vector<png_text> texts;
   for (const auto& [key, value] : options.metadata) {
     if (!valid_png_keyword(key))
@@ -328,6 +373,7 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   PngErrorState state{};
   PngWriteHandle handle(stream, &state);
   if (!handle.valid()) throw OutputError(name, "cannot write PNG: out of memory");
+  RowsQuantizedAhead rows(image, options, channels);  // joined before the handle closes the file
 
   PngWriteJob job{};
   job.png = handle.png();
@@ -342,7 +388,7 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   job.file_gamma = 1.0 / options.gamma;
   job.texts = texts.data();
   job.text_count = static_cast<int>(texts.size());
-  job.rows = rows.data();
+  job.rows = &rows;
   if (!run_png_write(job)) throw OutputError(name, fmt::format("cannot write PNG: {}", state.message));
   if (!handle.close()) throw OutputError(name, "cannot write: " + errno_message(errno));
 }

@@ -140,18 +140,33 @@ std::uint16_t ColorQuantizer::alpha_to16(float alpha) {
   return static_cast<std::uint16_t>(std::floor(static_cast<double>(clamp_unit(alpha)) * 65535.0 + 0.5));
 }
 
-std::vector<std::uint8_t> quantize8(const Image& image, const EncodeOptions& options, int channels) {
-  const ColorQuantizer quantizer(options.transfer, options.gamma, options.dither);
-  std::vector<std::uint8_t> codes(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
-                                  static_cast<std::size_t>(channels));
-  std::uint8_t* out = codes.data();
-  for (int y = 0; y < image.height; ++y) {
+void quantize8_rows(const ColorQuantizer& quantizer, const Image& image, int channels, int first_row, int last_row,
+                    std::uint8_t* out) {
+  for (int y = first_row; y < last_row; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const float* p = image.pixel(x, y);
       for (int c = 0; c < 3; ++c) *out++ = quantizer.to8(p[c], x, y, c);
       if (channels == 4) *out++ = ColorQuantizer::alpha_to8(p[3]);
     }
   }
+}
+
+void quantize16_rows(const ColorQuantizer& quantizer, const Image& image, int channels, int first_row, int last_row,
+                     std::uint16_t* out) {
+  for (int y = first_row; y < last_row; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const float* p = image.pixel(x, y);
+      for (int c = 0; c < 3; ++c) *out++ = quantizer.to16(p[c]);
+      if (channels == 4) *out++ = ColorQuantizer::alpha_to16(p[3]);
+    }
+  }
+}
+
+std::vector<std::uint8_t> quantize8(const Image& image, const EncodeOptions& options, int channels) {
+  const ColorQuantizer quantizer(options.transfer, options.gamma, options.dither);
+  std::vector<std::uint8_t> codes(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
+                                  static_cast<std::size_t>(channels));
+  quantize8_rows(quantizer, image, channels, 0, image.height, codes.data());
   return codes;
 }
 
@@ -159,14 +174,7 @@ std::vector<std::uint16_t> quantize16(const Image& image, const EncodeOptions& o
   const ColorQuantizer quantizer(options.transfer, options.gamma, false);
   std::vector<std::uint16_t> codes(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
                                    static_cast<std::size_t>(channels));
-  std::uint16_t* out = codes.data();
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      const float* p = image.pixel(x, y);
-      for (int c = 0; c < 3; ++c) *out++ = quantizer.to16(p[c]);
-      if (channels == 4) *out++ = ColorQuantizer::alpha_to16(p[3]);
-    }
-  }
+  quantize16_rows(quantizer, image, channels, 0, image.height, codes.data());
   return codes;
 }
 

@@ -4,6 +4,7 @@
 // two scenes or frames with the same content share one upload whatever their names) and each instance's shader
 // key. A batch prepares each job's scene once; a turntable renders one prepared scene many times.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "renderer/gl/shader_features.h"
@@ -11,11 +12,16 @@
 
 namespace glint {
 
+class TexturesDecodedAhead;
+
 struct PreparedScene {
   const Scene* scene = nullptr;             // must outlive the PreparedScene
   std::vector<std::uint64_t> mesh_keys;     // per Scene::meshes; 0 for a mesh no instance draws
   std::vector<std::uint64_t> texture_keys;  // per Scene::textures; 0 for a texture no draw samples
   std::vector<ShaderKey> shader_keys;       // per Scene::instances
+  // Set by decode_textures_ahead (render/texture_levels.h): the renderer takes each texture's levels from here
+  // rather than decoding them itself.
+  std::shared_ptr<TexturesDecodedAhead> decoded_ahead;
 };
 
 // Hashes the drawn meshes' vertices and the sampled textures' bytes (a texture file is read here, through the

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include "renderer/base/errors.h"
@@ -20,10 +21,8 @@
 #include "renderer/gl/state.h"
 #include "renderer/gl/uniform_blocks.h"
 #include "renderer/image/color.h"
-#include "renderer/image/crate_texture.h"
-#include "renderer/image/image_io.h"
-#include "renderer/image/mipmap.h"
 #include "renderer/render/shader_key.h"
+#include "renderer/render/texture_levels.h"
 #include "renderer/scene/camera.h"
 
 namespace glint {
@@ -61,8 +60,8 @@ struct Draw {
 };
 
 // The off-screen framebuffer of one size, precision and sample count. With MSAA, `multisampled` is drawn
-// into and resolved into `resolved`; without it `resolved` is drawn into directly and no MSAA storage
-// exists at all.
+// into band by band, each band resolved into `resolved`, which holds one band too, and read back from there;
+// without it `resolved` is the whole frame, drawn into directly, and no MSAA storage exists at all.
 struct RenderTarget {
   int width = 0, height = 0;
   int requested_samples = 1;  // the cache key
@@ -96,13 +95,33 @@ std::size_t color_bytes(Precision precision) {
   return 16;
 }
 
-// Equal bands of at most band_bytes each, or the whole height.
+// The band size trades two costs measured on llvmpipe (docs/architecture.md, "MSAA in bands"): fresh multisample
+// storage costs ~2 ms per MiB to fault in; each band draws every instance again, ~43 ns a triangle plus ~0.1 ms.
+// For M MiB of storage in all and T triangles, f b + (M / b)(c T + o) is least at b = sqrt(M (c T + o) / f):
+// 1.4 MiB for a few triangles at 800x600 4x RGBA32F, 5 MiB at 30k, 9 MiB at 100k.
+constexpr double fault_ms_per_mib = 2.0;
+constexpr double redraw_ms_per_triangle = 43e-6;
+constexpr double ms_per_band = 0.1;
+constexpr double smallest_band_mib = 1.0;
+constexpr double largest_band_mib = 6.0;  // a bound on the memory, whatever the model says
+
+std::size_t cheapest_band_bytes(std::size_t frame_bytes, std::size_t triangles) {
+  const double frame_mib = static_cast<double>(frame_bytes) / (1 << 20);
+  const double redraw_ms = redraw_ms_per_triangle * static_cast<double>(triangles) + ms_per_band;
+  const double band_mib =
+      std::clamp(std::sqrt(frame_mib * redraw_ms / fault_ms_per_mib), smallest_band_mib, largest_band_mib);
+  return static_cast<std::size_t>(band_mib * (1 << 20));
+}
+
+// Equal bands of at most band_bytes each (0: the cheapest size), or the whole height.
 int band_rows_for(int width, int height, int samples, Precision precision, std::size_t triangles,
                   std::size_t band_bytes) {
   if (samples <= 1 || triangles > banding_triangle_limit) return height;
   const std::size_t row_bytes =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(samples) * (color_bytes(precision) + 4);
-  const auto rows_that_fit = static_cast<int>(std::max<std::size_t>(1, band_bytes / row_bytes));
+  const std::size_t chosen =
+      band_bytes ? band_bytes : cheapest_band_bytes(row_bytes * static_cast<std::size_t>(height), triangles);
+  const auto rows_that_fit = static_cast<int>(std::max<std::size_t>(1, chosen / row_bytes));
   if (rows_that_fit >= height) return height;
   const int bands = (height + rows_that_fit - 1) / rows_that_fit;
   return (height + bands - 1) / bands;
@@ -191,17 +210,6 @@ std::uint32_t sampler_key(const Sampler& sampler) {
 // Image rows are top first, and GL's t = 0 is the first row uploaded. JSON scenes follow the tutorial
 // (docs/shading.md, "The tutorial"), UV (0,0) at the picture's bottom-left corner, so their rows go up bottom first;
 // glTF's (0,0) is the top-left.
-std::vector<unsigned char> rows_for_upload(const Rgba8Image& image, bool origin_bottom_left) {
-  if (!origin_bottom_left) return image.rgba;
-  const std::size_t row = static_cast<std::size_t>(image.width) * 4;
-  std::vector<unsigned char> bottom_up(image.rgba.size());
-  for (int y = 0; y < image.height; ++y) {
-    std::copy_n(image.rgba.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(image.height - 1 - y)),
-                row, bottom_up.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)));
-  }
-  return bottom_up;
-}
-
 UvTransform uv_transform_columns(const glm::dmat3& transform) {
   UvTransform columns;
   for (int c = 0; c < 3; ++c) columns.columns[c] = to_vec4(transform[c]);
@@ -272,13 +280,13 @@ struct Renderer::Impl {
   std::vector<Draw> prepare_draws(const PreparedScene& prepared, const FrameView& view, FrameStats& stats);
   void upload_frame_blocks(const Scene& scene, const FrameView& view);
   bool draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
-                  const FrameView& view, const RenderTarget& render_target);
+                  const FrameView& view, const RenderTarget& render_target, Image& image, double& readback_ms);
 
   const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
   const GpuMesh& mesh_for(const Mesh& mesh, std::uint64_t key, FrameStats& stats);
   BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, float lod_bias, FrameStats& stats);
-  GLuint texture_for(const Scene& scene, const Texture& texture, std::uint64_t key, FrameStats& stats);
-  void upload_texture_levels(const std::vector<Rgba8Image>& chain, std::size_t first_level, bool origin_bottom_left);
+  GLuint texture_for(const PreparedScene& prepared, const Texture& texture, std::uint64_t key, FrameStats& stats);
+  void upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level);
   GLuint sampler_for(const Sampler& sampler, float lod_bias);
   gl::Sampler make_sampler(const Sampler& sampler);
   Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view, float lod_bias,
@@ -287,8 +295,8 @@ struct Renderer::Impl {
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
   void execute(const Draw& draw);
-  Image read_back(RenderTarget& target);
-  void resolve(const RenderTarget& target, int first_row, int rows);
+  void read_rows(const RenderTarget& target, int first_row, int rows, Image& image);
+  void resolve(const RenderTarget& target, int rows);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
@@ -306,11 +314,7 @@ struct Renderer::Impl {
   std::vector<gl::Query> drawn_queries;  // per band, GL_ANY_SAMPLES_PASSED over its draws: was anything drawn
   // The MSAA resolve (shaders/resolve.*): one program per sample count, and the empty vertex array its
   // attribute-less triangle needs in a core profile.
-  struct ResolveProgram {
-    gl::Program program;
-    GLint first_row = -1;  // uniform location: the band's first row in the resolved target
-  };
-  std::unordered_map<int, ResolveProgram> resolve_programs;
+  std::unordered_map<int, gl::Program> resolve_programs;
   gl::VertexArray resolve_vertex_array;
   std::size_t object_stride = 256;
 };
@@ -370,68 +374,53 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, std::uint64_t key, Fra
   return meshes.emplace(key, std::move(gpu)).first->second;
 }
 
-namespace {
-
-Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
-  if (texture.builtin_crate) return make_crate_texture();
-  if (!texture.encoded.empty()) {
-    try {
-      return read_texture_rgba8_from_memory(texture.encoded, texture.mime_type);
-    } catch (const InputError& failure) {
-      throw InputError(scene.file, texture.source_path, failure.message());
-    }
-  }
-  try {
-    return read_texture_rgba8(texture.file);
-  } catch (const InputError& failure) {
-    throw InputError(scene.file, texture.source_path + "/file", failure.message());
-  }
-}
-
-}  // namespace
-
 BoundTexture Renderer::Impl::bound_texture(const PreparedScene& prepared, std::size_t index, float lod_bias,
                                            FrameStats& stats) {
   const Texture& texture = prepared.scene->textures.at(index);
-  return {texture_for(*prepared.scene, texture, prepared.texture_keys.at(index), stats),
+  return {texture_for(prepared, texture, prepared.texture_keys.at(index), stats),
           sampler_for(texture.sampler, lod_bias)};
 }
 
-GLuint Renderer::Impl::texture_for(const Scene& scene, const Texture& texture, std::uint64_t key, FrameStats& stats) {
+GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture& texture, std::uint64_t key,
+                                   FrameStats& stats) {
   const auto start = Clock::now();
+  const Scene& scene = *prepared.scene;
   const bool needs_mipmaps = texture.sampler.mipmaps;
   auto found = textures.find(key);
   if (found != textures.end() && (found->second.mipmapped || !needs_mipmaps)) {
     ++stats.textures_reused;
     return found->second.texture.id();
   }
-  const Rgba8Image pixels = decode_texture(scene, texture);
+  // Decoded ahead with a chain when any of the key's samplers uses mipmaps; so without one only when none does.
+  std::optional<std::vector<Rgba8Image>> ahead;
+  if (prepared.decoded_ahead) ahead = prepared.decoded_ahead->take(key);
+  const std::vector<Rgba8Image> levels =
+      ahead ? std::move(*ahead) : decode_texture_levels(scene, texture, needs_mipmaps);
+  const Rgba8Image& base = levels.front();
   const GlInfo& info = context->info();
-  if (pixels.width > info.max_texture_size || pixels.height > info.max_texture_size) {
+  if (base.width > info.max_texture_size || base.height > info.max_texture_size) {
     throw BackendError(fmt::format("{}: {}: texture {}x{} exceeds GL_MAX_TEXTURE_SIZE {}", scene.file,
-                                   texture.source_path, pixels.width, pixels.height, info.max_texture_size));
+                                   texture.source_path, base.width, base.height, info.max_texture_size));
   }
   // A texture first drawn without mipmaps keeps its level 0 and gets the rest of the chain added.
   const bool upgrade = found != textures.end();
   if (!upgrade) found = textures.emplace(key, GpuTexture{gl::Texture(api), false}).first;
   GpuTexture& gpu = found->second;
   state.bind_texture_2d(0, gpu.texture.id());
-  const std::vector<Rgba8Image> chain = needs_mipmaps ? build_mip_chain(pixels) : std::vector<Rgba8Image>{pixels};
-  upload_texture_levels(chain, upgrade ? 1 : 0, texture.uv_origin_bottom_left);
-  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(chain.size() - 1));
-  gpu.mipmapped = needs_mipmaps;
+  upload_texture_levels(levels, upgrade ? 1 : 0);
+  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size() - 1));
+  gpu.mipmapped = levels.size() > 1 || (base.width == 1 && base.height == 1);
   stats.upload_ms += elapsed_ms(start);
   ++stats.textures_uploaded;
   return gpu.texture.id();
 }
 
-void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& chain, std::size_t first_level,
-                                           bool origin_bottom_left) {
+void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level) {
   api.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  for (std::size_t level = first_level; level < chain.size(); ++level) {
-    const Rgba8Image& image = chain[level];
+  for (std::size_t level = first_level; level < levels.size(); ++level) {
+    const Rgba8Image& image = levels[level];
     api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level), GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA,
-                   GL_UNSIGNED_BYTE, rows_for_upload(image, origin_bottom_left).data());
+                   GL_UNSIGNED_BYTE, image.rgba.data());
   }
 }
 
@@ -506,7 +495,7 @@ RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precis
     api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                 made->multisampled_depth.id());
     check_complete();
-    storage(made->resolved_color, format, 1, width, height);
+    storage(made->resolved_color, format, 1, width, made->band_rows);
     attach(made->resolved, made->resolved_color, nullptr);
   } else {
     storage(made->resolved_color, format, 1, width, height);
@@ -553,58 +542,50 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
 // Every pixel the mean of its samples, drawn by glint's own program into the single-sample target
 // (docs/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
 // was too; Mesa's disk cache makes it a lookup after the first run.
-void Renderer::Impl::resolve(const RenderTarget& render_target, int first_row, int rows) {
+void Renderer::Impl::resolve(const RenderTarget& render_target, int rows) {
   auto found = resolve_programs.find(render_target.samples);
   if (found == resolve_programs.end()) {
-    ResolveProgram made;
-    made.program = gl::build_program(api, state, resolve_shader_source(render_target.samples, false),
-                                     resolve_shader_source(render_target.samples, true), "MSAA resolve");
-    made.first_row = api.GetUniformLocation(made.program.id(), "first_row");
-    found = resolve_programs.emplace(render_target.samples, std::move(made)).first;
+    found = resolve_programs
+                .emplace(render_target.samples,
+                         gl::build_program(api, state, resolve_shader_source(render_target.samples, false),
+                                           resolve_shader_source(render_target.samples, true), "MSAA resolve"))
+                .first;
   }
   if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
   state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
-  state.viewport(0, first_row, render_target.width, rows);
+  state.viewport(0, 0, render_target.width, rows);
   reset_draw_state();  // blending off
   state.enable(GL_DEPTH_TEST, false);
-  state.use_program(found->second.program.id());
-  api.Uniform1i(found->second.first_row, first_row);
+  state.use_program(found->second.id());
   state.bind_texture_2d_multisample(gl::texture_unit_base, render_target.multisampled_color.id());
   state.bind_sampler(gl::texture_unit_base, 0);
   state.bind_vertex_array(resolve_vertex_array.id());
   api.DrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-Image Renderer::Impl::read_back(RenderTarget& render_target) {
+// GL rows [0, rows) of `resolved` into rows [first_row, first_row + rows) of `image`, counted from the bottom as the
+// GL does: Renderer::Impl::render flips the whole image once at the end. Straight into the image: a second
+// frame-sized buffer would cost its page faults.
+void Renderer::Impl::read_rows(const RenderTarget& render_target, int first_row, int rows, Image& image) {
   const int width = render_target.width;
-  const int height = render_target.height;
   state.bind_framebuffer(GL_READ_FRAMEBUFFER, render_target.resolved.id());
   api.ReadBuffer(GL_COLOR_ATTACHMENT0);
   api.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  Image image(width, height);
   const std::size_t row_floats = static_cast<std::size_t>(width) * 4;
+  float* destination = image.rgba.data() + row_floats * static_cast<std::size_t>(first_row);
   if (render_target.precision == Precision::rgba8) {
-    std::vector<unsigned char> bytes(image.rgba.size());
-    api.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    std::vector<unsigned char> bytes(row_floats * static_cast<std::size_t>(rows));
+    api.ReadPixels(0, 0, width, rows, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
     float decode[256];
     for (int code = 0; code < 256; ++code) decode[code] = static_cast<float>(srgb_decode(code / 255.0));
-    for (int y = 0; y < height; ++y) {
-      const unsigned char* source = bytes.data() + row_floats * static_cast<std::size_t>(height - 1 - y);
-      float* destination = image.pixel(0, y);
-      for (std::size_t i = 0; i < row_floats; ++i) {
-        destination[i] = (i % 4 == 3) ? static_cast<float>(source[i]) / 255.0f : decode[source[i]];
-      }
+    for (std::size_t i = 0; i < bytes.size(); ++i) {
+      destination[i] = (i % 4 == 3) ? static_cast<float>(bytes[i]) / 255.0f : decode[bytes[i]];
     }
   } else {
-    // Straight into the image and flipped in place: a second frame-sized buffer would cost its page faults.
-    api.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, image.rgba.data());
-    for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
-      std::swap_ranges(image.pixel(0, top), image.pixel(0, top) + row_floats, image.pixel(0, bottom));
-    }
+    api.ReadPixels(0, 0, width, rows, GL_RGBA, GL_FLOAT, destination);
   }
   const GLenum error = api.GetError();
   if (error != GL_NO_ERROR) throw BackendError(fmt::format("GL error 0x{:x} while rendering", error));
-  return image;
 }
 
 Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t index, const glm::dmat4& model_view,
@@ -736,9 +717,12 @@ void Renderer::Impl::upload_frame_blocks(const Scene& scene, const FrameView& vi
 
 // Band by band (one band without MSAA or below the band size): each band's rows are drawn into the multisample
 // storage through a viewport shifted down by the band's first row, which moves every sample by whole pixels and
-// so leaves the rasterisation as it is, then resolved into those rows of the single-sample target.
+// so leaves the rasterisation as it is, resolved into the band-sized single-sample target and read back into
+// its rows of `image` (docs/architecture.md, "MSAA in bands"). readback_ms gets the reading's time, the finish
+// before it counted as drawing.
 bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
-                                const FrameView& view, const RenderTarget& render_target) {
+                                const FrameView& view, const RenderTarget& render_target, Image& image,
+                                double& readback_ms) {
   // The framebuffer holds premultiplied colour (docs/architecture.md, "Alpha"): a fragment's straight colour is
   // multiplied by its alpha and composited "over" what is there, colour and alpha alike, which is what the MSAA
   // resolve's average and OpenEXR expect. The clear colour is the straight background premultiplied.
@@ -775,11 +759,14 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     for (const Draw& draw : draws) execute(draw);
     api.EndQuery(GL_ANY_SAMPLES_PASSED);
     reset_draw_state();
-    if (render_target.samples > 1) {
-      resolve(render_target, first_row, std::min(render_target.band_rows, view.height - first_row));
-    }
+    const int rows = std::min(render_target.band_rows, view.height - first_row);
+    if (render_target.samples > 1) resolve(render_target, rows);
+    api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
+    const auto readback_start = Clock::now();
+    // Without MSAA the one band is the whole frame.
+    read_rows(render_target, first_row, rows, image);
+    readback_ms += elapsed_ms(readback_start);
   }
-  api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
   bool anything_drawn = false;
   for (int band = 0; band < bands; ++band) {
     GLuint any_sample_drawn = GL_FALSE;
@@ -810,12 +797,17 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;
 
   const auto draw_start = Clock::now();
-  stats.anything_drawn = draw_frame(draws, scene, settings, view, render_target);
-  stats.draw_ms += elapsed_ms(draw_start);
+  Image image(view.width, view.height);
+  double readback_ms = 0.0;
+  stats.anything_drawn = draw_frame(draws, scene, settings, view, render_target, image, readback_ms);
+  stats.draw_ms += elapsed_ms(draw_start) - readback_ms;
 
-  const auto readback_start = Clock::now();
-  Image image = read_back(render_target);
-  stats.readback_ms += elapsed_ms(readback_start);
+  const auto flip_start = Clock::now();
+  const std::size_t row_floats = static_cast<std::size_t>(view.width) * 4;
+  for (int top = 0, bottom = view.height - 1; top < bottom; ++top, --bottom) {
+    std::swap_ranges(image.pixel(0, top), image.pixel(0, top) + row_floats, image.pixel(0, bottom));
+  }
+  stats.readback_ms += readback_ms + elapsed_ms(flip_start);
   stats.width = view.width;
   stats.height = view.height;
   stats.samples = render_target.samples;

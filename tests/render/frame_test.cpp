@@ -127,7 +127,8 @@ TEST(Frame, NoMsaaMeansOneSample) {
 
 // MSAA in bands (docs/architecture.md, "MSAA in bands"): the same frame drawn and resolved in bands of rows
 // equals it drawn whole, up to the rare edge sample that the shifted viewport's float rounding moves; and the
-// default band size splits an 800x600 4x RGBA32F frame (38 MB of samples) into bands.
+// default band size splits an 800x600 4x RGBA32F frame (38 MB of samples) into bands, smaller ones than the 6 MiB
+// bound for the crates' 60 triangles.
 TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
   RenderSettings settings;
   settings.frame.msaa = 4;
@@ -153,7 +154,7 @@ TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
   RenderSettings full_size;
   FrameStats default_stats;
   shared_renderer().render(small_crates(800, 600), full_size, &default_stats);
-  EXPECT_GT(default_stats.bands, 1);
+  EXPECT_GT(default_stats.bands, 7);  // 6 MiB bands would be 7
 }
 
 // FrameStats::anything_drawn is GL_ANY_SAMPLES_PASSED over the draws: true when the crates are in view, false

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "renderer/image/color.h"
@@ -54,6 +55,25 @@ TEST(Mipmap, OddSizesKeepEveryTexel) {
   const std::vector<Rgba8Image> chain = build_mip_chain(row);
   ASSERT_EQ(chain.size(), 2u);
   EXPECT_EQ(chain[1].rgba[0], static_cast<int>(std::lround(srgb_encode(2.0 / 3.0) * 255.0)));
+}
+
+TEST(Mipmap, TableEncodingIsTheExactCurve) {
+  const auto exact = [](double linear) {
+    return static_cast<int>(std::lround(std::clamp(srgb_encode(linear), 0.0, 1.0) * 255.0));
+  };
+  int mismatches = 0;
+  for (int i = -1000; i <= 1'001'000; ++i) {  // a dense sweep, a little beyond [0, 1] at both ends
+    const double linear = i / 1e6;
+    mismatches += mip_encode(linear) != exact(linear);
+  }
+  // Every code's boundary and a few ulps either side, where a table built from the inverse would be off by one.
+  for (int code = 1; code <= 255; ++code) {
+    double linear = srgb_decode((code - 0.5) / 255.0);
+    for (int step = 0; step < 8; ++step) linear = std::nextafter(linear, -1.0);
+    for (int step = 0; step < 16; ++step, linear = std::nextafter(linear, 2.0))
+      mismatches += mip_encode(linear) != exact(linear);
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 }  // namespace
