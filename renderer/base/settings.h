@@ -68,6 +68,9 @@ struct FrameSettings {
   // Multisample colour and depth storage of one band of rows (docs/architecture.md, "MSAA in bands"). 0, the
   // default, lets the renderer choose by its cost model, at most 6 MiB. A library setting, no render option.
   std::size_t multisample_band_bytes = 0;
+  // Leave out the mip levels finer than any pixel samples (docs/architecture.md, "Texture footprint"); the image is
+  // the same either way. A library setting, no render option: off, every level is uploaded.
+  bool skip_unsampled_texture_levels = true;
   std::optional<glm::dvec4> background;  // unset: the scene's
   bool transparent = false;
 };

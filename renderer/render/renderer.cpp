@@ -22,6 +22,7 @@
 #include "renderer/gl/uniform_blocks.h"
 #include "renderer/image/color.h"
 #include "renderer/render/shader_key.h"
+#include "renderer/render/texture_footprint.h"
 #include "renderer/render/texture_levels.h"
 #include "renderer/scene/camera.h"
 
@@ -39,8 +40,25 @@ struct GpuMesh {
 
 struct GpuTexture {
   gl::Texture texture;
-  bool mipmapped = false;  // the chain is built only once a use samples with mipmaps
+  bool mipmapped = false;     // the chain is built only once a use samples with mipmaps
+  int first_level = 0;        // the chain level uploaded as GL level 0 (docs/architecture.md, "Texture footprint")
+  int width = 0, height = 0;  // of the chain's level 0
 };
+
+// The finest chain levels no pixel of the frame samples (docs/architecture.md, "Texture footprint"): those below
+// floor(lambda) - 1, lambda the least biased level of detail the footprint allows. Only for power-of-two sizes,
+// where the remaining levels uploaded as a texture 2^k times smaller give the GL a level of detail smaller by
+// exactly k (a power-of-two scale of the derivatives, an exponent shift in the logarithm): the same levels and
+// weights are sampled, and the image does not change.
+int skippable_levels(double least_uv_lod, float lod_bias, int width, int height, std::size_t levels) {
+  const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
+  if (!power_of_two(width) || !power_of_two(height) || levels < 2) return 0;
+  const double least_lod = least_uv_lod + std::log2(static_cast<double>(std::min(width, height))) + lod_bias;
+  if (!(least_lod >= 2.0)) return 0;  // and -infinity: no bound
+  // Past the smaller side's 1 the levels stop halving both ways.
+  const double exact_levels = std::log2(static_cast<double>(std::min(width, height)));
+  return static_cast<int>(std::min({std::floor(least_lod) - 1.0, exact_levels, static_cast<double>(levels - 1)}));
+}
 
 // A texture as one draw samples it.
 struct BoundTexture {
@@ -269,8 +287,9 @@ struct Renderer::Impl {
     int width = 0, height = 0;
     int samples = 1;  // MSAA samples to ask for: the settings' within the GL's maximum
     DepthConvention depth = DepthConvention::standard;
-    double unit = 1.0;              // view_space_unit of the camera
-    float texture_lod_bias = 0.0f;  // added to every minified texture's level of detail
+    double unit = 1.0;                // view_space_unit of the camera
+    float texture_lod_bias = 0.0f;    // added to every minified texture's level of detail
+    bool skip_texture_levels = true;  // FrameSettings::skip_unsampled_texture_levels
     glm::dmat4 view{1.0}, projection{1.0};
   };
 
@@ -284,13 +303,17 @@ struct Renderer::Impl {
 
   const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
   const GpuMesh& mesh_for(const Mesh& mesh, std::uint64_t key, FrameStats& stats);
-  BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, float lod_bias, FrameStats& stats);
-  GLuint texture_for(const PreparedScene& prepared, const Texture& texture, std::uint64_t key, FrameStats& stats);
-  void upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level);
+  BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, double least_uv_lod, float lod_bias,
+                             FrameStats& stats);
+  GLuint texture_for(const PreparedScene& prepared, const Texture& texture, std::uint64_t key, double least_uv_lod,
+                     float lod_bias, FrameStats& stats);
+  std::vector<double> least_uv_lods(const PreparedScene& prepared, const FrameView& view, bool skip_levels) const;
+  void upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level,
+                             std::size_t first_gl_level);
   GLuint sampler_for(const Sampler& sampler, float lod_bias);
   gl::Sampler make_sampler(const Sampler& sampler);
   Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view, float lod_bias,
-                    FrameStats& stats);
+                    const std::vector<double>& least_lods, FrameStats& stats);
   RenderTarget& target_for(int width, int height, Precision precision, int samples, int band_rows);
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
@@ -374,22 +397,31 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, std::uint64_t key, Fra
   return meshes.emplace(key, std::move(gpu)).first->second;
 }
 
-BoundTexture Renderer::Impl::bound_texture(const PreparedScene& prepared, std::size_t index, float lod_bias,
-                                           FrameStats& stats) {
+BoundTexture Renderer::Impl::bound_texture(const PreparedScene& prepared, std::size_t index, double least_uv_lod,
+                                           float lod_bias, FrameStats& stats) {
   const Texture& texture = prepared.scene->textures.at(index);
-  return {texture_for(prepared, texture, prepared.texture_keys.at(index), stats),
+  return {texture_for(prepared, texture, prepared.texture_keys.at(index), least_uv_lod, lod_bias, stats),
           sampler_for(texture.sampler, lod_bias)};
 }
 
 GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture& texture, std::uint64_t key,
-                                   FrameStats& stats) {
+                                   double least_uv_lod, float lod_bias, FrameStats& stats) {
   const auto start = Clock::now();
   const Scene& scene = *prepared.scene;
   const bool needs_mipmaps = texture.sampler.mipmaps;
   auto found = textures.find(key);
-  if (found != textures.end() && (found->second.mipmapped || !needs_mipmaps)) {
-    ++stats.textures_reused;
-    return found->second.texture.id();
+  if (found != textures.end()) {
+    const GpuTexture& gpu = found->second;
+    // A texture uploaded from a coarser level than this frame may sample is uploaded again; a sampler without
+    // mipmaps samples level 0 only.
+    const bool fine_enough =
+        gpu.first_level == 0 ||
+        (needs_mipmaps && skippable_levels(least_uv_lod, lod_bias, gpu.width, gpu.height,
+                                           static_cast<std::size_t>(gpu.first_level) + 1) >= gpu.first_level);
+    if ((gpu.mipmapped || !needs_mipmaps) && fine_enough) {
+      ++stats.textures_reused;
+      return gpu.texture.id();
+    }
   }
   // Decoded ahead with a chain when any of the key's samplers uses mipmaps; so without one only when none does.
   std::optional<std::vector<Rgba8Image>> ahead;
@@ -402,24 +434,32 @@ GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture&
     throw BackendError(fmt::format("{}: {}: texture {}x{} exceeds GL_MAX_TEXTURE_SIZE {}", scene.file,
                                    texture.source_path, base.width, base.height, info.max_texture_size));
   }
+  const int first_level =
+      needs_mipmaps ? skippable_levels(least_uv_lod, lod_bias, base.width, base.height, levels.size()) : 0;
   // A texture first drawn without mipmaps keeps its level 0 and gets the rest of the chain added.
-  const bool upgrade = found != textures.end();
-  if (!upgrade) found = textures.emplace(key, GpuTexture{gl::Texture(api), false}).first;
+  const bool upgrade = found != textures.end() && found->second.first_level == 0 && first_level == 0;
+  if (!upgrade) {
+    found =
+        textures.insert_or_assign(key, GpuTexture{gl::Texture(api), false, first_level, base.width, base.height}).first;
+  }
   GpuTexture& gpu = found->second;
   state.bind_texture_2d(0, gpu.texture.id());
-  upload_texture_levels(levels, upgrade ? 1 : 0);
-  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size() - 1));
+  upload_texture_levels(levels, static_cast<std::size_t>(first_level), upgrade ? 1 : 0);
+  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()) - 1 - first_level);
   gpu.mipmapped = levels.size() > 1 || (base.width == 1 && base.height == 1);
+  stats.texture_levels_skipped += first_level;
   stats.upload_ms += elapsed_ms(start);
   ++stats.textures_uploaded;
   return gpu.texture.id();
 }
 
-void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level) {
+// Chain level first_level + k becomes GL level k, from GL level first_gl_level on.
+void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level,
+                                           std::size_t first_gl_level) {
   api.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  for (std::size_t level = first_level; level < levels.size(); ++level) {
-    const Rgba8Image& image = levels[level];
-    api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level), GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA,
+  for (std::size_t gl_level = first_gl_level; first_level + gl_level < levels.size(); ++gl_level) {
+    const Rgba8Image& image = levels[first_level + gl_level];
+    api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(gl_level), GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA,
                    GL_UNSIGNED_BYTE, image.rgba.data());
   }
 }
@@ -589,7 +629,7 @@ void Renderer::Impl::read_rows(const RenderTarget& render_target, int first_row,
 }
 
 Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t index, const glm::dmat4& model_view,
-                                  float lod_bias, FrameStats& stats) {
+                                  float lod_bias, const std::vector<double>& least_lods, FrameStats& stats) {
   const Scene& scene = *prepared.scene;
   const Instance& instance = scene.instances[index];
   const Material& material = scene.materials.at(instance.material);
@@ -600,8 +640,10 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   draw.program = &program_for(key, stats);
   draw.mesh = &mesh_for(scene.meshes.at(instance.mesh), prepared.mesh_keys.at(instance.mesh), stats);
   const MaterialTextures sampled = sampled_textures(material, key);
-  if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, lod_bias, stats);
-  if (sampled.emissive) draw.emissive = bound_texture(prepared, *sampled.emissive, lod_bias, stats);
+  if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, least_lods[*sampled.base], lod_bias, stats);
+  if (sampled.emissive) {
+    draw.emissive = bound_texture(prepared, *sampled.emissive, least_lods[*sampled.emissive], lod_bias, stats);
+  }
   draw.block = index;
   draw.cull_back_faces = !material.double_sided;
   draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
@@ -677,6 +719,7 @@ Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const R
   }
   view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, std::max(1, info.max_samples)) : 1;
   view.texture_lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
+  view.skip_texture_levels = settings.frame.skip_unsampled_texture_levels;
   const Camera camera = effective_camera(scene.camera, settings.camera);
   view.depth = info.clip_control ? DepthConvention::reversed_zero_to_one : DepthConvention::standard;
   // Camera-relative view space in double, in units of view_space_unit (a power of two): see camera.h.
@@ -688,15 +731,40 @@ Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const R
 }
 
 // Programs, meshes and textures for what the instances use, nothing else, and each instance's object block.
+// Per texture, texture_footprint.h's bound over every instance that samples it with a mipmapped sampler.
+std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared, const FrameView& view,
+                                                  bool skip_levels) const {
+  const Scene& scene = *prepared.scene;
+  if (!skip_levels) return std::vector<double>(scene.textures.size(), -std::numeric_limits<double>::infinity());
+  std::vector<double> least(scene.textures.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& instance = scene.instances[i];
+    const Material& material = scene.materials.at(instance.material);
+    const MaterialTextures sampled = sampled_textures(material, prepared.shader_keys.at(i));
+    const glm::dmat4 clip_from_model = view.projection * view.view * instance.world;
+    const auto bound = [&](std::optional<std::size_t> texture, int uv_set, const glm::dmat3& uv_transform) {
+      if (!texture || !scene.textures.at(*texture).sampler.mipmaps) return;
+      least[*texture] = std::min(least[*texture], least_uv_lod(scene.meshes.at(instance.mesh), clip_from_model,
+                                                               view.width, view.height, uv_set, uv_transform));
+    };
+    bound(sampled.base, material.texture_uv_set, material.texture_uv_transform);
+    if (material.emissive_texture) {
+      bound(sampled.emissive, material.emissive_texture->uv_set, material.emissive_texture->uv_transform);
+    }
+  }
+  return least;
+}
+
 std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, const FrameView& view,
                                                 FrameStats& stats) {
   const Scene& scene = *prepared.scene;
   std::vector<std::uint8_t> object_bytes(object_stride * scene.instances.size());
   std::vector<Draw> draws;
+  const std::vector<double> least_lods = least_uv_lods(prepared, view, view.skip_texture_levels);
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];
     const glm::dmat4 model_view = view.view * instance.world;  // in double: camera-relative before rounding
-    draws.push_back(prepare_draw(prepared, i, model_view, view.texture_lod_bias, stats));
+    draws.push_back(prepare_draw(prepared, i, model_view, view.texture_lod_bias, least_lods, stats));
     const ObjectBlock block = object_block(scene.materials.at(instance.material), model_view);
     std::memcpy(object_bytes.data() + i * object_stride, &block, sizeof(block));
   }

@@ -20,6 +20,8 @@ struct FrameStats {
   int programs_compiled = 0, programs_reused = 0;
   int meshes_uploaded = 0, meshes_reused = 0;
   int textures_uploaded = 0, textures_reused = 0;
+  // Fine mip levels left out of the uploads because no pixel samples them (docs/architecture.md, "Texture footprint").
+  int texture_levels_skipped = 0;
   int width = 0, height = 0;
   int samples = 1;  // the MSAA sample count the GL actually allocated (GL_TEXTURE_SAMPLES)
   int bands = 1;    // bands of rows the frame was drawn in (docs/architecture.md, "MSAA in bands")

@@ -248,9 +248,66 @@ TEST(Texture, MipmapsAreBuiltWhenASamplerFirstAsksForThem) {
   }
   EXPECT_GT(covered, 0);
   EXPECT_EQ(without_stats.textures_uploaded, 1);
-  EXPECT_EQ(with_stats.textures_uploaded, 1) << "the chain is added to the texture already there";
-  EXPECT_EQ(again_stats.textures_uploaded, 0);
+  // Level of detail 3 (2.5 with the default bias): the chain is uploaded from level 1 (docs/architecture.md,
+  // "Texture footprint"), a texture of its own, and the sampler without mipmaps needs level 0 again.
+  EXPECT_EQ(with_stats.textures_uploaded, 1);
+  EXPECT_EQ(with_stats.texture_levels_skipped, 1);
+  EXPECT_EQ(again_stats.textures_uploaded, 1);
   EXPECT_EQ(again.rgba, without.rgba) << "a sampler without mipmaps reads level 0 only";
+
+  // With every level uploaded, the chain is added to the level 0 already there, and both samplers share it.
+  Renderer every_level(BackendKind::automatic, 0);
+  RenderSettings settings = exact_settings();
+  settings.frame.skip_unsampled_texture_levels = false;
+  sampler.mipmaps = false;
+  every_level.render(plain, settings);
+  sampler.mipmaps = true;
+  FrameStats added_stats, shared_stats;
+  EXPECT_EQ(every_level.render(minified_checkerboard(sampler), settings, &added_stats).rgba, with.rgba);
+  EXPECT_EQ(every_level.render(plain, settings, &shared_stats).rgba, without.rgba);
+  EXPECT_EQ(added_stats.textures_uploaded, 1);
+  EXPECT_EQ(shared_stats.textures_uploaded, 0);
+}
+
+// docs/architecture.md, "Texture footprint": a 256x256 texture of varied texels on a plane 16 pixels wide
+// (level of detail 4, 3.5 with the default bias) leaves out chain levels 0 and 1, and the image is the very one
+// rendered with every level; a later frame that may sample finer gets them all again.
+TEST(Texture, UnsampledFineLevelsAreLeftOutAndTheImageStaysTheSame) {
+  const int texels = 256, size = 64;
+  std::vector<glm::vec4> varied;
+  for (int y = 0; y < texels; ++y) {
+    for (int x = 0; x < texels; ++x) {
+      const unsigned hash = (static_cast<unsigned>(x) * 73856093u) ^ (static_cast<unsigned>(y) * 19349663u);
+      const auto channel = [hash](int shift) { return static_cast<float>((hash >> shift) % 256) / 255.0f; };
+      varied.emplace_back(channel(0), channel(8), channel(16), 1.0f);
+    }
+  }
+  Sampler trilinear;  // linear, linear mipmaps, repeat
+  Scene scene = textured_plane(size, make_plane(), trilinear, varied, texels);
+  scene.instances[0].world = scaling(16.0 / size, 16.0 / size, 1.0);
+  Renderer renderer(BackendKind::automatic, 0);
+  RenderSettings settings = exact_settings();
+  FrameStats skipping_stats, every_level_stats, near_stats;
+  const Image skipping = renderer.render(scene, settings, &skipping_stats);
+  settings.frame.skip_unsampled_texture_levels = false;
+  const Image every_level = renderer.render(scene, settings, &every_level_stats);
+  EXPECT_EQ(skipping_stats.texture_levels_skipped, 2);
+  EXPECT_EQ(every_level_stats.texture_levels_skipped, 0);
+  EXPECT_EQ(every_level_stats.textures_uploaded, 1) << "uploaded again with its fine levels";
+  EXPECT_EQ(skipping.rgba, every_level.rgba);
+
+  // The plane 64 pixels wide samples levels 1 and 2: the texture uploaded without level 0 would not do.
+  settings.frame.skip_unsampled_texture_levels = true;
+  Scene near = scene;
+  near.instances[0].world = glm::dmat4(1.0);
+  FrameStats coarse_first;
+  Renderer fresh(BackendKind::automatic, 0);
+  fresh.render(scene, settings, &coarse_first);
+  const Image near_image = fresh.render(near, settings, &near_stats);
+  EXPECT_EQ(coarse_first.texture_levels_skipped, 2);
+  EXPECT_EQ(near_stats.textures_uploaded, 1);
+  EXPECT_EQ(near_stats.texture_levels_skipped, 0);
+  EXPECT_EQ(near_image.rgba, renderer.render(near, settings).rgba);
 }
 
 // The checkerboard is minified 8 times (level of detail 3), and every level from 1 on is one grey. A bias of -3
