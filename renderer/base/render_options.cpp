@@ -247,6 +247,11 @@ Problem sample_count(const int& samples, const RenderOptions&) {
   return std::nullopt;
 }
 
+Problem supersampling_factor(const int& factor, const RenderOptions&) {
+  if (factor < 1 || factor > 16) return fmt::format("must be between 1 and 16, got {}", factor);
+  return std::nullopt;
+}
+
 // A finite value within [-limit, limit], in `unit`.
 Problem within_plus_minus(double value, int limit, std::string_view unit) {
   if (!(std::isfinite(value) && std::abs(value) <= limit)) {
@@ -470,6 +475,13 @@ const std::vector<OptionRow>& table() {
            .help = "MSAA samples per pixel: 1 (off), 2, 4, 8, 16; clamped to the GL maximum",
            .reported = true,
            .summarised = true}),
+      row<&O::ssaa, &S::frame, &FrameSettings::ssaa, Integer, supersampling_factor>(
+          {.name = "ssaa",
+           .help = "supersampling: render K times larger in each axis and box-filter down in linear light; 1 (off) "
+                   "to 16",
+           .value_name = "K",
+           .reported = true,
+           .summarised_unless_default = true}),
       row<&O::precision, &S::frame, &FrameSettings::precision, Choice<Precision>>(
           {.name = "precision",
            .help = "framebuffer: rgba32f, rgba16f, or rgba8 (GPU sRGB encoding, 8-bit outputs only)",
@@ -649,10 +661,12 @@ json settings_json(const RenderSettings& settings) {
 }
 
 std::string settings_summary(const RenderSettings& settings) {
+  static const RenderSettings defaults;
   std::string summary;
   for (const OptionRow& option : table()) {
-    if (option.summarised)
-      summary += fmt::format("{}{}={}", summary.empty() ? "" : " ", option.name, option.text(settings));
+    const bool shown =
+        option.summarised || (option.summarised_unless_default && option.text(settings) != option.text(defaults));
+    if (shown) summary += fmt::format("{}{}={}", summary.empty() ? "" : " ", option.name, option.text(settings));
   }
   return summary;
 }

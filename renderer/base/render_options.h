@@ -35,6 +35,7 @@ struct RenderOptions {
   std::optional<glm::dvec3> look_from, look_at, up;
   std::optional<double> fov;
   std::optional<int> msaa;
+  std::optional<int> ssaa;
   std::optional<Precision> precision;
   std::optional<double> texture_lod_bias;
   std::optional<Transfer> transfer;
@@ -70,6 +71,9 @@ struct OptionRow {
   bool repeatable = false;   // --set: every value given is kept, in order
   bool reported = false;     // in the --json "settings" object (when set, for options without a default)
   bool summarised = false;   // in the settings summary of image metadata
+  // Summarised only away from its default, so that the summary of a render that does not use a newer option is
+  // the one images have always carried (--ssaa).
+  bool summarised_unless_default = false;
 
   // Derived from the member and its value kind (render_options.cpp); callers use the functions below.
   bool (*is_set)(const RenderOptions&) = nullptr;

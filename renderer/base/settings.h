@@ -61,6 +61,9 @@ struct CameraSettings {
 struct FrameSettings {
   std::optional<int> width, height;  // unset: the scene's image size
   int msaa = 4;                      // GL samples per pixel; 1 = no MSAA target is allocated
+  // Supersampling: the frame is rendered ssaa times larger in each axis and box-filtered down in linear float, so
+  // that each pixel averages ssaa x ssaa sub-pixel centres (each with its MSAA samples). 1 = off.
+  int ssaa = 1;
   Precision precision = Precision::rgba32f;
   // Added to the level of detail of every minified texture lookup: -0.5 by measurement against 16x16
   // supersampled renders (README, --texture-lod-bias).

@@ -21,6 +21,7 @@
 #include "renderer/gl/state.h"
 #include "renderer/gl/uniform_blocks.h"
 #include "renderer/image/color.h"
+#include "renderer/image/resample.h"
 #include "renderer/render/shader_key.h"
 #include "renderer/render/texture_footprint.h"
 #include "renderer/render/texture_levels.h"
@@ -288,6 +289,7 @@ struct Renderer::Impl {
     int samples = 1;  // MSAA samples to ask for: the settings' within the GL's maximum
     DepthConvention depth = DepthConvention::standard;
     double unit = 1.0;                // view_space_unit of the camera
+    int ssaa = 1;                     // the final image is width / ssaa x height / ssaa
     float texture_lod_bias = 0.0f;    // added to every minified texture's level of detail
     bool skip_texture_levels = true;  // FrameSettings::skip_unsampled_texture_levels
     glm::dmat4 view{1.0}, projection{1.0};
@@ -701,14 +703,18 @@ void Renderer::Impl::execute(const Draw& draw) {
 Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const RenderSettings& settings) const {
   const GlInfo& info = context->info();
   FrameView view;
-  view.width = settings.frame.width.value_or(scene.image.width);
-  view.height = settings.frame.height.value_or(scene.image.height);
+  view.ssaa = settings.frame.ssaa;
+  const int width = settings.frame.width.value_or(scene.image.width);
+  const int height = settings.frame.height.value_or(scene.image.height);
   const int limit = std::min({info.max_renderbuffer_size, info.max_viewport_width, info.max_viewport_height});
-  if (view.width > limit || view.height > limit) {
-    throw BackendError(fmt::format("image {}x{} exceeds this GL's limit of {} pixels per side ({})", view.width,
-                                   view.height, limit, info.renderer),
-                       "render smaller, or tile the image");
+  if (static_cast<long long>(width) * view.ssaa > limit || static_cast<long long>(height) * view.ssaa > limit) {
+    throw BackendError(fmt::format("image {}x{}{} exceeds this GL's limit of {} pixels per side ({})", width, height,
+                                   view.ssaa > 1 ? fmt::format(" at --ssaa {}", view.ssaa) : "", limit, info.renderer),
+                       view.ssaa > 1 ? "lower --ssaa, or render smaller" : "render smaller, or tile the image");
   }
+  // Supersampled, the GL renders the frame ssaa times larger; the camera and its aspect are the same.
+  view.width = width * view.ssaa;
+  view.height = height * view.ssaa;
   for (LightType type : {LightType::point, LightType::directional, LightType::spot}) {
     const auto count = std::count_if(scene.lights.begin(), scene.lights.end(),
                                      [type](const Light& light) { return light.type == type; });
@@ -875,9 +881,11 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   for (int top = 0, bottom = view.height - 1; top < bottom; ++top, --bottom) {
     std::swap_ranges(image.pixel(0, top), image.pixel(0, top) + row_floats, image.pixel(0, bottom));
   }
+  if (view.ssaa > 1) image = box_filter_down(image, view.ssaa);
   stats.readback_ms += readback_ms + elapsed_ms(flip_start);
-  stats.width = view.width;
-  stats.height = view.height;
+  stats.width = image.width;
+  stats.height = image.height;
+  stats.ssaa = view.ssaa;
   stats.samples = render_target.samples;
   stats.bands = render_target.bands();
   stats.precision = settings.frame.precision;

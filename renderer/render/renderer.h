@@ -25,6 +25,7 @@ struct FrameStats {
   int width = 0, height = 0;
   int samples = 1;  // the MSAA sample count the GL actually allocated (GL_TEXTURE_SAMPLES)
   int bands = 1;    // bands of rows the frame was drawn in (docs/architecture.md, "MSAA in bands")
+  int ssaa = 1;     // supersampling factor per axis: the GL drew width * ssaa x height * ssaa
   Precision precision = Precision::rgba32f;
   std::vector<ShaderKey> variants;  // the programs this frame used
   // Whether any sample of any draw passed the depth test (GL_ANY_SAMPLES_PASSED): false when no geometry reaches

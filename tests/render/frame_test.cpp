@@ -157,6 +157,55 @@ TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
   EXPECT_GT(default_stats.bands, 7);  // 6 MiB bands would be 7
 }
 
+// --ssaa K renders K times larger and box-filters down: the same as rendering the larger frame and averaging its
+// K x K blocks, and closer to a densely supersampled reference than one sample per pixel (edges and textures both).
+TEST(Frame, SupersamplingIsTheBoxFilteredLargerFrame) {
+  RenderSettings settings;
+  settings.frame.msaa = 1;
+  FrameStats stats;
+  settings.frame.ssaa = 2;
+  const Image supersampled = shared_renderer().render(small_crates(80, 60), settings, &stats);
+  EXPECT_EQ(stats.width, 80);
+  EXPECT_EQ(stats.ssaa, 2);
+  settings.frame.ssaa = 1;
+  const Image large = shared_renderer().render(small_crates(160, 120), settings);
+  ASSERT_EQ(supersampled.width, 80);
+  ASSERT_EQ(supersampled.height, 60);
+  double largest = 0;
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < 80; ++x) {
+      for (int c = 0; c < 4; ++c) {
+        const double mean = (static_cast<double>(large.pixel(2 * x, 2 * y)[c]) + large.pixel(2 * x + 1, 2 * y)[c] +
+                             large.pixel(2 * x, 2 * y + 1)[c] + large.pixel(2 * x + 1, 2 * y + 1)[c]) /
+                            4.0;
+        largest = std::max(largest, std::abs(mean - supersampled.pixel(x, y)[c]));
+      }
+    }
+  }
+  EXPECT_LE(largest, 1e-6);
+}
+
+TEST(Frame, SupersamplingLowersTheErrorAgainstADenseReference) {
+  RenderSettings settings;
+  settings.frame.msaa = 1;
+  settings.frame.ssaa = 8;
+  const Scene scene = small_crates(80, 60);
+  const Image reference = shared_renderer().render(scene, settings);
+  const auto squared_error = [&reference](const Image& image) {
+    double sum = 0;
+    for (std::size_t i = 0; i < image.rgba.size(); ++i) {
+      const double difference = srgb_encode(image.rgba[i]) - srgb_encode(reference.rgba[i]);
+      sum += difference * difference;
+    }
+    return sum;
+  };
+  settings.frame.ssaa = 1;
+  const double one = squared_error(shared_renderer().render(scene, settings));
+  settings.frame.ssaa = 2;
+  const double two = squared_error(shared_renderer().render(scene, settings));
+  EXPECT_LT(two, 0.7 * one) << "ssaa 1: " << one << ", ssaa 2: " << two;
+}
+
 // FrameStats::anything_drawn is GL_ANY_SAMPLES_PASSED over the draws: true when the crates are in view, false
 // when the camera looks away from all of them (glint render warns then).
 TEST(Frame, ReportsWhetherAnythingWasDrawn) {

@@ -30,6 +30,7 @@ json every_option() {
           {"up", {0, 0, 1}},
           {"fov", 30},
           {"msaa", 8},
+          {"ssaa", 3},
           {"precision", "rgba16f"},
           {"texture_lod_bias", -1.5},
           {"transfer", "gamma"},
@@ -180,6 +181,11 @@ TEST(RenderOptionsTable, TheSummaryIsTheOneImageMetadataHasAlwaysCarried) {
       settings_summary(RenderSettings{}),
       "msaa=4 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half "
       "exposure=0");
+  RenderSettings supersampled;
+  supersampled.frame.ssaa = 2;
+  EXPECT_EQ(settings_summary(supersampled),
+            "msaa=4 ssaa=2 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb gamma=2.2 bit_depth=8 dither=on "
+            "exr_type=half exposure=0");
 }
 
 TEST(RenderOptionsTable, AnOptionForAnotherKindOfSceneIsAnError) {
