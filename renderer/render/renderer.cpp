@@ -737,26 +737,38 @@ Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const R
 }
 
 // Programs, meshes and textures for what the instances use, nothing else, and each instance's object block.
-// Per texture, texture_footprint.h's bound over every instance that samples it with a mipmapped sampler.
+// Per texture, texture_footprint.h's bound over every use of its content in the frame. All uses of one content key
+// must agree on the first level uploaded, or a later use would replace the texture that an earlier draw of the same
+// frame holds: the least bound over the key's uses, and none (-infinity) where one samples it without mipmaps.
 std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared, const FrameView& view,
                                                   bool skip_levels) const {
   const Scene& scene = *prepared.scene;
-  if (!skip_levels) return std::vector<double>(scene.textures.size(), -std::numeric_limits<double>::infinity());
-  std::vector<double> least(scene.textures.size(), std::numeric_limits<double>::infinity());
+  constexpr double no_bound = -std::numeric_limits<double>::infinity();
+  if (!skip_levels) return std::vector<double>(scene.textures.size(), no_bound);
+  std::unordered_map<std::uint64_t, double> least_of_key;
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];
     const Material& material = scene.materials.at(instance.material);
     const MaterialTextures sampled = sampled_textures(material, prepared.shader_keys.at(i));
     const glm::dmat4 clip_from_model = view.projection * view.view * instance.world;
     const auto bound = [&](std::optional<std::size_t> texture, int uv_set, const glm::dmat3& uv_transform) {
-      if (!texture || !scene.textures.at(*texture).sampler.mipmaps) return;
-      least[*texture] = std::min(least[*texture], least_uv_lod(scene.meshes.at(instance.mesh), clip_from_model,
-                                                               view.width, view.height, uv_set, uv_transform));
+      if (!texture) return;
+      const double least = scene.textures.at(*texture).sampler.mipmaps
+                               ? least_uv_lod(scene.meshes.at(instance.mesh), clip_from_model, view.width, view.height,
+                                              uv_set, uv_transform)
+                               : no_bound;
+      const auto [found, added] = least_of_key.emplace(prepared.texture_keys.at(*texture), least);
+      if (!added) found->second = std::min(found->second, least);
     };
     bound(sampled.base, material.texture_uv_set, material.texture_uv_transform);
     if (material.emissive_texture) {
       bound(sampled.emissive, material.emissive_texture->uv_set, material.emissive_texture->uv_transform);
     }
+  }
+  std::vector<double> least(scene.textures.size(), no_bound);
+  for (std::size_t texture = 0; texture < least.size(); ++texture) {
+    const auto found = least_of_key.find(prepared.texture_keys[texture]);
+    if (found != least_of_key.end()) least[texture] = found->second;
   }
   return least;
 }

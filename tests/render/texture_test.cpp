@@ -310,6 +310,29 @@ TEST(Texture, UnsampledFineLevelsAreLeftOutAndTheImageStaysTheSame) {
   EXPECT_EQ(near_image.rgba, renderer.render(near, settings).rgba);
 }
 
+// One image behind two textures in one frame, sampled with and without mipmaps, minified 8 times: every use of the
+// content agrees on one upload of every level, so neither draw loses the texture the other uploaded.
+TEST(Texture, OneImageSampledWithAndWithoutMipmapsInOneFrameKeepsEveryLevel) {
+  Sampler trilinear;
+  Scene scene = minified_checkerboard(trilinear);
+  Texture nearest_copy = scene.textures[0];
+  nearest_copy.sampler = nearest_sampler();
+  scene.textures.push_back(nearest_copy);
+  Material plain = scene.materials[0];
+  plain.texture = 1;
+  add_instance(scene, scene.instances[0].mesh, add_material(scene, plain, "nearest"),
+               translation(0.5, 0.0, 0.0) * scene.instances[0].world);
+  Renderer renderer(BackendKind::automatic, 0);
+  RenderSettings settings = exact_settings();
+  FrameStats stats;
+  const Image shared = renderer.render(scene, settings, &stats);
+  EXPECT_EQ(stats.textures_uploaded, 1);
+  EXPECT_EQ(stats.texture_levels_skipped, 0);
+  settings.frame.skip_unsampled_texture_levels = false;
+  Renderer every_level(BackendKind::automatic, 0);
+  EXPECT_EQ(shared.rgba, every_level.render(scene, settings).rgba);
+}
+
 // The checkerboard is minified 8 times (level of detail 3), and every level from 1 on is one grey. A bias of -3
 // brings the lookup back to level 0 (magnification: the nearest texel); -2.4 (level of detail 0.6) to level 1.
 TEST(Texture, LodBiasShiftsTheMipLevel) {
