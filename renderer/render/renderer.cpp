@@ -744,7 +744,19 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
                                                   bool skip_levels) const {
   const Scene& scene = *prepared.scene;
   constexpr double no_bound = -std::numeric_limits<double>::infinity();
-  if (!skip_levels) return std::vector<double>(scene.textures.size(), no_bound);
+  // The bound visits every textured triangle of every instance: above footprint_triangle_limit in all, it would
+  // cost more than it can save.
+  std::size_t textured_triangles = 0;
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const MaterialTextures sampled =
+        sampled_textures(scene.materials.at(scene.instances[i].material), prepared.shader_keys.at(i));
+    const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
+    if (sampled.base || sampled.emissive)
+      textured_triangles += (mesh.indices.empty() ? mesh.vertices.size() : mesh.indices.size()) / 3;
+  }
+  if (!skip_levels || textured_triangles > footprint_triangle_limit) {
+    return std::vector<double>(scene.textures.size(), no_bound);
+  }
   std::unordered_map<std::uint64_t, double> least_of_key;
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];

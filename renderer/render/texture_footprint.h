@@ -8,7 +8,8 @@
 
 namespace glint {
 
-// Meshes with more triangles than this get no bound (-infinity): the bound would cost more than it can save.
+// Meshes with more triangles than this get no bound (-infinity), and so do frames with more textured triangles in
+// all: the bound would cost more than it can save.
 inline constexpr std::size_t footprint_triangle_limit = 100000;
 
 // A lower bound on log2 rho over the pixels the mesh's triangles cover: rho is GL's scale factor, the longer
