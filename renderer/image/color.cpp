@@ -32,6 +32,16 @@ double srgb_decode(double encoded) {
   return std::pow((x + 0.055) / 1.055, 2.4);
 }
 
+const std::array<float, 256>& srgb_decode_table8() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> made{};
+    for (std::size_t code = 0; code < made.size(); ++code)
+      made[code] = static_cast<float>(srgb_decode(static_cast<double>(code) / 255.0));
+    return made;
+  }();
+  return table;
+}
+
 double gamma_encode(double linear, double gamma) {
   GLINT_CHECK(gamma > 0.0);
   return std::pow(clamp_unit(linear), 1.0 / gamma);

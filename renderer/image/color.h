@@ -2,12 +2,16 @@
 // Transfer functions. The exact sRGB curve (IEC 61966-2-1) is the default output encoding; pow(c, 1/G) is
 // the tutorial's gamma (docs/shading.md, "Gamma"), kept as an option (docs/numerics.md, "Colour curves": the two differ
 // by up to 8.5 levels at 8 bits).
+#include <array>
+
 namespace glint {
 
 struct Image;
 
 double srgb_encode(double linear);   // [0,1] -> [0,1]; inputs outside are clamped
 double srgb_decode(double encoded);  // [0,1] -> [0,1]; inputs outside are clamped
+// srgb_decode(code / 255) as float for every 8-bit code, built once (safe from any thread).
+const std::array<float, 256>& srgb_decode_table8();
 double gamma_encode(double linear, double gamma);
 double gamma_decode(double encoded, double gamma);
 

@@ -10,14 +10,6 @@
 namespace glint {
 namespace {
 
-struct DecodeTable {
-  std::array<float, 256> linear{};
-  DecodeTable() {
-    for (int code = 0; code < 256; ++code)
-      linear[static_cast<std::size_t>(code)] = static_cast<float>(srgb_decode(code / 255.0));
-  }
-};
-
 unsigned char encode_exactly(double linear) {
   return static_cast<unsigned char>(std::lround(std::clamp(srgb_encode(linear), 0.0, 1.0) * 255.0));
 }
@@ -52,7 +44,13 @@ struct EncodeTable {
   }
 };
 
-Rgba8Image half_size(const Rgba8Image& source, const DecodeTable& table, const EncodeTable& encoding) {
+// Immutable after construction, and built on first use from whichever thread decodes a texture first.
+const EncodeTable& encode_table() {
+  static const EncodeTable table;
+  return table;
+}
+
+Rgba8Image half_size(const Rgba8Image& source, const std::array<float, 256>& decode, const EncodeTable& encoding) {
   Rgba8Image result;
   result.width = std::max(1, source.width / 2);
   result.height = std::max(1, source.height / 2);
@@ -72,7 +70,7 @@ Rgba8Image half_size(const Rgba8Image& source, const DecodeTable& table, const E
               &source.rgba[(static_cast<std::size_t>(sy) * static_cast<std::size_t>(source.width) +
                             static_cast<std::size_t>(sx)) *
                            4];
-          for (int c = 0; c < 3; ++c) sum[c] += table.linear[texel[c]];
+          for (int c = 0; c < 3; ++c) sum[c] += decode[texel[c]];
           sum[3] += texel[3] / 255.0;
         }
       }
@@ -90,19 +88,16 @@ Rgba8Image half_size(const Rgba8Image& source, const DecodeTable& table, const E
 }  // namespace
 
 std::vector<Rgba8Image> build_mip_chain(Rgba8Image base) {
-  static const DecodeTable table;  // immutable after construction (thread-safe: textures decode on a worker)
-  static const EncodeTable encoding;
   std::vector<Rgba8Image> chain;
   chain.push_back(std::move(base));
   while (chain.back().width > 1 || chain.back().height > 1) {
-    chain.push_back(half_size(chain.back(), table, encoding));
+    chain.push_back(half_size(chain.back(), srgb_decode_table8(), encode_table()));
   }
   return chain;
 }
 
 unsigned char mip_encode(double linear) {
-  static const EncodeTable encoding;
-  return encoding.encode(linear);
+  return encode_table().encode(linear);
 }
 
 }  // namespace glint

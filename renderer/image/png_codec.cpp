@@ -73,7 +73,7 @@ class RowsQuantizedAhead {
     }
     worker_ = std::thread([this] { quantize(); });
   }
-  ~RowsQuantizedAhead() { finish(); }
+  ~RowsQuantizedAhead() { worker_.join(); }
   RowsQuantizedAhead(const RowsQuantizedAhead&) = delete;
   RowsQuantizedAhead& operator=(const RowsQuantizedAhead&) = delete;
 
@@ -83,9 +83,6 @@ class RowsQuantizedAhead {
     for (int done = rows_done_.load(); done <= y; done = rows_done_.load()) rows_done_.wait(done);
     const std::size_t offset = row_values_ * static_cast<std::size_t>(y);
     return sixteen_bit_ ? reinterpret_cast<png_bytep>(codes16_.data() + offset) : codes8_.data() + offset;
-  }
-  void finish() {
-    if (worker_.joinable()) worker_.join();
   }
 
  private:

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -54,10 +55,10 @@ struct GpuTexture {
 int skippable_levels(double least_uv_lod, float lod_bias, int width, int height, std::size_t levels) {
   const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
   if (!power_of_two(width) || !power_of_two(height) || levels < 2) return 0;
-  const double least_lod = least_uv_lod + std::log2(static_cast<double>(std::min(width, height))) + lod_bias;
-  if (!(least_lod >= 2.0)) return 0;  // and -infinity: no bound
-  // Past the smaller side's 1 the levels stop halving both ways.
+  // Levels stop halving both ways past the smaller side's 1.
   const double exact_levels = std::log2(static_cast<double>(std::min(width, height)));
+  const double least_lod = least_uv_lod + exact_levels + lod_bias;
+  if (!(least_lod >= 2.0)) return 0;  // and -infinity: no bound
   return static_cast<int>(std::min({std::floor(least_lod) - 1.0, exact_levels, static_cast<double>(levels - 1)}));
 }
 
@@ -226,9 +227,6 @@ std::uint32_t sampler_key(const Sampler& sampler) {
          field(sampler.mipmaps, 16) | field(sampler.mip_filter, 20);
 }
 
-// Image rows are top first, and GL's t = 0 is the first row uploaded. JSON scenes follow the tutorial
-// (docs/shading.md, "The tutorial"), UV (0,0) at the picture's bottom-left corner, so their rows go up bottom first;
-// glTF's (0,0) is the top-left.
 UvTransform uv_transform_columns(const glm::dmat3& transform) {
   UvTransform columns;
   for (int c = 0; c < 3; ++c) columns.columns[c] = to_vec4(transform[c]);
@@ -618,8 +616,7 @@ void Renderer::Impl::read_rows(const RenderTarget& render_target, int first_row,
   if (render_target.precision == Precision::rgba8) {
     std::vector<unsigned char> bytes(row_floats * static_cast<std::size_t>(rows));
     api.ReadPixels(0, 0, width, rows, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
-    float decode[256];
-    for (int code = 0; code < 256; ++code) decode[code] = static_cast<float>(srgb_decode(code / 255.0));
+    const std::array<float, 256>& decode = srgb_decode_table8();
     for (std::size_t i = 0; i < bytes.size(); ++i) {
       destination[i] = (i % 4 == 3) ? static_cast<float>(bytes[i]) / 255.0f : decode[bytes[i]];
     }
@@ -736,7 +733,6 @@ Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const R
   return view;
 }
 
-// Programs, meshes and textures for what the instances use, nothing else, and each instance's object block.
 // Per texture, texture_footprint.h's bound over every use of its content in the frame. All uses of one content key
 // must agree on the first level uploaded, or a later use would replace the texture that an earlier draw of the same
 // frame holds: the least bound over the key's uses, and none (-infinity) where one samples it without mipmaps.
@@ -744,24 +740,19 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
                                                   bool skip_levels) const {
   const Scene& scene = *prepared.scene;
   constexpr double no_bound = -std::numeric_limits<double>::infinity();
+  std::vector<double> none(scene.textures.size(), no_bound);  // returned whole where there is no bound
+  if (!skip_levels) return none;
+  std::unordered_map<std::uint64_t, double> least_of_key;
   // The bound visits every textured triangle of every instance: above footprint_triangle_limit in all, it would
   // cost more than it can save.
   std::size_t textured_triangles = 0;
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-    const MaterialTextures sampled =
-        sampled_textures(scene.materials.at(scene.instances[i].material), prepared.shader_keys.at(i));
-    const Mesh& mesh = scene.meshes.at(scene.instances[i].mesh);
-    if (sampled.base || sampled.emissive)
-      textured_triangles += (mesh.indices.empty() ? mesh.vertices.size() : mesh.indices.size()) / 3;
-  }
-  if (!skip_levels || textured_triangles > footprint_triangle_limit) {
-    return std::vector<double>(scene.textures.size(), no_bound);
-  }
-  std::unordered_map<std::uint64_t, double> least_of_key;
-  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];
     const Material& material = scene.materials.at(instance.material);
     const MaterialTextures sampled = sampled_textures(material, prepared.shader_keys.at(i));
+    if (!sampled.base && !sampled.emissive) continue;
+    textured_triangles += scene.meshes.at(instance.mesh).corner_count() / 3;
+    if (textured_triangles > footprint_triangle_limit) return none;
     const glm::dmat4 clip_from_model = view.projection * view.view * instance.world;
     const auto bound = [&](std::optional<std::size_t> texture, int uv_set, const glm::dmat3& uv_transform) {
       if (!texture) return;
@@ -777,7 +768,7 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
       bound(sampled.emissive, material.emissive_texture->uv_set, material.emissive_texture->uv_transform);
     }
   }
-  std::vector<double> least(scene.textures.size(), no_bound);
+  std::vector<double> least = none;
   for (std::size_t texture = 0; texture < least.size(); ++texture) {
     const auto found = least_of_key.find(prepared.texture_keys[texture]);
     if (found != least_of_key.end()) least[texture] = found->second;
@@ -785,6 +776,7 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
   return least;
 }
 
+// Programs, meshes and textures for what the instances use, nothing else, and each instance's object block.
 std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, const FrameView& view,
                                                 FrameStats& stats) {
   const Scene& scene = *prepared.scene;

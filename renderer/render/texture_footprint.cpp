@@ -59,7 +59,7 @@ double least_rho(const ProjectedVertex (&v)[3]) {
 double least_uv_lod(const Mesh& mesh, const glm::dmat4& clip_from_model, int width, int height, int uv_set,
                     const glm::dmat3& uv_transform) {
   if (mesh.mode != PrimitiveMode::triangles) return no_bound;
-  const std::size_t corners = mesh.indices.empty() ? mesh.vertices.size() : mesh.indices.size();
+  const std::size_t corners = mesh.corner_count();
   if (corners / 3 > footprint_triangle_limit) return no_bound;
   const auto project = [&](std::size_t corner, ProjectedVertex& out) {
     const Vertex& vertex = mesh.vertices[mesh.indices.empty() ? corner : mesh.indices[corner]];

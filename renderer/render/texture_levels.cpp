@@ -27,8 +27,10 @@ Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
   }
 }
 
-// In place, after the chain is built: the chain's odd-size rule folds the last row into its neighbours, so
-// flipping before building would fold the other end.
+// Image rows are top first, and GL's t = 0 is the first row uploaded. JSON scenes follow the tutorial
+// (docs/shading.md, "The tutorial"), UV (0,0) at the picture's bottom-left corner, so their rows go up bottom first;
+// glTF's (0,0) is the top-left. In place, after the chain is built: the chain's odd-size rule folds the last row into
+// its neighbours, so flipping before building would fold the other end.
 void flip_rows(Rgba8Image& image) {
   const std::size_t row = static_cast<std::size_t>(image.width) * 4;
   for (int top = 0, bottom = image.height - 1; top < bottom; ++top, --bottom) {
@@ -92,8 +94,7 @@ void TexturesDecodedAhead::work() {
 
 std::optional<std::vector<Rgba8Image>> TexturesDecodedAhead::take(std::uint64_t key) {
   const auto job = std::find_if(jobs_.begin(), jobs_.end(), [key](const Job& each) { return each.key == key; });
-  if (job == jobs_.end() || job->taken) return std::nullopt;
-  job->taken = true;
+  if (job == jobs_.end() || !job->levels.valid()) return std::nullopt;  // get() leaves the future invalid
   return job->levels.get();
 }
 

@@ -39,8 +39,7 @@ class TexturesDecodedAhead {
     std::uint64_t key = 0;
     bool mipmaps = false;
     std::promise<std::vector<Rgba8Image>> promise;
-    std::future<std::vector<Rgba8Image>> levels;
-    bool taken = false;
+    std::future<std::vector<Rgba8Image>> levels;  // invalid once taken
   };
   void work();
 

@@ -38,6 +38,8 @@ struct Mesh {
   // NORMAL present. Triangles without it get flat normals from the loader; points and lines without it are
   // drawn unlit, base colour plus emissive (glTF 2.0, "Point and Line Materials").
   bool has_normals = true;
+  // The vertices a draw visits: the indices, or the vertices in order.
+  std::size_t corner_count() const { return indices.empty() ? vertices.size() : indices.size(); }
 };
 
 enum class Wrap { repeat, clamp_to_edge, mirrored_repeat };

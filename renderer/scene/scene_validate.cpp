@@ -209,7 +209,7 @@ void validate_mesh(const std::string& file, const Mesh& mesh) {
                                                            mesh.indices[i], mesh.vertices.size()));
     }
   }
-  const std::size_t element_count = mesh.indices.empty() ? mesh.vertices.size() : mesh.indices.size();
+  const std::size_t element_count = mesh.corner_count();
   const std::string_view counted = mesh.indices.empty() ? "vertices" : "indices";
   if (mesh.mode == PrimitiveMode::triangles && element_count % 3 != 0) {
     check.fail(counted, fmt::format("a triangle mesh needs a multiple of 3 {}, got {}", counted, element_count));
