@@ -1,12 +1,14 @@
 // `glint render [SCENE] -o FILE...`: load, validate, render once, encode every output from the same pixels,
 // and rename them into place together.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "cli/commands.h"
@@ -17,6 +19,7 @@
 #include "renderer/base/stopwatch.h"
 #include "renderer/image/image_io.h"
 #include "renderer/loaders/scene_loader.h"
+#include "renderer/reference/reference_renderer.h"
 #include "renderer/render/renderer.h"
 #include "renderer/render/texture_levels.h"
 
@@ -65,6 +68,43 @@ void check_outputs(const RenderSettings& settings, const std::vector<std::pair<s
   }
 }
 
+std::string reference_engine_name(const ReferenceStats& stats) {
+  return fmt::format("glint reference engine (CPU ray caster, double precision, {}x{} {} samples per pixel)",
+                     stats.samples_per_axis, stats.samples_per_axis, stats.jittered ? "jittered" : "centred");
+}
+
+nlohmann::json reference_json(const ReferenceStats& stats) {
+  return {{"samples_per_axis", stats.samples_per_axis},
+          {"jittered", stats.jittered},
+          {"threads", stats.threads},
+          {"triangles", stats.triangles},
+          {"build_ms", stats.build_ms},
+          {"trace_ms", stats.trace_ms}};
+}
+
+// The reference engine (docs/reference.md), with a progress bar on stderr when it is a terminal.
+Image render_with_reference_engine(const Scene& scene, const RenderSettings& settings, FrameStats& frame,
+                                   ReferenceStats& stats) {
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  const auto bar = [](double done) {
+    constexpr int columns = 40;
+    const int filled = static_cast<int>(done * columns);
+    std::fprintf(stderr, "\rglint: reference [%s%s] %3d%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(columns - filled), ' ').c_str(), static_cast<int>(done * 100));
+    std::fflush(stderr);
+  };
+  Image image = render_reference(scene, settings, &stats, terminal ? std::function<void(double)>(bar) : nullptr);
+  if (terminal) std::fprintf(stderr, "\n");
+  frame.width = image.width;
+  frame.height = image.height;
+  frame.samples = stats.samples_per_axis * stats.samples_per_axis;
+  frame.precision = settings.frame.precision;
+  frame.upload_ms = stats.build_ms;
+  frame.draw_ms = stats.trace_ms;
+  frame.anything_drawn = stats.anything_drawn;
+  return image;
+}
+
 int run_render(const RenderArguments& arguments) {
   const double startup_ms = ms_since_process_start();
   FrameStats frame;
@@ -87,15 +127,30 @@ int run_render(const RenderArguments& arguments) {
   temporaries.reserve(outputs.size());
   for (const auto& output : outputs) temporaries.push_back(files.reserve(output.first));
 
-  // The textures decode on worker threads while this thread starts the context (docs/architecture.md, "Textures
-  // decoded ahead"); the renderer waits for each where it uploads it.
-  PreparedScene prepared = prepare_scene(scene);
-  decode_textures_ahead(prepared);
-  const auto context_start = Clock::now();
-  Renderer renderer(settings.backend);
-  const double context_ms = elapsed_ms(context_start);
-  const GlInfo gl_info = renderer.gl_info();
-  const Image image = renderer.render(prepared, settings, &frame);
+  double context_ms = 0.0;
+  GlInfo gl_info;
+  Image image;
+  std::optional<ReferenceStats> reference;
+  std::optional<Renderer> renderer;  // never destroyed: see the end of this function
+  if (settings.frame.engine == Engine::reference) {
+    image = render_with_reference_engine(scene, settings, frame, reference.emplace());
+    gl_info.renderer = reference_engine_name(*reference);
+    gl_info.vendor = "glint";
+    for (const std::string& warning : reference->warnings) {
+      warnings.push_back(warning);
+      std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
+    }
+  } else {
+    // The textures decode on worker threads while this thread starts the context (docs/architecture.md, "Textures
+    // decoded ahead"); the renderer waits for each where it uploads it.
+    PreparedScene prepared = prepare_scene(scene);
+    decode_textures_ahead(prepared);
+    const auto context_start = Clock::now();
+    renderer.emplace(settings.backend);
+    context_ms = elapsed_ms(context_start);
+    gl_info = renderer->gl_info();
+    image = renderer->render(prepared, settings, &frame);
+  }
   if (!frame.anything_drawn) {
     // An empty view can be intended (a background plate), so the image is still written; but never silently.
     warnings.emplace_back(
@@ -125,7 +180,9 @@ int run_render(const RenderArguments& arguments) {
   written.reserve(outputs.size());
   for (const auto& output : outputs) written.push_back(output.first);
   if (arguments.json) {
-    std::printf("%s\n", render_report(scene, settings, gl_info, frame, timings, written, warnings).dump(2).c_str());
+    nlohmann::json report = render_report(scene, settings, gl_info, frame, timings, written, warnings);
+    if (reference) report["reference"] = reference_json(*reference);
+    std::printf("%s\n", report.dump(2).c_str());
   } else {
     for (const std::string& path : written) std::printf("wrote %s (%dx%d)\n", path.c_str(), frame.width, frame.height);
   }

@@ -1,7 +1,7 @@
 # The renderer library, one static library per wing. Dependencies point one way only, and each wing links its
 # system libraries PRIVATE, so the linker (not review) keeps the layers apart (docs/architecture.md):
 #
-#   cli -> render, compare, loaders -> gl, scene, image -> base
+#   cli -> render, reference, compare, loaders -> gl, shading, scene, image -> base
 #
 # A wing's sources are its folder's *.cpp (one .h/.cpp pair per module).
 function(glint_wing target folder)
@@ -69,6 +69,14 @@ glint_wing(glint_gl gl)
 target_link_libraries(glint_gl PUBLIC glint_base PRIVATE glint_shaders PkgConfig::EGL ${CMAKE_DL_LIBS})
 target_include_directories(glint_gl PRIVATE ${OSMESA_INCLUDE_DIRS})
 
+# shading: what both engines take the same way: the camera and lights in view space, textures as decoded.
+glint_wing(glint_shading shading)
+target_link_libraries(glint_shading PUBLIC glint_scene glint_image)
+
 # render: a validated Scene + settings -> GPU resources -> frame -> linear Image.
 glint_wing(glint_render render)
-target_link_libraries(glint_render PUBLIC glint_gl glint_scene glint_image PRIVATE Threads::Threads)
+target_link_libraries(glint_render PUBLIC glint_gl glint_shading glint_scene glint_image PRIVATE Threads::Threads)
+
+# reference: the CPU reference engine, double precision, no GL (docs/reference.md).
+glint_wing(glint_reference reference)
+target_link_libraries(glint_reference PUBLIC glint_shading glint_scene glint_image PRIVATE Threads::Threads)

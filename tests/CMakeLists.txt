@@ -20,11 +20,14 @@ glint_test_executable(glint_unit_loaders_tests unit/loaders unit LIBRARIES glint
 glint_test_executable(glint_unit_compare_tests unit/compare unit LIBRARIES glint_compare)
 # The shader keys are computed from scenes, which these tests load from JSON text.
 glint_test_executable(glint_unit_render_tests unit/render unit LIBRARIES glint_render glint_loaders)
+# The reference engine: the built-in scene comes through the loaders.
+glint_test_executable(glint_unit_reference_tests unit/reference unit LIBRARIES glint_reference glint_loaders)
 add_custom_target(glint_unit_tests DEPENDS glint_unit_base_tests glint_unit_image_tests glint_unit_scene_tests
-                                           glint_unit_loaders_tests glint_unit_compare_tests glint_unit_render_tests)
+                                           glint_unit_loaders_tests glint_unit_compare_tests glint_unit_render_tests
+                                           glint_unit_reference_tests)
 
 # Rendering tests through the library: these create GL contexts (llvmpipe on a machine without a GPU).
-glint_test_executable(glint_render_tests render render LIBRARIES glint_render glint_loaders)
+glint_test_executable(glint_render_tests render render LIBRARIES glint_render glint_reference glint_loaders)
 # glTF through the library: the shared sample models and invalid inputs (skipped where ../shared/assets is
 # absent) and the generated fixtures.
 glint_test_executable(glint_gltf_tests gltf gltf LIBRARIES glint_render glint_loaders)

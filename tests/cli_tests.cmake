@@ -250,3 +250,12 @@ add_test(NAME cli.compare_artefacts_and_golden_workflow
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/compare_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/compare
                  ${GLINT_GOLDEN})
 set_tests_properties(cli.compare_artefacts_and_golden_workflow PROPERTIES LABELS cli)
+# The reference engine through the CLI: the same outputs and report, its own renderer string and statistics.
+glint_cli_test(reference_engine 0 "\"renderer\": \"glint reference engine \\(CPU ray caster, double precision, 2x2 centred"
+               render --engine reference --reference-samples 2 -W 64 --json -o ${GLINT_CLI_WORK}/reference.png)
+glint_cli_test(reference_engine_reports_its_work 0 "^    \"triangles\": 60,?$"
+               render --engine reference --reference-samples 1 -W 32 --json -o ${GLINT_CLI_WORK}/reference1.exr)
+glint_cli_test(bad_reference_samples 2 "glint: error: --reference-samples: must be between 1 and 64, got 65"
+               render --engine reference --reference-samples 65 -o ${GLINT_CLI_WORK}/never.png)
+glint_cli_test(bad_engine 2 "glint: error: --engine: unknown value 'referense' \\(did you mean 'reference'\\?\\)"
+               render --engine referense -o ${GLINT_CLI_WORK}/never.png)

@@ -22,8 +22,10 @@ ALLOWED = {
     "loaders/gltf": {"scene", "base"},
     "loaders": {"loaders/gltf", "scene", "base"},
     "compare": {"image", "base"},
-    "render": {"gl", "scene", "image", "base"},
-    "cli": {"render", "compare", "loaders", "loaders/gltf", "gl", "scene", "image", "base"},
+    "shading": {"scene", "image", "base"},
+    "render": {"gl", "shading", "scene", "image", "base"},
+    "reference": {"shading", "scene", "image", "base"},
+    "cli": {"render", "reference", "compare", "loaders", "loaders/gltf", "gl", "shading", "scene", "image", "base"},
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)

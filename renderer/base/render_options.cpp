@@ -247,6 +247,11 @@ Problem sample_count(const int& samples, const RenderOptions&) {
   return std::nullopt;
 }
 
+Problem reference_sample_count(const int& samples, const RenderOptions&) {
+  if (samples < 1 || samples > 64) return fmt::format("must be between 1 and 64, got {}", samples);
+  return std::nullopt;
+}
+
 Problem supersampling_factor(const int& factor, const RenderOptions&) {
   if (factor < 1 || factor > 16) return fmt::format("must be between 1 and 16, got {}", factor);
   return std::nullopt;
@@ -462,6 +467,24 @@ const std::vector<OptionRow>& table() {
            .help = "image height in pixels; alone, "
                    "it keeps the aspect ratio",
            .default_text = "the scene's, else 800x600"}),
+      row<&O::engine, &S::frame, &FrameSettings::engine, Choice<Engine>>(
+          {.name = "engine",
+           .help = "gl (the GL rasteriser) or reference (the exact CPU ray caster in double precision, slow)",
+           .reported = true,
+           .summarised_unless_default = true}),
+      row<&O::reference_samples, &S::frame, &FrameSettings::reference_samples, Integer, reference_sample_count>(
+          {.name = "reference_samples",
+           .help = "--engine reference: S x S samples per pixel, at the centres of an S x S grid of sub-pixels "
+                   "(1: the pixel centre); 1 to 64",
+           .value_name = "S",
+           .reported = true,
+           .summarised_unless_default = true}),
+      row<&O::reference_jitter, &S::frame, &FrameSettings::reference_jitter, Flag>(
+          {.name = "reference_jitter",
+           .help = "--engine reference: each sample at a seeded random point of its sub-pixel (stratified)",
+           .flag = true,
+           .reported = true,
+           .summarised_unless_default = true}),
       row<&O::look_from, &S::camera, &CameraSettings::look_from, Vector3, finite_vector>(
           {.name = "look_from", .help = "camera position X,Y,Z (overrides the scene's)", .reported = true}),
       row<&O::look_at, &S::camera, &CameraSettings::look_at, Vector3, look_at_target>(

@@ -32,6 +32,9 @@ struct RenderOptions {
   std::optional<std::string> animation;
   // The camera, the frame, the outputs, the back-end.
   std::optional<int> width, height;
+  std::optional<Engine> engine;
+  std::optional<int> reference_samples;
+  std::optional<bool> reference_jitter;
   std::optional<glm::dvec3> look_from, look_at, up;
   std::optional<double> fov;
   std::optional<int> msaa;

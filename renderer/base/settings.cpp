@@ -23,6 +23,7 @@ constexpr SpellingTable<BackendKind, 5> backend_spellings{{{BackendKind::automat
                                                            {BackendKind::osmesa, "osmesa"}}};
 constexpr SpellingTable<LightFalloff, 2> light_falloff_spellings{
     {{LightFalloff::gltf, "gltf"}, {LightFalloff::phong, "phong"}}};
+constexpr SpellingTable<Engine, 2> engine_spellings{{{Engine::gl, "gl"}, {Engine::reference, "reference"}}};
 
 template <typename Enum, std::size_t N>
 std::string_view spell(const SpellingTable<Enum, N>& table, Enum value) {
@@ -65,6 +66,9 @@ std::string_view to_string(BackendKind value) {
 std::string_view to_string(LightFalloff value) {
   return spell(light_falloff_spellings, value);
 }
+std::string_view to_string(Engine value) {
+  return spell(engine_spellings, value);
+}
 std::optional<Precision> parse_precision(std::string_view text) {
   return lookup(precision_spellings, text);
 }
@@ -80,6 +84,9 @@ std::optional<BackendKind> parse_backend(std::string_view text) {
 std::optional<LightFalloff> parse_light_falloff(std::string_view text) {
   return lookup(light_falloff_spellings, text);
 }
+std::optional<Engine> parse_engine(std::string_view text) {
+  return lookup(engine_spellings, text);
+}
 std::vector<std::string_view> spellings(Precision) {
   return all(precision_spellings);
 }
@@ -94,6 +101,9 @@ std::vector<std::string_view> spellings(BackendKind) {
 }
 std::vector<std::string_view> spellings(LightFalloff) {
   return all(light_falloff_spellings);
+}
+std::vector<std::string_view> spellings(Engine) {
+  return all(engine_spellings);
 }
 
 }  // namespace glint

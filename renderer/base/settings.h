@@ -22,17 +22,21 @@ enum class ExrType { half, float32 };
 enum class BackendKind { automatic, egl_device, egl_surfaceless, egl_pbuffer, osmesa };
 // How glTF point and spot lights fall off with distance (see loaders/gltf/gltf_scene.h).
 enum class LightFalloff { gltf, phong };
+// Which renderer makes the image: the GL rasteriser, or the CPU reference engine (reference/reference_renderer.h).
+enum class Engine { gl, reference };
 
 std::string_view to_string(Precision);
 std::string_view to_string(Transfer);
 std::string_view to_string(ExrType);
 std::string_view to_string(BackendKind);
 std::string_view to_string(LightFalloff);
+std::string_view to_string(Engine);
 std::optional<Precision> parse_precision(std::string_view);
 std::optional<Transfer> parse_transfer(std::string_view);
 std::optional<ExrType> parse_exr_type(std::string_view);
 std::optional<BackendKind> parse_backend(std::string_view);
 std::optional<LightFalloff> parse_light_falloff(std::string_view);
+std::optional<Engine> parse_engine(std::string_view);
 
 // Every spelling of an enum, in declaration order: the table derives its help texts and messages from these.
 std::vector<std::string_view> spellings(Precision);
@@ -40,6 +44,7 @@ std::vector<std::string_view> spellings(Transfer);
 std::vector<std::string_view> spellings(ExrType);
 std::vector<std::string_view> spellings(BackendKind);
 std::vector<std::string_view> spellings(LightFalloff);
+std::vector<std::string_view> spellings(Engine);
 
 // What a scene file yields: given to the loaders before the scene (and so its render block) exists.
 struct LoadOptions {
@@ -60,7 +65,12 @@ struct CameraSettings {
 
 struct FrameSettings {
   std::optional<int> width, height;  // unset: the scene's image size
-  int msaa = 4;                      // GL samples per pixel; 1 = no MSAA target is allocated
+  Engine engine = Engine::gl;
+  // The reference engine: S x S samples per pixel at the centres of an S x S grid of sub-pixels (1: the pixel
+  // centre), or with reference_jitter at a seeded random point of each sub-pixel.
+  int reference_samples = 8;
+  bool reference_jitter = false;
+  int msaa = 4;  // GL samples per pixel; 1 = no MSAA target is allocated
   // Supersampling: the frame is rendered ssaa times larger in each axis and box-filtered down in linear float, so
   // that each pixel averages ssaa x ssaa sub-pixel centres (each with its MSAA samples). 1 = off.
   int ssaa = 1;

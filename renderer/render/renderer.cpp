@@ -27,6 +27,7 @@
 #include "renderer/render/texture_footprint.h"
 #include "renderer/render/texture_levels.h"
 #include "renderer/scene/camera.h"
+#include "renderer/shading/view_space.h"
 
 namespace glint {
 namespace {
@@ -549,29 +550,15 @@ RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precis
 
 void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit) {
   std::vector<LightUniform> ordered;
-  // The view matrix holds the 1/view_unit rescale as well (a power of two: undoing it is exact).
-  const glm::dmat3 rotation = glm::dmat3(view) * view_unit;
-  for (LightType type : {LightType::point, LightType::directional, LightType::spot}) {
-    for (const Light& light : scene.lights) {
-      if (light.type != type) continue;
-      LightUniform uniform;
-      // Positions move to view space in double, so far-away scenes lose nothing before the float rounding. A
-      // headlight is at the eye, the origin of view space, wherever the camera has been moved to.
-      const glm::dvec3 position =
-          light.headlight ? glm::dvec3(0.0) : glm::dvec3(view * glm::dvec4(light.position, 1.0));
-      uniform.position = to_vec4(position, 1.0);
-      uniform.intensities = to_vec4(light.intensities);
-      // k d^2 is dimensionless: with d measured in view units, k scales by their square.
-      uniform.params = glm::vec4(to_gpu_float(light.attenuation * view_unit * view_unit),
-                                 to_gpu_float(light.ambient_coefficient), to_gpu_float(light.ambient_scale), 0.0f);
-      if (type == LightType::directional) {
-        uniform.direction = to_vec4(glm::normalize(rotation * -light.direction));
-      } else if (type == LightType::spot) {
-        uniform.direction =
-            to_vec4(glm::normalize(rotation * light.direction), std::cos(glm::radians(light.cone_angle_deg)));
-      }
-      ordered.push_back(uniform);
-    }
+  for (const ViewSpaceLight& light : view_space_lights(scene, view, view_unit)) {
+    LightUniform uniform;
+    uniform.position = to_vec4(light.position, 1.0);
+    uniform.intensities = to_vec4(light.intensities);
+    uniform.params = glm::vec4(to_gpu_float(light.attenuation), to_gpu_float(light.ambient_coefficient),
+                               to_gpu_float(light.ambient_scale), 0.0f);
+    if (light.type == LightType::directional) uniform.direction = to_vec4(light.direction);
+    if (light.type == LightType::spot) uniform.direction = to_vec4(light.direction, light.cos_cone);
+    ordered.push_back(uniform);
   }
   ordered.emplace_back();  // the block's padding member
   state.bind_buffer(GL_UNIFORM_BUFFER, light_buffer.id());
@@ -723,13 +710,11 @@ Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const R
   view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, std::max(1, info.max_samples)) : 1;
   view.texture_lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
   view.skip_texture_levels = settings.frame.skip_unsampled_texture_levels;
-  const Camera camera = effective_camera(scene.camera, settings.camera);
   view.depth = info.clip_control ? DepthConvention::reversed_zero_to_one : DepthConvention::standard;
-  // Camera-relative view space in double, in units of view_space_unit (a power of two): see camera.h.
-  view.unit = view_space_unit(camera);
-  view.view = glm::scale(glm::dmat4(1.0), glm::dvec3(1.0 / view.unit)) * view_matrix(camera);
-  view.projection =
-      projection_matrix(in_view_units(camera, view.unit), static_cast<double>(view.width) / view.height, view.depth);
+  const FrameCamera camera = frame_camera(scene, settings.camera, static_cast<double>(view.width) / view.height);
+  view.unit = camera.unit;
+  view.view = camera.view;
+  view.projection = projection_matrix(camera.camera, camera.aspect, view.depth);
   return view;
 }
 

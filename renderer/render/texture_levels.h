@@ -12,13 +12,9 @@
 
 #include "renderer/image/image.h"
 #include "renderer/render/prepared_scene.h"
+#include "renderer/shading/texture_decode.h"
 
 namespace glint {
-
-// Level 0 first; with `mipmaps` down to 1x1 (image/mipmap.h), else level 0 alone. Rows are top-down as decoded, or
-// bottom-up for a texture whose UV origin is its bottom-left corner (a JSON scene's). Throws InputError naming the
-// scene file and the texture's path.
-std::vector<Rgba8Image> decode_texture_levels(const Scene& scene, const Texture& texture, bool mipmaps);
 
 class TexturesDecodedAhead {
  public:

@@ -10,72 +10,11 @@
 #include "renderer/base/errors.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/builtin_meshes.h"
-#include "renderer/scene/camera.h"
+#include "tests/render/analytic_plane.h"
 #include "tests/render/test_support.h"
 
 namespace glint {
 namespace {
-
-struct PlaneSetup {
-  double half_size = 3.0;
-  glm::dvec3 camera{0.0, 0.0, 5.0};
-  double fov_y_deg = 50.0;
-  glm::dvec3 light{0.7, 0.4, 1.5};
-  glm::dvec3 intensities{1.0, 0.9, 0.8};
-  double attenuation = 0.1;
-  double ambient = 0.05;
-  glm::dvec3 color{0.8, 0.6, 0.4};
-  glm::dvec3 specular{0.5, 0.5, 0.5};
-  double shininess = 16.0;
-};
-
-Scene plane_scene(const PlaneSetup& s, int width, int height) {
-  Scene scene;
-  scene.file = "analytic-plane";
-  scene.image.width = width;
-  scene.image.height = height;
-  scene.camera.position = s.camera;
-  scene.camera.fov_y_deg = s.fov_y_deg;
-  scene.camera.near_plane = 0.5;
-  scene.camera.far_plane = 20.0;
-  Mesh plane = make_plane();
-  plane.name = "plane";
-  scene.meshes.push_back(plane);
-  Material material;
-  material.name = "flat";
-  material.color = s.color;
-  material.specular_color = s.specular;
-  material.shininess = s.shininess;
-  scene.materials.push_back(material);
-  Light light;
-  light.position = s.light;
-  light.intensities = s.intensities;
-  light.attenuation = s.attenuation;
-  light.ambient_coefficient = s.ambient;
-  scene.lights.push_back(light);
-  Instance instance;
-  instance.world = compose_transform({0, 0, 0}, {0, 0, 1}, 0, {s.half_size, s.half_size, 1});
-  scene.instances.push_back(instance);
-  return scene;
-}
-
-// The Phong model (docs/shading.md, "The Phong model") in double: ambient + attenuation * (diffuse + specular), for the
-// point `p` on the plane z = 0.
-glm::dvec3 expected_radiance(const PlaneSetup& s, const glm::dvec3& p) {
-  const glm::dvec3 normal{0, 0, 1};
-  const glm::dvec3 to_light = glm::normalize(s.light - p);
-  const glm::dvec3 to_camera = glm::normalize(s.camera - p);
-  const glm::dvec3 ambient = s.ambient * s.color * s.intensities;
-  const double diffuse_coefficient = std::max(0.0, glm::dot(normal, to_light));
-  double specular_coefficient = 0.0;
-  if (diffuse_coefficient > 0.0) {
-    specular_coefficient = std::pow(std::max(0.0, glm::dot(to_camera, glm::reflect(-to_light, normal))), s.shininess);
-  }
-  const double distance = glm::length(s.light - p);
-  const double attenuation = 1.0 / (1.0 + s.attenuation * distance * distance);
-  return ambient + attenuation * (diffuse_coefficient * s.color + specular_coefficient * s.specular) * s.intensities;
-}
 
 TEST(Analytic, PlaneUnderPointLightMatchesDoubleEvaluation) {
   const PlaneSetup setup;
@@ -104,16 +43,11 @@ TEST(Analytic, PlaneUnderPointLightMatchesDoubleEvaluation) {
   // one 8-bit level in the darkest value here (ambient 0.05 x 0.4 = 0.02, one level ~ 0.0008 relative 0.04).
   const double relative_bound = 5e-5;
   const double tan_half = std::tan(glm::radians(setup.fov_y_deg) / 2.0);
-  const double aspect = static_cast<double>(width) / height;
   int compared = 0;
   double worst = 0.0;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      // The ray through the pixel centre; the image's top row is y = 0.
-      const double ndc_x = (2.0 * (x + 0.5) / width - 1.0) * tan_half * aspect;
-      const double ndc_y = (1.0 - 2.0 * (y + 0.5) / height) * tan_half;
-      const glm::dvec3 direction{ndc_x, ndc_y, -1.0};
-      const glm::dvec3 p = setup.camera + direction * (setup.camera.z / 1.0);
+      const glm::dvec3 p = plane_point_at_pixel(setup, width, height, x + 0.5, y + 0.5);
       // Leave out the pixels whose footprint touches the plane's edge.
       const double margin = 2.0 * setup.camera.z * tan_half * 2.0 / height;
       if (std::abs(p.x) > setup.half_size - margin || std::abs(p.y) > setup.half_size - margin) continue;

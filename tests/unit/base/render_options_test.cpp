@@ -25,6 +25,9 @@ json every_option() {
           {"animation", "walk"},
           {"width", 64},
           {"height", 48},
+          {"engine", "reference"},
+          {"reference_samples", 4},
+          {"reference_jitter", true},
           {"look_from", {1, 2, 3}},
           {"look_at", {0, 0, 0}},
           {"up", {0, 0, 1}},
@@ -186,6 +189,12 @@ TEST(RenderOptionsTable, TheSummaryIsTheOneImageMetadataHasAlwaysCarried) {
   EXPECT_EQ(settings_summary(supersampled),
             "msaa=4 ssaa=2 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb gamma=2.2 bit_depth=8 dither=on "
             "exr_type=half exposure=0");
+  RenderSettings reference;
+  reference.frame.engine = Engine::reference;
+  reference.frame.reference_samples = 16;
+  EXPECT_EQ(settings_summary(reference),
+            "engine=reference reference_samples=16 msaa=4 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb "
+            "gamma=2.2 bit_depth=8 dither=on exr_type=half exposure=0");
 }
 
 TEST(RenderOptionsTable, AnOptionForAnotherKindOfSceneIsAnError) {

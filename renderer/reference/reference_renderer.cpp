@@ -1,0 +1,475 @@
+#include "renderer/reference/reference_renderer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "renderer/base/stopwatch.h"
+#include "renderer/reference/bvh.h"
+#include "renderer/reference/texture_sampler.h"
+#include "renderer/shading/texture_decode.h"
+#include "renderer/shading/view_space.h"
+
+namespace glint {
+namespace {
+
+using reference::Bvh;
+using reference::BvhTriangle;
+using reference::Hit;
+using reference::Ray;
+using reference::TextureSampler;
+
+// The largest value a sample holds, as the GL engine's fragments (shaders/common.glsl, largest_output): the two
+// engines saturate at the same place.
+constexpr double largest_output = static_cast<double>(std::numeric_limits<float>::max()) / 16.0;
+
+// One instance as the rays see it: its vertices in view space and what its material samples.
+struct ReferenceDraw {
+  const Mesh* mesh = nullptr;
+  const Material* material = nullptr;
+  std::size_t instance = 0;           // index into Scene::instances
+  std::vector<glm::dvec3> positions;  // per vertex, in view space
+  std::vector<glm::dvec3> normals;    // per vertex: the normal matrix times the vertex normal (not unit)
+  bool mirrored = false;              // det(model-view) < 0: the GL flips its front face
+  const TextureSampler* base = nullptr;
+  const TextureSampler* emissive = nullptr;
+};
+
+// Where a triangle of the BVH comes from.
+struct TriangleSource {
+  std::uint32_t draw = 0;
+  std::uint32_t first_corner = 0;  // the triangle's corners are first_corner .. first_corner + 2
+};
+
+// How a ray's origin and direction change per sample step along the image's x and y axes: the footprint that
+// texture lookups take their level of detail from.
+struct RayDifferentials {
+  glm::dvec3 origin_dx{0.0}, origin_dy{0.0}, direction_dx{0.0}, direction_dy{0.0};
+};
+
+// What the surface is at a hit: everything shading reads.
+struct SurfacePoint {
+  glm::dvec3 position{0.0};
+  glm::dvec3 interpolated_normal{0.0};
+  glm::dvec3 face_normal{0.0};  // the geometric normal, oriented towards the camera
+  glm::dvec4 color{1.0};        // straight linear RGBA: base colour x texture x vertex colour
+  glm::dvec3 emitted{0.0};
+  bool front_facing = true;
+};
+
+// Writes the unit vector of v and returns true, or false when v has no usable direction (zero, NaN or Inf).
+bool safe_normalize(const glm::dvec3& v, glm::dvec3& unit) {
+  const double largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(largest > 1e-300) || std::isinf(largest)) {
+    unit = glm::dvec3(0.0);
+    return false;
+  }
+  const glm::dvec3 scaled = v / largest;
+  unit = scaled / std::sqrt(glm::dot(scaled, scaled));
+  return true;
+}
+
+// max(0, R.V)^s for unit R and V, x^0 := 1: the same evaluation as shaders/phong.frag's specular_lobe, in double.
+double specular_lobe(const glm::dvec3& reflected, const glm::dvec3& to_camera, double shininess) {
+  if (shininess == 0.0) return 1.0;
+  const glm::dvec3 difference = reflected - to_camera;
+  const double one_minus_cos = 0.5 * glm::dot(difference, difference);
+  if (one_minus_cos >= 1.0) return 0.0;
+  return std::exp(shininess * std::log1p(-one_minus_cos));
+}
+
+class Tracer {
+ public:
+  Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStats& stats);
+  // The premultiplied linear RGBA of pixel (x, y), y counted from the top as the image stores it.
+  glm::dvec4 pixel(int x, int y, ReferenceSurface& first) const;
+
+ private:
+  glm::dvec4 sample(double window_x, double window_y, ReferenceSurface* first) const;  // window coordinates: GL's, y up
+  Ray camera_ray(double window_x, double window_y, RayDifferentials& differentials) const;
+  SurfacePoint surface(const Ray& ray, const RayDifferentials& differentials, const Hit& hit) const;
+  glm::dvec3 shade(const SurfacePoint& point, const Material& material) const;
+
+  int width_ = 0, height_ = 0;
+  int samples_ = 1;
+  bool jitter_ = false;
+  FrameCamera camera_;
+  std::vector<ViewSpaceLight> lights_;
+  std::vector<std::unique_ptr<TextureSampler>> samplers_;  // per Scene::textures; null where nothing samples it
+  std::vector<ReferenceDraw> draws_;
+  std::vector<TriangleSource> sources_;
+  std::unique_ptr<Bvh> bvh_;
+  glm::dvec4 background_{0.0};  // premultiplied
+};
+
+Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStats& stats) {
+  const FrameSettings& frame = settings.frame;
+  width_ = frame.width.value_or(scene.image.width);
+  height_ = frame.height.value_or(scene.image.height);
+  samples_ = frame.reference_samples;
+  jitter_ = frame.reference_jitter;
+  camera_ = frame_camera(scene, settings.camera, static_cast<double>(width_) / height_);
+  lights_ = view_space_lights(scene, camera_.view, camera_.unit);
+
+  const glm::dvec4 straight = frame.background.value_or(scene.image.background);
+  const double alpha = frame.transparent ? 0.0 : straight.w;
+  background_ = glm::dvec4(glm::min(glm::dvec3(straight) * alpha, glm::dvec3(largest_output)), alpha);
+
+  // Each sampled texture decoded once, with its chain where its sampler has mipmaps.
+  samplers_.resize(scene.textures.size());
+  const auto sampler_for = [&](std::size_t index) {
+    if (!samplers_[index]) {
+      const Texture& texture = scene.textures.at(index);
+      samplers_[index] = std::make_unique<TextureSampler>(
+          decode_texture_levels(scene, texture, texture.sampler.mipmaps), texture.sampler, frame.texture_lod_bias);
+    }
+    return samplers_[index].get();
+  };
+
+  std::vector<BvhTriangle> triangles;
+  std::map<std::size_t, bool> warned;
+  for (std::size_t instance_index = 0; instance_index < scene.instances.size(); ++instance_index) {
+    const Instance& instance = scene.instances[instance_index];
+    const Mesh& mesh = scene.meshes.at(instance.mesh);
+    if (mesh.mode != PrimitiveMode::triangles) {
+      if (!warned[instance.mesh]) {
+        stats.warnings.push_back(fmt::format("{}: {}: the reference engine leaves out {}, which have no area",
+                                             scene.file, mesh.source_path,
+                                             mesh.mode == PrimitiveMode::points ? "points" : "lines"));
+      }
+      warned[instance.mesh] = true;
+      continue;
+    }
+    const Material& material = scene.materials.at(instance.material);
+    ReferenceDraw draw;
+    draw.mesh = &mesh;
+    draw.material = &material;
+    draw.instance = instance_index;
+    const glm::dmat4 model_view = camera_.view * instance.world;  // in double, as the GL engine composes it
+    const glm::dmat3 normals = normal_matrix(glm::dmat3(model_view));
+    draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
+    draw.positions.reserve(mesh.vertices.size());
+    draw.normals.reserve(mesh.vertices.size());
+    for (const Vertex& vertex : mesh.vertices) {
+      draw.positions.emplace_back(model_view * glm::dvec4(glm::dvec3(vertex.position), 1.0));
+      draw.normals.push_back(normals * glm::dvec3(vertex.normal));
+    }
+    if (material.texture) draw.base = sampler_for(*material.texture);
+    // A black emissive colour adds nothing, so its texture is never read (as the GL engine's shader key decides).
+    if (material.emissive_texture && material.emissive != glm::dvec3(0.0))
+      draw.emissive = sampler_for(material.emissive_texture->texture);
+    const auto draw_index = static_cast<std::uint32_t>(draws_.size());
+    const std::size_t corners = mesh.corner_count() / 3 * 3;
+    for (std::size_t corner = 0; corner < corners; corner += 3) {
+      const auto vertex = [&](std::size_t c) { return draw.positions[mesh.indices.empty() ? c : mesh.indices[c]]; };
+      triangles.push_back({vertex(corner), vertex(corner + 1), vertex(corner + 2)});
+      sources_.push_back({draw_index, static_cast<std::uint32_t>(corner)});
+    }
+    draws_.push_back(std::move(draw));
+  }
+  stats.triangles = triangles.size();
+  bvh_ = std::make_unique<Bvh>(std::move(triangles));
+}
+
+// A ray through window point (x, y): from the eye (perspective) or from the near plane's point (orthographic),
+// in view space, with t = -z_view for a perspective ray, so [near, far] is exactly the GL's clip range.
+Ray Tracer::camera_ray(double window_x, double window_y, RayDifferentials& differentials) const {
+  const Camera& camera = camera_.camera;
+  const double ndc_x = 2.0 * window_x / width_ - 1.0;
+  const double ndc_y = 2.0 * window_y / height_ - 1.0;
+  // Per sample step: one sub-pixel, 1/S of a pixel.
+  const double step_x = 2.0 / (static_cast<double>(width_) * samples_);
+  const double step_y = 2.0 / (static_cast<double>(height_) * samples_);
+  Ray ray;
+  ray.t_min = camera.near_plane;
+  ray.t_max = camera.far_plane;
+  if (camera.projection == Projection::orthographic) {
+    const double half_height = camera.ortho_height / 2.0;
+    const double half_width = half_height * camera_.aspect;
+    ray.origin = {ndc_x * half_width, ndc_y * half_height, 0.0};
+    ray.direction = {0.0, 0.0, -1.0};
+    differentials.origin_dx = {step_x * half_width, 0.0, 0.0};
+    differentials.origin_dy = {0.0, step_y * half_height, 0.0};
+  } else {
+    const double tan_half = std::tan(glm::radians(camera.fov_y_deg) / 2.0);
+    ray.origin = glm::dvec3(0.0);
+    ray.direction = {ndc_x * tan_half * camera_.aspect, ndc_y * tan_half, -1.0};
+    differentials.direction_dx = {step_x * tan_half * camera_.aspect, 0.0, 0.0};
+    differentials.direction_dy = {0.0, step_y * tan_half, 0.0};
+  }
+  return ray;
+}
+
+SurfacePoint Tracer::surface(const Ray& ray, const RayDifferentials& differentials, const Hit& hit) const {
+  const TriangleSource& source = sources_[hit.triangle];
+  const ReferenceDraw& draw = draws_[source.draw];
+  const Mesh& mesh = *draw.mesh;
+  const Material& material = *draw.material;
+  std::size_t vertex[3];
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t corner = source.first_corner + static_cast<std::size_t>(k);
+    vertex[k] = mesh.indices.empty() ? corner : mesh.indices[corner];
+  }
+  const double weight[3] = {1.0 - hit.b1 - hit.b2, hit.b1, hit.b2};
+  SurfacePoint point;
+  point.position = ray.origin + hit.t * ray.direction;
+  point.front_facing = hit.front_facing != draw.mirrored;
+  for (int k = 0; k < 3; ++k) point.interpolated_normal += weight[k] * draw.normals[vertex[k]];
+
+  const glm::dvec3 p0 = draw.positions[vertex[0]];
+  const glm::dvec3 e1 = draw.positions[vertex[1]] - p0;
+  const glm::dvec3 e2 = draw.positions[vertex[2]] - p0;
+  const glm::dvec3 normal = glm::cross(e1, e2);
+  const glm::dvec3 to_eye =
+      camera_.camera.projection == Projection::orthographic ? glm::dvec3(0, 0, 1) : -point.position;
+  point.face_normal = glm::dot(normal, to_eye) < 0.0 ? -normal : normal;
+
+  // Barycentric derivatives per sample step, from the ray differentials: where the neighbouring rays meet the
+  // triangle's plane (the exact form of what the GL's screen-space derivatives approximate).
+  const double area2 = glm::dot(normal, normal);
+  const glm::dvec3 dual1 = glm::cross(e2, normal) / area2;
+  const glm::dvec3 dual2 = glm::cross(normal, e1) / area2;
+  const double facing = glm::dot(normal, ray.direction);
+  const auto barycentric_step = [&](const glm::dvec3& origin_step, const glm::dvec3& direction_step) {
+    const glm::dvec3 moved = origin_step + hit.t * direction_step;
+    const double dt = -glm::dot(normal, moved) / facing;
+    const glm::dvec3 dp = moved + dt * ray.direction;
+    return glm::dvec2(glm::dot(dp, dual1), glm::dot(dp, dual2));
+  };
+  const glm::dvec2 db_dx = barycentric_step(differentials.origin_dx, differentials.direction_dx);
+  const glm::dvec2 db_dy = barycentric_step(differentials.origin_dy, differentials.direction_dy);
+
+  // A texture lookup: the UV set's interpolated coordinates and their derivatives, through KHR_texture_transform's
+  // matrix (affine, so transforming the interpolated value equals interpolating the transformed ones).
+  const auto lookup = [&](const TextureSampler& sampler, int uv_set, const glm::dmat3& transform) {
+    glm::dvec2 uv_at[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vertex& v = mesh.vertices[vertex[k]];
+      uv_at[k] = glm::dvec2(uv_set == 1 ? v.uv1 : v.uv);
+    }
+    const glm::dvec2 uv = weight[0] * uv_at[0] + weight[1] * uv_at[1] + weight[2] * uv_at[2];
+    const glm::dvec2 du1 = uv_at[1] - uv_at[0], du2 = uv_at[2] - uv_at[0];
+    const glm::dmat2 linear{glm::dvec2(transform[0]), glm::dvec2(transform[1])};
+    const glm::dvec2 transformed = glm::dvec2(transform * glm::dvec3(uv, 1.0));
+    return sampler.sample(transformed, linear * (db_dx.x * du1 + db_dx.y * du2),
+                          linear * (db_dy.x * du1 + db_dy.y * du2));
+  };
+  point.color = glm::dvec4(material.color, material.alpha);
+  if (draw.base) point.color *= lookup(*draw.base, material.texture_uv_set, material.texture_uv_transform);
+  if (mesh.has_vertex_colors) {
+    glm::dvec4 color(0.0);
+    for (int k = 0; k < 3; ++k) color += weight[k] * glm::dvec4(mesh.vertices[vertex[k]].color);
+    point.color *= color;
+  }
+  point.emitted = material.emissive;
+  if (draw.emissive) {
+    const TextureBinding& binding = *material.emissive_texture;
+    point.emitted *= glm::dvec3(lookup(*draw.emissive, binding.uv_set, binding.uv_transform));
+  }
+  return point;
+}
+
+// a C L, the material's coefficient where it replaces the lights' (extras.glint.phong), times the light's ambient
+// scale.
+glm::dvec3 ambient_term(const ViewSpaceLight& light, const glm::dvec3& color, const Material& material) {
+  const double coefficient = material.ambient_coefficient.value_or(light.ambient_coefficient);
+  return coefficient * light.ambient_scale * color * light.intensities;
+}
+
+// One light's contribution; distance_factor (attenuation, 0 outside a spot's cone) scales diffuse and specular only.
+glm::dvec3 light_term(const ViewSpaceLight& light, const glm::dvec3& to_light, double distance_factor,
+                      const glm::dvec3& normal, const glm::dvec3& to_camera, const glm::dvec3& color,
+                      const Material& material) {
+  const glm::dvec3 ambient = ambient_term(light, color, material);
+  const double diffuse_coefficient = std::max(0.0, glm::dot(normal, to_light));
+  if (!(diffuse_coefficient > 0.0)) return ambient;
+  const glm::dvec3 lit =
+      diffuse_coefficient * color +
+      specular_lobe(glm::reflect(-to_light, normal), to_camera, material.shininess) * material.specular_color;
+  return ambient + distance_factor * lit * light.intensities;
+}
+
+// docs/shading.md, "The Phong model": the sum over lights plus emissive, with the GL engine's fallbacks (a zero
+// normal lights with the face normal, a light on the surface adds its ambient term only).
+glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) const {
+  glm::dvec3 interpolated = point.interpolated_normal;
+  if (!point.front_facing && material.double_sided && material.flip_back_face_normals) interpolated = -interpolated;
+  glm::dvec3 normal;
+  if (!safe_normalize(interpolated, normal) && !safe_normalize(point.face_normal, normal)) normal = {0.0, 0.0, 1.0};
+  glm::dvec3 to_camera(0.0, 0.0, 1.0);
+  if (camera_.camera.projection != Projection::orthographic && !safe_normalize(-point.position, to_camera))
+    to_camera = {0.0, 0.0, 1.0};
+  const glm::dvec3 color(point.color);
+  glm::dvec3 linear(0.0);
+  for (const ViewSpaceLight& light : lights_) {
+    if (light.type == LightType::directional) {
+      linear += light_term(light, light.direction, 1.0, normal, to_camera, color, material);
+      continue;
+    }
+    const glm::dvec3 surface_to_light = light.position - point.position;
+    glm::dvec3 to_light;
+    if (!safe_normalize(surface_to_light, to_light)) {
+      linear += ambient_term(light, color, material);  // the light on the surface: ambient only
+      continue;
+    }
+    double factor =
+        light.attenuation > 0.0 ? 1.0 / (1.0 + light.attenuation * glm::dot(surface_to_light, surface_to_light)) : 1.0;
+    if (light.type == LightType::spot && !(glm::dot(-to_light, light.direction) >= light.cos_cone)) factor = 0.0;
+    linear += light_term(light, to_light, factor, normal, to_camera, color, material);
+  }
+  return glm::min(linear + point.emitted, glm::dvec3(largest_output));
+}
+
+glm::dvec4 Tracer::sample(double window_x, double window_y, ReferenceSurface* first) const {
+  RayDifferentials differentials;
+  const Ray ray = camera_ray(window_x, window_y, differentials);
+  // Surfaces along the ray, nearest first: masked ones below their cutoff are passed through, blended ones are
+  // kept, and the first opaque one ends the walk.
+  std::vector<glm::dvec4> blended;  // straight colour and alpha, nearest first
+  glm::dvec4 behind = background_;
+  const auto accept = [&](const Hit& hit) {
+    const ReferenceDraw& draw = draws_[sources_[hit.triangle].draw];
+    if (!draw.material->double_sided && hit.front_facing == draw.mirrored) return false;  // a culled back face
+    return true;
+  };
+  std::optional<Hit> hit = bvh_->next_hit(ray, nullptr, accept);
+  if (hit && first) {
+    const BvhTriangle& triangle = bvh_->triangle(hit->triangle);
+    first->instance = draws_[sources_[hit->triangle].draw].instance;
+    first->face_normal = glm::normalize(glm::cross(triangle.p1 - triangle.p0, triangle.p2 - triangle.p0));
+  }
+  while (hit) {
+    const ReferenceDraw& draw = draws_[sources_[hit->triangle].draw];
+    const SurfacePoint point = surface(ray, differentials, *hit);
+    const AlphaMode mode = draw.material->alpha_mode;
+    if (mode == AlphaMode::mask && point.color.w < draw.material->alpha_cutoff) {
+      // discarded
+    } else if (mode == AlphaMode::blend) {
+      blended.emplace_back(shade(point, *draw.material), point.color.w);
+    } else {
+      behind = glm::dvec4(shade(point, *draw.material), 1.0);
+      break;
+    }
+    hit = bvh_->next_hit(ray, &*hit, accept);
+  }
+  // Composited "over", farthest first, in premultiplied colour as the GL's blend equation writes it.
+  for (auto layer = blended.rbegin(); layer != blended.rend(); ++layer) {
+    const double a = layer->w;
+    behind = glm::dvec4(glm::dvec3(*layer) * a + glm::dvec3(behind) * (1.0 - a), a + behind.w * (1.0 - a));
+  }
+  return behind;
+}
+
+// A fixed hash of the sample's integer coordinates (splitmix64's finaliser), for jitter that is the same on
+// every run and every thread count.
+double unit_hash(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) * 0x1.0p-53;
+}
+
+glm::dvec4 Tracer::pixel(int x, int y, ReferenceSurface& first) const {
+  const int gl_row = height_ - 1 - y;
+  glm::dvec4 sum(0.0);
+  for (int b = 0; b < samples_; ++b) {
+    for (int a = 0; a < samples_; ++a) {
+      double offset_x = 0.5, offset_y = 0.5;
+      if (jitter_) {
+        const std::uint64_t key = (((static_cast<std::uint64_t>(y) * 65536u + static_cast<std::uint64_t>(x)) * 64u +
+                                    static_cast<std::uint64_t>(b)) *
+                                       64u +
+                                   static_cast<std::uint64_t>(a)) *
+                                  2u;
+        offset_x = unit_hash(key);
+        offset_y = unit_hash(key + 1);
+      }
+      sum += sample(x + (a + offset_x) / samples_, gl_row + (b + offset_y) / samples_,
+                    a == 0 && b == 0 ? &first : nullptr);
+    }
+  }
+  return sum / static_cast<double>(samples_ * samples_);
+}
+
+}  // namespace
+
+ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& settings, ReferenceStats* stats,
+                                      const std::function<void(double)>& progress) {
+  ReferenceStats local;
+  ReferenceStats& out = stats ? *stats : local;
+  const auto build_start = Clock::now();
+  const Tracer tracer(scene, settings, out);
+  out.build_ms = elapsed_ms(build_start);
+
+  ReferenceImage image;
+  image.width = settings.frame.width.value_or(scene.image.width);
+  image.height = settings.frame.height.value_or(scene.image.height);
+  const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  image.pixels.resize(pixels);
+  image.surfaces.resize(pixels);
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<int> next_row{0}, rows_done{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;
+  const auto trace_start = Clock::now();
+  // Rows handed out one at a time: each pixel's value depends on nothing but its coordinates, so the image is the
+  // same for every thread count.
+  const auto work = [&] {
+    try {
+      for (int y = next_row++; y < image.height && !failed; y = next_row++) {
+        const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width);
+        for (int x = 0; x < image.width; ++x) {
+          const std::size_t i = row + static_cast<std::size_t>(x);
+          image.pixels[i] = tracer.pixel(x, y, image.surfaces[i]);
+        }
+        ++rows_done;
+      }
+    } catch (...) {
+      if (!failed.exchange(true)) failure = std::current_exception();
+    }
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(threads);
+  for (unsigned i = 0; i < threads; ++i) workers.emplace_back(work);
+  if (progress) {
+    while (rows_done < image.height && !failed) {
+      progress(static_cast<double>(rows_done) / image.height);
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    progress(1.0);
+  }
+  for (std::thread& worker : workers) worker.join();
+  if (failure) std::rethrow_exception(failure);
+  out.trace_ms = elapsed_ms(trace_start);
+  out.width = image.width;
+  out.height = image.height;
+  out.samples_per_axis = settings.frame.reference_samples;
+  out.jittered = settings.frame.reference_jitter;
+  out.threads = threads;
+  out.anything_drawn = std::any_of(image.surfaces.begin(), image.surfaces.end(),
+                                   [](const ReferenceSurface& s) { return s.instance != ReferenceSurface::none; });
+  return image;
+}
+
+Image render_reference(const Scene& scene, const RenderSettings& settings, ReferenceStats* stats,
+                       const std::function<void(double)>& progress) {
+  const ReferenceImage exact = render_reference_exact(scene, settings, stats, progress);
+  Image image(exact.width, exact.height);
+  for (std::size_t i = 0; i < exact.pixels.size(); ++i) {
+    for (int c = 0; c < 4; ++c)
+      image.rgba[i * 4 + static_cast<std::size_t>(c)] = static_cast<float>(exact.pixels[i][c]);
+  }
+  return image;
+}
+
+}  // namespace glint

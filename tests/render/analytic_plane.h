@@ -1,0 +1,84 @@
+#pragma once
+// The analytic plane (docs/coding-style.md, "Tests"): a plane facing the camera under one point light, whose value at
+// every point has a closed form. The GL engine's test (render/analytic_test.cpp) and the reference engine's
+// (unit/reference/reference_renderer_test.cpp) both check against it.
+#include <algorithm>
+#include <cmath>
+#include <glm/glm.hpp>
+
+#include "renderer/scene/builtin_meshes.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/scene.h"
+
+namespace glint {
+
+struct PlaneSetup {
+  double half_size = 3.0;
+  glm::dvec3 camera{0.0, 0.0, 5.0};
+  double fov_y_deg = 50.0;
+  glm::dvec3 light{0.7, 0.4, 1.5};
+  glm::dvec3 intensities{1.0, 0.9, 0.8};
+  double attenuation = 0.1;
+  double ambient = 0.05;
+  glm::dvec3 color{0.8, 0.6, 0.4};
+  glm::dvec3 specular{0.5, 0.5, 0.5};
+  double shininess = 16.0;
+};
+
+inline Scene plane_scene(const PlaneSetup& s, int width, int height) {
+  Scene scene;
+  scene.file = "analytic-plane";
+  scene.image.width = width;
+  scene.image.height = height;
+  scene.camera.position = s.camera;
+  scene.camera.fov_y_deg = s.fov_y_deg;
+  scene.camera.near_plane = 0.5;
+  scene.camera.far_plane = 20.0;
+  Mesh plane = make_plane();
+  plane.name = "plane";
+  scene.meshes.push_back(plane);
+  Material material;
+  material.name = "flat";
+  material.color = s.color;
+  material.specular_color = s.specular;
+  material.shininess = s.shininess;
+  scene.materials.push_back(material);
+  Light light;
+  light.position = s.light;
+  light.intensities = s.intensities;
+  light.attenuation = s.attenuation;
+  light.ambient_coefficient = s.ambient;
+  scene.lights.push_back(light);
+  Instance instance;
+  instance.world = compose_transform({0, 0, 0}, {0, 0, 1}, 0, {s.half_size, s.half_size, 1});
+  scene.instances.push_back(instance);
+  return scene;
+}
+
+// The Phong model (docs/shading.md, "The Phong model") in double: ambient + attenuation * (diffuse + specular), for the
+// point `p` on the plane z = 0.
+inline glm::dvec3 expected_radiance(const PlaneSetup& s, const glm::dvec3& p) {
+  const glm::dvec3 normal{0, 0, 1};
+  const glm::dvec3 to_light = glm::normalize(s.light - p);
+  const glm::dvec3 to_camera = glm::normalize(s.camera - p);
+  const glm::dvec3 ambient = s.ambient * s.color * s.intensities;
+  const double diffuse_coefficient = std::max(0.0, glm::dot(normal, to_light));
+  double specular_coefficient = 0.0;
+  if (diffuse_coefficient > 0.0) {
+    specular_coefficient = std::pow(std::max(0.0, glm::dot(to_camera, glm::reflect(-to_light, normal))), s.shininess);
+  }
+  const double distance = glm::length(s.light - p);
+  const double attenuation = 1.0 / (1.0 + s.attenuation * distance * distance);
+  return ambient + attenuation * (diffuse_coefficient * s.color + specular_coefficient * s.specular) * s.intensities;
+}
+
+// The point of the plane z = 0 that the ray through pixel (x, y)'s centre meets (the image's top row is y = 0).
+inline glm::dvec3 plane_point_at_pixel(const PlaneSetup& s, int width, int height, double x, double y) {
+  const double tan_half = std::tan(glm::radians(s.fov_y_deg) / 2.0);
+  const double aspect = static_cast<double>(width) / height;
+  const double ndc_x = (2.0 * x / width - 1.0) * tan_half * aspect;
+  const double ndc_y = (1.0 - 2.0 * y / height) * tan_half;
+  return s.camera + glm::dvec3{ndc_x, ndc_y, -1.0} * s.camera.z;
+}
+
+}  // namespace glint
