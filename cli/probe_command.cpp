@@ -41,8 +41,9 @@ int run_probe(const ProbeArguments& arguments) {
     std::printf("  vendor %s, renderer %s\n", info.vendor.c_str(), info.renderer.c_str());
     std::printf("  OpenGL %s, GLSL %s, Mesa %s\n", info.version.c_str(), info.glsl_version.c_str(),
                 info.mesa_version.empty() ? "(not Mesa)" : info.mesa_version.c_str());
-    std::printf("  max texture %d, max renderbuffer %d, max MSAA samples %d, clip control %s\n", info.max_texture_size,
-                info.max_renderbuffer_size, info.max_samples, info.clip_control ? "yes" : "no");
+    std::printf("  max texture %d, max renderbuffer %d, max MSAA samples %d, max anisotropy %d, clip control %s\n",
+                info.max_texture_size, info.max_renderbuffer_size, info.max_samples, info.max_anisotropy,
+                info.clip_control ? "yes" : "no");
   }
   if (arguments.json) std::printf("%s\n", report.dump(2).c_str());
   return any ? 0 : static_cast<int>(ExitCode::no_backend);

@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 
+#include "cli/auto_quality.h"
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
 #include "cli/report.h"
@@ -113,7 +114,7 @@ int run_render(const RenderArguments& arguments) {
   const Scene scene = load_scene(scene_path(arguments.scene), command_line);
   std::vector<std::string> warnings = scene.warnings;
   for (const std::string& warning : warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
-  const RenderSettings settings = settings_for_scene(scene, command_line);
+  RenderSettings settings = settings_for_scene(scene, command_line);
   const double load_ms = elapsed_ms(load_start);
 
   std::vector<std::pair<std::string, ImageFormat>> outputs;
@@ -132,24 +133,33 @@ int run_render(const RenderArguments& arguments) {
   Image image;
   std::optional<ReferenceStats> reference;
   std::optional<Renderer> renderer;  // never destroyed: see the end of this function
+  std::optional<nlohmann::json> auto_quality;
+  if (settings.frame.engine == Engine::gl) {
+    // The textures decode on worker threads while this thread starts the context (docs/architecture.md, "Textures
+    // decoded ahead"); the renderer waits for each where it uploads it.
+    PreparedScene prepared = prepare_scene(scene);
+    decode_textures_ahead(prepared, settings.frame.texture_filter);
+    const auto context_start = Clock::now();
+    renderer.emplace(settings.backend);
+    context_ms = elapsed_ms(context_start);
+    gl_info = renderer->gl_info();
+    if (settings.frame.auto_quality) {
+      const QualityChoice choice = choose_quality(*renderer, scene, command_line);
+      settings = choice.settings;  // the reference engine where no GL setting is good enough
+      auto_quality = nlohmann::json::parse(choice.report);
+      std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
+    }
+    if (settings.frame.engine == Engine::gl) image = renderer->render(prepared, settings, &frame);
+  }
   if (settings.frame.engine == Engine::reference) {
     image = render_with_reference_engine(scene, settings, frame, reference.emplace());
+    gl_info = GlInfo{};
     gl_info.renderer = reference_engine_name(*reference);
     gl_info.vendor = "glint";
     for (const std::string& warning : reference->warnings) {
       warnings.push_back(warning);
       std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
     }
-  } else {
-    // The textures decode on worker threads while this thread starts the context (docs/architecture.md, "Textures
-    // decoded ahead"); the renderer waits for each where it uploads it.
-    PreparedScene prepared = prepare_scene(scene);
-    decode_textures_ahead(prepared);
-    const auto context_start = Clock::now();
-    renderer.emplace(settings.backend);
-    context_ms = elapsed_ms(context_start);
-    gl_info = renderer->gl_info();
-    image = renderer->render(prepared, settings, &frame);
   }
   if (!frame.anything_drawn) {
     // An empty view can be intended (a background plate), so the image is still written; but never silently.
@@ -182,6 +192,7 @@ int run_render(const RenderArguments& arguments) {
   if (arguments.json) {
     nlohmann::json report = render_report(scene, settings, gl_info, frame, timings, written, warnings);
     if (reference) report["reference"] = reference_json(*reference);
+    if (auto_quality) report["auto_quality"] = *auto_quality;
     std::printf("%s\n", report.dump(2).c_str());
   } else {
     for (const std::string& path : written) std::printf("wrote %s (%dx%d)\n", path.c_str(), frame.width, frame.height);

@@ -15,7 +15,7 @@ packages=(
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libopenimageio-dev openimageio-tools libpng-dev libjpeg-dev libopenexr-dev
   libcli11-dev libfmt-dev libgtest-dev googletest libbenchmark-dev
-  python3-numpy clang-format clang-tidy
+  python3-numpy python3-matplotlib clang-format clang-tidy
 )
 
 missing=()

@@ -19,6 +19,14 @@ out vec2 emissive_uv;
 #ifdef GLINT_VERTEX_COLOR
 out vec4 vertex_color;
 #endif
+#ifdef GLINT_VERTEX_LIGHTING
+out vec3 vertex_tint;
+out vec3 vertex_highlight;
+#ifdef GLINT_FLIP_BACK_NORMALS
+out vec3 back_tint;
+out vec3 back_highlight;
+#endif
+#endif
 
 #ifdef GLINT_UV_TRANSFORM
 // The transform is affine, so applying it per vertex gives exactly the interpolated per-fragment result.
@@ -51,6 +59,17 @@ void main() {
 #endif
 #ifdef GLINT_VERTEX_COLOR
   vertex_color = in_color;
+#endif
+#ifdef GLINT_VERTEX_LIGHTING
+  // Lit here, once per vertex (docs/shading.md, "Vertex lighting"). Without derivatives there is no face normal to
+  // fall back on: a zero normal faces the camera.
+  vec3 to_camera = direction_to_camera(view_position);
+  vec3 normal;
+  if (!safe_normalize(view_normal, normal)) normal = to_camera;
+  light_parts(view_position, normal, to_camera, vertex_tint, vertex_highlight);
+#ifdef GLINT_FLIP_BACK_NORMALS
+  light_parts(view_position, -normal, to_camera, back_tint, back_highlight);
+#endif
 #endif
   gl_Position = projection * position;
 }

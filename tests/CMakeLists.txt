@@ -27,7 +27,7 @@ add_custom_target(glint_unit_tests DEPENDS glint_unit_base_tests glint_unit_imag
                                            glint_unit_reference_tests)
 
 # Rendering tests through the library: these create GL contexts (llvmpipe on a machine without a GPU).
-glint_test_executable(glint_render_tests render render LIBRARIES glint_render glint_reference glint_loaders)
+glint_test_executable(glint_render_tests render render LIBRARIES glint_render glint_reference glint_compare glint_loaders)
 # glTF through the library: the shared sample models and invalid inputs (skipped where ../shared/assets is
 # absent) and the generated fixtures.
 glint_test_executable(glint_gltf_tests gltf gltf LIBRARIES glint_render glint_loaders)

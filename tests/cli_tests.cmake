@@ -18,7 +18,7 @@ set_tests_properties(cli.help_defaults_match_the_readme PROPERTIES LABELS cli)
 glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 glint_cli_test(render_help 0 "--msaa" render --help)
 glint_cli_test(no_subcommand 2 "glint: error:")
-glint_cli_test(unknown_subcommand 2 "glint: error: unknown subcommand 'paint' \\(glint has render, info, compare, probe\\)" paint)
+glint_cli_test(unknown_subcommand 2 "glint: error: unknown subcommand 'paint' \\(glint has render, info, compare, probe, tradeoff\\)" paint)
 glint_cli_test(unknown_option 2 "glint: error:.*--bogus" render --bogus)
 glint_cli_test(bad_precision 2 "glint: error:.*precision" render --precision rgba9)
 glint_cli_test(bad_msaa 2 "glint: error:.*msaa" render --msaa 3 -o ${GLINT_CLI_WORK}/bad_msaa.png)
@@ -259,3 +259,17 @@ glint_cli_test(bad_reference_samples 2 "glint: error: --reference-samples: must 
                render --engine reference --reference-samples 65 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(bad_engine 2 "glint: error: --engine: unknown value 'referense' \\(did you mean 'reference'\\?\\)"
                render --engine referense -o ${GLINT_CLI_WORK}/never.png)
+# glint tradeoff: the CSV and JSON tables and the plot (tests/tools/tradeoff_test.py).
+# Debian's python3 where there is one: the plot needs its python3-matplotlib.
+if(EXISTS /usr/bin/python3)
+  set(GLINT_DEBIAN_PYTHON /usr/bin/python3)
+else()
+  set(GLINT_DEBIAN_PYTHON python3)
+endif()
+add_test(NAME cli.tradeoff_table COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/tradeoff_test.py
+                                         $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/tradeoff)
+set_tests_properties(cli.tradeoff_table PROPERTIES LABELS cli TIMEOUT 300)
+glint_cli_test(auto_quality_reports_its_choice 0 "glint: auto-quality psnr:30: --quality draft"
+               render --auto-quality psnr:30 -W 64 -o ${GLINT_CLI_WORK}/auto.png)
+glint_cli_test(bad_auto_quality 2 "glint: error: --auto-quality: expected psnr:DB \\(above 0\\) or levels:N"
+               render --auto-quality psnr -o ${GLINT_CLI_WORK}/never.png)

@@ -31,22 +31,24 @@ function(glint_golden_test name scene)
   endif()
 endfunction()
 
+# Every case renders the preview preset (--quality preview): the settings the goldens were made with before the
+# presets existed, and the final preset less its sharper texture level of detail (README, "Quality presets").
 # The built-in crates scene at a small size, and the same through the rgba8 fast path.
-glint_golden_test(crates builtin ARGS -W 200 -H 150)
+glint_golden_test(crates builtin ARGS --quality preview -W 200 -H 150)
 # rgba8 gives 8-bit sRGB outputs only, so PNG alone; same tolerance as the float path, since its own golden
 # was made by the same llvmpipe encoder.
-glint_golden_test(crates_rgba8 builtin FORMATS png ARGS -W 200 -H 150 --precision rgba8)
-glint_golden_test(crates_no_msaa builtin ARGS -W 200 -H 150 --msaa 1)
+glint_golden_test(crates_rgba8 builtin FORMATS png ARGS --quality preview -W 200 -H 150 --precision rgba8)
+glint_golden_test(crates_no_msaa builtin ARGS --quality preview -W 200 -H 150 --msaa 1)
 # Every back-end that works here must reproduce the same images (all are llvmpipe on a CPU-only machine).
-glint_golden_test(crates_egl_surfaceless builtin EXPECT crates ARGS -W 200 -H 150 --backend egl-surfaceless)
-glint_golden_test(crates_osmesa builtin EXPECT crates ARGS -W 200 -H 150 --backend osmesa)
-glint_golden_test(crates_gamma builtin FORMATS png ARGS -W 200 -H 150 --transfer gamma --gamma 2.2)
+glint_golden_test(crates_egl_surfaceless builtin EXPECT crates ARGS --quality preview -W 200 -H 150 --backend egl-surfaceless)
+glint_golden_test(crates_osmesa builtin EXPECT crates ARGS --quality preview -W 200 -H 150 --backend osmesa)
+glint_golden_test(crates_gamma builtin FORMATS png ARGS --quality preview -W 200 -H 150 --transfer gamma --gamma 2.2)
 
 file(GLOB GLINT_GOLDEN_SCENES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json)
 list(FILTER GLINT_GOLDEN_SCENES EXCLUDE REGEX "schema\\.json$")
 foreach(scene IN LISTS GLINT_GOLDEN_SCENES)
   get_filename_component(stem ${scene} NAME_WE)
-  glint_golden_test(scene_${stem} ${scene} ARGS -W 160 -H 120)
+  glint_golden_test(scene_${stem} ${scene} ARGS --quality preview -W 160 -H 120)
 endforeach()
 
 # A handful of the Khronos sample models in ../shared/assets (skipped where that folder is absent): the
@@ -54,5 +56,5 @@ endforeach()
 foreach(model IN ITEMS glb/Duck.glb gltf/TextureCoordinateTest.gltf glb/TextureSettingsTest.glb
                        glb/VertexColorTest.glb glb/MultiUVTest.glb gltf/BoxTextured.gltf)
   get_filename_component(stem ${model} NAME_WE)
-  glint_golden_test(gltf_${stem} ../shared/assets/${model} ARGS -W 160 -H 120)
+  glint_golden_test(gltf_${stem} ../shared/assets/${model} ARGS --quality preview -W 160 -H 120)
 endforeach()

@@ -247,6 +247,19 @@ Problem sample_count(const int& samples, const RenderOptions&) {
   return std::nullopt;
 }
 
+// The built-in sphere's range (scene/builtin_meshes.h: 3 ... 4096), which base cannot include.
+Problem sphere_segment_count(const int& segments, const RenderOptions&) {
+  if (segments < 3 || segments > 4096) return fmt::format("must be between 3 and 4096, got {}", segments);
+  return std::nullopt;
+}
+
+Problem quality_target(const std::string& text, const RenderOptions&) {
+  if (!parse_quality_target(text)) {
+    return fmt::format("expected psnr:DB (above 0) or levels:N (0 or more), got '{}'", text);
+  }
+  return std::nullopt;
+}
+
 Problem reference_sample_count(const int& samples, const RenderOptions&) {
   if (samples < 1 || samples > 64) return fmt::format("must be between 1 and 64, got {}", samples);
   return std::nullopt;
@@ -454,6 +467,13 @@ const std::vector<OptionRow>& table() {
            .default_text = "all of them",
            .scope = OptionScope::gltf,
            .before_load = true}),
+      row<&O::segments, &S::load, &LoadOptions::sphere_segments, Integer, sphere_segment_count>(
+          {.name = "segments",
+           .help = "JSON scenes: slices of every built-in sphere (its tessellation), replacing the file's; 3 to 4096",
+           .default_text = "the file's, else 64",
+           .scope = OptionScope::json,
+           .before_load = true,
+           .reported = true}),
       // The frame and the camera.
       row<&O::width, &S::frame, &FrameSettings::width, Integer, image_size>(
           {.name = "width",
@@ -467,6 +487,19 @@ const std::vector<OptionRow>& table() {
            .help = "image height in pixels; alone, "
                    "it keeps the aspect ratio",
            .default_text = "the scene's, else 800x600"}),
+      row<&O::quality, &S::frame, &FrameSettings::quality, Choice<Quality>>(
+          {.name = "quality",
+           .help = "preset of the quality knobs below, chosen by measurement (README, \"Quality presets\"); a knob "
+                   "given as well overrides it",
+           .reported = true,
+           .summarised_unless_default = true}),
+      row<&O::auto_quality, &S::frame, &FrameSettings::auto_quality, Text, quality_target>(
+          {.name = "auto_quality",
+           .help = "choose the cheapest knobs whose error on a small trial render against the reference engine meets "
+                   "EPS: psnr:DB or levels:N (knobs given as well are kept)",
+           .value_name = "EPS",
+           .reported = true,
+           .summarised_unless_default = true}),
       row<&O::engine, &S::frame, &FrameSettings::engine, Choice<Engine>>(
           {.name = "engine",
            .help = "gl (the GL rasteriser) or reference (the exact CPU ray caster in double precision, slow)",
@@ -510,12 +543,24 @@ const std::vector<OptionRow>& table() {
            .help = "framebuffer: rgba32f, rgba16f, or rgba8 (GPU sRGB encoding, 8-bit outputs only)",
            .reported = true,
            .summarised = true}),
+      row<&O::lighting, &S::frame, &FrameSettings::lighting, Choice<Lighting>>(
+          {.name = "lighting",
+           .help = "where the lights are evaluated: fragment (per pixel) or vertex (per vertex, interpolated)",
+           .reported = true,
+           .summarised_unless_default = true}),
       row<&O::texture_lod_bias, &S::frame, &FrameSettings::texture_lod_bias, Number, lod_bias_range>(
           {.name = "texture_lod_bias",
            .help = "added to the mip level of every minified texture lookup: < 0 sharper, > 0 blurrier",
            .value_name = "LEVELS",
            .reported = true,
            .summarised = true}),
+      row<&O::texture_filter, &S::frame, &FrameSettings::texture_filter, Choice<TextureFilter>>(
+          {.name = "texture_filter",
+           .help = "every texture's filter: nearest, bilinear (no mipmaps), trilinear, anisotropic (trilinear with "
+                   "16x anisotropy where the GL has it)",
+           .default_text = "each texture's sampler",
+           .reported = true,
+           .summarised_unless_default = true}),
       // The outputs.
       row<&O::transfer, &S::output, &OutputSettings::transfer, Choice<Transfer>>(
           {.name = "transfer",
@@ -656,11 +701,32 @@ std::optional<OptionProblem> find_option_problem(const RenderOptions& options) {
   return std::nullopt;
 }
 
+RenderSettings preset_settings(Quality quality) {
+  RenderSettings settings;
+  FrameSettings& frame = settings.frame;
+  frame.quality = quality;
+  switch (quality) {
+    case Quality::draft:
+      frame.msaa = 1;
+      frame.texture_lod_bias = -0.5;
+      break;
+    case Quality::preview:
+      frame.texture_lod_bias = -0.5;
+      break;
+    case Quality::final:
+      break;
+    case Quality::reference:
+      frame.engine = Engine::reference;
+      break;
+  }
+  return settings;
+}
+
 RenderSettings resolve_settings(const RenderOptions& options) {
   if (auto problem = find_option_problem(options)) {
     throw UsageError(option_flag(problem->option) + ": " + problem->message);
   }
-  RenderSettings settings;
+  RenderSettings settings = preset_settings(options.quality.value_or(Quality::final));
   for (const OptionRow& option : table()) option.resolve(options, settings);
   return settings;
 }

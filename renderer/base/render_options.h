@@ -30,8 +30,11 @@ struct RenderOptions {
   std::optional<LightFalloff> light_falloff;
   std::optional<double> time;
   std::optional<std::string> animation;
+  std::optional<int> segments;
   // The camera, the frame, the outputs, the back-end.
   std::optional<int> width, height;
+  std::optional<Quality> quality;
+  std::optional<std::string> auto_quality;
   std::optional<Engine> engine;
   std::optional<int> reference_samples;
   std::optional<bool> reference_jitter;
@@ -40,7 +43,9 @@ struct RenderOptions {
   std::optional<int> msaa;
   std::optional<int> ssaa;
   std::optional<Precision> precision;
+  std::optional<Lighting> lighting;
   std::optional<double> texture_lod_bias;
+  std::optional<TextureFilter> texture_filter;
   std::optional<Transfer> transfer;
   std::optional<double> gamma;
   std::optional<int> bit_depth;
@@ -119,7 +124,12 @@ struct OptionProblem {
 // The first value out of range in the layer (in table order), or nothing when all are usable.
 std::optional<OptionProblem> find_option_problem(const RenderOptions& options);
 
-// Applies the layer to the defaults; throws UsageError naming the flag for a value out of range.
+// The settings a preset starts from (README, "Quality presets"): final is RenderSettings{}; the others change the
+// frame's knobs only.
+RenderSettings preset_settings(Quality quality);
+
+// Applies the layer to its preset's settings (final unless the layer sets `quality`); throws UsageError naming the
+// flag for a value out of range.
 RenderSettings resolve_settings(const RenderOptions& options);
 
 // Throws UsageError for the first option set in the layer that does not apply to a scene of `kind`;

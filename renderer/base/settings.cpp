@@ -1,6 +1,8 @@
 #include "renderer/base/settings.h"
 
 #include <array>
+#include <charconv>
+#include <cmath>
 #include <utility>
 
 #include "renderer/base/errors.h"
@@ -24,6 +26,16 @@ constexpr SpellingTable<BackendKind, 5> backend_spellings{{{BackendKind::automat
 constexpr SpellingTable<LightFalloff, 2> light_falloff_spellings{
     {{LightFalloff::gltf, "gltf"}, {LightFalloff::phong, "phong"}}};
 constexpr SpellingTable<Engine, 2> engine_spellings{{{Engine::gl, "gl"}, {Engine::reference, "reference"}}};
+constexpr SpellingTable<Lighting, 2> lighting_spellings{
+    {{Lighting::fragment, "fragment"}, {Lighting::vertex, "vertex"}}};
+constexpr SpellingTable<Quality, 4> quality_spellings{{{Quality::draft, "draft"},
+                                                       {Quality::preview, "preview"},
+                                                       {Quality::final, "final"},
+                                                       {Quality::reference, "reference"}}};
+constexpr SpellingTable<TextureFilter, 4> texture_filter_spellings{{{TextureFilter::nearest, "nearest"},
+                                                                    {TextureFilter::bilinear, "bilinear"},
+                                                                    {TextureFilter::trilinear, "trilinear"},
+                                                                    {TextureFilter::anisotropic, "anisotropic"}}};
 
 template <typename Enum, std::size_t N>
 std::string_view spell(const SpellingTable<Enum, N>& table, Enum value) {
@@ -69,6 +81,35 @@ std::string_view to_string(LightFalloff value) {
 std::string_view to_string(Engine value) {
   return spell(engine_spellings, value);
 }
+std::string_view to_string(TextureFilter value) {
+  return spell(texture_filter_spellings, value);
+}
+std::string_view to_string(Lighting value) {
+  return spell(lighting_spellings, value);
+}
+std::optional<QualityTarget> parse_quality_target(std::string_view text) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string_view::npos) return std::nullopt;
+  const std::string_view measure = text.substr(0, colon), bound = text.substr(colon + 1);
+  QualityTarget target;
+  if (measure == "psnr") {
+    target.measure = QualityTarget::Measure::psnr;
+  } else if (measure == "levels") {
+    target.measure = QualityTarget::Measure::levels;
+  } else {
+    return std::nullopt;
+  }
+  const auto [end, error] = std::from_chars(bound.data(), bound.data() + bound.size(), target.bound);
+  if (bound.empty() || error != std::errc() || end != bound.data() + bound.size() || !std::isfinite(target.bound))
+    return std::nullopt;
+  if (target.measure == QualityTarget::Measure::psnr ? !(target.bound > 0.0) : !(target.bound >= 0.0))
+    return std::nullopt;
+  return target;
+}
+
+std::string_view to_string(Quality value) {
+  return spell(quality_spellings, value);
+}
 std::optional<Precision> parse_precision(std::string_view text) {
   return lookup(precision_spellings, text);
 }
@@ -87,6 +128,15 @@ std::optional<LightFalloff> parse_light_falloff(std::string_view text) {
 std::optional<Engine> parse_engine(std::string_view text) {
   return lookup(engine_spellings, text);
 }
+std::optional<TextureFilter> parse_texture_filter(std::string_view text) {
+  return lookup(texture_filter_spellings, text);
+}
+std::optional<Lighting> parse_lighting(std::string_view text) {
+  return lookup(lighting_spellings, text);
+}
+std::optional<Quality> parse_quality(std::string_view text) {
+  return lookup(quality_spellings, text);
+}
 std::vector<std::string_view> spellings(Precision) {
   return all(precision_spellings);
 }
@@ -104,6 +154,15 @@ std::vector<std::string_view> spellings(LightFalloff) {
 }
 std::vector<std::string_view> spellings(Engine) {
   return all(engine_spellings);
+}
+std::vector<std::string_view> spellings(Lighting) {
+  return all(lighting_spellings);
+}
+std::vector<std::string_view> spellings(Quality) {
+  return all(quality_spellings);
+}
+std::vector<std::string_view> spellings(TextureFilter) {
+  return all(texture_filter_spellings);
 }
 
 }  // namespace glint

@@ -22,8 +22,24 @@ enum class ExrType { half, float32 };
 enum class BackendKind { automatic, egl_device, egl_surfaceless, egl_pbuffer, osmesa };
 // How glTF point and spot lights fall off with distance (see loaders/gltf/gltf_scene.h).
 enum class LightFalloff { gltf, phong };
+// What --auto-quality aims for: PSNR against the reference engine of at least `bound` dB (psnr:45), or no 8-bit
+// level off by more than `bound` (levels:1).
+struct QualityTarget {
+  enum class Measure { psnr, levels };
+  Measure measure = Measure::psnr;
+  double bound = 0.0;
+};
+// "psnr:X" (X > 0) or "levels:N" (N >= 0); nothing for anything else.
+std::optional<QualityTarget> parse_quality_target(std::string_view text);
+
 // Which renderer makes the image: the GL rasteriser, or the CPU reference engine (reference/reference_renderer.h).
 enum class Engine { gl, reference };
+// One texture filter for every texture, replacing each sampler's own (shading/texture_decode.h, effective_sampler).
+enum class TextureFilter { nearest, bilinear, trilinear, anisotropic };
+// Where the GL engine evaluates the lights: per fragment (Phong shading), or per vertex (Gouraud).
+enum class Lighting { fragment, vertex };
+// The presets of the quality knobs (render_options.h, preset_settings; README, "Quality presets").
+enum class Quality { draft, preview, final, reference };
 
 std::string_view to_string(Precision);
 std::string_view to_string(Transfer);
@@ -31,12 +47,18 @@ std::string_view to_string(ExrType);
 std::string_view to_string(BackendKind);
 std::string_view to_string(LightFalloff);
 std::string_view to_string(Engine);
+std::string_view to_string(TextureFilter);
+std::string_view to_string(Lighting);
+std::string_view to_string(Quality);
 std::optional<Precision> parse_precision(std::string_view);
 std::optional<Transfer> parse_transfer(std::string_view);
 std::optional<ExrType> parse_exr_type(std::string_view);
 std::optional<BackendKind> parse_backend(std::string_view);
 std::optional<LightFalloff> parse_light_falloff(std::string_view);
 std::optional<Engine> parse_engine(std::string_view);
+std::optional<TextureFilter> parse_texture_filter(std::string_view);
+std::optional<Lighting> parse_lighting(std::string_view);
+std::optional<Quality> parse_quality(std::string_view);
 
 // Every spelling of an enum, in declaration order: the table derives its help texts and messages from these.
 std::vector<std::string_view> spellings(Precision);
@@ -45,6 +67,9 @@ std::vector<std::string_view> spellings(ExrType);
 std::vector<std::string_view> spellings(BackendKind);
 std::vector<std::string_view> spellings(LightFalloff);
 std::vector<std::string_view> spellings(Engine);
+std::vector<std::string_view> spellings(TextureFilter);
+std::vector<std::string_view> spellings(Lighting);
+std::vector<std::string_view> spellings(Quality);
 
 // What a scene file yields: given to the loaders before the scene (and so its render block) exists.
 struct LoadOptions {
@@ -55,6 +80,7 @@ struct LoadOptions {
   LightFalloff light_falloff = LightFalloff::gltf;  // --light-falloff (glTF point and spot lights)
   std::optional<double> time;                       // --time T: glTF animations sampled at T seconds
   std::optional<std::string> animation;             // --animation NAME|INDEX: only that one (default: all)
+  std::optional<int> sphere_segments;               // --segments N: every built-in sphere's (JSON scenes)
 };
 
 // Overrides of the scene's camera; unset members keep the scene's.
@@ -65,6 +91,11 @@ struct CameraSettings {
 
 struct FrameSettings {
   std::optional<int> width, height;  // unset: the scene's image size
+  // The preset the knobs below started from (preset_settings); the in-class defaults are `final`'s.
+  Quality quality = Quality::final;
+  // --auto-quality: the CLI chooses the cheapest knobs whose error on a small trial render meets it
+  // (cli/auto_quality.h).
+  std::optional<std::string> auto_quality;
   Engine engine = Engine::gl;
   // The reference engine: S x S samples per pixel at the centres of an S x S grid of sub-pixels (1: the pixel
   // centre), or with reference_jitter at a seeded random point of each sub-pixel.
@@ -75,9 +106,12 @@ struct FrameSettings {
   // that each pixel averages ssaa x ssaa sub-pixel centres (each with its MSAA samples). 1 = off.
   int ssaa = 1;
   Precision precision = Precision::rgba32f;
-  // Added to the level of detail of every minified texture lookup: -0.5 by measurement against 16x16
-  // supersampled renders (README, --texture-lod-bias).
-  double texture_lod_bias = -0.5;
+  Lighting lighting = Lighting::fragment;  // the GL engine's; the reference engine always lights every sample
+  // Added to the level of detail of every minified texture lookup: -1 in the final preset, -0.5 in the others, by
+  // measurement against the reference engine (README, "Quality presets").
+  double texture_lod_bias = -1.0;
+  // Unset: each texture is sampled as its sampler says (glTF's samplers; JSON scenes: trilinear).
+  std::optional<TextureFilter> texture_filter;
   // Multisample colour and depth storage of one band of rows (docs/architecture.md, "MSAA in bands"). 0, the
   // default, lets the renderer choose by its cost model, at most 6 MiB. A library setting, no render option.
   std::size_t multisample_band_bytes = 0;

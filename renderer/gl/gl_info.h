@@ -16,6 +16,7 @@ struct GlInfo {
   int max_texture_size = 0;
   int max_renderbuffer_size = 0;
   int max_samples = 0;
+  int max_anisotropy = 0;  // GL_MAX_TEXTURE_MAX_ANISOTROPY; 0 without anisotropic filtering
   int max_viewport_width = 0, max_viewport_height = 0;
 };
 

@@ -4,6 +4,7 @@
 
 namespace glint::shaders {
 extern const std::string_view common_glsl;
+extern const std::string_view lighting_glsl;
 extern const std::string_view phong_vert;
 extern const std::string_view phong_frag;
 extern const std::string_view resolve_vert;
@@ -52,6 +53,8 @@ std::string shader_source(const ShaderKey& key, bool fragment_stage) {
   source += key.glsl_defines();
   source += "#line 1 1\n";  // source string 1: common.glsl, so compile errors name the right line
   source += shaders::common_glsl;
+  source += "\n#line 1 4\n";  // source string 4: lighting.glsl
+  source += shaders::lighting_glsl;
   source += fragment_stage ? "\n#line 1 3\n" : "\n#line 1 2\n";
   source += fragment_stage ? shaders::phong_frag : shaders::phong_vert;
   return source;

@@ -27,6 +27,7 @@ enum class ShaderFeature : std::uint8_t {
   alpha_blend,
   flip_back_normals,
   unlit,
+  vertex_lighting,
 };
 
 struct ShaderFeatureRow {
@@ -37,7 +38,7 @@ struct ShaderFeatureRow {
 };
 
 // In the order descriptions list them and the defines are written.
-inline constexpr std::array<ShaderFeatureRow, 14> shader_features{{
+inline constexpr std::array<ShaderFeatureRow, 15> shader_features{{
     {ShaderFeature::textured, "textured", "GLINT_TEXTURED", "base colour x an sRGB texture on unit 0"},
     {ShaderFeature::specular, "specular", "GLINT_SPECULAR", "a non-black specular colour: the Phong lobe"},
     {ShaderFeature::attenuation, "attenuation", "GLINT_ATTENUATION", "a point or spot light has k > 0"},
@@ -56,6 +57,8 @@ inline constexpr std::array<ShaderFeatureRow, 14> shader_features{{
     {ShaderFeature::flip_back_normals, "flip-back-normals", "GLINT_FLIP_BACK_NORMALS",
      "double-sided glTF material: back faces are lit with the normal flipped"},
     {ShaderFeature::unlit, "unlit", "GLINT_UNLIT", "points or lines without normals: base colour + emissive"},
+    {ShaderFeature::vertex_lighting, "vertex-lighting", "GLINT_VERTEX_LIGHTING",
+     "--lighting vertex: lit per vertex, the surface colour multiplied in per fragment"},
 }};
 
 constexpr int max_lights_per_type = 64;  // 3 x 64 lights x 64 bytes fits the 16 KiB minimum block size

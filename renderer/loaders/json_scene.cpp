@@ -70,8 +70,12 @@ class NameIndex {
 
 class SceneParser {
  public:
-  SceneParser(const std::string& display_name, const std::filesystem::path& base_dir, bool allow_external)
-      : reader_(display_name), base_dir_(base_dir), allow_external_(allow_external) {}
+  SceneParser(const std::string& display_name, const std::filesystem::path& base_dir, bool allow_external,
+              std::optional<int> sphere_segments)
+      : reader_(display_name),
+        base_dir_(base_dir),
+        allow_external_(allow_external),
+        sphere_segments_(sphere_segments) {}
 
   Scene parse(const json& doc) {
     reader_.check_keys(
@@ -253,6 +257,8 @@ class SceneParser {
       if (segments != nullptr && builtin != Builtin::sphere) {
         reader_.fail(child(pointer, "segments"), "segments applies only to the built-in sphere");
       }
+      static_assert(min_sphere_segments == 3 && max_sphere_segments == 4096,
+                    "--segments checks this range (base/render_options.cpp, sphere_segment_count)");
       Mesh mesh;
       switch (builtin) {
         case Builtin::cube:
@@ -262,9 +268,10 @@ class SceneParser {
           mesh = make_plane();
           break;
         case Builtin::sphere:
-          mesh = make_sphere(segments == nullptr ? default_sphere_segments
-                                                 : reader_.integer(*segments, child(pointer, "segments"),
-                                                                   min_sphere_segments, max_sphere_segments));
+          mesh = make_sphere(sphere_segments_.value_or(
+              segments == nullptr
+                  ? default_sphere_segments
+                  : reader_.integer(*segments, child(pointer, "segments"), min_sphere_segments, max_sphere_segments)));
           break;
       }
       mesh.name = name;
@@ -418,6 +425,7 @@ class SceneParser {
   Reader reader_;
   std::filesystem::path base_dir_;
   bool allow_external_ = false;
+  std::optional<int> sphere_segments_;  // --segments
   Scene scene_;
   NameIndex texture_names_, material_names_, mesh_names_;
   std::map<std::string, std::vector<GltfPart>> gltf_meshes_;  // JSON mesh name -> the glTF file's parts
@@ -531,7 +539,7 @@ void apply_set_override(nlohmann::json& doc, const std::string& assignment, cons
 
 Scene load_json_scene_text(std::string_view text, const std::string& display_name,
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides,
-                           bool allow_external) {
+                           bool allow_external, std::optional<int> sphere_segments) {
   json doc = parse_json_strictly(text, display_name);
   std::vector<std::pair<std::string, const std::string*>> overridden;  // pointer written, assignment
   for (const std::string& assignment : set_overrides) {
@@ -539,7 +547,7 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
     overridden.emplace_back(apply_override(doc, assignment, display_name), &assignment);
   }
   try {
-    Scene scene = SceneParser(display_name, base_dir, allow_external).parse(doc);
+    Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments).parse(doc);
     validate_scene(scene);
     return scene;
   } catch (const InputError& error) {
@@ -558,9 +566,9 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
 }
 
 Scene load_json_scene(const std::filesystem::path& file, const std::vector<std::string>& set_overrides,
-                      bool allow_external) {
+                      bool allow_external, std::optional<int> sphere_segments) {
   const std::string text = read_text_file(file);
-  return load_json_scene_text(text, file.string(), file.parent_path(), set_overrides, allow_external);
+  return load_json_scene_text(text, file.string(), file.parent_path(), set_overrides, allow_external, sphere_segments);
 }
 
 Scene builtin_crates_scene(const std::vector<std::string>& set_overrides) {

@@ -9,6 +9,7 @@
 // and instances keep their array order. Every element's source_path is its JSON pointer ("/meshes/cube").
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,14 +25,15 @@ inline constexpr std::string_view builtin_crates_name = "builtin:crates";
 // `set_overrides` are `--set PATH=VALUE` assignments, applied in order to the parsed document before it is
 // interpreted. `allow_external` lets the URIs of glTF meshes leave their file's folder (--allow-external). A
 // file that cannot be read is InputError(file, "", "cannot read: ...").
+// `sphere_segments` (--segments) replaces the tessellation of every built-in sphere, its file's `segments` included.
 Scene load_json_scene(const std::filesystem::path& file, const std::vector<std::string>& set_overrides = {},
-                      bool allow_external = false);
+                      bool allow_external = false, std::optional<int> sphere_segments = {});
 
 // The same for text already in memory; `display_name` is what errors call it (Scene::file), `base_dir` the
 // folder relative texture paths are resolved against.
 Scene load_json_scene_text(std::string_view text, const std::string& display_name,
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides = {},
-                           bool allow_external = false);
+                           bool allow_external = false, std::optional<int> sphere_segments = {});
 
 // The built-in default scene: scenes/crates.json as compiled in, named "builtin:crates".
 Scene builtin_crates_scene(const std::vector<std::string>& set_overrides = {});

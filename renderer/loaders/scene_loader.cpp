@@ -34,7 +34,8 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
       scene = builtin_crates_scene(options.set_overrides);  // validated by the JSON loader
       break;
     case SceneKind::json:
-      scene = load_json_scene(*file, options.set_overrides, options.allow_external);  // validated too
+      // validated too
+      scene = load_json_scene(*file, options.set_overrides, options.allow_external, options.sphere_segments);
       break;
     case SceneKind::gltf:
       if (!options.set_overrides.empty()) {

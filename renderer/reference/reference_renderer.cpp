@@ -129,8 +129,11 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
   const auto sampler_for = [&](std::size_t index) {
     if (!samplers_[index]) {
       const Texture& texture = scene.textures.at(index);
-      samplers_[index] = std::make_unique<TextureSampler>(
-          decode_texture_levels(scene, texture, texture.sampler.mipmaps), texture.sampler, frame.texture_lod_bias);
+      // Anisotropic filtering is left to the implementation by the GL specification: the reference samples it as
+      // trilinear, and its many samples per pixel integrate the footprint instead (docs/reference.md, "Textures").
+      const Sampler sampler = effective_sampler(texture.sampler, frame.texture_filter);
+      samplers_[index] = std::make_unique<TextureSampler>(decode_texture_levels(scene, texture, sampler.mipmaps),
+                                                          sampler, frame.texture_lod_bias);
     }
     return samplers_[index].get();
   };
@@ -459,6 +462,27 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
   out.anything_drawn = std::any_of(image.surfaces.begin(), image.surfaces.end(),
                                    [](const ReferenceSurface& s) { return s.instance != ReferenceSurface::none; });
   return image;
+}
+
+std::vector<bool> edge_pixels(const ReferenceImage& image, int radius, double crease_degrees) {
+  const double crease_cos = std::cos(glm::radians(crease_degrees));
+  std::vector<bool> edges(image.pixels.size(), false);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const ReferenceSurface& centre = image.surface_at(x, y);
+      bool edge = false;
+      for (int dy = -radius; dy <= radius && !edge; ++dy) {
+        for (int dx = -radius; dx <= radius && !edge; ++dx) {
+          const int nx = std::clamp(x + dx, 0, image.width - 1), ny = std::clamp(y + dy, 0, image.height - 1);
+          const ReferenceSurface& other = image.surface_at(nx, ny);
+          edge = other.instance != centre.instance || (centre.instance != ReferenceSurface::none &&
+                                                       glm::dot(other.face_normal, centre.face_normal) < crease_cos);
+        }
+      }
+      edges[image.index(x, y)] = edge;
+    }
+  }
+  return edges;
 }
 
 Image render_reference(const Scene& scene, const RenderSettings& settings, ReferenceStats* stats,

@@ -50,6 +50,11 @@ struct ReferenceImage {
   const ReferenceSurface& surface_at(int x, int y) const { return surfaces[index(x, y)]; }
 };
 
+// The pixels near a geometric edge: those with, within `radius` pixels (a square), a pixel whose first sample met
+// another instance, nothing, or a face turned by more than `crease_degrees` (a smooth mesh's facets meet at a few
+// degrees; a cube's faces at 90). The rest is the interior, where only shading and texture filtering err.
+std::vector<bool> edge_pixels(const ReferenceImage& image, int radius = 1, double crease_degrees = 10.0);
+
 // Renders a validated scene. FrameSettings' width, height, background, transparent, texture_lod_bias,
 // reference_samples and reference_jitter apply; msaa, ssaa and precision are the GL engine's and are ignored.
 // `progress`, when given, is called from the calling thread with the share of rows done, [0, 1], a few times a

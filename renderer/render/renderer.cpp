@@ -27,6 +27,7 @@
 #include "renderer/render/texture_footprint.h"
 #include "renderer/render/texture_levels.h"
 #include "renderer/scene/camera.h"
+#include "renderer/shading/texture_decode.h"
 #include "renderer/shading/view_space.h"
 
 namespace glint {
@@ -62,6 +63,12 @@ int skippable_levels(double least_uv_lod, float lod_bias, int width, int height,
   if (!(least_lod >= 2.0)) return 0;  // and -infinity: no bound
   return static_cast<int>(std::min({std::floor(least_lod) - 1.0, exact_levels, static_cast<double>(levels - 1)}));
 }
+
+// How a frame samples its textures: the level-of-detail bias and --texture-filter.
+struct TextureSampling {
+  float lod_bias = 0.0f;  // added to every minified texture's level of detail
+  std::optional<TextureFilter> filter;
+};
 
 // A texture as one draw samples it.
 struct BoundTexture {
@@ -225,7 +232,7 @@ GLenum gl_min_filter(const Sampler& sampler) {
 std::uint32_t sampler_key(const Sampler& sampler) {
   const auto field = [](auto value, int position) { return static_cast<std::uint32_t>(value) << position; };
   return field(sampler.wrap_s, 0) | field(sampler.wrap_t, 4) | field(sampler.mag, 8) | field(sampler.min, 12) |
-         field(sampler.mipmaps, 16) | field(sampler.mip_filter, 20);
+         field(sampler.mipmaps, 16) | field(sampler.mip_filter, 20) | field(sampler.max_anisotropy > 1.0, 24);
 }
 
 UvTransform uv_transform_columns(const glm::dmat3& transform) {
@@ -287,9 +294,10 @@ struct Renderer::Impl {
     int width = 0, height = 0;
     int samples = 1;  // MSAA samples to ask for: the settings' within the GL's maximum
     DepthConvention depth = DepthConvention::standard;
-    double unit = 1.0;                // view_space_unit of the camera
-    int ssaa = 1;                     // the final image is width / ssaa x height / ssaa
-    float texture_lod_bias = 0.0f;    // added to every minified texture's level of detail
+    double unit = 1.0;  // view_space_unit of the camera
+    int ssaa = 1;       // the final image is width / ssaa x height / ssaa
+    TextureSampling sampling;
+    bool vertex_lighting = false;     // --lighting vertex: every lit variant gets ShaderFeature::vertex_lighting
     bool skip_texture_levels = true;  // FrameSettings::skip_unsampled_texture_levels
     glm::dmat4 view{1.0}, projection{1.0};
   };
@@ -304,17 +312,17 @@ struct Renderer::Impl {
 
   const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
   const GpuMesh& mesh_for(const Mesh& mesh, std::uint64_t key, FrameStats& stats);
-  BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, double least_uv_lod, float lod_bias,
-                             FrameStats& stats);
-  GLuint texture_for(const PreparedScene& prepared, const Texture& texture, std::uint64_t key, double least_uv_lod,
-                     float lod_bias, FrameStats& stats);
+  BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, double least_uv_lod,
+                             const TextureSampling& sampling, FrameStats& stats);
+  GLuint texture_for(const PreparedScene& prepared, const Texture& texture, const Sampler& sampler, std::uint64_t key,
+                     double least_uv_lod, float lod_bias, FrameStats& stats);
   std::vector<double> least_uv_lods(const PreparedScene& prepared, const FrameView& view, bool skip_levels) const;
   void upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level,
                              std::size_t first_gl_level);
   GLuint sampler_for(const Sampler& sampler, float lod_bias);
   gl::Sampler make_sampler(const Sampler& sampler);
-  Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view, float lod_bias,
-                    const std::vector<double>& least_lods, FrameStats& stats);
+  Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view,
+                    const FrameView& view, const std::vector<double>& least_lods, FrameStats& stats);
   RenderTarget& target_for(int width, int height, Precision precision, int samples, int band_rows);
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
@@ -399,17 +407,19 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, std::uint64_t key, Fra
 }
 
 BoundTexture Renderer::Impl::bound_texture(const PreparedScene& prepared, std::size_t index, double least_uv_lod,
-                                           float lod_bias, FrameStats& stats) {
+                                           const TextureSampling& sampling, FrameStats& stats) {
   const Texture& texture = prepared.scene->textures.at(index);
-  return {texture_for(prepared, texture, prepared.texture_keys.at(index), least_uv_lod, lod_bias, stats),
-          sampler_for(texture.sampler, lod_bias)};
+  const Sampler sampler = effective_sampler(texture.sampler, sampling.filter);
+  return {
+      texture_for(prepared, texture, sampler, prepared.texture_keys.at(index), least_uv_lod, sampling.lod_bias, stats),
+      sampler_for(sampler, sampling.lod_bias)};
 }
 
-GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture& texture, std::uint64_t key,
-                                   double least_uv_lod, float lod_bias, FrameStats& stats) {
+GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture& texture, const Sampler& sampler,
+                                   std::uint64_t key, double least_uv_lod, float lod_bias, FrameStats& stats) {
   const auto start = Clock::now();
   const Scene& scene = *prepared.scene;
-  const bool needs_mipmaps = texture.sampler.mipmaps;
+  const bool needs_mipmaps = sampler.mipmaps;
   auto found = textures.find(key);
   if (found != textures.end()) {
     const GpuTexture& gpu = found->second;
@@ -427,6 +437,9 @@ GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture&
   // Decoded ahead with a chain when any of the key's samplers uses mipmaps; so without one only when none does.
   std::optional<std::vector<Rgba8Image>> ahead;
   if (prepared.decoded_ahead) ahead = prepared.decoded_ahead->take(key);
+  // Decoded ahead for other settings (a --texture-filter that asks for mipmaps the file's samplers do not): again.
+  if (ahead && needs_mipmaps && ahead->size() == 1 && (ahead->front().width > 1 || ahead->front().height > 1))
+    ahead.reset();
   const std::vector<Rgba8Image> levels =
       ahead ? std::move(*ahead) : decode_texture_levels(scene, texture, needs_mipmaps);
   const Rgba8Image& base = levels.front();
@@ -483,6 +496,12 @@ gl::Sampler Renderer::Impl::make_sampler(const Sampler& sampler) {
   api.SamplerParameteri(gpu.id(), GL_TEXTURE_WRAP_T, static_cast<GLint>(gl_wrap(sampler.wrap_t)));
   api.SamplerParameteri(gpu.id(), GL_TEXTURE_MAG_FILTER, static_cast<GLint>(gl_filter(sampler.mag)));
   api.SamplerParameteri(gpu.id(), GL_TEXTURE_MIN_FILTER, static_cast<GLint>(gl_min_filter(sampler)));
+  // GL_TEXTURE_MAX_ANISOTROPY (GL 4.6, EXT/ARB_texture_filter_anisotropic), where the GL has it.
+  const int max_anisotropy = context->info().max_anisotropy;
+  if (sampler.max_anisotropy > 1.0 && max_anisotropy > 1) {
+    api.SamplerParameterf(gpu.id(), GL_TEXTURE_MAX_ANISOTROPY,
+                          static_cast<float>(std::min<double>(sampler.max_anisotropy, max_anisotropy)));
+  }
   return gpu;
 }
 
@@ -615,20 +634,22 @@ void Renderer::Impl::read_rows(const RenderTarget& render_target, int first_row,
 }
 
 Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t index, const glm::dmat4& model_view,
-                                  float lod_bias, const std::vector<double>& least_lods, FrameStats& stats) {
+                                  const FrameView& view, const std::vector<double>& least_lods, FrameStats& stats) {
+  const TextureSampling& sampling = view.sampling;
   const Scene& scene = *prepared.scene;
   const Instance& instance = scene.instances[index];
   const Material& material = scene.materials.at(instance.material);
-  const ShaderKey& key = prepared.shader_keys.at(index);
+  ShaderKey key = prepared.shader_keys.at(index);
+  if (view.vertex_lighting && !key.has(ShaderFeature::unlit)) key.set(ShaderFeature::vertex_lighting);
   if (std::find(stats.variants.begin(), stats.variants.end(), key) == stats.variants.end())
     stats.variants.push_back(key);
   Draw draw;
   draw.program = &program_for(key, stats);
   draw.mesh = &mesh_for(scene.meshes.at(instance.mesh), prepared.mesh_keys.at(instance.mesh), stats);
   const MaterialTextures sampled = sampled_textures(material, key);
-  if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, least_lods[*sampled.base], lod_bias, stats);
+  if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, least_lods[*sampled.base], sampling, stats);
   if (sampled.emissive) {
-    draw.emissive = bound_texture(prepared, *sampled.emissive, least_lods[*sampled.emissive], lod_bias, stats);
+    draw.emissive = bound_texture(prepared, *sampled.emissive, least_lods[*sampled.emissive], sampling, stats);
   }
   draw.block = index;
   draw.cull_back_faces = !material.double_sided;
@@ -708,7 +729,9 @@ Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const R
     }
   }
   view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, std::max(1, info.max_samples)) : 1;
-  view.texture_lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
+  view.sampling.lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
+  view.sampling.filter = settings.frame.texture_filter;
+  view.vertex_lighting = settings.frame.lighting == Lighting::vertex;
   view.skip_texture_levels = settings.frame.skip_unsampled_texture_levels;
   view.depth = info.clip_control ? DepthConvention::reversed_zero_to_one : DepthConvention::standard;
   const FrameCamera camera = frame_camera(scene, settings.camera, static_cast<double>(view.width) / view.height);
@@ -741,7 +764,7 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
     const glm::dmat4 clip_from_model = view.projection * view.view * instance.world;
     const auto bound = [&](std::optional<std::size_t> texture, int uv_set, const glm::dmat3& uv_transform) {
       if (!texture) return;
-      const double least = scene.textures.at(*texture).sampler.mipmaps
+      const double least = effective_sampler(scene.textures.at(*texture).sampler, view.sampling.filter).mipmaps
                                ? least_uv_lod(scene.meshes.at(instance.mesh), clip_from_model, view.width, view.height,
                                               uv_set, uv_transform)
                                : no_bound;
@@ -771,7 +794,7 @@ std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, c
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];
     const glm::dmat4 model_view = view.view * instance.world;  // in double: camera-relative before rounding
-    draws.push_back(prepare_draw(prepared, i, model_view, view.texture_lod_bias, least_lods, stats));
+    draws.push_back(prepare_draw(prepared, i, model_view, view, least_lods, stats));
     const ObjectBlock block = object_block(scene.materials.at(instance.material), model_view);
     std::memcpy(object_bytes.data() + i * object_stride, &block, sizeof(block));
   }

@@ -5,12 +5,14 @@
 
 namespace glint {
 
-TexturesDecodedAhead::TexturesDecodedAhead(const PreparedScene& prepared, unsigned workers) : scene_(*prepared.scene) {
+TexturesDecodedAhead::TexturesDecodedAhead(const PreparedScene& prepared, unsigned workers,
+                                           std::optional<TextureFilter> filter)
+    : scene_(*prepared.scene) {
   std::map<std::uint64_t, std::size_t> job_of_key;
   for (std::size_t texture = 0; texture < prepared.texture_keys.size(); ++texture) {
     const std::uint64_t key = prepared.texture_keys[texture];
     if (key == 0) continue;  // not sampled
-    const bool mipmaps = scene_.textures[texture].sampler.mipmaps;
+    const bool mipmaps = effective_sampler(scene_.textures[texture].sampler, filter).mipmaps;
     const auto [found, added] = job_of_key.emplace(key, jobs_.size());
     if (added) {
       Job& job = jobs_.emplace_back();
@@ -47,11 +49,12 @@ std::optional<std::vector<Rgba8Image>> TexturesDecodedAhead::take(std::uint64_t 
   return job->levels.get();
 }
 
-void decode_textures_ahead(PreparedScene& prepared) {
+void decode_textures_ahead(PreparedScene& prepared, std::optional<TextureFilter> filter) {
   const bool samples_a_texture =
       std::any_of(prepared.texture_keys.begin(), prepared.texture_keys.end(), [](std::uint64_t key) { return key; });
   if (!samples_a_texture) return;
-  prepared.decoded_ahead = std::make_shared<TexturesDecodedAhead>(prepared, std::thread::hardware_concurrency());
+  prepared.decoded_ahead =
+      std::make_shared<TexturesDecodedAhead>(prepared, std::thread::hardware_concurrency(), filter);
 }
 
 }  // namespace glint

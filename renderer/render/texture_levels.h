@@ -20,7 +20,8 @@ class TexturesDecodedAhead {
  public:
   // Starts decoding every texture `prepared` samples (once per content key, with a mip chain when any of its
   // samplers uses mipmaps) on up to `workers` threads. The scene must outlive this object.
-  TexturesDecodedAhead(const PreparedScene& prepared, unsigned workers);
+  // `filter` is the frame's --texture-filter, which may ask for chains the scene's samplers do not.
+  TexturesDecodedAhead(const PreparedScene& prepared, unsigned workers, std::optional<TextureFilter> filter = {});
   ~TexturesDecodedAhead();  // stops starting new textures and waits for the ones under way
   TexturesDecodedAhead(const TexturesDecodedAhead&) = delete;
   TexturesDecodedAhead& operator=(const TexturesDecodedAhead&) = delete;
@@ -48,6 +49,6 @@ class TexturesDecodedAhead {
 
 // Starts TexturesDecodedAhead for `prepared` on as many threads as the machine has cores (at least one) and keeps
 // it in prepared.decoded_ahead, where Renderer::render looks first. A no-op for a scene that samples no texture.
-void decode_textures_ahead(PreparedScene& prepared);
+void decode_textures_ahead(PreparedScene& prepared, std::optional<TextureFilter> filter = {});
 
 }  // namespace glint

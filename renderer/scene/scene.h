@@ -53,6 +53,7 @@ struct Sampler {
   Filter min = Filter::linear;
   bool mipmaps = true;  // a mipmapped min filter: the chain is built only then
   Filter mip_filter = Filter::linear;
+  double max_anisotropy = 1.0;  // above 1: anisotropic filtering up to this ratio, where the GL has it
   bool operator==(const Sampler&) const = default;
 };
 

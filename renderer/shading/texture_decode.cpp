@@ -55,4 +55,14 @@ std::vector<Rgba8Image> decode_texture_levels(const Scene& scene, const Texture&
   return levels;
 }
 
+Sampler effective_sampler(const Sampler& sampler, std::optional<TextureFilter> filter) {
+  if (!filter) return sampler;
+  Sampler chosen = sampler;
+  chosen.mag = chosen.min = *filter == TextureFilter::nearest ? Filter::nearest : Filter::linear;
+  chosen.mipmaps = *filter == TextureFilter::trilinear || *filter == TextureFilter::anisotropic;
+  chosen.mip_filter = Filter::linear;
+  chosen.max_anisotropy = *filter == TextureFilter::anisotropic ? 16.0 : 1.0;
+  return chosen;
+}
+
 }  // namespace glint

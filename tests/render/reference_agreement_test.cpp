@@ -70,23 +70,6 @@ Scene lit_scene(int width, int height) {
   return scene;
 }
 
-// A pixel is interior when every pixel within `radius` shows the same instance, all hit, with face normals within
-// 10 degrees of each other: no silhouette, no crease (a smooth mesh's facets meet at a few degrees) nearby.
-bool interior(const ReferenceImage& image, int x, int y, int radius) {
-  const ReferenceSurface& centre = image.surface_at(x, y);
-  if (centre.instance == ReferenceSurface::none) return false;
-  for (int dy = -radius; dy <= radius; ++dy) {
-    for (int dx = -radius; dx <= radius; ++dx) {
-      const int nx = x + dx, ny = y + dy;
-      if (nx < 0 || ny < 0 || nx >= image.width || ny >= image.height) return false;
-      const ReferenceSurface& other = image.surface_at(nx, ny);
-      if (other.instance != centre.instance) return false;
-      if (glm::dot(other.face_normal, centre.face_normal) < std::cos(glm::radians(10.0))) return false;
-    }
-  }
-  return true;
-}
-
 TEST(ReferenceAgreement, InteriorPixelsAgreeWithTheGlEngineWithinFloatPrecision) {
   const int width = 160, height = 120;
   const Scene scene = lit_scene(width, height);
@@ -97,6 +80,9 @@ TEST(ReferenceAgreement, InteriorPixelsAgreeWithTheGlEngineWithinFloatPrecision)
   const Image gl = renderer.render(scene, settings);
   const ReferenceImage reference = render_reference_exact(scene, settings);
   ASSERT_EQ(gl.width, reference.width);
+  // Interior: no other instance, no miss and no crease of more than 10 degrees within 3 pixels (the image border
+  // counts as an edge: the loops below leave out its pixels).
+  const std::vector<bool> edges = edge_pixels(reference, 3, 10.0);
 
   // The bound, per channel. (1) Shading in float: the inputs are rounded once (relative eps), and each of the ~30
   // operations from position to colour (transforms, interpolation, normalisations, dots, the attenuation's division)
@@ -109,8 +95,8 @@ TEST(ReferenceAgreement, InteriorPixelsAgreeWithTheGlEngineWithinFloatPrecision)
   double worst = 0.0;
   for (int y = 1; y < height - 1; ++y) {
     for (int x = 1; x < width - 1; ++x) {
-      if (!interior(reference, x, y, 3)) continue;
       const std::size_t instance = reference.surface_at(x, y).instance;
+      if (edges[reference.index(x, y)] || instance == ReferenceSurface::none) continue;
       const double shininess = scene.materials[scene.instances[instance].material].shininess;
       for (int c = 0; c < 3; ++c) {
         const double value = reference.at(x, y)[c];

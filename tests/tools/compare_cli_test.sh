@@ -16,11 +16,11 @@ print(json.dumps(v) if not isinstance(v, str) else v)' "$1" "$2"; }
 
 # The defaults catch what the README says they catch, against the repository's crates golden: a light moved by 0.2
 # and a camera turned by 1 degree; the same render passes.
-"$glint" render -W 200 -H 150 -o "$work/crates.png" >/dev/null
+"$glint" render --quality preview -W 200 -H 150 -o "$work/crates.png" >/dev/null
 "$glint" compare "$work/crates.png" "$repository_golden/crates.png" >/dev/null || fail "the crates render does not match its golden"
-"$glint" render -W 200 -H 150 --set 'lights[0].position=[-4,0.2,4]' -o "$work/light.png" >/dev/null
+"$glint" render --quality preview -W 200 -H 150 --set 'lights[0].position=[-4,0.2,4]' -o "$work/light.png" >/dev/null
 "$glint" compare "$work/light.png" "$repository_golden/crates.png" >/dev/null && fail "a light moved by 0.2 passed"
-"$glint" render -W 200 -H 150 --set 'camera.yaw_deg=1' -o "$work/turned.png" >/dev/null
+"$glint" render --quality preview -W 200 -H 150 --set 'camera.yaw_deg=1' -o "$work/turned.png" >/dev/null
 "$glint" compare "$work/turned.png" "$repository_golden/crates.png" >/dev/null && fail "a camera turned by 1 degree passed"
 
 # Any format OpenImageIO reads: the TIFF of the same render holds the same (dithered) 8-bit codes as its PNG.

@@ -23,8 +23,11 @@ json every_option() {
           {"light_falloff", "phong"},
           {"time", 0.25},
           {"animation", "walk"},
+          {"segments", 128},
           {"width", 64},
           {"height", 48},
+          {"quality", "draft"},
+          {"auto_quality", "psnr:45"},
           {"engine", "reference"},
           {"reference_samples", 4},
           {"reference_jitter", true},
@@ -35,7 +38,9 @@ json every_option() {
           {"msaa", 8},
           {"ssaa", 3},
           {"precision", "rgba16f"},
+          {"lighting", "vertex"},
           {"texture_lod_bias", -1.5},
+          {"texture_filter", "nearest"},
           {"transfer", "gamma"},
           {"gamma", 1.8},
           {"bit_depth", 16},
@@ -180,20 +185,19 @@ TEST(RenderOptionsTable, HelpDefaultsComeFromTheDefaultSettings) {
 }
 
 TEST(RenderOptionsTable, TheSummaryIsTheOneImageMetadataHasAlwaysCarried) {
-  EXPECT_EQ(
-      settings_summary(RenderSettings{}),
-      "msaa=4 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half "
-      "exposure=0");
+  EXPECT_EQ(settings_summary(RenderSettings{}),
+            "msaa=4 precision=rgba32f texture_lod_bias=-1 transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half "
+            "exposure=0");
   RenderSettings supersampled;
   supersampled.frame.ssaa = 2;
   EXPECT_EQ(settings_summary(supersampled),
-            "msaa=4 ssaa=2 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb gamma=2.2 bit_depth=8 dither=on "
+            "msaa=4 ssaa=2 precision=rgba32f texture_lod_bias=-1 transfer=srgb gamma=2.2 bit_depth=8 dither=on "
             "exr_type=half exposure=0");
   RenderSettings reference;
   reference.frame.engine = Engine::reference;
   reference.frame.reference_samples = 16;
   EXPECT_EQ(settings_summary(reference),
-            "engine=reference reference_samples=16 msaa=4 precision=rgba32f texture_lod_bias=-0.5 transfer=srgb "
+            "engine=reference reference_samples=16 msaa=4 precision=rgba32f texture_lod_bias=-1 transfer=srgb "
             "gamma=2.2 bit_depth=8 dither=on exr_type=half exposure=0");
 }
 

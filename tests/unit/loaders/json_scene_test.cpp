@@ -773,7 +773,7 @@ TEST(JsonSceneRender, UnsetOptionsStayUnset) {
 
 TEST(JsonSceneRender, Errors) {
   expect_crates_rejected([](json& d) { d["render"] = {{"msa", 4}}; }, "/render/msa", "did you mean \"msaa\"?");
-  expect_crates_rejected([](json& d) { d["render"] = {{"quality", "final"}}; }, "/render/quality", "unknown key");
+  expect_crates_rejected([](json& d) { d["render"] = {{"sharpness", 2}}; }, "/render/sharpness", "unknown key");
   expect_crates_rejected([](json& d) { d["render"] = {{"msaa", 3}}; }, "/render/msaa", "must be one of 1, 2, 4, 8, 16");
   expect_crates_rejected(
       [](json& d) {

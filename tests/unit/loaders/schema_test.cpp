@@ -200,7 +200,7 @@ const std::vector<Mutation>& invalid_mutations() {
       {"unknown material key", [](json& d) { d["materials"]["crate"]["roughness"] = 0.5; }},
       {"unknown render key",
        [](json& d) {
-         d["render"] = {{"quality", "final"}};
+         d["render"] = {{"sharpness", 2}};
        }},
       {"string shininess", [](json& d) { d["materials"]["crate"]["shininess"] = "80"; }},
       {"negative shininess", [](json& d) { d["materials"]["crate"]["shininess"] = -1; }},
