@@ -67,7 +67,7 @@ QualityChoice choose_quality(Renderer& renderer, const Scene& scene, const Rende
   RenderSettings reference_settings = settings_for_scene(scene, at_trial_size(command_line));
   reference_settings.frame.engine = Engine::reference;
   const ReferenceImage exact = render_reference_exact(scene, reference_settings);
-  const Image reference = render_reference(scene, reference_settings);
+  const Image reference = rounded_image(exact);
   const std::vector<bool> edges = edge_pixels(exact, 1);
 
   QualityChoice choice;

@@ -230,7 +230,7 @@ int run_tradeoff(const TradeoffArguments& arguments) {
   const auto reference_start = Clock::now();
   const ReferenceImage exact = render_reference_exact(truth_scene, reference_settings);
   const double reference_ms = elapsed_ms(reference_start);
-  const Image reference = render_reference(truth_scene, reference_settings);
+  const Image reference = rounded_image(exact);
   const std::vector<bool> edges = edge_pixels(exact, 1);
   // Its own convergence: S against 2S. No row can be measured as closer to the truth than this.
   std::fprintf(stderr, "glint: tradeoff: reference convergence, %dx%d samples per pixel\n", 2 * samples, 2 * samples);

@@ -485,15 +485,18 @@ std::vector<bool> edge_pixels(const ReferenceImage& image, int radius, double cr
   return edges;
 }
 
-Image render_reference(const Scene& scene, const RenderSettings& settings, ReferenceStats* stats,
-                       const std::function<void(double)>& progress) {
-  const ReferenceImage exact = render_reference_exact(scene, settings, stats, progress);
+Image rounded_image(const ReferenceImage& exact) {
   Image image(exact.width, exact.height);
   for (std::size_t i = 0; i < exact.pixels.size(); ++i) {
     for (int c = 0; c < 4; ++c)
       image.rgba[i * 4 + static_cast<std::size_t>(c)] = static_cast<float>(exact.pixels[i][c]);
   }
   return image;
+}
+
+Image render_reference(const Scene& scene, const RenderSettings& settings, ReferenceStats* stats,
+                       const std::function<void(double)>& progress) {
+  return rounded_image(render_reference_exact(scene, settings, stats, progress));
 }
 
 }  // namespace glint

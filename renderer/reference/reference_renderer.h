@@ -62,7 +62,10 @@ std::vector<bool> edge_pixels(const ReferenceImage& image, int radius = 1, doubl
 ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& settings,
                                       ReferenceStats* stats = nullptr,
                                       const std::function<void(double)>& progress = {});
-// The same, rounded to the float Image every encoder takes.
+// `exact` rounded to the float Image every encoder takes.
+Image rounded_image(const ReferenceImage& exact);
+
+// render_reference_exact, rounded.
 Image render_reference(const Scene& scene, const RenderSettings& settings, ReferenceStats* stats = nullptr,
                        const std::function<void(double)>& progress = {});
 

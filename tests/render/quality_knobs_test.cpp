@@ -23,7 +23,7 @@ Truth reference_of(const Scene& scene, const RenderSettings& settings) {
   RenderSettings reference = settings;
   reference.frame.engine = Engine::reference;
   const ReferenceImage exact = render_reference_exact(scene, reference);
-  return {render_reference(scene, reference), edge_pixels(exact, 1)};
+  return {rounded_image(exact), edge_pixels(exact, 1)};
 }
 
 class QualityKnobs : public ::testing::Test {
