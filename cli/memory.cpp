@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -32,6 +33,11 @@ void reexec_with_huge_pages(char** argv) {
   if (!kernel_offers_huge_pages()) return;
   const std::string extended = (tunables.empty() ? "" : tunables + ":") + tunable + "=1";
   if (setenv("GLIBC_TUNABLES", extended.c_str(), 1) != 0) return;
+  // The executable's own path rather than /proc/self/exe, which the kernel would name the process after: ps,
+  // top and perf would show "exe" instead of "glint".
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) execv(self.c_str(), argv);
   execv("/proc/self/exe", argv);
   // Exec failed (no /proc, say): run on as this process, and say so to nothing that inherits the environment.
   if (tunables.empty()) {

@@ -28,6 +28,7 @@ endif()
 glint_find_pkgconfig(EGL egl libegl-dev)
 glint_find_pkgconfig(OSMESA osmesa libosmesa6-dev)   # headers only: libOSMesa is dlopen()ed on demand
 glint_find_pkgconfig(PNG libpng libpng-dev)
+glint_find_pkgconfig(ZLIB zlib zlib1g-dev)  # PNG image data deflated in segments (a dependency of libpng-dev)
 glint_find_pkgconfig(JPEG libjpeg libjpeg-dev)  # JPEG textures without OpenImageIO (libjpeg-turbo)
 glint_find_config(glm libglm-dev)
 glint_find_config(nlohmann_json nlohmann-json3-dev)

@@ -26,7 +26,8 @@ set_target_properties(glint_image_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(glint_image STATIC image/crate_texture.cpp image/mipmap.cpp image/resample.cpp image/image_io.cpp image/png_codec.cpp
                                image/jpeg_codec.cpp image/exr_codec.cpp image/oiio_codec.cpp)
-target_link_libraries(glint_image PUBLIC glint_image_core PRIVATE glint_warnings Threads::Threads PkgConfig::PNG PkgConfig::JPEG
+target_link_libraries(glint_image PUBLIC glint_image_core PRIVATE glint_warnings Threads::Threads PkgConfig::PNG PkgConfig::ZLIB
+                                                                  PkgConfig::JPEG
                                                                   OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 
 # libglint_oiio.so beside the glint executable, loaded on first use (image/oiio_codec.cpp): it carries its own

@@ -112,6 +112,8 @@ if(TARGET glint_frame_loop_benchmark)
   add_test(NAME bench.mipmap_smoke COMMAND glint_mipmap_benchmark --benchmark_min_time=0.01
                                            --benchmark_filter=/64$)
   set_tests_properties(bench.mipmap_smoke PROPERTIES LABELS bench)
+  add_test(NAME bench.png_encode_smoke COMMAND glint_png_encode_benchmark --benchmark_min_time=0.01)
+  set_tests_properties(bench.png_encode_smoke PROPERTIES LABELS bench)
 endif()
 add_test(NAME bench.speed_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/speed.py --smoke --tools glint --glint $<TARGET_FILE:glint>

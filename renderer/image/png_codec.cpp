@@ -9,17 +9,20 @@
 
 #include <fmt/format.h>
 #include <png.h>
+#include <zlib.h>
 
-#include <atomic>
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <csetjmp>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <span>
 #include <system_error>
 #include <thread>
+#include <vector>
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
@@ -55,61 +58,166 @@ std::string errno_message(int error) {
 
 // ---------------------------------------------------------------- writing
 
-// The image's codes, quantised on a worker thread in blocks of rows while libpng filters and compresses the rows
-// already done (docs/architecture.md, "Encoding"): at 800x600 the 8-bit quantisation takes as long as zlib at
-// level 1, so the two together take little more than the longer of them. The codes are quantize8/16's.
-class RowsQuantizedAhead {
+// The image data of a PNG, made in horizontal segments on parallel threads (docs/architecture.md, "Encoding"):
+// each thread quantises its rows, Paeth-filters them and deflates them into a raw deflate stream of its own. Every
+// stream but the last ends on a sync flush, which closes it at a byte boundary with no final block, so the
+// segments laid end to end are one valid deflate stream; the zlib header goes before it and the Adler-32 of all
+// the filtered bytes, combined from the segments' own, after it (as pigz does). A segment starts with an empty
+// dictionary, which costs a few hundred bytes an image. On one thread the stream is the one-pass writer's.
+struct PngSegment {
+  int first_row = 0, last_row = 0;
+  std::vector<unsigned char> deflated;
+  uLong adler = 1;           // Adler-32 of the filtered rows, zlib's initial value
+  uLong filtered_bytes = 0;  // how many
+  bool failed = false;       // zlib refused (out of memory)
+};
+
+// The Paeth predictor of PNG 1.2 section 6.6: the neighbour (left a, above b, upper left c) nearest a + b - c.
+unsigned char paeth_predictor(int a, int b, int c) {
+  const int p = a + b - c;
+  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  if (pa <= pb && pa <= pc) return static_cast<unsigned char>(a);
+  return static_cast<unsigned char>(pb <= pc ? b : c);
+}
+
+// A row's filter byte (4: Paeth) and its filtered bytes; `above` is all zeros for the image's first row.
+void paeth_filter_row(const unsigned char* row, const unsigned char* above, std::size_t row_bytes, int pixel_bytes,
+                      unsigned char* out) {
+  out[0] = 4;
+  const auto bpp = static_cast<std::size_t>(pixel_bytes);
+  for (std::size_t i = 0; i < row_bytes; ++i) {
+    const int a = i >= bpp ? row[i - bpp] : 0;
+    const int c = i >= bpp ? above[i - bpp] : 0;
+    out[i + 1] = static_cast<unsigned char>(row[i] - paeth_predictor(a, above[i], c));
+  }
+}
+
+class PngDataWriter {
  public:
-  RowsQuantizedAhead(const Image& image, const EncodeOptions& options, int channels)
+  PngDataWriter(const Image& image, const EncodeOptions& options, int channels, int segments)
       : image_(image),
         channels_(channels),
         sixteen_bit_(options.bit_depth == 16),
+        level_(options.png_level),
         quantizer_(options.transfer, options.gamma, options.dither && !sixteen_bit_),
-        row_values_(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels)) {
-    if (sixteen_bit_) {
-      codes16_.resize(row_values_ * static_cast<std::size_t>(image.height));
-    } else {
-      codes8_.resize(row_values_ * static_cast<std::size_t>(image.height));
-    }
-    worker_ = std::thread([this] { quantize(); });
+        row_bytes_(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels) * (sixteen_bit_ ? 2 : 1)),
+        segment_count_(std::clamp(segments > 0 ? segments : segments_for(image.height), 1, std::max(1, image.height))) {
   }
-  ~RowsQuantizedAhead() { worker_.join(); }
-  RowsQuantizedAhead(const RowsQuantizedAhead&) = delete;
-  RowsQuantizedAhead& operator=(const RowsQuantizedAhead&) = delete;
 
-  // Row y's codes once they are done (16-bit ones in host byte order). Holds no object with a destructor, so
-  // that it may be called between libpng calls inside a run_* function.
-  png_bytep row(int y) {
-    for (int done = rows_done_.load(); done <= y; done = rows_done_.load()) rows_done_.wait(done);
-    const std::size_t offset = row_values_ * static_cast<std::size_t>(y);
-    return sixteen_bit_ ? reinterpret_cast<png_bytep>(codes16_.data() + offset) : codes8_.data() + offset;
+  // The zlib stream of the whole image (header, deflate data, Adler-32), or empty if zlib failed.
+  std::vector<unsigned char> deflate_image() {
+    const int segment_count = segment_count_;
+    std::vector<PngSegment> segments(static_cast<std::size_t>(segment_count));
+    for (int i = 0; i < segment_count; ++i) {
+      segments[static_cast<std::size_t>(i)].first_row = image_.height * i / segment_count;
+      segments[static_cast<std::size_t>(i)].last_row = image_.height * (i + 1) / segment_count;
+    }
+    {
+      std::vector<std::jthread> workers;  // joined at the end of this block
+      workers.reserve(segments.size() - 1);
+      for (std::size_t i = 1; i < segments.size(); ++i) {
+        workers.emplace_back(
+            [this, &segment = segments[i], final = i + 1 == segments.size()] { deflate_segment(segment, final); });
+      }
+      deflate_segment(segments.front(), segments.size() == 1);
+    }
+
+    std::size_t total = 6;
+    for (const PngSegment& segment : segments) {
+      if (segment.failed) return {};
+      total += segment.deflated.size();
+    }
+    std::vector<unsigned char> stream;
+    stream.reserve(total);
+    // CMF: deflate with a 32 KiB window; FLG: zlib's level hint, then the check bits that make the pair a
+    // multiple of 31 (RFC 1950).
+    const unsigned level_hint = level_ < 2 ? 0 : level_ < 6 ? 1 : level_ == 6 ? 2 : 3;
+    unsigned header = (0x78u << 8) | (level_hint << 6);
+    header += 31 - header % 31;
+    stream.push_back(static_cast<unsigned char>(header >> 8));
+    stream.push_back(static_cast<unsigned char>(header & 0xff));
+    uLong adler = adler32(0L, Z_NULL, 0);
+    for (const PngSegment& segment : segments) {
+      stream.insert(stream.end(), segment.deflated.begin(), segment.deflated.end());
+      adler = adler32_combine(adler, segment.adler, static_cast<z_off_t>(segment.filtered_bytes));
+    }
+    for (int shift = 24; shift >= 0; shift -= 8) stream.push_back(static_cast<unsigned char>((adler >> shift) & 0xff));
+    return stream;
   }
 
  private:
-  static constexpr int block_rows = 16;
-  void quantize() {
-    for (int first = 0; first < image_.height; first += block_rows) {
-      const int last = std::min(image_.height, first + block_rows);
-      const std::size_t offset = row_values_ * static_cast<std::size_t>(first);
-      if (sixteen_bit_) {
-        quantize16_rows(quantizer_, image_, channels_, first, last, codes16_.data() + offset);
-      } else {
-        quantize8_rows(quantizer_, image_, channels_, first, last, codes8_.data() + offset);
-      }
-      rows_done_.store(last);
-      rows_done_.notify_all();
+  static constexpr int rows_per_segment_at_least = 64;
+  static constexpr int segments_at_most = 8;
+  static constexpr int block_rows = 16;  // quantised at a time
+
+  static int segments_for(int height) {
+    const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    return std::clamp(std::min(threads, height / rows_per_segment_at_least), 1, segments_at_most);
+  }
+
+  // Rows [first, last) as file bytes: 8-bit codes, or 16-bit ones big-endian.
+  void quantize_rows(int first, int last, std::vector<std::uint16_t>& scratch16, unsigned char* out) const {
+    if (!sixteen_bit_) {
+      quantize8_rows(quantizer_, image_, channels_, first, last, out);
+      return;
+    }
+    scratch16.resize(row_bytes_ / 2 * static_cast<std::size_t>(last - first));
+    quantize16_rows(quantizer_, image_, channels_, first, last, scratch16.data());
+    for (const std::uint16_t code : scratch16) {
+      *out++ = static_cast<unsigned char>(code >> 8);
+      *out++ = static_cast<unsigned char>(code & 0xff);
     }
   }
+
+  void deflate_segment(PngSegment& segment, bool final) const {
+    z_stream z{};
+    // Z_FILTERED and the default memory level and window, as libpng compresses filtered image data.
+    if (deflateInit2(&z, level_, Z_DEFLATED, -15, 8, Z_FILTERED) != Z_OK) {
+      segment.failed = true;
+      return;
+    }
+    const auto rows = static_cast<std::size_t>(segment.last_row - segment.first_row);
+    segment.deflated.resize(deflateBound(&z, static_cast<uLong>((row_bytes_ + 1) * rows)) + 16);
+    z.next_out = segment.deflated.data();
+    z.avail_out = static_cast<uInt>(segment.deflated.size());
+
+    // One block of quantised rows at a time, with the row above the block kept for the filter.
+    std::vector<unsigned char> codes(row_bytes_ * (block_rows + 1), 0);
+    std::vector<unsigned char> filtered(row_bytes_ + 1);
+    std::vector<std::uint16_t> scratch16;
+    if (segment.first_row > 0) quantize_rows(segment.first_row - 1, segment.first_row, scratch16, codes.data());
+    bool ok = true;
+    for (int first = segment.first_row; first < segment.last_row && ok; first += block_rows) {
+      const int last = std::min(segment.last_row, first + block_rows);
+      quantize_rows(first, last, scratch16, codes.data() + row_bytes_);
+      for (int y = first; y < last && ok; ++y) {
+        const unsigned char* row = codes.data() + row_bytes_ * static_cast<std::size_t>(y - first + 1);
+        paeth_filter_row(row, row - row_bytes_, row_bytes_, pixel_bytes(), filtered.data());
+        segment.adler = adler32(segment.adler, filtered.data(), static_cast<uInt>(filtered.size()));
+        segment.filtered_bytes += filtered.size();
+        z.next_in = filtered.data();
+        z.avail_in = static_cast<uInt>(filtered.size());
+        ok = deflate(&z, Z_NO_FLUSH) == Z_OK && z.avail_in == 0;
+      }
+      // The block's last row is the next block's row above.
+      std::memcpy(codes.data(), codes.data() + row_bytes_ * static_cast<std::size_t>(last - first), row_bytes_);
+    }
+    // The bound holds the whole segment, so one call finishes it.
+    ok = ok && deflate(&z, final ? Z_FINISH : Z_SYNC_FLUSH) == (final ? Z_STREAM_END : Z_OK) && z.avail_in == 0;
+    segment.deflated.resize(segment.deflated.size() - z.avail_out);
+    deflateEnd(&z);
+    segment.failed = !ok;
+  }
+
+  int pixel_bytes() const { return channels_ * (sixteen_bit_ ? 2 : 1); }
 
   const Image& image_;
   int channels_;
   bool sixteen_bit_;
+  int level_;
   ColorQuantizer quantizer_;
-  std::size_t row_values_;
-  std::vector<std::uint8_t> codes8_;
-  std::vector<std::uint16_t> codes16_;
-  std::atomic<int> rows_done_{0};
-  std::thread worker_;
+  std::size_t row_bytes_;
+  int segment_count_;
 };
 
 struct PngWriteJob {
@@ -123,15 +231,16 @@ struct PngWriteJob {
   double file_gamma;  // gAMA value when !srgb: 1 / the encoding exponent
   png_text* texts;
   int text_count;
-  RowsQuantizedAhead* rows;
-  int level;  // zlib, 0-9
+  const unsigned char* image_data;  // the zlib stream of the filtered rows
+  std::size_t image_data_size;
 };
 
+// libpng writes the signature and every chunk but the image data, which glint deflates itself (PngDataWriter) and
+// libpng writes as IDAT chunks verbatim; png_write_end would refuse a file whose IDATs it did not compress, so
+// IEND is written the same way.
 bool run_png_write(const PngWriteJob& job) {
   if (setjmp(png_jmpbuf(job.png))) return false;
   png_init_io(job.png, job.file);
-  png_set_compression_level(job.png, job.level);
-  png_set_filter(job.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
   png_set_IHDR(job.png, job.info, job.width, job.height, job.bit_depth, job.color_type, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   if (job.srgb) {
@@ -142,9 +251,12 @@ bool run_png_write(const PngWriteJob& job) {
   }
   if (job.text_count > 0) png_set_text(job.png, job.info, job.texts, job.text_count);
   png_write_info(job.png, job.info);
-  if (job.bit_depth == 16 && host_is_little_endian) png_set_swap(job.png);  // PNG samples are big-endian
-  for (png_uint_32 y = 0; y < job.height; ++y) png_write_row(job.png, job.rows->row(static_cast<int>(y)));
-  png_write_end(job.png, nullptr);
+  constexpr std::size_t idat_bytes = std::size_t{1} << 20;  // any size up to 2^31 - 1 is valid
+  static const png_byte idat[5] = "IDAT";
+  static const png_byte iend[5] = "IEND";
+  for (std::size_t at = 0; at < job.image_data_size; at += idat_bytes)
+    png_write_chunk(job.png, idat, job.image_data + at, std::min(idat_bytes, job.image_data_size - at));
+  png_write_chunk(job.png, iend, nullptr, 0);
   return true;
 }
 
@@ -347,6 +459,10 @@ DecodedPng decode_png(const fs::path& file) {
 }  // namespace
 
 void write_png(const Image& image, const fs::path& file, const EncodeOptions& options) {
+  write_png(image, file, options, 0);
+}
+
+void write_png(const Image& image, const fs::path& file, const EncodeOptions& options, int segments) {
   const std::string name = output_display_name(file);
   if (options.bit_depth != 8 && options.bit_depth != 16)
     throw UsageError(fmt::format("PNG cannot be written with bit depth {} (use 8 or 16)", options.bit_depth));
@@ -370,7 +486,8 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   PngErrorState state{};
   PngWriteHandle handle(stream, &state);
   if (!handle.valid()) throw OutputError(name, "cannot write PNG: out of memory");
-  RowsQuantizedAhead rows(image, options, channels);  // joined before the handle closes the file
+  const std::vector<unsigned char> image_data = PngDataWriter(image, options, channels, segments).deflate_image();
+  if (image_data.empty()) throw OutputError(name, "cannot write PNG: zlib could not compress the image");
 
   PngWriteJob job{};
   job.png = handle.png();
@@ -379,13 +496,13 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   job.width = static_cast<png_uint_32>(image.width);
   job.height = static_cast<png_uint_32>(image.height);
   job.bit_depth = options.bit_depth;
-  job.level = options.png_level;
   job.color_type = channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB;
   job.srgb = options.transfer == Transfer::srgb;
   job.file_gamma = 1.0 / options.gamma;
   job.texts = texts.data();
   job.text_count = static_cast<int>(texts.size());
-  job.rows = &rows;
+  job.image_data = image_data.data();
+  job.image_data_size = image_data.size();
   if (!run_png_write(job)) throw OutputError(name, fmt::format("cannot write PNG: {}", state.message));
   if (!handle.close()) throw OutputError(name, "cannot write: " + errno_message(errno));
 }

@@ -1,8 +1,10 @@
 #include "renderer/image/image_io.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <png.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/image/color.h"
+#include "renderer/image/png_codec.h"
 
 namespace glint {
 namespace {
@@ -327,6 +330,58 @@ TEST_F(ImageIoTest, PngLevelChangesTheSizeNotThePixels) {
   EXPECT_GT(sizes[0], sizes[1]);
   EXPECT_GT(sizes[0], 256u * 128u * 3u) << "level 0 stores the rows uncompressed";
   EXPECT_LE(sizes[9], sizes[1]);
+}
+
+// The IDAT chunks of a PNG file joined: the image's zlib stream.
+std::string idat_stream(const std::string& png) {
+  std::string stream;
+  for (std::size_t at = 8; at + 12 <= png.size();) {
+    const auto byte = [&png](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(png[i])); };
+    const std::uint32_t length = byte(at) << 24 | byte(at + 1) << 16 | byte(at + 2) << 8 | byte(at + 3);
+    if (png.compare(at + 4, 4, "IDAT") == 0) stream += png.substr(at + 8, length);
+    at += 12 + length;
+  }
+  return stream;
+}
+
+// The stream inflated by zlib itself, which checks the Adler-32 at its end: empty if the stream is not valid.
+std::string inflated(const std::string& stream, std::size_t expected_size) {
+  std::string out(expected_size + 1, '\0');
+  uLongf size = out.size();
+  if (uncompress(reinterpret_cast<Bytef*>(out.data()), &size, reinterpret_cast<const Bytef*>(stream.data()),
+                 stream.size()) != Z_OK)
+    return {};
+  out.resize(size);
+  return out;
+}
+
+TEST_F(ImageIoTest, PngSegmentsDeflatedApartMakeOneValidStream) {
+  // Tall enough for every count below to split it; rows of noise, so that the segments' streams differ.
+  const Image image = premultiplied_probe(37, 7 * 70);
+  for (const int bits : {8, 16}) {
+    for (const bool alpha : {false, true}) {
+      EncodeOptions options;
+      options.bit_depth = bits;
+      options.write_alpha = alpha;
+      const std::size_t row_bytes = std::size_t{37} * (alpha ? 4u : 3u) * static_cast<std::size_t>(bits / 8);
+      const std::size_t filtered_size = (row_bytes + 1) * 7 * 70;
+      std::string one_piece;
+      std::vector<float> pixels;
+      for (const int segments : {1, 2, 3, 7}) {
+        const std::string what = fmt::format("{}-bit, alpha {}, {} segments", bits, alpha, segments);
+        const fs::path target = file(fmt::format("segments{}.png", segments));
+        image_io_detail::write_png(image, target, options, segments);
+        const std::string data = inflated(idat_stream(read_bytes(target)), filtered_size);
+        ASSERT_EQ(data.size(), filtered_size) << what << ": zlib refuses the joined stream or its checksum";
+        // The same filtered rows whatever the split, so the same pixels.
+        if (one_piece.empty()) one_piece = data;
+        EXPECT_TRUE(data == one_piece) << what;
+        const Image back = read_image(target);
+        if (pixels.empty()) pixels = back.rgba;
+        EXPECT_EQ(back.rgba, pixels) << what;
+      }
+    }
+  }
 }
 
 TEST_F(ImageIoTest, MetadataIsStoredAsPngText) {

@@ -1,0 +1,56 @@
+// The 8-bit PNG encode of one frame, piece by piece (issue 11.1; docs/architecture.md, "Encoding"): the built-in
+// crates scene at 800x600 with glint's defaults, rendered once, then
+//   BM_Quantize8:  linear float -> dithered sRGB codes, one thread
+//   BM_WritePng:   write_image to a temporary file, as `glint render` writes it (the whole encode phase)
+// Measurements only, never a pass/fail test. Run: build/bench/glint_png_encode_benchmark [--benchmark_repetitions=5]
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "renderer/base/atomic_file.h"
+#include "renderer/image/image_io.h"
+#include "renderer/image/quantize.h"
+#include "renderer/loaders/json_scene.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/scene_validate.h"
+
+namespace {
+
+using namespace glint;
+
+const Image& frame() {
+  static const Image image = [] {
+    Scene scene = builtin_crates_scene({});
+    validate_scene(scene);
+    Renderer renderer(BackendKind::automatic, 0);
+    return renderer.render(prepare_scene(scene), RenderSettings{});
+  }();
+  return image;
+}
+
+void BM_Quantize8(benchmark::State& state) {
+  const Image& image = frame();
+  const EncodeOptions options{OutputSettings{}};
+  for (auto _ : state) {
+    std::vector<std::uint8_t> codes = image_io_detail::quantize8(image, options, 3);
+    benchmark::DoNotOptimize(codes.data());
+  }
+}
+BENCHMARK(BM_Quantize8)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_WritePng(benchmark::State& state) {
+  const Image& image = frame();
+  const EncodeOptions options{OutputSettings{}};
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "glint-png-encode-benchmark.png";
+  for (auto _ : state) {
+    AtomicOutputs files;
+    write_image(image, files.reserve(file), ImageFormat::png, options);
+    files.commit();
+  }
+  state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(file));
+}
+BENCHMARK(BM_WritePng)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
