@@ -9,6 +9,7 @@ namespace glint::cli {
 using Action = std::function<int()>;
 
 void add_render_command(CLI::App& app, Action& run);
+void add_batch_command(CLI::App& app, Action& run);
 void add_info_command(CLI::App& app, Action& run);
 void add_probe_command(CLI::App& app, Action& run);
 void add_compare_command(CLI::App& app, Action& run);

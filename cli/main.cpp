@@ -26,7 +26,8 @@ void print_error(const std::string& message, const std::string& hint) {
 
 int main(int argc, char** argv) {
   // First, before any allocation worth the name; only for the commands that allocate images (an exec costs ~12 ms).
-  if (argc > 1 && (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "compare")) {
+  if (argc > 1 && (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "batch" ||
+                   std::string_view(argv[1]) == "compare")) {
     glint::cli::reexec_with_huge_pages(argv);
   }
   // The set-up of the command line is inside the handlers below too: what it throws (CLI11's ConstructionError
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
     app.fallthrough(false);
     glint::cli::Action run;
     glint::cli::add_render_command(app, run);
+    glint::cli::add_batch_command(app, run);
     glint::cli::add_info_command(app, run);
     glint::cli::add_compare_command(app, run);
     glint::cli::add_probe_command(app, run);

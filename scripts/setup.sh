@@ -13,9 +13,10 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libosmesa6 libosmesa6-dev
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libopenimageio-dev openimageio-tools libpng-dev libjpeg-dev libopenexr-dev
+  libopenimageio-dev openimageio-tools libpng-dev zlib1g-dev libjpeg-dev libopenexr-dev
   libcli11-dev libfmt-dev libgtest-dev googletest libbenchmark-dev
   python3-numpy python3-matplotlib clang-format clang-tidy
+  parallel  # GNU parallel, for the sharding test (tests/tools/batch_parallel_test.sh)
 )
 
 missing=()

@@ -18,7 +18,7 @@ set_tests_properties(cli.help_defaults_match_the_readme PROPERTIES LABELS cli)
 glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 glint_cli_test(render_help 0 "--msaa" render --help)
 glint_cli_test(no_subcommand 2 "glint: error:")
-glint_cli_test(unknown_subcommand 2 "glint: error: unknown subcommand 'paint' \\(glint has render, info, compare, probe, tradeoff\\)" paint)
+glint_cli_test(unknown_subcommand 2 "glint: error: unknown subcommand 'paint' \\(glint has render, batch, info, compare, probe, tradeoff\\)" paint)
 glint_cli_test(unknown_option 2 "glint: error:.*--bogus" render --bogus)
 glint_cli_test(bad_precision 2 "glint: error:.*precision" render --precision rgba9)
 glint_cli_test(bad_msaa 2 "glint: error:.*msaa" render --msaa 3 -o ${GLINT_CLI_WORK}/bad_msaa.png)
@@ -273,3 +273,15 @@ glint_cli_test(auto_quality_reports_its_choice 0 "glint: auto-quality psnr:30: -
                render --auto-quality psnr:30 -W 64 -o ${GLINT_CLI_WORK}/auto.png)
 glint_cli_test(bad_auto_quality 2 "glint: error: --auto-quality: expected psnr:DB \\(above 0\\) or levels:N"
                render --auto-quality psnr -o ${GLINT_CLI_WORK}/never.png)
+
+# glint batch (README, "Batch rendering"): JSON lines, failures, a manifest refused whole, templates, resume, shards,
+# the job recorded in each image, SIGTERM, memory over thousands of jobs (tests/tools/batch_test.py).
+add_test(NAME cli.batch COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_test.py
+                                $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/batch)
+set_tests_properties(cli.batch PROPERTIES LABELS cli TIMEOUT 300)
+# Issue 13.4a: 4 shards under GNU parallel give the one-process batch's images, byte for byte.
+add_test(NAME cli.batch_gnu_parallel COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_parallel_test.sh
+                                             $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/batch_parallel)
+set_tests_properties(cli.batch_gnu_parallel PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
+glint_cli_test(batch_needs_a_manifest 2 "glint: error: manifest is required" batch)
+glint_cli_test(batch_bad_shard 2 "glint: error: --shard '5': expected I/N" batch - --shard 5)

@@ -25,7 +25,9 @@ ALLOWED = {
     "shading": {"scene", "image", "base"},
     "render": {"gl", "shading", "scene", "image", "base"},
     "reference": {"shading", "scene", "image", "base"},
-    "cli": {"render", "reference", "compare", "loaders", "loaders/gltf", "gl", "shading", "scene", "image", "base"},
+    "batch": {"base"},
+    "cli": {"batch", "render", "reference", "compare", "loaders", "loaders/gltf", "gl", "shading", "scene", "image",
+            "base"},
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)

@@ -60,6 +60,7 @@ struct RenderOptions {
 
   // Values set in `over` replace those here.
   void merge(const RenderOptions& over);
+  bool operator==(const RenderOptions&) const = default;
 };
 
 // Which scenes an option means something for. An option set for a scene it does not apply to is an error.

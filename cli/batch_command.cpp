@@ -1,0 +1,303 @@
+// `glint batch MANIFEST`: many jobs in one process and one GL context (README, "Batch rendering"). Each job is
+// rendered as `glint render` would render it (cli/render_job.h); a job that fails is reported and the batch goes
+// on. The manifest is read and checked whole before the first job renders: a line that is not a job, or two jobs
+// that would write the same file, stop the batch before any work is done.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <future>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/option_parsing.h"
+#include "cli/render_job.h"
+#include "cli/report.h"
+#include "renderer/base/errors.h"
+#include "renderer/base/stopwatch.h"
+#include "renderer/batch/manifest.h"
+#include "renderer/batch/output_template.h"
+#include "renderer/batch/shard.h"
+
+namespace glint::cli {
+namespace {
+
+struct BatchArguments {
+  std::string manifest;
+  std::unique_ptr<RenderOptionBindings> options;
+  std::string shard;
+  std::optional<int> shard_count;
+  bool skip_existing = false;
+};
+
+// SIGINT and SIGTERM: the job in flight finishes (its outputs are renamed into place whole, or not at all), then
+// the batch stops. The handlers are one-shot, so a second signal ends the process at once.
+std::atomic<int> stop_signal{0};
+
+extern "C" void on_stop_signal(int signal) {
+  stop_signal.store(signal);
+}
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+std::vector<ManifestLine> read_manifest(const std::string& manifest, std::string& name) {
+  if (manifest == "-") {
+    name = "stdin";
+    return read_manifest_lines(std::cin, name);
+  }
+  name = manifest;
+  std::ifstream in(manifest);
+  if (!in) throw InputError(manifest, "", "cannot read the manifest: no such file or not readable");
+  return read_manifest_lines(in, name);
+}
+
+// A file's identity within one batch: the hash of its absolute, normal path. A batch of a million jobs keeps
+// 8 bytes a file, not the paths.
+std::size_t file_key(const std::string& file) {
+  return std::hash<std::string>{}(std::filesystem::absolute(file).lexically_normal().string());
+}
+
+// What the manifest may not say, found before anything renders: a bad output template, a job choosing the GL
+// back-end (the batch's one context is the command line's), two jobs writing one file. Files named through
+// {scene} or {camera} are known only once their scene is loaded; run_batch checks those as it goes.
+void check_manifest(const std::vector<ManifestLine>& lines, const std::string& name) {
+  std::unordered_map<std::size_t, std::size_t> writers;  // file_key -> the manifest line that writes it
+  for (const ManifestLine& line : lines) {
+    const BatchJob job = parse_job(line, name);
+    const std::string location = manifest_location(name, job.line);
+    if (job.options.backend || job.options.device)
+      throw InputError(location, job.options.backend ? "/backend" : "/device",
+                       "the batch renders every job with one GL context",
+                       "give --backend and --device on the glint batch command line");
+    TemplateValues values;
+    values.index = job.index;
+    values.stem = job.scene ? job.scene->stem().string() : "crates";
+    for (std::size_t i = 0; i < job.outputs.size(); ++i) {
+      const std::string pointer = fmt::format("/outputs/{}", i);
+      TemplateFields fields;
+      try {
+        fields = template_fields(job.outputs[i]);
+      } catch (const UsageError& error) {
+        throw InputError(location, pointer, error.message(), error.hint());
+      }
+      if (fields.scene || fields.camera) continue;
+      const std::string file = expand_output_template(job.outputs[i], values);
+      const auto [at, first] = writers.emplace(file_key(file), job.line);
+      if (!first && at->second != job.line)
+        throw InputError(location, pointer,
+                         fmt::format("writes {}, which line {} writes too",
+                                     std::filesystem::absolute(file).lexically_normal().string(), at->second),
+                         "give each job its own files ({index} in a name makes it the job's)");
+    }
+  }
+}
+
+bool all_exist(const std::vector<std::string>& files) {
+  return std::all_of(files.begin(), files.end(), [](const std::string& file) {
+    std::error_code ignored;
+    return std::filesystem::is_regular_file(file, ignored);
+  });
+}
+
+// The progress bar on a terminal: done/total, rate, ETA, failures.
+void draw_progress(std::size_t done, std::size_t total, std::size_t failed, double seconds) {
+  constexpr int columns = 30;
+  const double fraction = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+  const int filled = static_cast<int>(fraction * columns);
+  const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
+  const std::string eta =
+      rate > 0 && done < total ? fmt::format(", ETA {:.0f} s", static_cast<double>(total - done) / rate) : "";
+  std::fprintf(stderr, "\rglint: batch [%s%s] %zu/%zu jobs, %.1f images/s%s%s\033[K",
+               std::string(static_cast<std::size_t>(filled), '#').c_str(),
+               std::string(static_cast<std::size_t>(columns - filled), '.').c_str(), done, total, rate, eta.c_str(),
+               failed ? fmt::format(", {} failed", failed).c_str() : "");
+  std::fflush(stderr);
+}
+
+nlohmann::json timings_json(const Timings& t, double total_ms) {
+  return {{"load", t.load_ms}, {"context", t.context_ms},   {"compile", t.compile_ms}, {"upload", t.upload_ms},
+          {"draw", t.draw_ms}, {"readback", t.readback_ms}, {"encode", t.encode_ms},   {"total", total_ms}};
+}
+
+int run_batch(const BatchArguments& arguments) {
+  const auto batch_start = Clock::now();
+  std::string name;
+  const std::vector<ManifestLine> jobs = read_manifest(arguments.manifest, name);
+  check_manifest(jobs, name);
+  const Shard shard =
+      arguments.shard.empty() ? Shard{} : parse_shard(arguments.shard, arguments.shard_count, process_environment);
+  if (arguments.shard.empty() && arguments.shard_count)
+    throw UsageError("--shard-count goes with --shard auto (a Kubernetes Indexed Job)");
+  const RenderOptions defaults = arguments.options->layer();
+  std::vector<const ManifestLine*> mine;
+  for (const ManifestLine& line : jobs) {
+    if (shard.takes(line.index)) mine.push_back(&line);
+  }
+
+  install_stop_handlers();
+  const bool progress = isatty(STDERR_FILENO) != 0;
+  const bool json_lines = isatty(STDOUT_FILENO) == 0;
+  JobRenderer renderer;
+  std::unordered_set<std::size_t> written;  // file_key of every file this batch writes
+  std::size_t done = 0, failed = 0, skipped = 0, rendered = 0;
+  std::string gl_renderer;
+
+  // A finished job's line: on stdout when it is not a terminal, the failure on stderr, the progress bar redrawn.
+  const auto report = [&](nlohmann::json& line, const std::string& location, const Error* error) {
+    if (error) {
+      ++failed;
+      line["status"] = "failed";
+      line["error"] = error->what();
+      line["exit_code"] = static_cast<int>(error->code());
+      if (progress) std::fprintf(stderr, "\r\033[K");
+      std::fprintf(stderr, "glint: error: %s (job %zu): %s\n", location.c_str(), line["job"].get<std::size_t>(),
+                   error->what());
+    }
+    ++done;
+    if (json_lines) {
+      std::printf("%s\n", line.dump().c_str());
+      std::fflush(stdout);
+    }
+    if (progress) draw_progress(done, mine.size(), failed, elapsed_ms(batch_start) / 1000.0);
+  };
+
+  // The job whose outputs a worker thread encodes and writes while this thread renders the next (the Frame loop of
+  // docs/architecture.md): at most one, so that two frames at most are in memory.
+  struct InFlight {
+    RenderedJob job;
+    nlohmann::json line;
+    std::string location;
+    Clock::time_point start;
+    std::future<void> written;
+  };
+  std::optional<InFlight> flight;
+  const auto land = [&] {
+    if (!flight) return;
+    try {
+      flight->written.get();
+      const JobResult& result = flight->job.result;
+      flight->line["status"] = "ok";
+      flight->line["gl_renderer"] = result.gl_info.renderer;
+      flight->line["settings"] = settings_summary(result.settings, result.frame);
+      flight->line["timings_ms"] = timings_json(result.timings, elapsed_ms(flight->start));
+      if (!result.warnings.empty()) flight->line["warnings"] = result.warnings;
+      ++rendered;
+      report(flight->line, flight->location, nullptr);
+    } catch (const Error& error) {
+      // Its files were not written: later jobs may write them.
+      for (const auto& output : flight->job.outputs) written.erase(file_key(output.first));
+      report(flight->line, flight->location, &error);
+    }
+    flight.reset();
+  };
+
+  for (const ManifestLine* manifest_line : mine) {
+    if (stop_signal.load() != 0) break;
+    const auto job_start = Clock::now();
+    const BatchJob job = parse_job(*manifest_line, name);  // checked whole by check_manifest
+    JobRequest request;
+    request.scene = job.scene;
+    request.options = defaults;
+    request.options.merge(job.options);
+    request.outputs = job.outputs;
+    request.index = job.index;
+    const std::string location = manifest_location(name, job.line);
+    request.metadata = {{"glint:job", fmt::format("{} (job {})", location, job.index)}};
+
+    nlohmann::json line = {{"job", job.index},
+                           {"line", job.line},
+                           {"scene", job.scene ? nlohmann::json(job.scene->string()) : nlohmann::json(nullptr)}};
+    std::optional<RenderedJob> finished;
+    std::optional<Error> failure;
+    bool skip = false;
+    try {
+      const std::vector<std::string> outputs = renderer.outputs_of(request);
+      line["outputs"] = outputs;
+      skip = arguments.skip_existing && all_exist(outputs);
+      if (!skip) {
+        for (const std::string& output : outputs) {
+          if (written.count(file_key(output)))
+            throw UsageError(fmt::format("{} is written by an earlier job of this batch", output),
+                             "give each job its own files ({index} in a name makes it the job's)");
+        }
+        finished = renderer.render(request);
+        for (const std::string& output : outputs) written.insert(file_key(output));
+        gl_renderer = finished->result.gl_info.renderer;
+      }
+    } catch (const Error& error) {
+      failure = error;
+    }
+    land();  // the previous job, written while this one rendered
+    if (failure) {
+      report(line, location, &*failure);
+    } else if (skip) {
+      line["status"] = "skipped";
+      ++skipped;
+      report(line, location, nullptr);
+    } else {
+      flight.emplace(InFlight{std::move(*finished), std::move(line), location, job_start, {}});
+      flight->written = std::async(std::launch::async, [job = &flight->job] { JobRenderer::write_outputs(*job); });
+    }
+  }
+  land();
+  if (progress) std::fprintf(stderr, "\n");
+
+  const double seconds = elapsed_ms(batch_start) / 1000.0;
+  const std::string shard_text =
+      shard.count > 1 ? fmt::format(" (shard {}/{} of {})", shard.index, shard.count, jobs.size()) : "";
+  std::fprintf(stderr, "glint: batch: %zu jobs%s: %zu rendered, %zu failed, %zu skipped in %.2f s, %.1f images/s%s\n",
+               mine.size(), shard_text.c_str(), rendered, failed, skipped, seconds,
+               seconds > 0 ? static_cast<double>(rendered) / seconds : 0.0,
+               gl_renderer.empty() ? "" : fmt::format(" ({})", gl_renderer).c_str());
+  int code = failed ? static_cast<int>(ExitCode::differ) : static_cast<int>(ExitCode::success);
+  if (const int signal = stop_signal.load(); signal != 0 && done < mine.size()) {
+    std::fprintf(stderr,
+                 "glint: batch stopped by %s after %zu of %zu jobs; every file written is whole. To go on, run the "
+                 "same command with --skip-existing\n",
+                 signal == SIGINT ? "SIGINT" : "SIGTERM", done, mine.size());
+    code = 128 + signal;
+  }
+  // As `glint render` does: the outputs are in place, the context is left to the kernel (README, "Speed").
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
+
+}  // namespace
+
+void add_batch_command(CLI::App& app, Action& run) {
+  auto arguments = std::make_shared<BatchArguments>();
+  CLI::App* command = app.add_subcommand(
+      "batch", "render every job of a JSON-lines manifest in one process and one GL context (README, \"Batch\")");
+  command->add_option("manifest", arguments->manifest, "the manifest: one JSON job a line; - reads standard input")
+      ->required();
+  command->add_option("--shard", arguments->shard,
+                      "take every N-th job from I: I/N (from 0), or auto (Slurm array task, Kubernetes Indexed Job)");
+  command->add_option("--shard-count", arguments->shard_count,
+                      "with --shard auto in a Kubernetes Indexed Job: the Job's completions");
+  command->add_flag("--skip-existing", arguments->skip_existing,
+                    "skip a job whose every output exists (resume an interrupted batch)");
+  arguments->options = std::make_unique<RenderOptionBindings>(*command, RenderOptionBindings::Rows::all);
+  command->callback([arguments, &run] { run = [arguments] { return run_batch(*arguments); }; });
+}
+
+}  // namespace glint::cli

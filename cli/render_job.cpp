@@ -1,0 +1,274 @@
+#include "cli/render_job.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <functional>
+#include <set>
+
+#include "cli/auto_quality.h"
+#include "renderer/base/atomic_file.h"
+#include "renderer/base/errors.h"
+#include "renderer/base/stopwatch.h"
+#include "renderer/image/image_io.h"
+#include "renderer/loaders/json_scene.h"
+#include "renderer/loaders/scene_loader.h"
+#include "renderer/render/texture_levels.h"
+
+namespace glint::cli {
+namespace {
+
+// The combinations one render cannot honour, refused before any work is done.
+void check_outputs(const RenderSettings& settings, const JobOutputs& outputs) {
+  const FrameSettings& frame = settings.frame;
+  const OutputSettings& output = settings.output;
+  if (frame.precision == Precision::rgba16f && output.bit_depth == 16) {
+    // docs/numerics.md, "Half floats": a half framebuffer (11 significant bits, rounding toward zero) is off by up to
+    // 11 levels of a 16-bit code; 16-bit output must come from float32.
+    throw UsageError(
+        "--bit-depth 16 needs a float32 framebuffer: --precision rgba16f would cost up to 11 of its levels",
+        "use --precision rgba32f (the default)");
+  }
+  // The same file twice would be written twice and renamed over itself: a mistake, never what was meant.
+  std::set<std::filesystem::path> seen;
+  for (const auto& [path, format] : outputs) {
+    std::error_code ignored;
+    const std::filesystem::path file = std::filesystem::weakly_canonical(path, ignored);
+    if (!seen.insert(file.empty() ? std::filesystem::path(path) : file).second)
+      throw UsageError(fmt::format("-o {} is given twice", path), "give each output file once");
+  }
+  if (frame.precision != Precision::rgba8) return;
+  for (const auto& [path, format] : outputs) {
+    if (format == ImageFormat::exr || output.bit_depth != 8 || output.transfer != Transfer::srgb) {
+      // The hint offers only what works: 16-bit output needs float32 (a half framebuffer costs 16-bit levels).
+      const bool sixteen_bit = format != ImageFormat::exr && output.bit_depth != 8;
+      throw UsageError(fmt::format("--precision rgba8 stores sRGB-encoded 8-bit pixels and cannot give {} ({})", path,
+                                   format == ImageFormat::exr ? "EXR is linear float"
+                                   : sixteen_bit              ? "16-bit output"
+                                                              : "--transfer gamma"),
+                       sixteen_bit ? "use --precision rgba32f (the default) for 16-bit output"
+                                   : "use --precision rgba16f or rgba32f (the default) for EXR or gamma outputs");
+    }
+  }
+}
+
+std::string reference_engine_name(const ReferenceStats& stats) {
+  return fmt::format("glint reference engine (CPU ray caster, double precision, {}x{} {} samples per pixel)",
+                     stats.samples_per_axis, stats.samples_per_axis, stats.jittered ? "jittered" : "centred");
+}
+
+// The reference engine (docs/reference.md), with a progress bar on stderr when it is a terminal.
+Image render_with_reference_engine(const Scene& scene, const RenderSettings& settings, FrameStats& frame,
+                                   ReferenceStats& stats) {
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  const auto bar = [](double done) {
+    constexpr int columns = 40;
+    const int filled = static_cast<int>(done * columns);
+    std::fprintf(stderr, "\rglint: reference [%s%s] %3d%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(columns - filled), ' ').c_str(), static_cast<int>(done * 100));
+    std::fflush(stderr);
+  };
+  Image image = render_reference(scene, settings, &stats, terminal ? std::function<void(double)>(bar) : nullptr);
+  if (terminal) std::fprintf(stderr, "\n");
+  frame.width = image.width;
+  frame.height = image.height;
+  frame.samples = stats.samples_per_axis * stats.samples_per_axis;
+  frame.precision = settings.frame.precision;
+  frame.upload_ms = stats.build_ms;
+  frame.draw_ms = stats.trace_ms;
+  frame.anything_drawn = stats.anything_drawn;
+  return image;
+}
+
+void warn(std::vector<std::string>& warnings, std::string warning) {
+  std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
+  warnings.push_back(std::move(warning));
+}
+
+// The options of `options` that choose what a scene file yields: what a cached scene must have been loaded with.
+RenderOptions before_load_options(const RenderOptions& options) {
+  RenderOptions before;
+  for (const OptionRow& row : render_option_table()) {
+    if (row.before_load) row.take(before, options);
+  }
+  return before;
+}
+
+}  // namespace
+
+nlohmann::json reference_json(const ReferenceStats& stats) {
+  return {{"samples_per_axis", stats.samples_per_axis},
+          {"jittered", stats.jittered},
+          {"threads", stats.threads},
+          {"triangles", stats.triangles},
+          {"build_ms", stats.build_ms},
+          {"trace_ms", stats.trace_ms}};
+}
+
+TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
+                               const RenderOptions& options, std::size_t index) {
+  TemplateValues values;
+  values.index = index;
+  values.stem = file ? file->stem().string() : "crates";
+  values.scene = values.stem;
+  for (const FileItem& item : scene.contents.scenes) {
+    if (item.used) values.scene = item.name.empty() ? fmt::format("scene{}", item.index) : item.name;
+  }
+  // A glTF file without a camera is framed by glint; a JSON scene always has its camera.
+  values.camera = scene_kind(file) == SceneKind::gltf ? "auto" : "default";
+  for (const FileItem& item : scene.contents.cameras) {
+    if (item.used) values.camera = item.name.empty() ? fmt::format("camera{}", item.index) : item.name;
+  }
+  if (options.look_from || options.look_at) values.camera = "custom";
+  return values;
+}
+
+std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene) {
+  const TemplateValues values = template_values(request.scene, scene, request.options, request.index);
+  std::vector<std::string> expanded;
+  expanded.reserve(request.outputs.size());
+  for (const std::string& pattern : request.outputs) expanded.push_back(expand_output_template(pattern, values));
+  return expanded;
+}
+
+JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, double& load_ms) {
+  const auto start = Clock::now();
+  const RenderOptions before = before_load_options(request.options);
+  for (auto it = scenes_.begin(); it != scenes_.end(); ++it) {
+    if (it->file != request.scene || !(it->before_load == before)) continue;
+    // Options that do not apply to this kind of scene are refused whether or not it was loaded before.
+    check_options_apply(request.options, scene_kind(request.scene),
+                        request.scene ? request.scene->string() : std::string(builtin_crates_name));
+    scenes_.splice(scenes_.begin(), scenes_, it);
+    load_ms += elapsed_ms(start);
+    return scenes_.front();
+  }
+  LoadedScene loaded;
+  loaded.file = request.scene;
+  loaded.before_load = before;
+  loaded.scene = std::make_shared<const Scene>(load_scene(request.scene, request.options));
+  for (const std::string& warning : loaded.scene->warnings)
+    std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
+  scenes_.push_front(std::move(loaded));
+  while (scenes_.size() > scenes_kept_) scenes_.pop_back();
+  load_ms += elapsed_ms(start);
+  return scenes_.front();
+}
+
+std::vector<std::string> JobRenderer::outputs_of(const JobRequest& request) {
+  bool needs_scene = false;
+  for (const std::string& pattern : request.outputs) {
+    const TemplateFields fields = template_fields(pattern);
+    needs_scene = needs_scene || fields.scene || fields.camera;
+  }
+  if (needs_scene) {
+    double load_ms = 0.0;
+    return expand_outputs(request, *scene_for(request, load_ms).scene);
+  }
+  TemplateValues values;
+  values.index = request.index;
+  values.stem = request.scene ? request.scene->stem().string() : "crates";
+  std::vector<std::string> expanded;
+  for (const std::string& pattern : request.outputs) expanded.push_back(expand_output_template(pattern, values));
+  return expanded;
+}
+
+JobResult JobRenderer::run(const JobRequest& request) {
+  RenderedJob job = render(request);
+  write_outputs(job);
+  return std::move(job.result);
+}
+
+RenderedJob JobRenderer::render(const JobRequest& request) {
+  RenderedJob job;
+  JobResult& result = job.result;
+  FrameStats& frame = result.frame;
+  double load_ms = 0.0;
+  LoadedScene& loaded = scene_for(request, load_ms);
+  std::shared_ptr<const Scene> scene_holder = loaded.scene;  // the cache may drop it while this job runs
+  const Scene& scene = *scene_holder;
+  result.scene = scene_holder;
+  result.warnings = scene.warnings;
+  const auto settings_start = Clock::now();
+  RenderSettings settings = settings_for_scene(scene, request.options);
+  load_ms += elapsed_ms(settings_start);
+
+  JobOutputs& outputs = job.outputs;
+  for (const std::string& path : expand_outputs(request, scene)) outputs.emplace_back(path, output_format(path));
+  check_outputs(settings, outputs);
+  job.files = std::make_unique<AtomicOutputs>();
+  job.temporaries.reserve(outputs.size());
+  for (const auto& output : outputs) job.temporaries.push_back(job.files->reserve(output.first));
+
+  double context_ms = 0.0;
+  Image& image = job.image;
+  if (settings.frame.engine == Engine::gl) {
+    // The textures decode on worker threads while this thread starts the context (docs/architecture.md, "Textures
+    // decoded ahead"); the renderer waits for each where it uploads it.
+    std::shared_ptr<PreparedScene> prepared = loaded.prepared;
+    if (!prepared) {
+      prepared = std::make_shared<PreparedScene>(prepare_scene(scene));
+      decode_textures_ahead(*prepared, settings.frame.texture_filter);
+      loaded.prepared = prepared;
+    }
+    if (!renderer_) {
+      const auto context_start = Clock::now();
+      renderer_.emplace(settings.backend);
+      backend_ = settings.backend;
+      context_ms = elapsed_ms(context_start);
+    } else if (settings.backend.kind != backend_.kind || settings.backend.device != backend_.device) {
+      throw UsageError("--backend and --device choose the one GL context every job renders with",
+                       "give them on the glint batch command line, not in a job");
+    }
+    result.gl_info = renderer_->gl_info();
+    if (settings.frame.auto_quality) {
+      const QualityChoice choice = choose_quality(*renderer_, scene, request.options);
+      settings = choice.settings;  // the reference engine where no GL setting is good enough
+      result.auto_quality = nlohmann::json::parse(choice.report);
+      std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
+    }
+    if (settings.frame.engine == Engine::gl) image = renderer_->render(*prepared, settings, &frame);
+    // The GL holds the textures now: the decoded levels would only cost memory over a long batch.
+    prepared->decoded_ahead.reset();
+  }
+  if (settings.frame.engine == Engine::reference) {
+    image = render_with_reference_engine(scene, settings, frame, result.reference.emplace());
+    result.gl_info = GlInfo{};
+    result.gl_info.renderer = reference_engine_name(*result.reference);
+    result.gl_info.vendor = "glint";
+    for (const std::string& warning : result.reference->warnings) warn(result.warnings, warning);
+  }
+  if (!frame.anything_drawn) {
+    // An empty view can be intended (a background plate), so the image is still written; but never silently.
+    warn(result.warnings,
+         "nothing was drawn: no geometry reaches the view (outside the frustum or culled), every pixel is the "
+         "background; check the camera (glint info shows it)");
+  }
+
+  EncodeOptions& encode = job.encode;
+  encode = EncodeOptions(settings.output);
+  const glm::dvec4 background = settings.frame.background.value_or(scene.image.background);
+  encode.write_alpha = settings.frame.transparent || background.w < 1.0;
+  encode.metadata = {{"Software", fmt::format("glint {}", GLINT_VERSION)},
+                     {"glint:scene", scene.file},
+                     {"glint:settings", settings_summary(settings, frame)},
+                     {"glint:gl_renderer", result.gl_info.renderer}};
+  for (const auto& [key, value] : request.metadata) encode.metadata[key] = value;
+  result.timings =
+      Timings{0.0, context_ms, load_ms, frame.compile_ms, frame.upload_ms, frame.draw_ms, frame.readback_ms, 0.0, 0.0};
+  result.settings = settings;
+  return job;
+}
+
+void JobRenderer::write_outputs(RenderedJob& job) {
+  const auto encode_start = Clock::now();
+  for (std::size_t i = 0; i < job.outputs.size(); ++i)
+    write_image(job.image, job.temporaries[i], job.outputs[i].second, job.encode);
+  job.files->commit();
+  job.result.timings.encode_ms = elapsed_ms(encode_start);
+  for (const auto& output : job.outputs) job.result.written.push_back(output.first);
+  job.image = Image();  // the frame's memory goes back now, not when the job's record does
+}
+
+}  // namespace glint::cli

@@ -1,0 +1,104 @@
+#pragma once
+// One render job: what `glint render` does once and `glint batch` does for each of its jobs (README, "Batch
+// rendering"). The scene is loaded or taken from a small cache, its settings resolved, the frame rendered by the GL
+// engine (one context for every job) or the reference engine, and every output encoded from the same pixels and
+// renamed into place together: a failed job leaves nothing behind and never clobbers a file.
+#include <cstddef>
+#include <filesystem>
+#include <list>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cli/report.h"
+#include "renderer/base/atomic_file.h"
+#include "renderer/base/render_options.h"
+#include "renderer/batch/output_template.h"
+#include "renderer/image/image_file.h"
+#include "renderer/image/image_io.h"
+#include "renderer/reference/reference_renderer.h"
+#include "renderer/render/prepared_scene.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/scene.h"
+
+namespace glint::cli {
+
+struct JobRequest {
+  std::optional<std::filesystem::path> scene;  // nothing: the built-in crates scene
+  RenderOptions options;                       // every layer merged: the command line's, a batch job's
+  std::vector<std::string> outputs;            // file names or output templates (batch/output_template.h)
+  std::size_t index = 0;                       // {index}
+  std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
+};
+
+struct JobResult {
+  std::shared_ptr<const Scene> scene;
+  RenderSettings settings;
+  FrameStats frame;
+  GlInfo gl_info;
+  std::vector<std::string> warnings;  // printed on stderr as they arose
+  Timings timings{};                  // startup and teardown are the caller's
+  std::optional<ReferenceStats> reference;
+  std::optional<nlohmann::json> auto_quality;
+  std::vector<std::string> written;  // the outputs, templates expanded
+};
+
+// What the outputs of `request` are called once its scene is known.
+std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene);
+// The values output templates take for a job of `scene` ({stem}, {scene}, {camera}).
+TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
+                               const RenderOptions& options, std::size_t index);
+
+nlohmann::json reference_json(const ReferenceStats& stats);
+
+using JobOutputs = std::vector<std::pair<std::string, ImageFormat>>;
+
+// A job rendered, its outputs reserved beside their final paths but not yet written: the batch writes it on a
+// worker thread while the next job renders.
+struct RenderedJob {
+  JobResult result;  // written and timings.encode_ms are filled by write_outputs
+  Image image;
+  EncodeOptions encode;
+  JobOutputs outputs;
+  std::vector<std::filesystem::path> temporaries;
+  std::unique_ptr<AtomicOutputs> files;  // owns the temporaries: removed unless committed
+};
+
+class JobRenderer {
+ public:
+  // `scenes_kept`: how many loaded scenes the cache holds (the least recently used goes first).
+  explicit JobRenderer(std::size_t scenes_kept = 4) : scenes_kept_(scenes_kept) {}
+
+  // Throws what `glint render` would exit with: UsageError, InputError, BackendError, OutputError.
+  JobResult run(const JobRequest& request);
+  // run in two halves: render on the thread that owns the GL context, write_outputs on any thread (it touches
+  // neither the context nor the cache). write_outputs throws OutputError, and leaves nothing behind when it does.
+  RenderedJob render(const JobRequest& request);
+  static void write_outputs(RenderedJob& job);
+
+  // The files `request` writes, its templates expanded: loads the scene (into the cache) where a template needs
+  // it. Throws as run does.
+  std::vector<std::string> outputs_of(const JobRequest& request);
+
+  // The GL context's renderer once a GL job has created it.
+  const Renderer* renderer() const { return renderer_ ? &*renderer_ : nullptr; }
+
+ private:
+  struct LoadedScene {
+    std::optional<std::filesystem::path> file;
+    RenderOptions before_load;  // the options that chose what the file yields
+    std::shared_ptr<const Scene> scene;
+    std::shared_ptr<PreparedScene> prepared;  // made by the first GL job of the scene
+  };
+  LoadedScene& scene_for(const JobRequest& request, double& load_ms);
+
+  std::size_t scenes_kept_;
+  std::list<LoadedScene> scenes_;  // the most recently used first
+  std::optional<Renderer> renderer_;
+  BackendSettings backend_;  // the context's, fixed by the first GL job
+};
+
+}  // namespace glint::cli

@@ -1,0 +1,45 @@
+#!/bin/sh
+# Issue 13.4a: GNU parallel runs 4 shards of a 40-job manifest, and the union of their outputs is the one-process
+# batch's, byte for byte (README, "Sharding"). Skips (77) where GNU parallel is not installed.
+# Usage: batch_parallel_test.sh GLINT WORK
+set -eu
+glint=$1
+work=$2
+if ! command -v parallel > /dev/null 2>&1; then
+  echo "skipped: GNU parallel is not installed (apt-get install parallel)"
+  exit 77
+fi
+rm -rf "$work"
+mkdir -p "$work/whole" "$work/sharded"
+manifest="$work/jobs.jsonl"
+# 40 jobs: the built-in scene from 40 places, at two sizes, with and without MSAA.
+i=0
+while [ $i -lt 40 ]; do
+  printf '{"outputs": ["{index:02}.png"], "width": %d, "height": 48, "msaa": %d, "look_from": [%d, %d.5, 16]}\n' \
+    $((48 + 16 * (i % 2))) $((1 + 3 * (i % 2))) $((i % 9 - 4)) $((i % 3)) >> "$manifest"
+  i=$((i + 1))
+done
+
+(cd "$work/whole" && "$glint" batch "$manifest" > whole.jsonl)
+# What the README shows: one glint batch a shard, 4 at a time.
+(cd "$work/sharded" && parallel --will-cite --halt now,fail=1 -j 4 \
+  "$glint" batch "$manifest" --shard {}/4 '>' shard{}.jsonl ::: 0 1 2 3)
+
+status=0
+count=0
+for image in "$work/whole"/*.png; do
+  name=$(basename "$image")
+  count=$((count + 1))
+  if ! cmp -s "$image" "$work/sharded/$name"; then
+    echo "FAIL: $name differs between the one-process batch and the sharded one (or is missing)"
+    status=1
+  fi
+done
+sharded=$(ls "$work/sharded"/*.png | wc -l)
+lines=$(cat "$work/sharded"/shard*.jsonl | grep -c '"status":"ok"')
+if [ "$count" -ne 40 ] || [ "$sharded" -ne 40 ] || [ "$lines" -ne 40 ]; then
+  echo "FAIL: expected 40 images and 40 ok jobs; whole $count, sharded $sharded, ok lines $lines"
+  status=1
+fi
+[ $status -eq 0 ] && echo "the 4 shards' 40 images are the one-process batch's, byte for byte"
+exit $status

@@ -1,0 +1,234 @@
+#!/usr/bin/env python3
+"""`glint batch` through the real binary (README, "Batch rendering"): JSON lines, failures that do not stop the
+batch, exit codes, a manifest refused whole before anything renders, templates, --skip-existing, shards, the job
+record in each image, standard input, SIGTERM, and memory that stays flat over thousands of jobs.
+
+Usage: batch_test.py GLINT WORK [CHECK...]. Each check is a function below; none judges a time.
+"""
+import json
+import os
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import time
+import zlib
+
+glint, work = sys.argv[1], sys.argv[2]
+only = sys.argv[3:]
+failures = []
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+        print("FAIL:", message)
+
+
+def fresh(name):
+    folder = os.path.join(work, name)
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    return folder
+
+
+def write_manifest(folder, jobs, name="jobs.jsonl"):
+    path = os.path.join(folder, name)
+    with open(path, "w", encoding="utf-8") as out:
+        for job in jobs:
+            out.write((job if isinstance(job, str) else json.dumps(job)) + "\n")
+    return path
+
+
+def batch(*args, stdin=None, cwd=None, env=None):
+    result = subprocess.run([glint, "batch", *args], capture_output=True, text=True, input=stdin, cwd=cwd,
+                            env=env)
+    lines = [json.loads(line) for line in result.stdout.splitlines() if line.strip()]
+    return result, lines
+
+
+def png_text(path):
+    """The tEXt chunks of a PNG, checking every chunk's CRC on the way."""
+    with open(path, "rb") as handle:
+        data = handle.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    text, at = {}, 8
+    while at < len(data):
+        length, kind = struct.unpack(">I4s", data[at:at + 8])
+        body = data[at + 8:at + 8 + length]
+        crc, = struct.unpack(">I", data[at + 8 + length:at + 12 + length])
+        assert zlib.crc32(kind + body) == crc, f"{path}: bad CRC in {kind}"
+        if kind == b"tEXt":
+            key, value = body.split(b"\0", 1)
+            text[key.decode("latin-1")] = value.decode("latin-1")
+        at += 12 + length
+    return text
+
+
+def small(outputs, **options):
+    return {"outputs": outputs, "width": 48, "height": 36, **options}
+
+
+def test_jobs_failures_and_records():
+    folder = fresh("records")
+    manifest = write_manifest(folder, [
+        small([f"{folder}/a_{{index:03}}.png"]),
+        small([f"{folder}/missing.png"], scene=f"{folder}/no-such-scene.json"),
+        small([f"{folder}/{{stem}}_{{index}}.png", f"{folder}/b.exr"], msaa=1, look_from=[0, 0, 20]),
+    ])
+    result, lines = batch(manifest)
+    check(result.returncode == 1, f"a failed job makes exit code 1, got {result.returncode}: {result.stderr}")
+    check([line["status"] for line in lines] == ["ok", "failed", "ok"], f"statuses: {lines}")
+    check([line["job"] for line in lines] == [0, 1, 2] and [line["line"] for line in lines] == [1, 2, 3],
+          "each line names its job and manifest line")
+    check(lines[0]["outputs"] == [f"{folder}/a_000.png"], f"{{index:03}} expanded: {lines[0]['outputs']}")
+    check(lines[2]["outputs"] == [f"{folder}/crates_2.png", f"{folder}/b.exr"], f"{{stem}}: {lines[2]['outputs']}")
+    check(lines[1]["exit_code"] == 3 and "no-such-scene.json: cannot read" in lines[1]["error"],
+          f"the failed job's own exit code and error: {lines[1]}")
+    check(f"jobs.jsonl:2 (job 1): {folder}/no-such-scene.json: cannot read" in result.stderr,
+          f"the failure on stderr names the manifest line: {result.stderr}")
+    check(not os.path.exists(f"{folder}/missing.png"), "a failed job writes nothing")
+    check("llvmpipe" in lines[0].get("gl_renderer", "") or lines[0].get("gl_renderer"), "the GL renderer is named")
+    check("msaa=1" in lines[2]["settings"] and "msaa=4" in lines[0]["settings"], "each job's own settings")
+    check(all(key in lines[0]["timings_ms"] for key in ("load", "draw", "encode", "total")), "timings per job")
+    check("3 jobs: 2 rendered, 1 failed, 0 skipped" in result.stderr, f"the summary: {result.stderr}")
+    text = png_text(f"{folder}/a_000.png")
+    check(text.get("glint:job") == f"{manifest}:1 (job 0)", f"the image names its job: {text}")
+    check(text.get("glint:settings", "").startswith("48x36 msaa=4"), f"and its settings: {text}")
+    check("glint:gl_renderer" in text and text.get("Software", "").startswith("glint "), "renderer and version")
+    leftovers = [name for name in os.listdir(folder) if ".glint-" in name]
+    check(not leftovers, f"no temporary files left: {leftovers}")
+
+
+def test_command_line_options_are_defaults():
+    folder = fresh("defaults")
+    manifest = write_manifest(folder, [small([f"{folder}/a.png"]), small([f"{folder}/b.png"], width=20)])
+    result, lines = batch(manifest, "--msaa", "1", "-H", "10")
+    check(result.returncode == 0, f"exit 0: {result.stderr}")
+    check(lines[0]["settings"].startswith("48x36 msaa=1"), f"the command line's --msaa, the job's size: {lines[0]}")
+    check(lines[1]["settings"].startswith("20x36 msaa=1"), f"the job's width wins: {lines[1]}")
+
+
+def test_manifest_refused_whole():
+    folder = fresh("refused")
+    cases = [
+        ([small([f"{folder}/a.png"]), "[1, 2]"], "jobs.jsonl:2: expected an object, got an array"),
+        ([small([f"{folder}/a.png"]), small([f"{folder}/b.png"], msaa=3)], "jobs.jsonl:2: /msaa: "),
+        ([small([f"{folder}/a.png"]), small([f"{folder}/a.png"])],
+         f"jobs.jsonl:2: /outputs/0: writes {folder}/a.png, which line 1 writes too"),
+        ([small([f"{folder}/a_{{indx}}.png"])], "jobs.jsonl:1: /outputs/0: output template"),
+        ([small([f"{folder}/a.png"], backend="osmesa")], "jobs.jsonl:1: /backend: the batch renders every job"),
+    ]
+    for jobs, message in cases:
+        result, lines = batch(write_manifest(folder, jobs))
+        check(result.returncode == 3, f"{message}: exit 3, got {result.returncode}")
+        check(message in result.stderr, f"expected '{message}' in: {result.stderr}")
+        check(not lines and not os.path.exists(f"{folder}/a.png"), f"{message}: nothing rendered")
+    result, _ = batch(os.path.join(folder, "no-such.jsonl"))
+    check(result.returncode == 3 and "no-such.jsonl: cannot read the manifest" in result.stderr,
+          f"a missing manifest: {result.returncode} {result.stderr}")
+
+
+def test_skip_existing_resumes():
+    folder = fresh("resume")
+    manifest = write_manifest(folder, [small([f"{folder}/{i}.png"]) for i in range(3)])
+    os.makedirs(folder, exist_ok=True)
+    result, _ = batch(manifest)
+    check(result.returncode == 0, "first run")
+    before = {name: os.stat(os.path.join(folder, name)).st_mtime_ns for name in ("0.png", "1.png", "2.png")}
+    os.remove(f"{folder}/1.png")
+    result, lines = batch(manifest, "--skip-existing")
+    check([line["status"] for line in lines] == ["skipped", "ok", "skipped"], f"only the missing one: {lines}")
+    check(os.stat(f"{folder}/0.png").st_mtime_ns == before["0.png"], "a skipped job's file is untouched")
+    check("1 rendered, 0 failed, 2 skipped" in result.stderr, result.stderr)
+
+
+def test_shards_and_stdin():
+    folder = fresh("shards")
+    # Outputs relative to the working folder, so that every run reads the same manifest (whose name each image
+    # records) and writes into its own folder.
+    jobs = [small(["{index:02}.png"], look_from=[i - 3, 1, 15]) for i in range(7)]
+    manifest = write_manifest(folder, jobs)
+    os.makedirs(f"{folder}/whole")
+    with open(manifest, encoding="utf-8") as handle:
+        result, _ = batch("-", stdin=handle.read(), cwd=f"{folder}/whole")
+    check(result.returncode == 0, f"stdin manifest: {result.stderr}")
+    result, _ = batch(manifest, cwd=f"{folder}/whole")
+    check(result.returncode == 0, f"the whole batch: {result.stderr}")
+    taken = []
+    for index in range(3):
+        os.makedirs(f"{folder}/shard{index}")
+        result, lines = batch(manifest, "--shard", f"{index}/3", cwd=f"{folder}/shard{index}")
+        check(result.returncode == 0, f"shard {index}: {result.stderr}")
+        taken += [line["job"] for line in lines]
+        for line in lines:
+            name = f"{line['job']:02}.png"
+            with open(f"{folder}/shard{index}/{name}", "rb") as a, open(f"{folder}/whole/{name}", "rb") as b:
+                check(a.read() == b.read(), f"shard {index}'s {name} is the whole batch's, byte for byte")
+    check(sorted(taken) == list(range(7)), f"the shards take every job once: {sorted(taken)}")
+    env = {key: value for key, value in os.environ.items()
+           if not key.startswith("SLURM_") and key != "JOB_COMPLETION_INDEX"}
+    result, _ = batch(manifest, "--shard", "auto", env=env, cwd=f"{folder}/whole")
+    check(result.returncode == 2 and "neither SLURM_ARRAY_TASK_ID" in result.stderr,
+          f"--shard auto without its variables is a usage error: {result.returncode} {result.stderr}")
+    slurm = dict(env, SLURM_ARRAY_TASK_ID="2", SLURM_ARRAY_TASK_MIN="1", SLURM_ARRAY_TASK_MAX="3",
+                 SLURM_ARRAY_TASK_COUNT="3")
+    os.makedirs(f"{folder}/slurm")
+    result, lines = batch(manifest, "--shard", "auto", env=slurm, cwd=f"{folder}/slurm")
+    check([line["job"] for line in lines] == [1, 4], f"Slurm task 2 of 1-3 is shard 1/3: {lines}")
+    kube = dict(env, JOB_COMPLETION_INDEX="0")
+    os.makedirs(f"{folder}/kube")
+    result, lines = batch(manifest, "--shard", "auto", "--shard-count", "4", env=kube, cwd=f"{folder}/kube")
+    check([line["job"] for line in lines] == [0, 4], f"Kubernetes index 0 of 4: {lines}")
+
+
+def test_sigterm_finishes_the_write_in_flight():
+    folder = fresh("sigterm")
+    manifest = write_manifest(folder, [small([f"{folder}/{i:03}.png"]) for i in range(400)])
+    process = subprocess.Popen([glint, "batch", manifest], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = process.stdout.readline()
+    process.send_signal(signal.SIGTERM)
+    rest, errors = process.communicate(timeout=60)
+    check(process.returncode == 128 + signal.SIGTERM, f"exit 143 after SIGTERM, got {process.returncode}")
+    check("stopped by SIGTERM" in errors and "--skip-existing" in errors, f"says how to resume: {errors}")
+    lines = [json.loads(line) for line in (first + rest).splitlines() if line.strip()]
+    written = sorted(name for name in os.listdir(folder) if name.endswith(".png") and name != "jobs.jsonl")
+    check(0 < len(lines) < 400, f"it stopped early: {len(lines)} jobs")
+    check(len(written) == len(lines), f"every reported job's file and no other: {len(written)} files, {len(lines)} lines")
+    check(not [name for name in os.listdir(folder) if ".glint-" in name], "no temporary file left")
+    for name in written:
+        png_text(os.path.join(folder, name))  # whole: every chunk's CRC checks
+
+
+def peak_rss_kb(manifest):
+    process = subprocess.Popen([glint, "batch", manifest], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(process.pid, 0)
+    return os.waitstatus_to_exitcode(status), usage.ru_maxrss
+
+
+def test_memory_stays_flat():
+    folder = fresh("memory")
+    counts = (300, 3000)
+    peaks = {}
+    for count in counts:
+        # Every job a different view and a different file: nothing to reuse but the scene and the programs.
+        jobs = [{"outputs": [f"{folder}/{count}_{{index:04}}.png"], "width": 16, "height": 12,
+                 "look_from": [-4 + (i % 100) * 0.01, 0, 17]} for i in range(count)]
+        code, peaks[count] = peak_rss_kb(write_manifest(folder, jobs, f"{count}.jsonl"))
+        check(code == 0, f"{count} jobs: exit {code}")
+    growth = (peaks[3000] - peaks[300]) / 1024
+    print(f"peak RSS: {peaks[300] / 1024:.1f} MiB after 300 jobs, {peaks[3000] / 1024:.1f} MiB after 3000 "
+          f"({growth:+.1f} MiB)")
+    check(growth < 4, f"memory grows with the jobs: {growth:.1f} MiB more for 2700 more jobs")
+
+
+checks = [name for name in sorted(globals()) if name.startswith("test_")]
+for name in checks:
+    if only and name not in only:
+        continue
+    print("--", name)
+    globals()[name]()
+if failures:
+    sys.exit(f"{len(failures)} checks failed")
+print("all batch checks passed")
