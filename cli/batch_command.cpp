@@ -157,7 +157,10 @@ int run_batch(const BatchArguments& arguments) {
   install_stop_handlers();
   const bool progress = isatty(STDERR_FILENO) != 0;
   const bool json_lines = isatty(STDOUT_FILENO) == 0;
-  JobRenderer renderer;
+  // 8 MiB MSAA bands: measured on the built-in scene at 800x600, 100 jobs, 38.9 images/s against 34-35 with one
+  // render's 1.4 MiB bands and 36.3 with the whole frame at once (README, "Batch throughput").
+  constexpr std::size_t batch_band_bytes = std::size_t{8} << 20;
+  JobRenderer renderer(4, batch_band_bytes);
   std::unordered_set<std::size_t> written;  // file_key of every file this batch writes
   std::size_t done = 0, failed = 0, skipped = 0, rendered = 0;
   std::string gl_renderer;

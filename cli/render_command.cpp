@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -13,60 +15,162 @@
 #include "cli/render_job.h"
 #include "cli/report.h"
 #include "renderer/base/errors.h"
+#include "renderer/loaders/scene_loader.h"
+#include "renderer/scene/camera.h"
 
 namespace glint::cli {
 namespace {
 
 struct RenderArguments {
-  std::string scene;
+  std::vector<std::string> scenes;
   std::unique_ptr<RenderOptionBindings> options;
   std::vector<std::string> outputs;
+  std::optional<int> orbit;
   bool json = false;
   bool stats = false;
 };
 
-int run_render(const RenderArguments& arguments) {
-  const double startup_ms = ms_since_process_start();
-  JobRequest request;
-  request.scene = scene_path(arguments.scene);
-  request.options = arguments.options->layer();
-  request.outputs = arguments.outputs.empty() ? std::vector<std::string>{"glint.png"} : arguments.outputs;
-  JobRenderer jobs(1);  // never destroyed when the render succeeds: see the end of this function
-  const JobResult result = jobs.run(request);
-  // The context is not released: see the end of this function.
+// The views one `glint render` makes (README, "Several images from one command"): one per scene, or per glTF
+// camera with --camera all, or N around each scene with --orbit N; {index} counts them all, from 0.
+std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer& jobs) {
+  const RenderOptions layer = arguments.options->layer();
+  const bool all_cameras = layer.camera == "all";
+  if (all_cameras && arguments.orbit) throw UsageError("--orbit and --camera all are two ways to choose the views");
+  std::vector<std::optional<std::filesystem::path>> scenes;
+  for (const std::string& scene : arguments.scenes) scenes.push_back(scene_path(scene));
+  if (scenes.empty()) scenes.emplace_back();
+  std::vector<JobRequest> views;
+  for (const auto& scene : scenes) {
+    JobRequest base;
+    base.scene = scene;
+    base.options = layer;
+    base.outputs = arguments.outputs.empty() ? std::vector<std::string>{"glint.png"} : arguments.outputs;
+    // A scene that cannot be loaded among several is rendered (and fails, and is reported) like the others.
+    const auto loads = [&](const JobRequest& request) {
+      try {
+        jobs.scene(request);
+        return true;
+      } catch (const Error&) {
+        if (scenes.size() == 1) throw;
+        return false;
+      }
+    };
+    if (all_cameras) base.options.camera.reset();  // each view names its camera
+    const bool many_views = all_cameras || arguments.orbit;
+    if (!many_views || !loads(base)) {
+      views.push_back(std::move(base));
+    } else if (all_cameras) {
+      const std::size_t cameras = jobs.scene(base).contents.cameras.size();
+      const std::string name = scene ? scene->string() : std::string("the built-in scene");
+      if (cameras == 0)
+        throw UsageError(fmt::format("--camera all: {} has no cameras", name), "--orbit N makes views around it");
+      for (std::size_t camera = 0; camera < cameras; ++camera) {
+        JobRequest view = base;
+        view.options.camera = std::to_string(camera);
+        views.push_back(std::move(view));
+      }
+    } else {
+      const Scene& loaded = jobs.scene(base);
+      const Camera camera = effective_camera(loaded.camera, settings_for_scene(loaded, base.options).camera);
+      for (const OrbitView& orbit : orbit_views(loaded, camera, *arguments.orbit)) {
+        JobRequest view = base;
+        view.options.look_from = orbit.eye;
+        view.options.look_at = orbit.target;
+        view.options.up = orbit.up;
+        views.push_back(std::move(view));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < views.size(); ++i) views[i].index = i;
+  if (views.size() > 1) {
+    // Two views writing one file: refused before anything renders.
+    std::map<std::filesystem::path, std::size_t> writers;
+    for (JobRequest& view : views) {
+      std::vector<std::string> outputs;
+      try {
+        outputs = jobs.outputs_of(view);
+      } catch (const Error&) {
+        continue;  // its scene cannot be loaded: the view fails when it renders, and is reported then
+      }
+      for (const std::string& output : outputs) {
+        const auto [at, first] = writers.emplace(std::filesystem::absolute(output).lexically_normal(), view.index);
+        if (!first)
+          throw UsageError(
+              fmt::format("views {} and {} would both write {}", at->second, view.index, output),
+              "name the outputs with {index}, {stem}, {scene} or {camera}, e.g. -o 'out/{stem}_{index}.png'");
+      }
+    }
+  }
+  return views;
+}
+
+void print_view(const RenderArguments& arguments, const JobResult& result, double startup_ms, nlohmann::json& reports) {
   Timings timings = result.timings;
   timings.startup_ms = startup_ms;
-  timings.teardown_ms = 0.0;
+  timings.teardown_ms = 0.0;  // the context is never released: see the end of run_render
   if (arguments.stats) print_stats(stderr, timings, result.frame);
   if (arguments.json) {
     nlohmann::json report = render_report(*result.scene, result.settings, result.gl_info, result.frame, timings,
                                           result.written, result.warnings);
     if (result.reference) report["reference"] = reference_json(*result.reference);
     if (result.auto_quality) report["auto_quality"] = *result.auto_quality;
-    std::printf("%s\n", report.dump(2).c_str());
+    reports.push_back(std::move(report));
   } else {
     for (const std::string& path : result.written)
       std::printf("wrote %s (%dx%d)\n", path.c_str(), result.frame.width, result.frame.height);
   }
+}
+
+int run_render(const RenderArguments& arguments) {
+  const double startup_ms = ms_since_process_start();
+  JobRenderer jobs(std::max<std::size_t>(1, arguments.scenes.size()));  // never destroyed: see the end
+  const std::vector<JobRequest> views = plan_views(arguments, jobs);
+  nlohmann::json reports = nlohmann::json::array();
+  int failed = 0;
+  if (views.size() == 1) {
+    // One image: its failure is the command's, with its own exit code.
+    print_view(arguments, jobs.run(views.front()), startup_ms, reports);
+  } else {
+    // Several: a failed one is reported and the others go on; the exit code says that one failed.
+    for (const JobRequest& view : views) {
+      try {
+        print_view(arguments, jobs.run(view), startup_ms, reports);
+      } catch (const Error& error) {
+        ++failed;
+        std::fprintf(stderr, "glint: error: %s\n", error.what());
+        if (!error.hint().empty()) std::fprintf(stderr, "glint: hint: %s\n", error.hint().c_str());
+      }
+    }
+  }
+  if (arguments.json) std::printf("%s\n", (reports.size() == 1 ? reports.front() : reports).dump(2).c_str());
+  if (failed) std::fprintf(stderr, "glint: %d of %zu views failed\n", failed, views.size());
   // Every output is renamed into place and reported: the GL context, llvmpipe's threads and LLVM's static state
   // are left to the kernel, which frees them at exit ~30 ms sooner than their destructors do (README, "Speed").
   std::fflush(nullptr);
-  std::_Exit(0);
+  std::_Exit(failed ? static_cast<int>(ExitCode::differ) : 0);
 }
 
 }  // namespace
 
 void add_render_command(CLI::App& app, Action& run) {
   auto arguments = std::make_shared<RenderArguments>();
-  CLI::App* command = app.add_subcommand("render", "render one image (no SCENE: the built-in crates scene)");
-  add_scene_argument(*command, arguments->scene);
+  CLI::App* command = app.add_subcommand("render", "render images of scenes (no SCENE: the built-in crates scene)");
+  command->add_option("scene", arguments->scenes,
+                      "scene files: .json (scenes/README.md), .gltf or .glb, one image each (or each view: --orbit, "
+                      "--camera all) [default: the built-in crates scene]");
   command
       ->add_option("-o,--output", arguments->outputs,
                    "output file, repeatable; format by extension: .png (gamma-encoded), .exr (linear), "
                    ".tif, .jpg [default: glint.png]")
       ->allow_extra_args(false);  // one file per -o, so a scene after it is not taken for a second output
   arguments->options = std::make_unique<RenderOptionBindings>(*command, RenderOptionBindings::Rows::all);
-  command->add_flag("--json", arguments->json, "print one JSON object: outputs, timings, back-end, settings");
+  command
+      ->add_option("--orbit", arguments->orbit,
+                   "N views around the scene's centre, about the camera's up axis, at its distance and height; "
+                   "name the outputs with {index}")
+      ->check(CLI::Range(1, 100000));
+  command->add_flag("--json", arguments->json,
+                    "print one JSON object: outputs, timings, back-end, settings (an array of them for several views)");
   command->add_flag("--stats", arguments->stats, "print the time of each phase on stderr");
   command->callback([arguments, &run] { run = [arguments] { return run_render(*arguments); }; });
 }

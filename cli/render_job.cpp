@@ -156,6 +156,11 @@ JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, doub
   return scenes_.front();
 }
 
+const Scene& JobRenderer::scene(const JobRequest& request) {
+  double load_ms = 0.0;
+  return *scene_for(request, load_ms).scene;
+}
+
 std::vector<std::string> JobRenderer::outputs_of(const JobRequest& request) {
   bool needs_scene = false;
   for (const std::string& pattern : request.outputs) {
@@ -192,6 +197,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   result.warnings = scene.warnings;
   const auto settings_start = Clock::now();
   RenderSettings settings = settings_for_scene(scene, request.options);
+  if (settings.frame.multisample_band_bytes == 0) settings.frame.multisample_band_bytes = band_bytes_;
   load_ms += elapsed_ms(settings_start);
 
   JobOutputs& outputs = job.outputs;

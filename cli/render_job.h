@@ -69,8 +69,12 @@ struct RenderedJob {
 
 class JobRenderer {
  public:
-  // `scenes_kept`: how many loaded scenes the cache holds (the least recently used goes first).
-  explicit JobRenderer(std::size_t scenes_kept = 4) : scenes_kept_(scenes_kept) {}
+  // `scenes_kept`: how many loaded scenes the cache holds (the least recently used goes first). `band_bytes`: the
+  // MSAA band size (FrameSettings::multisample_band_bytes; 0, one render's: the cost model of docs/architecture.md,
+  // "MSAA in bands"). Many frames fault the storage in once, so a batch takes larger bands (README, "Batch
+  // throughput").
+  explicit JobRenderer(std::size_t scenes_kept = 4, std::size_t band_bytes = 0)
+      : scenes_kept_(scenes_kept), band_bytes_(band_bytes) {}
 
   // Throws what `glint render` would exit with: UsageError, InputError, BackendError, OutputError.
   JobResult run(const JobRequest& request);
@@ -78,6 +82,9 @@ class JobRenderer {
   // neither the context nor the cache). write_outputs throws OutputError, and leaves nothing behind when it does.
   RenderedJob render(const JobRequest& request);
   static void write_outputs(RenderedJob& job);
+
+  // The scene `request` renders, loaded into the cache (or found there). Throws as run does.
+  const Scene& scene(const JobRequest& request);
 
   // The files `request` writes, its templates expanded: loads the scene (into the cache) where a template needs
   // it. Throws as run does.
@@ -96,6 +103,7 @@ class JobRenderer {
   LoadedScene& scene_for(const JobRequest& request, double& load_ms);
 
   std::size_t scenes_kept_;
+  std::size_t band_bytes_;
   std::list<LoadedScene> scenes_;  // the most recently used first
   std::optional<Renderer> renderer_;
   BackendSettings backend_;  // the context's, fixed by the first GL job

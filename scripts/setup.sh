@@ -16,7 +16,7 @@ packages=(
   libopenimageio-dev openimageio-tools libpng-dev zlib1g-dev libjpeg-dev libopenexr-dev
   libcli11-dev libfmt-dev libgtest-dev googletest libbenchmark-dev
   python3-numpy python3-matplotlib clang-format clang-tidy
-  parallel  # GNU parallel, for the sharding test (tests/tools/batch_parallel_test.sh)
+  parallel slurm-wlm munge  # the sharding tests: GNU parallel, and a Slurm cluster the test starts itself
 )
 
 missing=()

@@ -116,6 +116,10 @@ if(TARGET glint_frame_loop_benchmark)
   add_test(NAME bench.png_encode_smoke COMMAND glint_png_encode_benchmark --benchmark_min_time=0.01)
   set_tests_properties(bench.png_encode_smoke PROPERTIES LABELS bench)
 endif()
+add_test(NAME bench.batch_throughput_smoke
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/batch_throughput.py --smoke --glint $<TARGET_FILE:glint>
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/bench/batch_throughput)
+set_tests_properties(bench.batch_throughput_smoke PROPERTIES LABELS bench)
 add_test(NAME bench.speed_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/speed.py --smoke --tools glint --glint $<TARGET_FILE:glint>
                  --out ${CMAKE_CURRENT_BINARY_DIR}/bench/speed --cache ${CMAKE_CURRENT_BINARY_DIR}/bench/cache)

@@ -285,3 +285,11 @@ add_test(NAME cli.batch_gnu_parallel COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tool
 set_tests_properties(cli.batch_gnu_parallel PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
 glint_cli_test(batch_needs_a_manifest 2 "glint: error: manifest is required" batch)
 glint_cli_test(batch_bad_shard 2 "glint: error: --shard '5': expected I/N" batch - --shard 5)
+# Issue 13.4b: a single-node Slurm cluster started by the test runs the same 40 jobs as a 4-task array job.
+add_test(NAME cli.batch_slurm_array COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_slurm_test.sh
+                                            $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/batch_slurm)
+set_tests_properties(cli.batch_slurm_array PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+# Several images from one glint render: scenes, --orbit, --camera all, templates, clashes (tests/tools/render_views_test.py).
+add_test(NAME cli.render_views COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_views_test.py
+                                       $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/views ${GLINT_SHARED_ASSETS})
+set_tests_properties(cli.render_views PROPERTIES LABELS cli TIMEOUT 120)

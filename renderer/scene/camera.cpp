@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <limits>
+#include <numbers>
 
 namespace glint {
 
@@ -46,6 +48,33 @@ glm::dmat4 view_matrix(const Camera& camera) {
   orientation = glm::rotate(orientation, glm::radians(camera.pitch_deg), glm::dvec3(1, 0, 0));
   orientation = glm::rotate(orientation, glm::radians(camera.yaw_deg), glm::dvec3(0, 1, 0));
   return orientation * glm::translate(glm::dmat4(1.0), -camera.position);
+}
+
+std::vector<OrbitView> orbit_views(const Scene& scene, const Camera& camera, int views) {
+  glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-std::numeric_limits<double>::infinity());
+  for (const Instance& instance : scene.instances) {
+    for (const Vertex& vertex : scene.meshes[instance.mesh].vertices) {
+      const glm::dvec3 p(instance.world * glm::dvec4(glm::dvec3(vertex.position), 1.0));
+      low = glm::min(low, p);
+      high = glm::max(high, p);
+    }
+  }
+  const glm::dvec3 centre = low.x <= high.x ? (low + high) * 0.5 : glm::dvec3(0.0);
+  const glm::dmat4 to_world = glm::inverse(view_matrix(camera));
+  const glm::dvec3 eye(to_world[3]);
+  const glm::dvec3 forward = -glm::normalize(glm::dvec3(to_world[2]));
+  const glm::dvec3 up = glm::normalize(glm::dvec3(to_world[1]));
+  const double reach = glm::length(centre - eye);
+  const glm::dvec3 target = eye + forward * (reach > 0.0 ? reach : 1.0);
+  const glm::dvec3 axis = glm::normalize(camera.up);
+  std::vector<OrbitView> orbit;
+  orbit.reserve(static_cast<std::size_t>(std::max(views, 0)));
+  for (int view = 0; view < views; ++view) {
+    const double angle = 2.0 * std::numbers::pi * view / views;
+    const glm::dmat3 turn(glm::rotate(glm::dmat4(1.0), angle, axis));
+    orbit.push_back({centre + turn * (eye - centre), centre + turn * (target - centre), turn * up});
+  }
+  return orbit;
 }
 
 double view_space_unit(const Camera& camera) {

@@ -1,6 +1,7 @@
 #pragma once
 // Camera and transform maths, all in double. Nothing here touches GL.
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "renderer/base/settings.h"
 #include "renderer/scene/scene.h"
@@ -47,6 +48,15 @@ Camera in_view_units(const Camera& camera, double unit);
 // sign(det) so mirrored instances keep outward normals, rescaled so its largest element is 1. Unlike
 // transpose(inverse(M)) it stays exact for uniform scales from 1e-13 to 1e13 and never divides by det.
 glm::dmat3 normal_matrix(const glm::dmat3& model_view);
+
+// `glint render --orbit N` (README, "Several images from one command"): N views of `camera` turned about the axis
+// along camera.up through the centre of what the scene draws (its bounding box's), at 360/N degrees apart, view 0
+// being the camera itself. Each keeps the camera's distance from the centre, its height along the axis, its roll
+// and where it aims relative to the centre (the point on its view ray as far from the eye as the centre is).
+struct OrbitView {
+  glm::dvec3 eye, target, up;
+};
+std::vector<OrbitView> orbit_views(const Scene& scene, const Camera& camera, int views);
 
 // world = T(translate) R(axis, deg) S(scale), as a scene instance composes it.
 glm::dmat4 compose_transform(const glm::dvec3& translate, const glm::dvec3& rotation_axis, double rotation_deg,

@@ -12,13 +12,7 @@ fi
 rm -rf "$work"
 mkdir -p "$work/whole" "$work/sharded"
 manifest="$work/jobs.jsonl"
-# 40 jobs: the built-in scene from 40 places, at two sizes, with and without MSAA.
-i=0
-while [ $i -lt 40 ]; do
-  printf '{"outputs": ["{index:02}.png"], "width": %d, "height": 48, "msaa": %d, "look_from": [%d, %d.5, 16]}\n' \
-    $((48 + 16 * (i % 2))) $((1 + 3 * (i % 2))) $((i % 9 - 4)) $((i % 3)) >> "$manifest"
-  i=$((i + 1))
-done
+sh "$(dirname "$0")/batch_jobs_40.sh" > "$manifest"
 
 (cd "$work/whole" && "$glint" batch "$manifest" > whole.jsonl)
 # What the README shows: one glint batch a shard, 4 at a time.

@@ -184,3 +184,60 @@ TEST(Camera, ViewSpaceUnitIsThePowerOfTwoNearestTheCamerasScale) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+// Two points of geometry, so that the scene's bounding box centre is (1, 2, -3).
+Scene scene_centred_at_1_2_minus3() {
+  Scene scene;
+  Mesh mesh;
+  mesh.vertices.resize(2);
+  mesh.vertices[0].position = glm::vec3(0, 1, -4);
+  mesh.vertices[1].position = glm::vec3(2, 3, -2);
+  scene.meshes.push_back(mesh);
+  Instance instance;
+  scene.instances.push_back(instance);
+  return scene;
+}
+
+TEST(Orbit, ViewsTurnAboutTheUpAxisThroughTheCentreKeepingDistanceAndHeight) {
+  const Scene scene = scene_centred_at_1_2_minus3();
+  Camera camera;
+  camera.position = glm::dvec3(-4, 5, 17);  // the tutorial's yaw/pitch camera, off the centre's axis
+  camera.yaw_deg = 10;
+  camera.pitch_deg = 5;
+  const glm::dvec3 centre(1, 2, -3);
+  const std::vector<OrbitView> views = orbit_views(scene, camera, 4);
+  ASSERT_EQ(views.size(), 4u);
+  EXPECT_NEAR(glm::length(views[0].eye - camera.position), 0.0, 1e-12) << "view 0 is the camera itself";
+  // Its aim is the camera's: the same view direction.
+  const glm::dmat4 to_world = glm::inverse(view_matrix(camera));
+  const glm::dvec3 forward = -glm::normalize(glm::dvec3(to_world[2]));
+  EXPECT_NEAR(glm::length(glm::normalize(views[0].target - views[0].eye) - forward), 0.0, 1e-12);
+  for (const OrbitView& view : views) {
+    EXPECT_NEAR(glm::length(view.eye - centre), glm::length(camera.position - centre), 1e-9) << "distance kept";
+    EXPECT_NEAR(view.eye.y, camera.position.y, 1e-9) << "height kept";
+    EXPECT_NEAR(glm::length(view.target - view.eye), glm::length(views[0].target - views[0].eye), 1e-9);
+  }
+  // A quarter turn about +Y: (x, z) relative to the centre goes to (z, -x).
+  const glm::dvec3 offset = camera.position - centre;
+  EXPECT_NEAR(glm::length(views[1].eye - (centre + glm::dvec3(offset.z, offset.y, -offset.x))), 0.0, 1e-9);
+  EXPECT_NEAR(glm::length(views[2].eye - (centre + glm::dvec3(-offset.x, offset.y, -offset.z))), 0.0, 1e-9);
+}
+
+TEST(Orbit, TheAxisIsTheCamerasUp) {
+  const Scene scene = scene_centred_at_1_2_minus3();
+  Camera camera;
+  camera.position = glm::dvec3(11, 2, -3);  // a Z-up scene, seen from +X
+  camera.look_at = glm::dvec3(1, 2, -3);
+  camera.up = glm::dvec3(0, 0, 1);
+  const std::vector<OrbitView> views = orbit_views(scene, camera, 2);
+  ASSERT_EQ(views.size(), 2u);
+  EXPECT_NEAR(glm::length(views[1].eye - glm::dvec3(-9, 2, -3)), 0.0, 1e-9) << "half a turn about +Z";
+  EXPECT_NEAR(glm::length(views[1].up - glm::dvec3(0, 0, 1)), 0.0, 1e-9) << "the up vector turns with it";
+  EXPECT_TRUE(orbit_views(scene, camera, 0).empty());
+}
+
+}  // namespace
+}  // namespace glint

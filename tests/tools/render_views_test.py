@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Several images from one `glint render` (README, "Several images from one command"): several scenes, --orbit N,
+--camera all, output templates, two views writing one file refused before anything renders, and a failed scene that
+does not stop the others.
+
+Usage: render_views_test.py GLINT WORK [ASSETS]. The --camera all check reads ASSETS/gltf/Cameras.gltf (the shared
+Khronos sample models) and is skipped, saying so, where it is absent.
+"""
+import os
+import shutil
+import subprocess
+import sys
+
+glint, work = sys.argv[1], sys.argv[2]
+assets = sys.argv[3] if len(sys.argv) > 3 else ""
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+failures = []
+scenes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scenes")
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+        print("FAIL:", message)
+
+
+def render(*args):
+    return subprocess.run([glint, "render", "-W", "64", "-H", "48", *args], capture_output=True, text=True)
+
+
+def same(a, b):
+    return subprocess.run([glint, "compare", a, b], capture_output=True, text=True).returncode == 0
+
+
+# --orbit: N files, view 0 the camera itself, the others elsewhere.
+result = render("--orbit", "4", "-o", f"{work}/orbit_{{index:02}}.png")
+check(result.returncode == 0, f"--orbit 4: {result.stderr}")
+check(sorted(os.listdir(work)) == [f"orbit_{i:02}.png" for i in range(4)], f"four views: {os.listdir(work)}")
+render("-o", f"{work}/plain.png")
+check(same(f"{work}/orbit_00.png", f"{work}/plain.png"), "view 0 of the orbit is the scene's own camera")
+check(not same(f"{work}/orbit_01.png", f"{work}/plain.png"), "view 1 is another view")
+
+# Several scenes, one of them missing: the others are written, exit 1.
+three_lights = os.path.join(scenes, "three_lights.json")
+result = render(three_lights, f"{work}/no-such-scene.json", "-o", f"{work}/many_{{stem}}.png")
+check(result.returncode == 1, f"a failed scene among several exits 1, got {result.returncode}")
+check(os.path.exists(f"{work}/many_three_lights.png"), "the good scene is written")
+check("no-such-scene.json: cannot read" in result.stderr and "1 of 2 views failed" in result.stderr, result.stderr)
+
+# Two views, one file: refused before anything is written.
+result = render(three_lights, "--orbit", "2", "-o", f"{work}/clash.png")
+check(result.returncode == 2 and "views 0 and 1 would both write" in result.stderr, f"clash: {result.stderr}")
+check(not os.path.exists(f"{work}/clash.png"), "nothing written for a clash")
+result = render("--orbit", "2", "--camera", "all", "-o", f"{work}/x{{index}}.png")
+check(result.returncode == 2, "--orbit with --camera all is a usage error")
+result = render("--camera", "all", "-o", f"{work}/x{{index}}.png")
+check(result.returncode == 2 and "has no cameras" in result.stderr, f"--camera all without cameras: {result.stderr}")
+
+cameras = os.path.join(assets, "gltf", "Cameras.gltf")
+if assets and os.path.exists(cameras):
+    result = render(cameras, "--camera", "all", "-o", f"{work}/cam_{{camera}}.png")
+    check(result.returncode == 0, f"--camera all: {result.stderr}")
+    check(os.path.exists(f"{work}/cam_camera0.png") and os.path.exists(f"{work}/cam_camera1.png"),
+          f"one image per camera: {sorted(os.listdir(work))}")
+    render(cameras, "--camera", "1", "-o", f"{work}/one.png")
+    check(same(f"{work}/cam_camera1.png", f"{work}/one.png"), "--camera all's second image is --camera 1's")
+else:
+    print("note: --camera all not checked: the shared sample models are absent")
+
+if failures:
+    sys.exit(f"{len(failures)} checks failed")
+print("all view checks passed")
