@@ -22,6 +22,11 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GlintDependencies)
 include(GlintEmbed)
+include(GNUInstallDirs)
+# Where the installed glint finds its OpenImageIO module and plot script: relative to the executable, so that an
+# install works from any prefix (cmake --install --prefix, the .deb's /usr).
+file(RELATIVE_PATH GLINT_LIB_DIR_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/glint)
+add_compile_definitions(GLINT_LIB_DIR_FROM_BIN="${GLINT_LIB_DIR_FROM_BIN}")
 
 # One INTERFACE target carries the warning policy so every target shares it.
 add_library(glint_warnings INTERFACE)
@@ -42,3 +47,26 @@ if(GLINT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# cmake --install (README, "Installing"): the executable, its OpenImageIO module and plot script in a private
+# folder that glint finds relative to itself, the man page.
+install(TARGETS glint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS glint_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
+install(FILES tools/plot_tradeoff.py DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
+install(FILES docs/glint.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# cpack -G DEB: the dependencies are the Debian runtime packages the installed files link (dpkg-shlibdeps), and
+# Mesa's EGL and drivers, which glvnd loads at run time and no link names.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME glint)
+set(CPACK_PACKAGE_VENDOR "glint")
+set(CPACK_PACKAGE_CONTACT "glint developers <glint@invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "headless renderer of glTF 2.0 and JSON scenes to PNG and EXR images")
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl-mesa0, libgl1-mesa-dri")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libosmesa6, python3-matplotlib")
+set(CPACK_STRIP_FILES ON)
+include(CPack)

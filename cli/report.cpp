@@ -100,6 +100,7 @@ nlohmann::json render_report(const Scene& scene, const RenderSettings& settings,
           {"variants", variants},
           // OpenImageIO is loaded only by what needs it (image textures, TIFF/JPEG outputs).
           {"openimageio_loaded", openimageio_loaded()},
+          {"openimageio_module", openimageio_module_path()},
           {"memory", memory_json()},
           {"cache",
            {{"programs_compiled", frame.programs_compiled},

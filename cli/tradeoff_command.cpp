@@ -171,11 +171,14 @@ void write_text_file(const std::string& path, const std::string& text) {
   files.commit();
 }
 
-// tools/plot_tradeoff.py beside the executable (the build copies it there), run by python3 with matplotlib.
+// tools/plot_tradeoff.py beside the executable (the build copies it there) or where `cmake --install` puts it
+// (GLINT_LIB_DIR_FROM_BIN, with the OpenImageIO module), run by python3 with matplotlib.
 void write_plot(const std::string& path, const std::string& csv, const std::string& title) {
   std::error_code ignored;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ignored);
-  const std::filesystem::path script = self.parent_path() / "plot_tradeoff.py";
+  const std::filesystem::path folder = std::filesystem::read_symlink("/proc/self/exe", ignored).parent_path();
+  std::filesystem::path script = folder / "plot_tradeoff.py";
+  if (!std::filesystem::exists(script))
+    script = (folder / GLINT_LIB_DIR_FROM_BIN / "plot_tradeoff.py").lexically_normal();
   if (!std::filesystem::exists(script)) {
     throw OutputError(path, fmt::format("the plot script {} is missing (tools/plot_tradeoff.py belongs beside glint)",
                                         script.string()));

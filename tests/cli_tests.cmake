@@ -293,3 +293,8 @@ set_tests_properties(cli.batch_slurm_array PROPERTIES LABELS cli SKIP_RETURN_COD
 add_test(NAME cli.render_views COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_views_test.py
                                        $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/views ${GLINT_SHARED_ASSETS})
 set_tests_properties(cli.render_views PROPERTIES LABELS cli TIMEOUT 120)
+# Issue 13.5: cmake --install into a temporary prefix renders from there, its module found relative to the
+# executable; cpack builds a .deb with Debian's runtime packages as its dependencies (tests/tools/install_test.sh).
+add_test(NAME cli.install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR}
+                                  ${GLINT_CLI_WORK}/install)
+set_tests_properties(cli.install PROPERTIES LABELS cli TIMEOUT 300)

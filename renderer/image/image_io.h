@@ -55,6 +55,8 @@ Image color_map_image(std::span<const float> values, int width, int height, cons
 // Whether this process has loaded OpenImageIO (libglint_oiio.so) so far: reported by `--json`, so that a test can
 // check that a render which needs no OpenImageIO never pays for it.
 bool openimageio_loaded();
+// The file the OpenImageIO module was loaded from, or empty when it was not.
+std::string openimageio_module_path();
 
 // The colour map names color_map_image accepts.
 std::span<const std::string_view> color_map_names();

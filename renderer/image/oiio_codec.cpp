@@ -1,6 +1,7 @@
 // Loads libglint_oiio.so (image_io_oiio.cpp) the first time an OpenImageIO path is taken, and forwards to it.
 // Where the module is looked for, in order: $GLINT_OIIO_MODULE; beside the running executable (the build tree's
-// glint, or an installed copy); the path the build wrote it to (test executables live in build/tests/).
+// glint); where `cmake --install` puts it relative to the executable (GLINT_LIB_DIR_FROM_BIN: bin/glint ->
+// lib/<arch>/glint/, wherever the prefix is); the path the build wrote it to (test executables live in build/tests/).
 #include "renderer/image/oiio_codec.h"
 
 #include <dlfcn.h>
@@ -21,6 +22,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* module_name = "libglint_oiio.so";
 std::atomic<bool> loaded{false};
+std::string loaded_path;  // written once, before `loaded` is set
 
 fs::path executable_folder() {
   std::array<char, 4096> buffer{};
@@ -39,7 +41,10 @@ LoadedCodec load() {
   if (const char* chosen = std::getenv("GLINT_OIIO_MODULE"); chosen && *chosen) {
     candidates.emplace_back(chosen);  // an explicit choice is the only one tried
   } else {
-    if (const fs::path folder = executable_folder(); !folder.empty()) candidates.push_back(folder / module_name);
+    if (const fs::path folder = executable_folder(); !folder.empty()) {
+      candidates.push_back(folder / module_name);
+      candidates.push_back((folder / GLINT_LIB_DIR_FROM_BIN / module_name).lexically_normal());
+    }
     candidates.emplace_back(GLINT_OIIO_MODULE_PATH);
   }
   std::string failures;
@@ -61,6 +66,7 @@ LoadedCodec load() {
       failures += fmt::format("{}{}: no glint_oiio_codec_v1", failures.empty() ? "" : "; ", candidate.string());
       continue;
     }
+    loaded_path = candidate.string();
     loaded = true;
     return {entry(), {}};
   }
@@ -120,6 +126,10 @@ namespace glint {
 
 bool openimageio_loaded() {
   return image_io_detail::loaded;
+}
+
+std::string openimageio_module_path() {
+  return image_io_detail::loaded ? image_io_detail::loaded_path : std::string();
 }
 
 }  // namespace glint
