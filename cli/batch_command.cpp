@@ -7,17 +7,24 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <future>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -26,6 +33,7 @@
 #include "cli/option_parsing.h"
 #include "cli/render_job.h"
 #include "cli/report.h"
+#include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/base/stopwatch.h"
 #include "renderer/batch/manifest.h"
@@ -41,7 +49,92 @@ struct BatchArguments {
   std::string shard;
   std::optional<int> shard_count;
   bool skip_existing = false;
+  std::optional<double> job_timeout;  // seconds
+  // Set by the batch itself when it restarts past a job that timed out (see Watchdog): the first job to run, and
+  // "done,failed,skipped,rendered,elapsed_ms" so far.
+  std::optional<std::size_t> resume_at;
+  std::string resume_state;
 };
+
+// --job-timeout S (README, "Batch rendering"): a GL or reference render cannot be interrupted from another thread,
+// so a job that runs past S seconds is reported as failed by this watchdog, its temporary files are removed, and
+// the process execs itself to go on with the next job: the kernel ends the stuck threads, and the new process
+// carries the counts so far.
+class Watchdog {
+ public:
+  struct Job {
+    std::size_t index = 0;
+    nlohmann::json line;  // the job's JSON line as far as it is known
+    std::string location;
+    std::vector<std::string> outputs;
+  };
+  using Restart = std::function<void(const Job& job)>;  // reports the job and execs; never returns
+
+  Watchdog(double seconds, Restart restart)
+      : limit_(std::chrono::duration<double>(seconds)), restart_(std::move(restart)), thread_([this] { watch(); }) {
+    thread_.detach();  // it ends with the process
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+  void started(Job job) {
+    const std::lock_guard lock(mutex_);
+    job_ = std::move(job);
+    deadline_ =
+        std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(limit_);
+    changed_.notify_all();
+  }
+  // False when the watchdog has already cut the job short: the process is about to restart, and the caller must
+  // not report the job (or anything else) itself.
+  bool finished() {
+    const std::lock_guard lock(mutex_);
+    if (fired_) return false;
+    job_.reset();
+    changed_.notify_all();
+    return true;
+  }
+
+ private:
+  void watch() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      if (!job_) {
+        changed_.wait(lock);
+      } else if (changed_.wait_until(lock, deadline_) == std::cv_status::timeout && job_ &&
+                 std::chrono::steady_clock::now() >= deadline_) {
+        fired_ = true;
+        restart_(*job_);  // under the lock: finished() cannot return, so the batch's counts stay as they are
+      }
+    }
+  }
+
+  std::chrono::duration<double> limit_;
+  Restart restart_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<Job> job_;
+  bool fired_ = false;
+  std::chrono::steady_clock::time_point deadline_;
+  std::thread thread_;  // declared last: it starts once the rest is built
+};
+
+// This process's own command line, as it was started.
+std::vector<std::string> own_command_line() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> words;
+  for (std::string word; std::getline(in, word, '\0');) words.push_back(word);
+  return words;
+}
+
+// The temporary files AtomicOutputs::reserve made for `output` (".NAME.glint-XXXXXX.EXT" beside it).
+void remove_temporaries_of(const std::string& output) {
+  const std::filesystem::path final_path = std::filesystem::absolute(output).lexically_normal();
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(final_path.parent_path(), error)) {
+    const std::filesystem::path& file = entry.path();
+    if (file != final_path && final_path_for(file) == final_path) std::filesystem::remove(file, error);
+  }
+}
 
 // SIGINT and SIGTERM: the job in flight finishes (its outputs are renamed into place whole, or not at all), then
 // the batch stops. The handlers are one-shot, so a second signal ends the process at once.
@@ -148,10 +241,17 @@ int run_batch(const BatchArguments& arguments) {
       arguments.shard.empty() ? Shard{} : parse_shard(arguments.shard, arguments.shard_count, process_environment);
   if (arguments.shard.empty() && arguments.shard_count)
     throw UsageError("--shard-count goes with --shard auto (a Kubernetes Indexed Job)");
+  if (arguments.job_timeout && arguments.manifest == "-")
+    throw UsageError(
+        "--job-timeout needs a manifest file: after a job that timed out the batch restarts itself "
+        "and reads the manifest again");
   const RenderOptions defaults = arguments.options->layer();
   std::vector<const ManifestLine*> mine;
+  std::size_t shard_jobs = 0;  // this shard's, including those done before a restart
   for (const ManifestLine& line : jobs) {
-    if (shard.takes(line.index)) mine.push_back(&line);
+    if (!shard.takes(line.index)) continue;
+    ++shard_jobs;
+    if (!arguments.resume_at || line.index >= *arguments.resume_at) mine.push_back(&line);
   }
 
   install_stop_handlers();
@@ -163,6 +263,13 @@ int run_batch(const BatchArguments& arguments) {
   JobRenderer renderer(4, batch_band_bytes);
   std::unordered_set<std::size_t> written;  // file_key of every file this batch writes
   std::size_t done = 0, failed = 0, skipped = 0, rendered = 0;
+  double earlier_ms = 0.0;  // the batch's time before a restart
+  if (!arguments.resume_state.empty()) {
+    std::istringstream state(arguments.resume_state);
+    char comma = 0;
+    state >> done >> comma >> failed >> comma >> skipped >> comma >> rendered >> comma >> earlier_ms;
+  }
+  const auto batch_ms = [&] { return earlier_ms + elapsed_ms(batch_start); };
   std::string gl_renderer;
 
   // A finished job's line: on stdout when it is not a terminal, the failure on stderr, the progress bar redrawn.
@@ -181,8 +288,43 @@ int run_batch(const BatchArguments& arguments) {
       std::printf("%s\n", line.dump().c_str());
       std::fflush(stdout);
     }
-    if (progress) draw_progress(done, mine.size(), failed, elapsed_ms(batch_start) / 1000.0);
+    if (progress) draw_progress(done, shard_jobs, failed, batch_ms() / 1000.0);
   };
+
+  std::optional<Watchdog> watchdog;
+  if (arguments.job_timeout) {
+    watchdog.emplace(*arguments.job_timeout, [&, limit = *arguments.job_timeout](const Watchdog::Job& job) {
+      nlohmann::json line = job.line;
+      line["status"] = "failed";
+      line["error"] = fmt::format("timed out after {} s", limit);
+      line["exit_code"] = static_cast<int>(ExitCode::no_backend);
+      if (progress) std::fprintf(stderr, "\r\033[K");
+      std::fprintf(stderr, "glint: error: %s (job %zu): timed out after %g s; the batch restarts itself to go on\n",
+                   job.location.c_str(), job.index, limit);
+      if (json_lines) std::printf("%s\n", line.dump().c_str());
+      std::fflush(nullptr);
+      for (const std::string& output : job.outputs) remove_temporaries_of(output);
+      std::vector<std::string> words;
+      for (std::string& word : own_command_line()) {
+        if (!words.empty() && (words.back() == "--resume-at" || words.back() == "--resume-state")) {
+          words.pop_back();
+          continue;
+        }
+        words.push_back(std::move(word));
+      }
+      words.insert(words.end(), {"--resume-at", std::to_string(job.index + 1), "--resume-state",
+                                 fmt::format("{},{},{},{},{}", done + 1, failed + 1, skipped, rendered, batch_ms())});
+      std::vector<char*> argv;
+      argv.reserve(words.size() + 1);
+      for (std::string& word : words) argv.push_back(word.data());
+      argv.push_back(nullptr);
+      std::error_code ignored;
+      const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ignored);
+      execv(self.c_str(), argv.data());
+      std::fprintf(stderr, "glint: error: cannot restart the batch: %s\n", std::strerror(errno));
+      std::_Exit(static_cast<int>(ExitCode::differ));
+    });
+  }
 
   // The job whose outputs a worker thread encodes and writes while this thread renders the next (the Frame loop of
   // docs/architecture.md): at most one, so that two frames at most are in memory.
@@ -243,6 +385,7 @@ int run_batch(const BatchArguments& arguments) {
             throw UsageError(fmt::format("{} is written by an earlier job of this batch", output),
                              "give each job its own files ({index} in a name makes it the job's)");
         }
+        if (watchdog) watchdog->started({job.index, line, location, outputs});
         finished = renderer.render(request);
         for (const std::string& output : outputs) written.insert(file_key(output));
         gl_renderer = finished->result.gl_info.renderer;
@@ -250,6 +393,12 @@ int run_batch(const BatchArguments& arguments) {
     } catch (const Error& error) {
       failure = error;
     }
+    // The watchdog restarting the batch: this thread waits for the exec.
+    const auto hold_if_cut_short = [&] {
+      if (watchdog && !watchdog->finished())
+        for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+    };
+    if (failure) hold_if_cut_short();
     land();  // the previous job, written while this one rendered
     if (failure) {
       report(line, location, &*failure);
@@ -260,24 +409,31 @@ int run_batch(const BatchArguments& arguments) {
     } else {
       flight.emplace(InFlight{std::move(*finished), std::move(line), location, job_start, {}});
       flight->written = std::async(std::launch::async, [job = &flight->job] { JobRenderer::write_outputs(*job); });
+      if (watchdog) {
+        // With a timeout the job's files are written before the next starts (and inside its time), so that the
+        // watchdog's restart can only ever cut one job short.
+        flight->written.wait();
+        hold_if_cut_short();
+        land();
+      }
     }
   }
   land();
   if (progress) std::fprintf(stderr, "\n");
 
-  const double seconds = elapsed_ms(batch_start) / 1000.0;
+  const double seconds = batch_ms() / 1000.0;
   const std::string shard_text =
       shard.count > 1 ? fmt::format(" (shard {}/{} of {})", shard.index, shard.count, jobs.size()) : "";
   std::fprintf(stderr, "glint: batch: %zu jobs%s: %zu rendered, %zu failed, %zu skipped in %.2f s, %.1f images/s%s\n",
-               mine.size(), shard_text.c_str(), rendered, failed, skipped, seconds,
+               shard_jobs, shard_text.c_str(), rendered, failed, skipped, seconds,
                seconds > 0 ? static_cast<double>(rendered) / seconds : 0.0,
                gl_renderer.empty() ? "" : fmt::format(" ({})", gl_renderer).c_str());
   int code = failed ? static_cast<int>(ExitCode::differ) : static_cast<int>(ExitCode::success);
-  if (const int signal = stop_signal.load(); signal != 0 && done < mine.size()) {
+  if (const int signal = stop_signal.load(); signal != 0 && done < shard_jobs) {
     std::fprintf(stderr,
                  "glint: batch stopped by %s after %zu of %zu jobs; every file written is whole. To go on, run the "
                  "same command with --skip-existing\n",
-                 signal == SIGINT ? "SIGINT" : "SIGTERM", done, mine.size());
+                 signal == SIGINT ? "SIGINT" : "SIGTERM", done, shard_jobs);
     code = 128 + signal;
   }
   // As `glint render` does: the outputs are in place, the context is left to the kernel (README, "Speed").
@@ -297,6 +453,12 @@ void add_batch_command(CLI::App& app, Action& run) {
                       "take every N-th job from I: I/N (from 0), or auto (Slurm array task, Kubernetes Indexed Job)");
   command->add_option("--shard-count", arguments->shard_count,
                       "with --shard auto in a Kubernetes Indexed Job: the Job's completions");
+  command
+      ->add_option("--job-timeout", arguments->job_timeout,
+                   "fail a job that runs longer than S seconds and go on with the next (the batch restarts itself)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--resume-at", arguments->resume_at)->group("");  // the batch's own restart (Watchdog)
+  command->add_option("--resume-state", arguments->resume_state)->group("");
   command->add_flag("--skip-existing", arguments->skip_existing,
                     "skip a job whose every output exists (resume an interrupted batch)");
   arguments->options = std::make_unique<RenderOptionBindings>(*command, RenderOptionBindings::Rows::all);

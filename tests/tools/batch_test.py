@@ -201,6 +201,28 @@ def test_sigterm_finishes_the_write_in_flight():
         png_text(os.path.join(folder, name))  # whole: every chunk's CRC checks
 
 
+def test_job_timeout_fails_the_job_and_goes_on():
+    folder = fresh("timeout")
+    # The middle job takes minutes: the reference engine at 64x64 samples a pixel on a large image.
+    manifest = write_manifest(folder, [
+        small([f"{folder}/a.png"]),
+        {"outputs": [f"{folder}/slow.png"], "width": 1600, "height": 1200, "engine": "reference",
+         "reference_samples": 64},
+        small([f"{folder}/c.png"], msaa=1),
+    ])
+    result, lines = batch(manifest, "--job-timeout", "1.5")
+    check(result.returncode == 1, f"a timed-out job makes exit code 1, got {result.returncode}: {result.stderr}")
+    check([line["status"] for line in lines] == ["ok", "failed", "ok"], f"statuses: {lines}")
+    check(len(lines) == 3 and lines[1].get("error") == "timed out after 1.5 s", f"the timeout is the error: {lines}")
+    check(os.path.exists(f"{folder}/c.png") and not os.path.exists(f"{folder}/slow.png"),
+          "the next job is written, the timed-out one is not")
+    check(not [name for name in os.listdir(folder) if ".glint-" in name], "the timed-out job's temporary is removed")
+    check("3 jobs: 2 rendered, 1 failed, 0 skipped" in result.stderr, f"the summary counts across the restart: "
+          f"{result.stderr}")
+    result, _ = batch("-", "--job-timeout", "5", stdin=json.dumps(small([f"{folder}/d.png"])) + "\n")
+    check(result.returncode == 2 and "--job-timeout needs a manifest file" in result.stderr, result.stderr)
+
+
 def peak_rss_kb(manifest):
     process = subprocess.Popen([glint, "batch", manifest], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(process.pid, 0)
