@@ -182,9 +182,7 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       throw InputError(location, job.options.backend ? "/backend" : "/device",
                        "the batch renders every job with one GL context",
                        "give --backend and --device on the glint batch command line");
-    TemplateValues values;
-    values.index = job.index;
-    values.stem = job.scene ? job.scene->stem().string() : "crates";
+    const TemplateValues values = file_template_values(job.scene, job.index);
     for (std::size_t i = 0; i < job.outputs.size(); ++i) {
       const std::string pointer = fmt::format("/outputs/{}", i);
       TemplateFields fields;

@@ -106,11 +106,24 @@ nlohmann::json reference_json(const ReferenceStats& stats) {
           {"trace_ms", stats.trace_ms}};
 }
 
-TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
-                               const RenderOptions& options, std::size_t index) {
+TemplateValues file_template_values(const std::optional<std::filesystem::path>& file, std::size_t index) {
   TemplateValues values;
   values.index = index;
   values.stem = file ? file->stem().string() : "crates";
+  return values;
+}
+
+std::vector<std::string> expand_output_templates(const std::vector<std::string>& patterns,
+                                                 const TemplateValues& values) {
+  std::vector<std::string> expanded;
+  expanded.reserve(patterns.size());
+  for (const std::string& pattern : patterns) expanded.push_back(expand_output_template(pattern, values));
+  return expanded;
+}
+
+TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
+                               const RenderOptions& options, std::size_t index) {
+  TemplateValues values = file_template_values(file, index);
   values.scene = values.stem;
   for (const FileItem& item : scene.contents.scenes) {
     if (item.used) values.scene = item.name.empty() ? fmt::format("scene{}", item.index) : item.name;
@@ -125,11 +138,8 @@ TemplateValues template_values(const std::optional<std::filesystem::path>& file,
 }
 
 std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene) {
-  const TemplateValues values = template_values(request.scene, scene, request.options, request.index);
-  std::vector<std::string> expanded;
-  expanded.reserve(request.outputs.size());
-  for (const std::string& pattern : request.outputs) expanded.push_back(expand_output_template(pattern, values));
-  return expanded;
+  return expand_output_templates(request.outputs,
+                                 template_values(request.scene, scene, request.options, request.index));
 }
 
 JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, double& load_ms) {
@@ -167,16 +177,8 @@ std::vector<std::string> JobRenderer::outputs_of(const JobRequest& request) {
     const TemplateFields fields = template_fields(pattern);
     needs_scene = needs_scene || fields.scene || fields.camera;
   }
-  if (needs_scene) {
-    double load_ms = 0.0;
-    return expand_outputs(request, *scene_for(request, load_ms).scene);
-  }
-  TemplateValues values;
-  values.index = request.index;
-  values.stem = request.scene ? request.scene->stem().string() : "crates";
-  std::vector<std::string> expanded;
-  for (const std::string& pattern : request.outputs) expanded.push_back(expand_output_template(pattern, values));
-  return expanded;
+  if (needs_scene) return expand_outputs(request, scene(request));
+  return expand_output_templates(request.outputs, file_template_values(request.scene, request.index));
 }
 
 JobResult JobRenderer::run(const JobRequest& request) {

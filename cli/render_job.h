@@ -48,6 +48,11 @@ struct JobResult {
 
 // What the outputs of `request` are called once its scene is known.
 std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene);
+// The values output templates take without loading the scene: {index} and {stem}.
+TemplateValues file_template_values(const std::optional<std::filesystem::path>& file, std::size_t index);
+// Every pattern expanded with `values`.
+std::vector<std::string> expand_output_templates(const std::vector<std::string>& patterns,
+                                                 const TemplateValues& values);
 // The values output templates take for a job of `scene` ({stem}, {scene}, {camera}).
 TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
                                const RenderOptions& options, std::size_t index);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
-#include <limits>
 #include <numbers>
 
 namespace glint {
@@ -50,16 +49,19 @@ glm::dmat4 view_matrix(const Camera& camera) {
   return orientation * glm::translate(glm::dmat4(1.0), -camera.position);
 }
 
-std::vector<OrbitView> orbit_views(const Scene& scene, const Camera& camera, int views) {
-  glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-std::numeric_limits<double>::infinity());
+Bounds world_bounds(const Scene& scene) {
+  Bounds bounds;
   for (const Instance& instance : scene.instances) {
-    for (const Vertex& vertex : scene.meshes[instance.mesh].vertices) {
-      const glm::dvec3 p(instance.world * glm::dvec4(glm::dvec3(vertex.position), 1.0));
-      low = glm::min(low, p);
-      high = glm::max(high, p);
+    for (const Vertex& v : scene.meshes[instance.mesh].vertices) {
+      bounds.add(glm::dvec3(instance.world * glm::dvec4(glm::dvec3(v.position), 1.0)));
     }
   }
-  const glm::dvec3 centre = low.x <= high.x ? (low + high) * 0.5 : glm::dvec3(0.0);
+  return bounds;
+}
+
+std::vector<OrbitView> orbit_views(const Scene& scene, const Camera& camera, int views) {
+  const Bounds bounds = world_bounds(scene);
+  const glm::dvec3 centre = bounds.empty() ? glm::dvec3(0.0) : (bounds.low + bounds.high) * 0.5;
   const glm::dmat4 to_world = glm::inverse(view_matrix(camera));
   const glm::dvec3 eye(to_world[3]);
   const glm::dvec3 forward = -glm::normalize(glm::dvec3(to_world[2]));

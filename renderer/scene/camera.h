@@ -1,6 +1,7 @@
 #pragma once
 // Camera and transform maths, all in double. Nothing here touches GL.
 #include <glm/glm.hpp>
+#include <limits>
 #include <vector>
 
 #include "renderer/base/settings.h"
@@ -48,6 +49,19 @@ Camera in_view_units(const Camera& camera, double unit);
 // sign(det) so mirrored instances keep outward normals, rescaled so its largest element is 1. Unlike
 // transpose(inverse(M)) it stays exact for uniform scales from 1e-13 to 1e13 and never divides by det.
 glm::dmat3 normal_matrix(const glm::dmat3& model_view);
+
+// The axis-aligned box around every instance's vertices in world space: what auto-framing, glTF's infinite far
+// plane and --orbit centre on. Empty when nothing is drawn.
+struct Bounds {
+  glm::dvec3 low{std::numeric_limits<double>::infinity()};
+  glm::dvec3 high{-std::numeric_limits<double>::infinity()};
+  bool empty() const { return !(low.x <= high.x); }
+  void add(const glm::dvec3& p) {
+    low = glm::min(low, p);
+    high = glm::max(high, p);
+  }
+};
+Bounds world_bounds(const Scene& scene);
 
 // `glint render --orbit N` (README, "Several images from one command"): N views of `camera` turned about the axis
 // along camera.up through the centre of what the scene draws (its bounding box's), at 360/N degrees apart, view 0

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/constants.hpp>
-#include <limits>
 
 #include "renderer/base/errors.h"
 #include "renderer/base/settings.h"
@@ -15,26 +14,6 @@ namespace glint::gltf {
 namespace {
 
 using nlohmann::json;
-
-struct Bounds {
-  glm::dvec3 low{std::numeric_limits<double>::infinity()};
-  glm::dvec3 high{-std::numeric_limits<double>::infinity()};
-  bool empty() const { return !(low.x <= high.x); }
-  void add(const glm::dvec3& p) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
-};
-
-Bounds world_bounds(const Scene& scene) {
-  Bounds bounds;
-  for (const Instance& instance : scene.instances) {
-    for (const Vertex& v : scene.meshes[instance.mesh].vertices) {
-      bounds.add(glm::dvec3(instance.world * glm::dvec4(glm::dvec3(v.position), 1.0)));
-    }
-  }
-  return bounds;
-}
 
 // No camera: look at the bounding sphere of what is drawn down -Z (glTF's "front"), with the tutorial's
 // 50 degree vertical field of view (docs/shading.md, "No camera, no light"), from the distance at which the sphere fits
