@@ -1,8 +1,8 @@
 #!/bin/sh
 # Issue 13.4b: a real single-node Slurm cluster (munged, slurmctld, slurmd on loopback, no systemd), started here
 # and stopped afterwards, runs a 40-job manifest as a 4-task array job (`glint batch --shard auto`); the union of
-# the tasks' images is the one-process batch's, byte for byte (README, "Sharding"). ../shared/SLURM.md has the
-# recipe. Skips (77), saying why, where Slurm or munge is not installed or the daemons do not start.
+# the tasks' images is the one-process batch's, byte for byte (README, "Sharding", which describes the set-up).
+# Skips (77), saying why, where Slurm or munge is not installed or the daemons do not start.
 # Usage: batch_slurm_test.sh GLINT WORK
 set -u
 glint=$1
