@@ -5,7 +5,8 @@ FROM debian:12 AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build pkg-config dpkg-dev file \
       libegl-dev libgl-dev libgles-dev libosmesa6-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev \
-      libopenimageio-dev libpng-dev zlib1g-dev libjpeg-dev libopenexr-dev libcli11-dev libfmt-dev \
+      libopenimageio-dev libpng-dev zlib1g-dev libjpeg-dev libwebp-dev libdraco-dev libmeshoptimizer-dev libopenexr-dev \
+      libcli11-dev libfmt-dev \
     && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DGLINT_BUILD_TESTS=OFF -DGLINT_BUILD_BENCHMARKS=OFF \

@@ -30,6 +30,9 @@ glint_find_pkgconfig(OSMESA osmesa libosmesa6-dev)   # headers only: libOSMesa i
 glint_find_pkgconfig(PNG libpng libpng-dev)
 glint_find_pkgconfig(ZLIB zlib zlib1g-dev)  # PNG image data deflated in segments (a dependency of libpng-dev)
 glint_find_pkgconfig(JPEG libjpeg libjpeg-dev)  # JPEG textures without OpenImageIO (libjpeg-turbo)
+glint_find_pkgconfig(WEBP libwebp libwebp-dev)  # WebP textures (EXT_texture_webp) without OpenImageIO
+glint_find_config(draco libdraco-dev)  # KHR_draco_mesh_compression
+glint_find_config(meshoptimizer libmeshoptimizer-dev)  # EXT_meshopt_compression
 glint_find_config(glm libglm-dev)
 glint_find_config(nlohmann_json nlohmann-json3-dev)
 glint_find_config(CLI11 libcli11-dev)

@@ -19,15 +19,16 @@ target_link_libraries(glint_base PUBLIC glm::glm nlohmann_json::nlohmann_json fm
 set_target_properties(glint_base PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # image: the Image type, colour curves and quantisation (image_core, shared with the OpenImageIO module), and the
-# codecs behind image_io.h: libpng, libjpeg and OpenEXR only here.
+# codecs behind image_io.h: libpng, libjpeg, libwebp and OpenEXR only here.
 add_library(glint_image_core STATIC image/color.cpp image/quantize.cpp)
 target_link_libraries(glint_image_core PUBLIC glint_base PRIVATE glint_warnings)
 set_target_properties(glint_image_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(glint_image STATIC image/crate_texture.cpp image/mipmap.cpp image/resample.cpp image/image_io.cpp image/png_codec.cpp
-                               image/jpeg_codec.cpp image/exr_codec.cpp image/oiio_codec.cpp)
+                               image/jpeg_codec.cpp image/webp_codec.cpp image/exr_codec.cpp
+                               image/oiio_codec.cpp)
 target_link_libraries(glint_image PUBLIC glint_image_core PRIVATE glint_warnings Threads::Threads PkgConfig::PNG PkgConfig::ZLIB
-                                                                  PkgConfig::JPEG
+                                                                  PkgConfig::JPEG PkgConfig::WEBP
                                                                   OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 
 # libglint_oiio.so beside the glint executable, loaded on first use (image/oiio_codec.cpp): it carries its own
@@ -49,7 +50,7 @@ target_link_libraries(glint_scene PUBLIC glint_base)
 
 # loaders: JSON scenes and the front door (scene_loader.h); loaders/gltf: glTF 2.0, tinygltf only there.
 glint_wing(glint_gltf loaders/gltf)
-target_link_libraries(glint_gltf PUBLIC glint_scene)
+target_link_libraries(glint_gltf PUBLIC glint_scene PRIVATE draco::draco meshoptimizer::meshoptimizer)
 target_include_directories(glint_gltf SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 # The same configuration in every file that includes tiny_gltf.h (see loaders/gltf/tinygltf.cpp).
 target_compile_definitions(glint_gltf PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE

@@ -13,7 +13,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libosmesa6 libosmesa6-dev
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libopenimageio-dev openimageio-tools libpng-dev zlib1g-dev libjpeg-dev libopenexr-dev
+  libopenimageio-dev openimageio-tools libpng-dev zlib1g-dev libjpeg-dev libwebp-dev libopenexr-dev
+  libdraco-dev libmeshoptimizer-dev  # glTF's KHR_draco_mesh_compression and EXT_meshopt_compression
   libcli11-dev libfmt-dev libgtest-dev googletest libbenchmark-dev
   python3-numpy python3-matplotlib clang-format clang-tidy
   parallel slurm-wlm munge  # the sharding tests: GNU parallel, and a Slurm cluster the test starts itself
@@ -63,6 +64,15 @@ case "$mode" in
       npm install --prefix "$validator" --no-audit --no-fund --loglevel=error "gltf-validator@$validator_version" >/dev/null ||
         echo "glint setup: could not install gltf-validator, the glTF-Validator test will be skipped" >&2
     fi
+    # glTF-Transform, which re-encodes the shared sample models with Draco, meshopt, quantization and WebP for
+    # tests/tools/compressed_variants_test.sh; pinned, into the build tree. Without it that test is skipped.
+    transform=$build/tools/gltf-transform
+    transform_version=4.5.1
+    if command -v npm >/dev/null &&
+      ! grep -qs "\"version\": \"$transform_version\"" "$transform/node_modules/@gltf-transform/cli/package.json"; then
+      npm install --prefix "$transform" --no-audit --no-fund --loglevel=error "@gltf-transform/cli@$transform_version" \
+        >/dev/null || echo "glint setup: could not install @gltf-transform/cli, its test will be skipped" >&2
+    fi
     # clang-tidy (.clang-tidy) on the code changed since the commit .ci/tidy-verified names, the last whose whole
     # tree passed it (a whole run takes ~7 minutes on two cores); everything when that commit is not in this
     # history. clang-format is checked by CTest (style.clang_format), over every file.
@@ -85,7 +95,7 @@ case "$mode" in
       -DGLINT_WERROR=OFF -DGLINT_SANITIZE=ON >/dev/null
     cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
     (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit')
+      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit|Webp')
     ;;
   *)
     echo "usage: scripts/setup.sh demo|test" >&2

@@ -23,7 +23,8 @@ layout(std140) uniform ObjectBlock {
 // A light in view space. position.xyz: point and spot; direction.xyz: the unit vector from the surface
 // towards a directional light, or a spot light's unit cone axis (the way the light travels);
 // direction.w: cos(cone half-angle) for spots; params.x: attenuation k, params.y: ambient coefficient,
-// params.z: ambient scale (glTF lights carry a falloff factor in their intensities that ambient must not see).
+// params.z: ambient scale (glTF lights carry a falloff factor in their intensities that ambient must not see),
+// params.w: a spot's falloff scale 1 / (cos(inner) - cos(outer)), 0 for the tutorial's hard edge.
 struct Light {
   vec4 position;
   vec4 direction;

@@ -77,14 +77,20 @@ vec3 direction_to_camera(vec3 position) {
 
 #if GLINT_POINT_LIGHTS > 0 || GLINT_SPOT_LIGHTS > 0
 // The unit vector from `position` to a point or spot light and the factor on its diffuse and specular terms
-// (attenuation, times 0 outside a spot's cone: there the light adds only its ambient term, as in the tutorial).
+// (attenuation, times 0 outside a spot's cone: there the light adds only its ambient term, as in the tutorial;
+// times glTF's smooth falloff between a spot's inner and outer cone).
 // False for a light on the surface, which adds its ambient term only.
 bool toward_light(Light light, bool spot, vec3 position, out vec3 to_light, out float distance_factor) {
   vec3 surface_to_light = light.position.xyz - position;
   distance_factor = 0.0;
   if (!safe_normalize(surface_to_light, to_light)) return false;
   float inside_cone = 1.0;
-  if (spot) inside_cone = dot(-to_light, light.direction.xyz) >= light.direction.w ? 1.0 : 0.0;
+  if (spot) {
+    float cosine = dot(-to_light, light.direction.xyz);
+    // glTF's falloff (KHR_lights_punctual): saturate((cos - cos(outer)) x scale), squared; else the hard edge.
+    float falloff = clamp((cosine - light.direction.w) * light.params.w, 0.0, 1.0);
+    inside_cone = light.params.w > 0.0 ? falloff * falloff : (cosine >= light.direction.w ? 1.0 : 0.0);
+  }
   distance_factor = inside_cone * attenuation(light, surface_to_light);
   return true;
 }

@@ -15,8 +15,11 @@ endfunction()
 # Unit tests: one *_test.cpp per module, one executable per wing (tests/unit/WING/), no GL context needed.
 glint_test_executable(glint_unit_base_tests unit/base unit LIBRARIES glint_base)
 glint_test_executable(glint_unit_image_tests unit/image unit LIBRARIES glint_image)
+target_link_libraries(glint_unit_image_tests PRIVATE PkgConfig::WEBP)  # WebP pictures made with libwebp's encoder
 glint_test_executable(glint_unit_scene_tests unit/scene unit LIBRARIES glint_scene)
 glint_test_executable(glint_unit_loaders_tests unit/loaders unit LIBRARIES glint_loaders)
+# The compression tests compress their meshes with the libraries' own encoders.
+target_link_libraries(glint_unit_loaders_tests PRIVATE draco::draco meshoptimizer::meshoptimizer)
 glint_test_executable(glint_unit_compare_tests unit/compare unit LIBRARIES glint_compare)
 # The shader keys are computed from scenes, which these tests load from JSON text.
 glint_test_executable(glint_unit_render_tests unit/render unit LIBRARIES glint_render glint_loaders)

@@ -139,6 +139,14 @@ set_tests_properties(cli.huge_pages PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 add_test(NAME cli.gltf
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/gltf)
 set_tests_properties(cli.gltf PROPERTIES LABELS cli)
+# Issue 14.1: the shared sample models re-encoded by glTF-Transform (Draco, meshopt, quantized, WebP) render within
+# the bounds tests/tools/compressed_variants_test.sh derives. scripts/setup.sh installs glTF-Transform here.
+set(GLINT_GLTF_TRANSFORM ${PROJECT_BINARY_DIR}/tools/gltf-transform/node_modules/.bin/gltf-transform CACHE FILEPATH
+    "npm's @gltf-transform/cli (scripts/setup.sh installs it there)")
+add_test(NAME cli.gltf_compressed_variants
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/compressed_variants_test.sh $<TARGET_FILE:glint>
+                 ${GLINT_CLI_WORK}/compressed_variants ${GLINT_GLTF_TRANSFORM})
+set_tests_properties(cli.gltf_compressed_variants PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 400)
 glint_cli_test(gltf_set_refused 2 "glint: error: --set applies to JSON scenes only"
                render ${GLINT_CLI_WORK}/any.gltf --set a=1 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(json_camera_refused 2 "glint: error: .*--camera"

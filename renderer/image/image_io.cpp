@@ -23,6 +23,7 @@
 #include "renderer/image/oiio_codec.h"
 #include "renderer/image/png_codec.h"
 #include "renderer/image/quantize.h"
+#include "renderer/image/webp_codec.h"
 
 namespace glint {
 namespace image_io_detail {
@@ -40,6 +41,7 @@ std::string lowercase_extension(const std::filesystem::path& path) {
 std::string_view memory_image_extension(std::span<const unsigned char> bytes, std::string_view mime_type) {
   if (mime_type == "image/png") return "png";
   if (mime_type == "image/jpeg") return "jpg";
+  if (mime_type == "image/webp") return "webp";
   if (!mime_type.empty()) return {};
   static constexpr std::array<unsigned char, 8> png_signature = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
   static constexpr std::array<unsigned char, 3> jpeg_signature = {0xff, 0xd8, 0xff};
@@ -48,6 +50,10 @@ std::string_view memory_image_extension(std::span<const unsigned char> bytes, st
   };
   if (starts_with(png_signature)) return "png";
   if (starts_with(jpeg_signature)) return "jpg";
+  if (bytes.size() >= 12 && std::equal(bytes.begin(), bytes.begin() + 4, "RIFF") &&
+      std::equal(bytes.begin() + 8, bytes.begin() + 12, "WEBP")) {
+    return "webp";
+  }
   return {};
 }
 
@@ -171,8 +177,8 @@ std::string read_image_file_bytes(const std::filesystem::path& file) {
   return bytes;
 }
 
-// PNG and JPEG textures are decoded by libpng and libjpeg directly, the libraries OpenImageIO itself uses for
-// them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load (docs/architecture.md,
+// PNG, JPEG and WebP textures are decoded by libpng, libjpeg and libwebp directly, the libraries OpenImageIO itself
+// uses for them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load (docs/architecture.md,
 // "image"); every other format goes to OpenImageIO.
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file) {
   const image_io_detail::FileKind kind = image_io_detail::sniff(file);  // the same "cannot open" as every reader
@@ -182,6 +188,7 @@ Rgba8Image read_texture_rgba8(const std::filesystem::path& file) {
     const std::string_view extension = image_io_detail::memory_image_extension(data, "");
     if (extension == "png") return image_io_detail::read_png_texture(data, file.string());
     if (extension == "jpg") return image_io_detail::read_jpeg_texture(data, file.string());
+    if (extension == "webp") return image_io_detail::read_webp_texture(data, file.string());
   }
   return image_io_detail::read_texture_oiio(file);
 }
@@ -189,15 +196,16 @@ Rgba8Image read_texture_rgba8(const std::filesystem::path& file) {
 Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type) {
   const std::string_view extension = image_io_detail::memory_image_extension(bytes, mime_type);
   if (extension.empty() && mime_type.empty())
-    throw InputError("", "", "cannot decode image: neither PNG nor JPEG data");
+    throw InputError("", "", "cannot decode image: not PNG, JPEG or WebP data");
   if (extension.empty()) {
     throw InputError("", "",
-                     fmt::format("cannot decode image: unsupported MIME type '{}' (glint reads image/png and "
-                                 "image/jpeg)",
+                     fmt::format("cannot decode image: unsupported MIME type '{}' (glint reads image/png, "
+                                 "image/jpeg and image/webp)",
                                  mime_type));
   }
   if (extension == "png") return image_io_detail::read_png_texture(bytes, "");
   if (extension == "jpg") return image_io_detail::read_jpeg_texture(bytes, "");
+  if (extension == "webp") return image_io_detail::read_webp_texture(bytes, "");
   return image_io_detail::read_texture_oiio_memory(bytes, extension);
 }
 

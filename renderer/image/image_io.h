@@ -39,12 +39,12 @@ std::map<std::string, std::string> read_image_metadata(const std::filesystem::pa
 // The bytes of an image file, for content keys. InputError naming the file: "no such file: F", "cannot read F".
 std::string read_image_file_bytes(const std::filesystem::path& file);
 
-// Reads a texture file (PNG, JPEG, anything OpenImageIO reads) as 8-bit sRGB-encoded RGBA with straight
+// Reads a texture file (PNG, JPEG, WebP, anything OpenImageIO reads) as 8-bit sRGB-encoded RGBA with straight
 // alpha, top row first. Throws InputError naming the file.
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file);
 
 // The same for an encoded image held in memory (a glTF data: URI or bufferView image). `mime_type` is
-// "image/png" or "image/jpeg"; an empty one is told from the first bytes. Throws InputError with an empty
+// "image/png", "image/jpeg" or "image/webp"; an empty one is told from the first bytes. Throws InputError with an empty
 // file and path and a message beginning "cannot decode image: ", for the caller to name the texture.
 Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type);
 

@@ -304,8 +304,8 @@ class SceneParser {
           break;
         case LightType::spot:
           reader_.check_keys(value, pointer,
-                             {"type", "position", "cone_direction", "cone_angle_deg", "intensities", "attenuation",
-                              "ambient_coefficient"},
+                             {"type", "position", "cone_direction", "cone_angle_deg", "inner_cone_angle_deg",
+                              "intensities", "attenuation", "ambient_coefficient"},
                              "a spot light", {"direction"});
           break;
       }
@@ -323,6 +323,9 @@ class SceneParser {
             reader_.vec3(reader_.required(value, pointer, "cone_direction"), child(pointer, "cone_direction"));
         light.cone_angle_deg =
             reader_.number(reader_.required(value, pointer, "cone_angle_deg"), child(pointer, "cone_angle_deg"));
+        if (const json* inner = Reader::find(value, "inner_cone_angle_deg")) {
+          light.inner_cone_angle_deg = reader_.number(*inner, child(pointer, "inner_cone_angle_deg"));
+        }
       }
       if (const json* intensities = Reader::find(value, "intensities")) {
         light.intensities = reader_.vec3(*intensities, child(pointer, "intensities"));

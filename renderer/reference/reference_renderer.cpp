@@ -288,6 +288,16 @@ glm::dvec3 ambient_term(const ViewSpaceLight& light, const glm::dvec3& color, co
   return coefficient * light.ambient_scale * color * light.intensities;
 }
 
+// A spot light's factor at `cosine` from its axis: glTF's smooth falloff (KHR_lights_punctual) where the light has
+// one, else the tutorial's hard edge.
+double spot_cone_factor(const ViewSpaceLight& light, double cosine) {
+  if (light.cone_falloff_scale > 0.0) {
+    const double falloff = std::clamp((cosine - light.cos_cone) * light.cone_falloff_scale, 0.0, 1.0);
+    return falloff * falloff;
+  }
+  return cosine >= light.cos_cone ? 1.0 : 0.0;
+}
+
 // One light's contribution; distance_factor (attenuation, 0 outside a spot's cone) scales diffuse and specular only.
 glm::dvec3 light_term(const ViewSpaceLight& light, const glm::dvec3& to_light, double distance_factor,
                       const glm::dvec3& normal, const glm::dvec3& to_camera, const glm::dvec3& color,
@@ -326,7 +336,7 @@ glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) co
     }
     double factor =
         light.attenuation > 0.0 ? 1.0 / (1.0 + light.attenuation * glm::dot(surface_to_light, surface_to_light)) : 1.0;
-    if (light.type == LightType::spot && !(glm::dot(-to_light, light.direction) >= light.cos_cone)) factor = 0.0;
+    if (light.type == LightType::spot) factor *= spot_cone_factor(light, glm::dot(-to_light, light.direction));
     linear += light_term(light, to_light, factor, normal, to_camera, color, material);
   }
   return glm::min(linear + point.emitted, glm::dvec3(largest_output));

@@ -576,7 +576,10 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
     uniform.params = glm::vec4(to_gpu_float(light.attenuation), to_gpu_float(light.ambient_coefficient),
                                to_gpu_float(light.ambient_scale), 0.0f);
     if (light.type == LightType::directional) uniform.direction = to_vec4(light.direction);
-    if (light.type == LightType::spot) uniform.direction = to_vec4(light.direction, light.cos_cone);
+    if (light.type == LightType::spot) {
+      uniform.direction = to_vec4(light.direction, light.cos_cone);
+      uniform.params.w = static_cast<float>(light.cone_falloff_scale);
+    }
     ordered.push_back(uniform);
   }
   ordered.emplace_back();  // the block's padding member

@@ -117,6 +117,9 @@ struct Light {
   double attenuation = 0.0;  // k of 1/(1 + k d^2); point and spot only
   double ambient_coefficient = 0.0;
   double cone_angle_deg = 45.0;  // spot: half-angle of the cone
+  // spot: where the smooth falloff begins. Unset: the tutorial's hard edge (JSON scenes that give no inner angle);
+  // set: glTF's falloff (KHR_lights_punctual), full inside it, fading to nothing at cone_angle_deg.
+  std::optional<double> inner_cone_angle_deg;
   // A headlight rides with the camera: `position` is ignored and the light sits at the eye, wherever
   // --look-from puts it (glTF scenes without lights get one).
   bool headlight = false;

@@ -234,6 +234,13 @@ void validate_light(const std::string& file, const Light& light) {
       check.fail("cone_angle_deg", fmt::format("must be greater than 0 and at most 90 degrees (a half-angle), got {}",
                                                light.cone_angle_deg));
     }
+    if (light.inner_cone_angle_deg) {
+      check.finite_number("inner_cone_angle_deg", *light.inner_cone_angle_deg);
+      if (!(*light.inner_cone_angle_deg >= 0 && *light.inner_cone_angle_deg < light.cone_angle_deg)) {
+        check.fail("inner_cone_angle_deg", fmt::format("must be at least 0 and less than cone_angle_deg ({}), got {}",
+                                                       light.cone_angle_deg, *light.inner_cone_angle_deg));
+      }
+    }
   }
 }
 

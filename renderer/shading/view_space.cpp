@@ -38,6 +38,10 @@ std::vector<ViewSpaceLight> view_space_lights(const Scene& scene, const glm::dma
       } else if (type == LightType::spot) {
         placed.direction = glm::normalize(rotation * light.direction);
         placed.cos_cone = std::cos(glm::radians(light.cone_angle_deg));
+        if (light.inner_cone_angle_deg) {
+          placed.cone_falloff_scale =
+              1.0 / std::max(0.001, std::cos(glm::radians(*light.inner_cone_angle_deg)) - placed.cos_cone);
+        }
       }
       lights.push_back(placed);
     }

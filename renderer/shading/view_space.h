@@ -27,6 +27,9 @@ struct ViewSpaceLight {
   glm::dvec3 position{0.0};   // point, spot: in view space (a headlight sits at the origin, the eye)
   glm::dvec3 direction{0.0};  // directional: the unit vector from a surface towards it; spot: the unit cone axis
   double cos_cone = 1.0;      // spot: cos(cone half-angle)
+  // spot: glTF's falloff saturate((cos - cos_cone) x cone_falloff_scale)^2, with the scale 1 / max(0.001,
+  // cos(inner) - cos(outer)) as KHR_lights_punctual writes it; 0 for the tutorial's hard edge.
+  double cone_falloff_scale = 0.0;
   glm::dvec3 intensities{0.0};
   double attenuation = 0.0;  // k of 1/(1 + k d^2) for d in view units
   double ambient_coefficient = 0.0;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/glm.hpp>
+#include <optional>
 
 #include "renderer/scene/builtin_meshes.h"
 #include "renderer/scene/camera.h"
@@ -23,6 +24,9 @@ struct PlaneSetup {
   glm::dvec3 color{0.8, 0.6, 0.4};
   glm::dvec3 specular{0.5, 0.5, 0.5};
   double shininess = 16.0;
+  // A spot light instead of the point light: its axis, outer and inner cone half-angles (glTF's smooth falloff).
+  std::optional<glm::dvec3> spot_axis;
+  double spot_outer_deg = 40.0, spot_inner_deg = 20.0;
 };
 
 inline Scene plane_scene(const PlaneSetup& s, int width, int height) {
@@ -48,6 +52,12 @@ inline Scene plane_scene(const PlaneSetup& s, int width, int height) {
   light.intensities = s.intensities;
   light.attenuation = s.attenuation;
   light.ambient_coefficient = s.ambient;
+  if (s.spot_axis) {
+    light.type = LightType::spot;
+    light.direction = *s.spot_axis;
+    light.cone_angle_deg = s.spot_outer_deg;
+    light.inner_cone_angle_deg = s.spot_inner_deg;
+  }
   scene.lights.push_back(light);
   Instance instance;
   instance.world = compose_transform({0, 0, 0}, {0, 0, 1}, 0, {s.half_size, s.half_size, 1});
@@ -55,8 +65,25 @@ inline Scene plane_scene(const PlaneSetup& s, int width, int height) {
   return scene;
 }
 
+// KHR_lights_punctual's spot falloff at `p` (1 for a point light), as the extension writes it, and the falloff
+// before squaring (t), whose float error the GL engine's bound needs.
+struct SpotFactor {
+  double factor = 1.0, t = 1.0, scale = 0.0;
+};
+inline SpotFactor spot_factor(const PlaneSetup& s, const glm::dvec3& p) {
+  SpotFactor spot;
+  if (!s.spot_axis) return spot;
+  const double cos_outer = std::cos(glm::radians(s.spot_outer_deg));
+  spot.scale = 1.0 / std::max(0.001, std::cos(glm::radians(s.spot_inner_deg)) - cos_outer);
+  const double offset = -cos_outer * spot.scale;
+  const double cd = glm::dot(glm::normalize(*s.spot_axis), glm::normalize(p - s.light));
+  spot.t = std::clamp(cd * spot.scale + offset, 0.0, 1.0);
+  spot.factor = spot.t * spot.t;
+  return spot;
+}
+
 // The Phong model (docs/shading.md, "The Phong model") in double: ambient + attenuation * (diffuse + specular), for the
-// point `p` on the plane z = 0.
+// point `p` on the plane z = 0 (times the spot falloff, for a spot light).
 inline glm::dvec3 expected_radiance(const PlaneSetup& s, const glm::dvec3& p) {
   const glm::dvec3 normal{0, 0, 1};
   const glm::dvec3 to_light = glm::normalize(s.light - p);
@@ -68,7 +95,7 @@ inline glm::dvec3 expected_radiance(const PlaneSetup& s, const glm::dvec3& p) {
     specular_coefficient = std::pow(std::max(0.0, glm::dot(to_camera, glm::reflect(-to_light, normal))), s.shininess);
   }
   const double distance = glm::length(s.light - p);
-  const double attenuation = 1.0 / (1.0 + s.attenuation * distance * distance);
+  const double attenuation = spot_factor(s, p).factor / (1.0 + s.attenuation * distance * distance);
   return ambient + attenuation * (diffuse_coefficient * s.color + specular_coefficient * s.specular) * s.intensities;
 }
 

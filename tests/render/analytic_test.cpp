@@ -69,5 +69,51 @@ TEST(Analytic, PlaneUnderPointLightMatchesDoubleEvaluation) {
               relative_bound);
 }
 
+// A spot light with glTF's smooth falloff (KHR_lights_punctual: full inside the inner cone, saturate((cos - cos(outer))
+// / (cos(inner) - cos(outer)))^2 between the cones, nothing but ambient outside) against its double evaluation.
+TEST(Analytic, PlaneUnderSmoothSpotLightMatchesDoubleEvaluation) {
+  PlaneSetup setup;
+  setup.spot_axis = glm::dvec3(0.2, -0.1, -1.0);
+  setup.attenuation = 0.05;
+  const int width = 160, height = 120;
+  const Scene scene = plane_scene(setup, width, height);
+  RenderSettings settings;
+  settings.frame.msaa = 1;
+  settings.frame.precision = Precision::rgba32f;
+  Renderer renderer(BackendKind::automatic, 0);
+  const Image image = renderer.render(scene, settings);
+  // The point light's budget (above), plus the falloff's own: the GPU's cosine carries ~4e-7 of float error, which
+  // the falloff multiplies by its scale and squaring doubles relative to t.
+  const double relative_bound = 5e-5, cosine_error = 4e-7;
+  const double tan_half = std::tan(glm::radians(setup.fov_y_deg) / 2.0);
+  int inside = 0, between = 0, outside = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const glm::dvec3 p = plane_point_at_pixel(setup, width, height, x + 0.5, y + 0.5);
+      const double margin = 2.0 * setup.camera.z * tan_half * 2.0 / height;
+      if (std::abs(p.x) > setup.half_size - margin || std::abs(p.y) > setup.half_size - margin) continue;
+      const SpotFactor spot = spot_factor(setup, p);
+      const glm::dvec3 expected = expected_radiance(setup, p);
+      PlaneSetup full = setup;
+      full.spot_axis.reset();  // the lit term without the falloff, for the falloff's share of the error
+      const glm::dvec3 lit = expected_radiance(full, p) - setup.ambient * setup.color * setup.intensities;
+      const float* actual = image.pixel(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const double bound = relative_bound * expected[c] + 2.0 * spot.t * spot.scale * cosine_error * lit[c];
+        ASSERT_LE(std::abs(actual[c] - expected[c]), bound)
+            << "pixel (" << x << ", " << y << ") channel " << c << ": t " << spot.t << ", expected " << expected[c]
+            << ", rendered " << actual[c];
+      }
+      (spot.t >= 1.0 ? inside : spot.t > 0.0 ? between : outside) += 1;
+    }
+  }
+  // The three regions are all there, the band between the cones with enough pixels to mean something.
+  EXPECT_GT(inside, 200);
+  EXPECT_GT(between, 1000);
+  EXPECT_GT(outside, 200);
+  std::printf("smooth spot: %d pixels inside the inner cone, %d between the cones, %d outside\n", inside, between,
+              outside);
+}
+
 }  // namespace
 }  // namespace glint

@@ -56,4 +56,23 @@ set +e
 set -e
 
 "$glint" info "$work/model/good.gltf" | grep -q "^loaded     images: 0 in the file" || fail "info does not report loading"
+
+# Extensions used but not required that glint lacks: one warning line, the render goes on; info lists them. The same
+# extension required: exit 3 naming it.
+sed 's/"asset": {"version": "2.0"},/"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_materials_sheen", "KHR_xmp_json_ld"],/' \
+  "$work/model/good.gltf" >"$work/model/sheen.gltf"
+output=$("$glint" render "$work/model/sheen.gltf" -W 32 -H 24 -o "$work/sheen.png" 2>&1) || fail "sheen.gltf: $output"
+[[ $(grep -c "^glint: warning: " <<<"$output") -eq 1 ]] || fail "sheen.gltf: not one warning: $output"
+grep -q "ignoring extensions glint does not implement: KHR_materials_sheen, KHR_xmp_json_ld" <<<"$output" ||
+  fail "sheen.gltf: warning: $output"
+"$glint" info "$work/model/sheen.gltf" 2>/dev/null |
+  grep -q "^loaded     extensions: implemented none; ignored KHR_materials_sheen, KHR_xmp_json_ld" ||
+  fail "info does not list the ignored extensions"
+sed 's/"extensionsUsed": \["KHR_materials_sheen", "KHR_xmp_json_ld"\],/&"extensionsRequired": ["KHR_materials_sheen"],/' \
+  "$work/model/sheen.gltf" >"$work/model/sheen_required.gltf"
+set +e
+output=$("$glint" render "$work/model/sheen_required.gltf" -o "$work/x.png" 2>&1); code=$?
+set -e
+[[ $code -eq 3 ]] || fail "a required KHR_materials_sheen exited $code, expected 3: $output"
+grep -q "/extensionsRequired/0: the file requires extension 'KHR_materials_sheen'" <<<"$output" || fail "message: $output"
 echo "gltf_cli_test: ok"

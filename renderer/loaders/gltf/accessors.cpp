@@ -117,8 +117,8 @@ void read_element(const unsigned char* p, const ElementLayout& layout, bool norm
 
 class DataChecker {
  public:
-  DataChecker(const tinygltf::Model& model, const json& doc, const AccessorReader& reader, const std::string& file)
-      : model_(model), doc_(doc), reader_(reader), file_(file) {}
+  DataChecker(const LoadedGltf& loaded, const AccessorReader& reader)
+      : loaded_(loaded), model_(loaded.model), doc_(loaded.doc), reader_(reader), file_(loaded.file) {}
 
   void check() {
     for (std::size_t i = 0; i < model_.accessors.size(); ++i) check_accessor(i);
@@ -170,6 +170,17 @@ class DataChecker {
         const double actual = found[c];
         double declared = source[bound][c].get<double>();
         if (floats) declared = static_cast<float>(declared);
+        const auto slack = loaded_.quantized_bounds_slack.find(index);
+        if (slack != loaded_.quantized_bounds_slack.end()) {
+          // Decoded from quantized data: the encoder declared the original's bounds, which the decoded values
+          // reach to within one quantization step.
+          if (std::abs(declared - actual) > slack->second * (1 + 1e-6) + 1e-6 * std::abs(actual)) {
+            fail(fmt::format("{}/{}/{}", path, bound, c),
+                 fmt::format("declared {} {} is more than a quantization step ({}) from the decoded data's {}", bound,
+                             declared, slack->second, actual));
+          }
+          continue;
+        }
         if (std::abs(declared - actual) > 1e-6 * std::max(1.0, std::abs(actual))) {
           fail(fmt::format("{}/{}/{}", path, bound, c),
                fmt::format("declared {} {} does not match the data's {}", bound, declared, actual));
@@ -224,6 +235,7 @@ class DataChecker {
     }
   }
 
+  const LoadedGltf& loaded_;
   const tinygltf::Model& model_;
   const json& doc_;
   const AccessorReader& reader_;
@@ -342,7 +354,7 @@ void AccessorReader::apply_sparse(const tinygltf::Accessor& accessor, const std:
 }
 
 void check_gltf_data(const LoadedGltf& loaded, const AccessorReader& reader) {
-  DataChecker(loaded.model, loaded.doc, reader, loaded.file).check();
+  DataChecker(loaded, reader).check();
 }
 
 }  // namespace glint::gltf

@@ -156,7 +156,9 @@ void add_lights(const LoadedGltf& loaded, const std::vector<std::size_t>& nodes,
     const glm::dvec3 axis = glm::dvec3(world * glm::dvec4(0, 0, -1, 0));
     light.direction = glm::length(axis) > 0 ? glm::normalize(axis) : glm::dvec3(0, 0, -1);
     if (light.type == LightType::spot) {
-      light.cone_angle_deg = glm::degrees(source["spot"].value("outerConeAngle", glm::pi<double>() / 4));
+      const json& spot = source.contains("spot") ? source["spot"] : json::object();
+      light.cone_angle_deg = glm::degrees(spot.value("outerConeAngle", glm::pi<double>() / 4));
+      light.inner_cone_angle_deg = glm::degrees(spot.value("innerConeAngle", 0.0));
     }
     if (light.type != LightType::directional) {
       if (falloff == LightFalloff::gltf) {

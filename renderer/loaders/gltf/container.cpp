@@ -225,6 +225,58 @@ std::optional<DataUri> decode_data_uri(std::string_view uri) {
   return result;
 }
 
+namespace {
+
+// A WebP file (RFC 9649): "RIFF", the size of what follows, "WEBP", then a VP8 (lossy), VP8L (lossless) or VP8X
+// (extended) chunk, each of which holds the canvas size in its first bytes.
+std::optional<ImageHeader> identify_webp(std::span<const unsigned char> bytes, std::string& problem,
+                                         std::size_t total_size) {
+  const std::size_t riff_size = std::size_t{little_endian_u32(bytes, 4)} + 8;
+  if (riff_size > total_size) {
+    problem = fmt::format("WebP RIFF size {} runs past the end of the stream ({} bytes)", riff_size, total_size);
+    return std::nullopt;
+  }
+  if (bytes.size() < 30) {
+    problem = "truncated WebP header";
+    return std::nullopt;
+  }
+  const std::string_view chunk(reinterpret_cast<const char*>(bytes.data() + 12), 4);
+  const auto u24 = [&](std::size_t offset) {
+    return static_cast<int>(bytes[offset]) | static_cast<int>(bytes[offset + 1]) << 8 |
+           static_cast<int>(bytes[offset + 2]) << 16;
+  };
+  ImageHeader header{"image/webp", 0, 0};
+  if (chunk == "VP8X") {
+    header.width = u24(24) + 1;
+    header.height = u24(27) + 1;
+  } else if (chunk == "VP8L") {
+    if (bytes[20] != 0x2F) {
+      problem = "WebP lossless stream has no signature";
+      return std::nullopt;
+    }
+    const std::uint32_t bits = little_endian_u32(bytes, 21);
+    header.width = static_cast<int>(bits & 0x3FFF) + 1;
+    header.height = static_cast<int>((bits >> 14) & 0x3FFF) + 1;
+  } else if (chunk == "VP8 ") {
+    if (bytes[23] != 0x9D || bytes[24] != 0x01 || bytes[25] != 0x2A) {
+      problem = "WebP lossy stream has no key frame start code";
+      return std::nullopt;
+    }
+    header.width = (static_cast<int>(bytes[26]) | static_cast<int>(bytes[27]) << 8) & 0x3FFF;
+    header.height = (static_cast<int>(bytes[28]) | static_cast<int>(bytes[29]) << 8) & 0x3FFF;
+  } else {
+    problem = fmt::format("WebP stream starts with an unknown chunk '{}'", chunk);
+    return std::nullopt;
+  }
+  if (header.width == 0 || header.height == 0) {
+    problem = "WebP image has zero size";
+    return std::nullopt;
+  }
+  return header;
+}
+
+}  // namespace
+
 std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, std::string& problem,
                                           std::size_t total_size) {
   total_size = std::max(total_size, bytes.size());
@@ -315,7 +367,11 @@ std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, 
       offset += 2 + length;
     }
   }
-  problem = "not a PNG or JPEG image";
+  if (bytes.size() >= 12 && std::string_view(reinterpret_cast<const char*>(bytes.data()), 4) == "RIFF" &&
+      std::string_view(reinterpret_cast<const char*>(bytes.data() + 8), 4) == "WEBP") {
+    return identify_webp(bytes, problem, total_size);
+  }
+  problem = "not a PNG, JPEG or WebP image";
   return std::nullopt;
 }
 

@@ -42,7 +42,7 @@ std::optional<DataUri> decode_data_uri(std::string_view uri);
 // What the first bytes of an encoded image say, read without decoding any pixel: enough to reject data the
 // validator calls IMAGE_DATA_INVALID or IMAGE_UNEXPECTED_EOS and to report sizes in `glint info`.
 struct ImageHeader {
-  std::string mime_type;  // "image/png" or "image/jpeg"
+  std::string mime_type;  // "image/png", "image/jpeg" or "image/webp"
   int width = 0, height = 0;
 };
 // Returns the header, or sets `problem` (e.g. "truncated PNG header") and returns nullopt. `total_size`,

@@ -54,6 +54,11 @@ class DocumentChecker {
     each("textures", [this](const json& t, const std::string& p, std::size_t) {
       reference(t, p, "sampler", "samplers");
       reference(t, p, "source", "images");
+      if (const json* webp = extension(t, "EXT_texture_webp")) {
+        const std::string at = join(join(p, "extensions"), "EXT_texture_webp");
+        if (!webp->is_object()) fail(at, "must be an object");
+        reference(*webp, at, "source", "images", true);
+      }
     });
     each("materials", [this](const json& m, const std::string& p, std::size_t) { check_material(m, p); });
     each("meshes", [this](const json& m, const std::string& p, std::size_t) { check_mesh(m, p); });
@@ -81,6 +86,16 @@ class DocumentChecker {
     if (!object.is_object()) return nullptr;
     auto it = object.find(key);
     return it == object.end() ? nullptr : &*it;
+  }
+  // object.extensions[name], when present.
+  static const json* extension(const json& object, std::string_view name) {
+    const json* extensions = find(object, "extensions");
+    return extensions ? find(*extensions, name) : nullptr;
+  }
+
+  bool uses(std::string_view name) const {
+    const json* used = find(doc_, "extensionsUsed");
+    return used && used->is_array() && std::find(used->begin(), used->end(), name) != used->end();
   }
 
   std::size_t size_of(const char* collection) const {
@@ -264,6 +279,8 @@ class DocumentChecker {
     const auto uri = string(buffer, pointer, "uri");
     if (uri) {
       check_uri_resource(*uri, join(pointer, "uri"), static_cast<std::size_t>(*length));
+    } else if (is_meshopt_placeholder_buffer(doc_, index)) {
+      // A placeholder for the data EXT_meshopt_compression decodes (its bufferViews are checked to be compressed).
     } else if (!context_.binary || index != 0) {
       fail(pointer, "property 'uri' must be defined (only a GLB's first buffer may refer to its BIN chunk)");
     } else if (!context_.binary_chunk_size) {
@@ -293,6 +310,61 @@ class DocumentChecker {
     if (stride && *stride > length) {
       fail(join(pointer, "byteStride"), fmt::format("byteStride {} is greater than byteLength {}", *stride, length));
     }
+    const json* meshopt = extension(view, "EXT_meshopt_compression");
+    if (meshopt)
+      check_meshopt_view(*meshopt, join(join(pointer, "extensions"), "EXT_meshopt_compression"), length, stride);
+    if (!meshopt && is_meshopt_placeholder_buffer(doc_, buffer)) {
+      fail(join(pointer, "buffer"),
+           fmt::format("buffer {} holds no data of its own (an EXT_meshopt_compression fallback), but this bufferView "
+                       "is not compressed",
+                       buffer));
+    }
+  }
+
+  // EXT_meshopt_compression's rules for the compressed data of a bufferView of `length` bytes.
+  void check_meshopt_view(const json& meshopt, const std::string& at, std::int64_t length,
+                          std::optional<std::int64_t> view_stride) {
+    if (!meshopt.is_object()) fail(at, "must be an object");
+    const std::size_t source = *reference(meshopt, at, "buffer", "buffers", true);
+    if (is_meshopt_fallback_buffer(doc_["buffers"][source])) {
+      fail(join(at, "buffer"),
+           fmt::format("buffer {} is a fallback buffer; compressed data cannot come from it", source));
+    }
+    const auto offset = integer(meshopt, at, "byteOffset", 0, std::numeric_limits<std::int64_t>::max()).value_or(0);
+    const auto compressed = *integer(meshopt, at, "byteLength", 1, std::numeric_limits<std::int64_t>::max(), true);
+    const auto stride = *integer(meshopt, at, "byteStride", 1, 256, true);
+    const auto count = *integer(meshopt, at, "count", 1, std::numeric_limits<std::int64_t>::max(), true);
+    one_of(meshopt, at, "mode", {"ATTRIBUTES", "TRIANGLES", "INDICES"}, true);
+    one_of(meshopt, at, "filter", {"NONE", "OCTAHEDRAL", "QUATERNION", "EXPONENTIAL"});
+    const std::string mode = meshopt["mode"].get<std::string>();
+    const std::string filter = meshopt.value("filter", std::string("NONE"));
+    if (compressed > buffer_length(source) - offset || offset > buffer_length(source)) {
+      fail(join(at, "byteLength"), fmt::format("the compressed data (offset {}, length {}) does not fit buffer {} ({} "
+                                               "bytes)",
+                                               offset, compressed, source, buffer_length(source)));
+    }
+    if (view_stride && *view_stride != stride) {
+      fail(join(at, "byteStride"), fmt::format("{} differs from the bufferView's byteStride {}", stride, *view_stride));
+    }
+    if (count > length / stride || count * stride != length) {
+      fail(join(at, "count"),
+           fmt::format("count {} times byteStride {} is not the bufferView's byteLength {}", count, stride, length));
+    }
+    const auto rule = [&](bool holds, const std::string& message) {
+      if (!holds) fail(at, message);
+    };
+    if (mode == "ATTRIBUTES") {
+      rule(stride % 4 == 0, fmt::format("byteStride {} of ATTRIBUTES data is not a multiple of 4", stride));
+    } else {
+      rule(stride == 2 || stride == 4, fmt::format("byteStride {} of {} data must be 2 or 4", stride, mode));
+      rule(filter == "NONE", fmt::format("{} data cannot have the filter {}", mode, filter));
+      rule(mode != "TRIANGLES" || count % 3 == 0, fmt::format("TRIANGLES count {} is not a multiple of 3", count));
+    }
+    rule(filter != "OCTAHEDRAL" || stride == 4 || stride == 8,
+         fmt::format("OCTAHEDRAL data must have byteStride 4 or 8, not {}", stride));
+    rule(filter != "QUATERNION" || stride == 8, fmt::format("QUATERNION data must have byteStride 8, not {}", stride));
+    rule(filter != "EXPONENTIAL" || stride % 4 == 0,
+         fmt::format("EXPONENTIAL data must have a byteStride that is a multiple of 4, not {}", stride));
   }
 
   const json& buffer_view(std::size_t index) const { return doc_["bufferViews"][index]; }
@@ -384,7 +456,11 @@ class DocumentChecker {
     const auto uri = string(image, pointer, "uri");
     const auto view = reference(image, pointer, "bufferView", "bufferViews");
     if (uri.has_value() == view.has_value()) fail(pointer, "exactly one of 'uri' and 'bufferView' must be defined");
-    one_of(image, pointer, "mimeType", {"image/png", "image/jpeg"}, view.has_value());
+    if (uses("EXT_texture_webp")) {
+      one_of(image, pointer, "mimeType", {"image/png", "image/jpeg", "image/webp"}, view.has_value());
+    } else {
+      one_of(image, pointer, "mimeType", {"image/png", "image/jpeg"}, view.has_value());
+    }
   }
 
   void check_sampler(const json& sampler, const std::string& pointer) {
@@ -536,6 +612,25 @@ class DocumentChecker {
     }
   }
 
+  // KHR_draco_mesh_compression: the compressed bufferView, and a Draco attribute id for attributes of the primitive.
+  void check_draco_primitive(const json& draco, const json& primitive, const std::string& at) const {
+    if (!draco.is_object()) fail(at, "must be an object");
+    reference(draco, at, "bufferView", "bufferViews", true);
+    const json* attributes = find(draco, "attributes");
+    if (!attributes || !attributes->is_object()) fail(at, "property 'attributes' must be an object");
+    for (const auto& [semantic, id] : attributes->items()) {
+      const std::string attribute_at = join(join(at, "attributes"), semantic);
+      if (!id.is_number_unsigned()) fail(attribute_at, fmt::format("must be a Draco attribute id, got {}", id.dump()));
+      if (!primitive["attributes"].contains(semantic)) {
+        fail(attribute_at, fmt::format("the primitive has no attribute {}", semantic));
+      }
+    }
+    const int mode = primitive.value("mode", 4);
+    if (mode != 4 && mode != 0) {
+      fail(at, fmt::format("a Draco-compressed primitive must be TRIANGLES or POINTS, not mode {}", mode));
+    }
+  }
+
   void check_mesh(const json& mesh, const std::string& pointer) {
     const json* primitives = find(mesh, "primitives");
     if (!primitives) fail(pointer, "property 'primitives' must be defined");
@@ -551,6 +646,8 @@ class DocumentChecker {
       check_attribute_formats(*attributes, join(at, "attributes"));
       if (const auto indices = reference(primitive, at, "indices", "accessors"))
         check_index_format(*indices, join(at, "indices"));
+      if (const json* draco = extension(primitive, "KHR_draco_mesh_compression"))
+        check_draco_primitive(*draco, primitive, join(join(at, "extensions"), "KHR_draco_mesh_compression"));
       reference(primitive, at, "material", "materials");
       integer(primitive, at, "mode", 0, 6);
       if (const json* targets = find(primitive, "targets")) {
@@ -765,6 +862,35 @@ std::size_t gltf_element_size(int component_type, const std::string& type) {
   if (type == "MAT3" && size == 1) return 12;
   if (type == "MAT3" && size == 2) return 24;
   return size * static_cast<std::size_t>(gltf_component_count(type));
+}
+
+bool is_meshopt_fallback_buffer(const nlohmann::json& buffer) {
+  if (!buffer.is_object() || !buffer.contains("extensions") || !buffer["extensions"].is_object()) return false;
+  const auto meshopt = buffer["extensions"].find("EXT_meshopt_compression");
+  if (meshopt == buffer["extensions"].end() || !meshopt->is_object()) return false;
+  const auto fallback = meshopt->find("fallback");
+  return fallback != meshopt->end() && fallback->is_boolean() && fallback->get<bool>();
+}
+
+std::vector<std::string> ignored_gltf_extensions(const nlohmann::json& doc) {
+  std::vector<std::string> ignored;
+  const auto used = doc.find("extensionsUsed");
+  if (used == doc.end() || !used->is_array()) return ignored;
+  const auto& supported = supported_gltf_extensions();
+  for (const nlohmann::json& name : *used) {
+    if (name.is_string() && std::find(supported.begin(), supported.end(), name.get<std::string>()) == supported.end())
+      ignored.push_back(name.get<std::string>());
+  }
+  return ignored;
+}
+
+bool is_meshopt_placeholder_buffer(const nlohmann::json& doc, std::size_t buffer) {
+  const nlohmann::json& entry = doc["buffers"][buffer];
+  if (!entry.is_object() || entry.contains("uri")) return false;
+  if (is_meshopt_fallback_buffer(entry)) return true;
+  const auto used = doc.find("extensionsUsed");
+  return buffer != 0 && used != doc.end() && used->is_array() &&
+         std::find(used->begin(), used->end(), "EXT_meshopt_compression") != used->end();
 }
 
 void check_gltf_document(const nlohmann::json& doc, const GltfDocumentContext& context) {

@@ -12,10 +12,16 @@ namespace glint {
 
 // The extensions glint implements; any other in `extensionsRequired` is an error.
 inline const std::vector<std::string>& supported_gltf_extensions() {
-  static const std::vector<std::string> names{"KHR_lights_punctual", "KHR_texture_transform",
-                                              "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+  static const std::vector<std::string> names{
+      "KHR_lights_punctual",   "KHR_texture_transform",      "KHR_materials_emissive_strength",
+      "KHR_mesh_quantization", "KHR_draco_mesh_compression", "EXT_meshopt_compression",
+      "EXT_texture_webp"};
   return names;
 }
+
+// The extensions of `extensionsUsed` that glint does not implement, in the file's order. Only extensions that are not
+// required can be here (a required one is an error): the file renders without them, as glTF intends.
+std::vector<std::string> ignored_gltf_extensions(const nlohmann::json& doc);
 
 struct GltfDocumentContext {
   std::string file;                // for messages
@@ -24,6 +30,13 @@ struct GltfDocumentContext {
   bool binary = false;  // a GLB: buffer 0 may be its BIN chunk
   std::optional<std::size_t> binary_chunk_size;
 };
+
+// A buffer that EXT_meshopt_compression marks as a fallback: its bytes, when it has any, are only the uncompressed
+// copy of what its compressed bufferViews decode to.
+bool is_meshopt_fallback_buffer(const nlohmann::json& buffer);
+// A buffer with no data of its own that EXT_meshopt_compression's bufferViews decode into: no URI, and either
+// marked as a fallback or (in a file that uses the extension) not a GLB's BIN chunk, which only buffer 0 can be.
+bool is_meshopt_placeholder_buffer(const nlohmann::json& doc, std::size_t buffer);
 
 // Throws InputError at the first problem, with the glTF path of the offending value.
 void check_gltf_document(const nlohmann::json& doc, const GltfDocumentContext& context);

@@ -4,6 +4,7 @@
 // cameras_lights.h. (Not gltf_scene.cpp: materials.cpp and cameras_lights.cpp include gltf_scene.h, so a
 // gltf_scene.cpp including them would make the header and its .cpp one room in an include cycle.)
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -16,6 +17,7 @@
 #include "renderer/base/strict_json.h"
 #include "renderer/loaders/gltf/accessors.h"
 #include "renderer/loaders/gltf/cameras_lights.h"
+#include "renderer/loaders/gltf/compression.h"
 #include "renderer/loaders/gltf/container.h"
 #include "renderer/loaders/gltf/document.h"
 #include "renderer/loaders/gltf/geometry.h"
@@ -152,6 +154,16 @@ std::vector<unsigned char> make_glb(std::string json_text,
   return out;
 }
 
+// EXT_texture_webp names a texture's WebP image; glint decodes WebP, so that image is the texture's source (the
+// core `source`, when present, is a PNG or JPEG fallback for viewers without the extension).
+void use_webp_sources(LoadedGltf& loaded) {
+  for (std::size_t t = 0; t < loaded.model.textures.size(); ++t) {
+    const json& texture = loaded.doc["textures"][t];
+    if (!texture.contains("extensions") || !texture["extensions"].contains("EXT_texture_webp")) continue;
+    loaded.model.textures[t].source = texture["extensions"]["EXT_texture_webp"]["source"].get<int>();
+  }
+}
+
 LoadedGltf load_checked(const fs::path& path, bool allow_external) {
   LoadedGltf loaded;
   loaded.file = path.string();
@@ -167,8 +179,10 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external) {
   // are handed over as relative paths, and a GLB is rebuilt around the new JSON chunk.
   std::string json_text = container.json_text;
   std::vector<unsigned char> rebuilt;
-  if (allow_external && rewrite_external_buffer_uris(loaded.doc, loaded.base_dir, loaded.file)) {
-    json_text = loaded.doc.dump();
+  const bool external = allow_external && rewrite_external_buffer_uris(loaded.doc, loaded.base_dir, loaded.file);
+  const std::optional<json> placeholders = gltf::tinygltf_compatible(loaded.doc);
+  if (external || placeholders) {
+    json_text = placeholders ? placeholders->dump() : loaded.doc.dump();
     if (container.binary) rebuilt = make_glb(json_text, container.binary_chunk);
   }
   const std::vector<unsigned char>& glb = rebuilt.empty() ? bytes : rebuilt;
@@ -188,6 +202,8 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external) {
     if (first.empty()) first = "tinygltf could not load the file";
     throw InputError(loaded.file, "", fmt::format("tinygltf: {}", first));
   }
+  use_webp_sources(loaded);
+  gltf::decode_compressed_data(loaded);
   // Embedded images must at least be images: their headers are read here, their pixels only when used.
   for (std::size_t i = 0; i < loaded.model.images.size(); ++i) {
     const tinygltf::Image& image = loaded.model.images[i];
@@ -203,6 +219,28 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external) {
     }
   }
   return loaded;
+}
+
+// One warning for the extensions the file uses that glint ignores, and every extension in `glint info`.
+void report_extensions(const LoadedGltf& loaded, Scene& scene) {
+  const std::vector<std::string> ignored = ignored_gltf_extensions(loaded.doc);
+  std::vector<std::string> used;
+  if (loaded.doc.contains("extensionsUsed")) used = loaded.doc["extensionsUsed"].get<std::vector<std::string>>();
+  const auto list = [](const std::vector<std::string>& names) {
+    return names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "));
+  };
+  if (!ignored.empty()) {
+    scene.warnings.push_back(
+        fmt::format("{}: ignoring {} glint does not implement: {} (used, not required: the file "
+                    "renders without {})",
+                    loaded.file, ignored.size() == 1 ? "an extension" : "extensions", list(ignored),
+                    ignored.size() == 1 ? "it" : "them"));
+  }
+  std::vector<std::string> implemented;
+  for (const std::string& name : used) {
+    if (std::find(ignored.begin(), ignored.end(), name) == ignored.end()) implemented.push_back(name);
+  }
+  scene.load_report.push_back(fmt::format("extensions: implemented {}; ignored {}", list(implemented), list(ignored)));
 }
 
 // The meshes and materials of `nodes`, one part per drawable primitive, in node order.
@@ -336,6 +374,7 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options) {
                   loaded.model.buffers.size(), bytes, scene.meshes.size(),
                   std::accumulate(loaded.model.meshes.begin(), loaded.model.meshes.end(), std::size_t{0},
                                   [](std::size_t n, const tinygltf::Mesh& m) { return n + m.primitives.size(); })));
+  report_extensions(loaded, scene);
   return scene;
 }
 

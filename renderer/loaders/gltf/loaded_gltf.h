@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -19,6 +20,9 @@ struct LoadedGltf {
   tinygltf::Model model;
   std::string file;
   std::filesystem::path base_dir;
+  // Accessors decoded from KHR_draco_mesh_compression's quantized data, with how far (in the accessor's units)
+  // a value may lie outside the declared min/max: one quantization step, as the encoder rounded.
+  std::map<std::size_t, double> quantized_bounds_slack;
 };
 
 // How --camera and --animation name what they choose: all digits is an index, anything else a name.

@@ -1,9 +1,11 @@
-// PNG and JPEG textures are decoded by libpng and libjpeg directly (renderer/image/png_codec.cpp, jpeg_codec.cpp)
-// instead of through OpenImageIO; both paths must give the same pixels: for every texture of the shared sample
-// models, and for layouts made here that the models lack (16-bit, gray, palette with tRNS, gray and colour JPEG).
+// PNG, JPEG and WebP textures are decoded by libpng, libjpeg and libwebp directly (renderer/image/png_codec.cpp,
+// jpeg_codec.cpp, webp_codec.cpp) instead of through OpenImageIO; both paths must give the same pixels: for every
+// texture of the shared sample models, and for layouts made here that the models lack (16-bit, gray, palette with
+// tRNS, gray and colour JPEG, lossy and lossless WebP with and without alpha).
 #include <gtest/gtest.h>
 #include <png.h>
 #include <unistd.h>
+#include <webp/encode.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -21,6 +23,7 @@
 #include "renderer/image/jpeg_codec.h"
 #include "renderer/image/oiio_codec.h"
 #include "renderer/image/png_codec.h"
+#include "renderer/image/webp_codec.h"
 
 namespace glint {
 namespace {
@@ -37,8 +40,9 @@ void expect_same_pixels(const fs::path& file) {
   const std::vector<unsigned char> bytes = file_bytes(file);
   const std::string extension = file.extension().string();
   const bool jpeg = extension == ".jpg" || extension == ".jpeg";
-  const Rgba8Image direct = jpeg ? image_io_detail::read_jpeg_texture(bytes, file.string())
-                                 : image_io_detail::read_png_texture(bytes, file.string());
+  const Rgba8Image direct = jpeg                   ? image_io_detail::read_jpeg_texture(bytes, file.string())
+                            : extension == ".webp" ? image_io_detail::read_webp_texture(bytes, file.string())
+                                                   : image_io_detail::read_png_texture(bytes, file.string());
   const Rgba8Image through_openimageio = image_io_detail::read_texture_oiio(file);
   ASSERT_EQ(direct.width, through_openimageio.width);
   ASSERT_EQ(direct.height, through_openimageio.height);
@@ -244,9 +248,85 @@ TEST_F(MadeHere, JpegsWrittenByOpenImageIO) {
   expect_same_pixels(folder_ / "gray.jpg");
 }
 
+// A 37 x 23 RGBA picture with smooth and sharp detail and varying alpha.
+Rgba8Image webp_source_picture() {
+  Rgba8Image picture;
+  picture.width = 37;
+  picture.height = 23;
+  for (int y = 0; y < picture.height; ++y) {
+    for (int x = 0; x < picture.width; ++x) {
+      picture.rgba.insert(picture.rgba.end(),
+                          {static_cast<unsigned char>(x * 7), static_cast<unsigned char>(y * 11),
+                           static_cast<unsigned char>((x * y) % 2 ? 250 : 10), static_cast<unsigned char>(40 + x * 5)});
+    }
+  }
+  return picture;
+}
+
+TEST_F(MadeHere, WebpDecodesAsOpenImageIoDoesAndLosslessIsExact) {
+  const Rgba8Image source = webp_source_picture();
+  const int stride = source.width * 4;
+  struct Variant {
+    const char* name;
+    bool lossless, alpha;
+  };
+  for (const Variant variant : {Variant{"lossless_alpha", true, true}, Variant{"lossless_opaque", true, false},
+                                Variant{"lossy_alpha", false, true}, Variant{"lossy_opaque", false, false}}) {
+    SCOPED_TRACE(variant.name);
+    std::uint8_t* encoded = nullptr;
+    std::size_t size = 0;
+    if (variant.alpha) {
+      size = variant.lossless
+                 ? WebPEncodeLosslessRGBA(source.rgba.data(), source.width, source.height, stride, &encoded)
+                 : WebPEncodeRGBA(source.rgba.data(), source.width, source.height, stride, 80, &encoded);
+    } else {
+      std::vector<unsigned char> rgb;
+      for (std::size_t i = 0; i < source.rgba.size(); i += 4)
+        rgb.insert(rgb.end(), {source.rgba[i], source.rgba[i + 1], source.rgba[i + 2]});
+      size = variant.lossless
+                 ? WebPEncodeLosslessRGB(rgb.data(), source.width, source.height, source.width * 3, &encoded)
+                 : WebPEncodeRGB(rgb.data(), source.width, source.height, source.width * 3, 80, &encoded);
+    }
+    ASSERT_GT(size, 0u);
+    const std::vector<unsigned char> bytes(encoded, encoded + size);
+    WebPFree(encoded);
+    const fs::path file = folder_ / (std::string(variant.name) + ".webp");
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
+    const Rgba8Image decoded = read_texture_rgba8_from_memory(bytes, "image/webp");
+    if (variant.alpha) {
+      // OpenImageIO's WebP reader premultiplies alpha, and glint's OpenImageIO path divides it out again: the colour
+      // of translucent pixels comes back changed (by 8 levels at alpha 40 here). WebP stores straight alpha, which
+      // libwebp returns as it is (exactly the source, for lossless, below), so only alpha is compared here.
+      const Rgba8Image through_openimageio = image_io_detail::read_texture_oiio(file);
+      ASSERT_EQ(through_openimageio.rgba.size(), decoded.rgba.size());
+      for (std::size_t i = 3; i < decoded.rgba.size(); i += 4) {
+        ASSERT_EQ(through_openimageio.rgba[i], decoded.rgba[i]) << "pixel " << i / 4;
+      }
+    } else {
+      expect_same_pixels(file);
+    }
+    EXPECT_EQ(decoded.rgba, read_texture_rgba8_from_memory(bytes, "").rgba) << "told by its signature";
+    if (variant.lossless) {
+      std::vector<unsigned char> expected = source.rgba;
+      if (!variant.alpha) {
+        for (std::size_t i = 3; i < expected.size(); i += 4) expected[i] = 255;
+      }
+      EXPECT_EQ(decoded.rgba, expected);
+    }
+  }
+}
+
 TEST(TextureDecode, BrokenDataIsAnInputErrorSayingWhy) {
   const std::vector<unsigned char> cut = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0};
   EXPECT_THROW(image_io_detail::read_png_texture(cut, "cut.png"), InputError);
+  const std::vector<unsigned char> not_webp = {'R', 'I', 'F', 'F', 4, 0, 0, 0, 'W', 'E', 'B', 'P', 'V', 'P', '8'};
+  try {
+    image_io_detail::read_webp_texture(not_webp, "bad.webp");
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.message().rfind("cannot decode image: cannot read WebP: ", 0), 0u) << error.message();
+  }
   const std::vector<unsigned char> not_jpeg = {0xff, 0xd8, 0xff, 0x00, 0x01};
   try {
     image_io_detail::read_jpeg_texture(not_jpeg, "bad.jpg");

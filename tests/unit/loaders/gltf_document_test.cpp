@@ -87,13 +87,72 @@ TEST(GltfDocumentTest, RejectsLoopsAndNodesWithTwoParents) {
 
 TEST(GltfDocumentTest, RequiredExtensionsMustBeUsedAndSupported) {
   json doc = triangle();
-  doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  doc["extensionsRequired"] = {"KHR_texture_basisu"};
   EXPECT_EQ(path_of(doc), "/extensionsRequired/0");
-  doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  doc["extensionsUsed"] = {"KHR_texture_basisu"};
   EXPECT_NE(problem(doc).find("glint does not support"), std::string::npos);
   doc["extensionsUsed"] = {"KHR_texture_transform"};
   doc["extensionsRequired"] = {"KHR_texture_transform"};
   EXPECT_EQ(problem(doc), "ok");
+}
+
+TEST(GltfDocumentTest, WebpImagesNeedTheExtensionAndItsSourceMustResolve) {
+  json doc = triangle();
+  doc["images"] = json::parse(R"([{"bufferView": 0, "mimeType": "image/webp"}])");
+  doc["textures"] = json::parse(R"([{"extensions": {"EXT_texture_webp": {"source": 0}}}])");
+  EXPECT_EQ(path_of(doc), "/images/0/mimeType");
+  doc["extensionsUsed"] = {"EXT_texture_webp"};
+  EXPECT_EQ(problem(doc), "ok");
+  doc["textures"][0]["extensions"]["EXT_texture_webp"]["source"] = 4;
+  EXPECT_EQ(path_of(doc), "/textures/0/extensions/EXT_texture_webp/source");
+}
+
+TEST(GltfDocumentTest, ChecksMeshoptViewsAndFallbackBuffers) {
+  json doc = triangle();
+  doc["extensionsUsed"] = {"EXT_meshopt_compression"};
+  doc["buffers"].push_back(
+      json::parse(R"({"byteLength": 36, "extensions": {"EXT_meshopt_compression": {"fallback": true}}})"));
+  doc["bufferViews"][0] = json::parse(R"({"buffer": 1, "byteLength": 36, "byteStride": 12, "extensions":
+      {"EXT_meshopt_compression": {"buffer": 0, "byteLength": 30, "byteStride": 12, "count": 3, "mode": "ATTRIBUTES"}}})");
+  EXPECT_EQ(problem(doc), "ok");
+  json bad = doc;
+  bad["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["count"] = 4;
+  EXPECT_EQ(path_of(bad), "/bufferViews/0/extensions/EXT_meshopt_compression/count");
+  bad = doc;
+  bad["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["filter"] = "QUATERNION";
+  EXPECT_EQ(path_of(bad), "/bufferViews/0/extensions/EXT_meshopt_compression");
+  bad = doc;
+  bad["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["byteLength"] = 37;
+  EXPECT_EQ(path_of(bad), "/bufferViews/0/extensions/EXT_meshopt_compression/byteLength");
+  bad = doc;
+  bad["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["buffer"] = 1;
+  EXPECT_EQ(path_of(bad), "/bufferViews/0/extensions/EXT_meshopt_compression/buffer");
+  bad = doc;
+  bad["bufferViews"][0].erase("extensions");
+  EXPECT_EQ(path_of(bad), "/bufferViews/0/buffer") << "an uncompressed view of a buffer without data";
+  bad = doc;
+  bad["extensionsUsed"] = json::array();
+  bad["buffers"][1].erase("extensions");
+  EXPECT_EQ(path_of(bad), "/buffers/1") << "without the extension, a second buffer needs a URI";
+}
+
+TEST(GltfDocumentTest, ChecksDracoPrimitives) {
+  json doc = triangle();
+  doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  doc["accessors"][0].erase("bufferView");
+  json& primitive = doc["meshes"][0]["primitives"][0];
+  primitive["extensions"]["KHR_draco_mesh_compression"] =
+      json::parse(R"({"bufferView": 0, "attributes": {"POSITION": 0}})");
+  EXPECT_EQ(problem(doc), "ok");
+  json bad = doc;
+  bad["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] = 1;
+  EXPECT_EQ(path_of(bad), "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/attributes/NORMAL");
+  bad = doc;
+  bad["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = 3;
+  EXPECT_EQ(path_of(bad), "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/bufferView");
+  bad = doc;
+  bad["meshes"][0]["primitives"][0]["mode"] = 5;
+  EXPECT_EQ(path_of(bad), "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression");
 }
 
 TEST(GltfDocumentTest, ChecksAttributeAndIndexFormats) {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -166,6 +167,31 @@ TEST_F(GltfSceneTest, ATextureWithoutItsUvSetIsDroppedWithAWarning) {
             std::string::npos)
       << scene.warnings[0];
   EXPECT_EQ(scene.load_report.at(0), "images: 1 in the file, 0 used by rendered materials, 1 never decoded");
+}
+
+TEST_F(GltfSceneTest, UsedExtensionsGlintLacksAreIgnoredWithOneWarning) {
+  json doc = triangle_document();
+  doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_texture_transform", "KHR_xmp_json_ld"};
+  doc["materials"][0]["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1.0}};
+  const Scene scene = load(doc);
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("ignoring extensions glint does not implement: KHR_materials_clearcoat, "
+                                   "KHR_xmp_json_ld (used, not required"),
+            std::string::npos)
+      << scene.warnings[0];
+  EXPECT_NE(
+      std::find(scene.load_report.begin(), scene.load_report.end(),
+                "extensions: implemented KHR_texture_transform; ignored KHR_materials_clearcoat, KHR_xmp_json_ld"),
+      scene.load_report.end());
+  // The same extension required is still an error naming it.
+  doc["extensionsRequired"] = {"KHR_materials_clearcoat"};
+  try {
+    load(doc);
+    FAIL() << "loaded";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), "/extensionsRequired/0");
+    EXPECT_NE(error.message().find("KHR_materials_clearcoat"), std::string::npos) << error.message();
+  }
 }
 
 }  // namespace

@@ -117,6 +117,14 @@ TEST(JsonScene, AGltfMeshPlacesEveryPartOfTheFileUnderTheInstanceTransform) {
   EXPECT_EQ(scene.materials.at(scene.instances[2].material).name, "crate") << "\"material\" replaces the glTF's";
 }
 
+TEST(JsonScene, ASpotWithAnInnerAngleGetsTheSmoothFalloff) {
+  json doc = json::parse(read_file(scenes_dir / "three_lights.json"));
+  doc["lights"][2]["inner_cone_angle_deg"] = 12.5;
+  const Scene scene = load_json_scene_text(doc.dump(), "smooth.json", scenes_dir);
+  ASSERT_TRUE(scene.lights[2].inner_cone_angle_deg);
+  EXPECT_EQ(*scene.lights[2].inner_cone_angle_deg, 12.5);
+}
+
 TEST(JsonScene, AMissingGltfMeshFileNamesThatFile) {
   json doc = crates_document();
   doc["meshes"]["model"] = {{"gltf", "missing.glb"}};
@@ -254,6 +262,7 @@ TEST(JsonScene, ThreeLightsSceneValues) {
   EXPECT_EQ(scene.lights[2].type, LightType::spot);
   EXPECT_EQ(scene.lights[2].direction, glm::dvec3(0.6, -1, -0.2));
   EXPECT_EQ(scene.lights[2].cone_angle_deg, 20.0);
+  EXPECT_FALSE(scene.lights[2].inner_cone_angle_deg) << "a JSON spot without an inner angle keeps the hard edge";
   // The floor plane is rotated -90 degrees about x: its normal +z becomes +y.
   const glm::dmat4& floor = scene.instances[0].world;
   const glm::dvec3 normal = glm::dvec3(floor * glm::dvec4(0, 0, 1, 0));
@@ -586,6 +595,15 @@ TEST(JsonSceneErrors, LightsNeedTheirKeys) {
             {"type", "spot"}, {"position", {0, 0, 0}}, {"cone_direction", {0, 0, -1}}, {"cone_angle_deg", 120}};
       },
       "/lights/0/cone_angle_deg", "at most 90");
+  expect_crates_rejected(
+      [](json& d) {
+        d["lights"][0] = {{"type", "spot"},
+                          {"position", {0, 0, 0}},
+                          {"cone_direction", {0, 0, -1}},
+                          {"cone_angle_deg", 30},
+                          {"inner_cone_angle_deg", 35}};
+      },
+      "/lights/0/inner_cone_angle_deg", "less than cone_angle_deg");
   expect_crates_rejected(
       [](json& d) {
         d["lights"][0] = {{"type", "directional"}, {"direction", {0, 0, 0}}};

@@ -163,7 +163,13 @@ TEST(SceneValidate, Lights) {
   expect_rejected([](Scene& s) { s.lights[2].cone_angle_deg = 0; }, "/lights/2/cone_angle_deg", "at most 90");
   expect_rejected([](Scene& s) { s.lights[2].cone_angle_deg = 90.5; }, "/lights/2/cone_angle_deg", "at most 90");
   expect_rejected([](Scene& s) { s.lights[2].attenuation = nan; }, "/lights/2/attenuation", "finite");
+  expect_rejected([](Scene& s) { s.lights[2].inner_cone_angle_deg = 30; }, "/lights/2/inner_cone_angle_deg",
+                  "less than cone_angle_deg (30)");
+  expect_rejected([](Scene& s) { s.lights[2].inner_cone_angle_deg = -1; }, "/lights/2/inner_cone_angle_deg",
+                  "at least 0");
+  expect_rejected([](Scene& s) { s.lights[2].inner_cone_angle_deg = nan; }, "/lights/2/inner_cone_angle_deg", "finite");
   Scene edge = valid_scene();
+  edge.lights[2].inner_cone_angle_deg = 29.9;
   edge.lights[2].cone_angle_deg = 90;
   edge.lights[1].position = {nan, nan, nan};  // a directional light has no position
   EXPECT_NO_THROW(validate_scene(edge));

@@ -284,6 +284,14 @@ const std::vector<Mutation>& valid_mutations() {
          d["lights"][0] = {
              {"type", "spot"}, {"position", {0, 4, 0}}, {"cone_direction", {0, -1, 0}}, {"cone_angle_deg", 90}};
        }},
+      {"smooth spot light",
+       [](json& d) {
+         d["lights"][0] = {{"type", "spot"},
+                           {"position", {0, 4, 0}},
+                           {"cone_direction", {0, -1, 0}},
+                           {"cone_angle_deg", 40},
+                           {"inner_cone_angle_deg", 25}};
+       }},
       {"matrix instance",
        [](json& d) {
          d["instances"][0] = {
