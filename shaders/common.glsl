@@ -18,6 +18,9 @@ layout(std140) uniform ObjectBlock {
   vec4 base_uv_transform[3];      // KHR_texture_transform: the columns of a mat3 acting on (u, v, 1)
   vec4 emissive_uv_transform[3];
   vec4 material_params;  // x: alpha cutoff (mask); y: ambient coefficient replacing every light's (< 0: none)
+  vec4 metallic_roughness_uv_transform[3];
+  vec4 occlusion_uv_transform[3];
+  vec4 pbr_params;  // x: metallic factor, y: roughness factor, z: occlusion strength, w: least alpha (roughness^2)
 };
 
 // A light in view space. position.xyz: point and spot; direction.xyz: the unit vector from the surface

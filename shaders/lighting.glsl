@@ -33,11 +33,17 @@ float specular_lobe(vec3 reflected, vec3 to_camera, float shininess) {
 }
 #endif
 
+// What the fragment stage lights with: the specular colour and shininess (the material's, or mapped per pixel from a
+// metallic-roughness texture) and the ambient occlusion factor (1, or from an occlusion texture). The vertex stage
+// never writes them and lights with the material's own values.
+vec4 surface_specular = vec4(0.0);
+float surface_occlusion = 1.0;
+
 // a C L, where a is the material's coefficient if it replaces the lights' (extras.glint.phong), else the light's,
-// times the light's ambient scale.
+// times the light's ambient scale (and the surface's occlusion).
 vec3 ambient_term(Light light, vec3 surface_color) {
   float coefficient = material_params.y >= 0.0 ? material_params.y : light.params.y;
-  return coefficient * light.params.z * surface_color * light.intensities.rgb;
+  return coefficient * light.params.z * surface_occlusion * surface_color * light.intensities.rgb;
 }
 
 // One light's contribution. distance_factor scales diffuse and specular only: attenuation, times 0 outside
@@ -48,7 +54,7 @@ vec3 shade(Light light, vec3 to_light, float distance_factor, vec3 normal, vec3 
   if (!(diffuse_coefficient > 0.0)) return ambient;
   vec3 lit = diffuse_coefficient * surface_color;
 #ifdef GLINT_SPECULAR
-  lit += specular_lobe(reflect(-to_light, normal), to_camera, specular.a) * specular.rgb;
+  lit += specular_lobe(reflect(-to_light, normal), to_camera, surface_specular.a) * surface_specular.rgb;
 #endif
   return ambient + distance_factor * lit * light.intensities.rgb;
 }

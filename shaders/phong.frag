@@ -6,6 +6,12 @@ in vec2 uv;
 #ifdef GLINT_EMISSIVE_TEXTURED
 in vec2 emissive_uv;
 #endif
+#ifdef GLINT_METALLIC_ROUGHNESS_TEXTURE
+in vec2 metallic_roughness_uv;
+#endif
+#ifdef GLINT_OCCLUSION_TEXTURE
+in vec2 occlusion_uv;
+#endif
 #ifdef GLINT_VERTEX_COLOR
 in vec4 vertex_color;
 #endif
@@ -24,6 +30,13 @@ uniform sampler2D base_texture;  // unit 0
 #endif
 #ifdef GLINT_EMISSIVE_TEXTURED
 uniform sampler2D emissive_texture;  // unit 1
+#endif
+// Data, RGBA8: the codes are the values.
+#ifdef GLINT_METALLIC_ROUGHNESS_TEXTURE
+uniform sampler2D metallic_roughness_texture;  // unit 2: B metallic, G roughness
+#endif
+#ifdef GLINT_OCCLUSION_TEXTURE
+uniform sampler2D occlusion_texture;  // unit 3: R occlusion
 #endif
 
 out vec4 frag_color;
@@ -61,6 +74,21 @@ void main() {
   vec3 emitted = emissive.rgb;
 #ifdef GLINT_EMISSIVE_TEXTURED
   emitted *= texture(emissive_texture, emissive_uv).rgb;
+#endif
+#endif
+#if !defined(GLINT_UNLIT) && !defined(GLINT_VERTEX_LIGHTING)
+  surface_specular = specular;
+#ifdef GLINT_METALLIC_ROUGHNESS_TEXTURE
+  // The constant factors' mapping (docs/shading.md, "From PBR to Phong"), per pixel: the factors times the texture.
+  vec2 metallic_roughness = texture(metallic_roughness_texture, metallic_roughness_uv).bg;
+  float metallic = clamp(pbr_params.x * metallic_roughness.x, 0.0, 1.0);
+  float roughness = clamp(pbr_params.y * metallic_roughness.y, 0.0, 1.0);
+  float alpha = max(roughness * roughness, pbr_params.w);
+  surface_specular = vec4(mix(vec3(0.04), base_color.rgb, metallic) * (1.0 - roughness),
+                          max(0.0, 2.0 / (alpha * alpha) - 2.0));
+#endif
+#ifdef GLINT_OCCLUSION_TEXTURE
+  surface_occlusion = 1.0 + pbr_params.z * (texture(occlusion_texture, occlusion_uv).r - 1.0);
 #endif
 #endif
 #ifdef GLINT_ALPHA_MASK

@@ -3,7 +3,8 @@
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
-#if defined(GLINT_TEXTURE_UV1) || defined(GLINT_EMISSIVE_UV1)
+#if defined(GLINT_TEXTURE_UV1) || defined(GLINT_EMISSIVE_UV1) || defined(GLINT_METALLIC_ROUGHNESS_UV1) || \
+    defined(GLINT_OCCLUSION_UV1)
 layout(location = 3) in vec2 in_uv1;
 #endif
 #ifdef GLINT_VERTEX_COLOR
@@ -15,6 +16,12 @@ out vec3 view_normal;
 out vec2 uv;  // the base colour texture's
 #ifdef GLINT_EMISSIVE_TEXTURED
 out vec2 emissive_uv;
+#endif
+#ifdef GLINT_METALLIC_ROUGHNESS_TEXTURE
+out vec2 metallic_roughness_uv;
+#endif
+#ifdef GLINT_OCCLUSION_TEXTURE
+out vec2 occlusion_uv;
 #endif
 #ifdef GLINT_VERTEX_COLOR
 out vec4 vertex_color;
@@ -51,10 +58,30 @@ void main() {
   emissive_uv = in_uv;
 #endif
 #endif
+#ifdef GLINT_METALLIC_ROUGHNESS_TEXTURE
+#ifdef GLINT_METALLIC_ROUGHNESS_UV1
+  metallic_roughness_uv = in_uv1;
+#else
+  metallic_roughness_uv = in_uv;
+#endif
+#endif
+#ifdef GLINT_OCCLUSION_TEXTURE
+#ifdef GLINT_OCCLUSION_UV1
+  occlusion_uv = in_uv1;
+#else
+  occlusion_uv = in_uv;
+#endif
+#endif
 #ifdef GLINT_UV_TRANSFORM
   uv = transform_uv(base_uv_transform, uv);
 #ifdef GLINT_EMISSIVE_TEXTURED
   emissive_uv = transform_uv(emissive_uv_transform, emissive_uv);
+#endif
+#ifdef GLINT_METALLIC_ROUGHNESS_TEXTURE
+  metallic_roughness_uv = transform_uv(metallic_roughness_uv_transform, metallic_roughness_uv);
+#endif
+#ifdef GLINT_OCCLUSION_TEXTURE
+  occlusion_uv = transform_uv(occlusion_uv_transform, occlusion_uv);
 #endif
 #endif
 #ifdef GLINT_VERTEX_COLOR

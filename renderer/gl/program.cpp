@@ -64,6 +64,8 @@ Program build_program(const Api& api, State& state, const std::string& vertex_so
   state.use_program(program.id());
   for (const auto& [name, unit] : {std::pair<const char*, GLint>{"base_texture", texture_unit_base},
                                    {"emissive_texture", texture_unit_emissive},
+                                   {"metallic_roughness_texture", texture_unit_metallic_roughness},
+                                   {"occlusion_texture", texture_unit_occlusion},
                                    {"multisampled_color", texture_unit_base}}) {
     const GLint sampler = api.GetUniformLocation(program.id(), name);
     if (sampler >= 0) api.Uniform1i(sampler, unit);

@@ -13,11 +13,11 @@ extern const std::string_view resolve_frag;
 
 namespace glint {
 
-static_assert(shader_features.size() <= 16, "feature bits below the light counts of packed()");
+static_assert(shader_features.size() <= 32, "feature bits below the light counts of packed()");
 
 std::uint64_t ShaderKey::packed() const {
-  return static_cast<std::uint64_t>(features) | static_cast<std::uint64_t>(point_lights) << 16 |
-         static_cast<std::uint64_t>(directional_lights) << 24 | static_cast<std::uint64_t>(spot_lights) << 32;
+  return static_cast<std::uint64_t>(features) | static_cast<std::uint64_t>(point_lights) << 32 |
+         static_cast<std::uint64_t>(directional_lights) << 40 | static_cast<std::uint64_t>(spot_lights) << 48;
 }
 
 std::vector<std::string_view> ShaderKey::feature_names() const {

@@ -28,6 +28,10 @@ enum class ShaderFeature : std::uint8_t {
   flip_back_normals,
   unlit,
   vertex_lighting,
+  metallic_roughness_textured,
+  metallic_roughness_uv1,
+  occlusion_textured,
+  occlusion_uv1,
 };
 
 struct ShaderFeatureRow {
@@ -38,7 +42,7 @@ struct ShaderFeatureRow {
 };
 
 // In the order descriptions list them and the defines are written.
-inline constexpr std::array<ShaderFeatureRow, 15> shader_features{{
+inline constexpr std::array<ShaderFeatureRow, 19> shader_features{{
     {ShaderFeature::textured, "textured", "GLINT_TEXTURED", "base colour x an sRGB texture on unit 0"},
     {ShaderFeature::specular, "specular", "GLINT_SPECULAR", "a non-black specular colour: the Phong lobe"},
     {ShaderFeature::attenuation, "attenuation", "GLINT_ATTENUATION", "a point or spot light has k > 0"},
@@ -59,6 +63,13 @@ inline constexpr std::array<ShaderFeatureRow, 15> shader_features{{
     {ShaderFeature::unlit, "unlit", "GLINT_UNLIT", "points or lines without normals: base colour + emissive"},
     {ShaderFeature::vertex_lighting, "vertex-lighting", "GLINT_VERTEX_LIGHTING",
      "--lighting vertex: lit per vertex, the surface colour multiplied in per fragment"},
+    {ShaderFeature::metallic_roughness_textured, "metallic-roughness-textured", "GLINT_METALLIC_ROUGHNESS_TEXTURE",
+     "shininess and specular colour mapped per pixel from a metallic-roughness texture on unit 2"},
+    {ShaderFeature::metallic_roughness_uv1, "metallic-roughness-uv1", "GLINT_METALLIC_ROUGHNESS_UV1",
+     "the metallic-roughness texture reads TEXCOORD_1"},
+    {ShaderFeature::occlusion_textured, "occlusion-textured", "GLINT_OCCLUSION_TEXTURE",
+     "the ambient term scaled by an occlusion texture on unit 3"},
+    {ShaderFeature::occlusion_uv1, "occlusion-uv1", "GLINT_OCCLUSION_UV1", "the occlusion texture reads TEXCOORD_1"},
 }};
 
 constexpr int max_lights_per_type = 64;  // 3 x 64 lights x 64 bytes fits the 16 KiB minimum block size

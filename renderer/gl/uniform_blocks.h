@@ -26,8 +26,13 @@ struct ObjectBlock {
   UvTransform base_uv_transform;
   UvTransform emissive_uv_transform;
   glm::vec4 material_params{0.5f, -1.0f, 0.0f, 0.0f};  // x alpha cutoff, y ambient coefficient (< 0: the light's)
+  UvTransform metallic_roughness_uv_transform;
+  UvTransform occlusion_uv_transform;
+  // x metallic factor, y roughness factor, z occlusion strength, w the least alpha of the roughness mapping
+  glm::vec4 pbr_params{1.0f, 1.0f, 1.0f, 0.0f};
 };
-static_assert(sizeof(ObjectBlock) == 288);
+static_assert(sizeof(ObjectBlock) == 400);
+static_assert(offsetof(ObjectBlock, pbr_params) == 384);
 static_assert(offsetof(ObjectBlock, base_color) == 128);
 static_assert(offsetof(ObjectBlock, base_uv_transform) == 176);
 static_assert(offsetof(ObjectBlock, material_params) == 272);

@@ -50,7 +50,17 @@ const EncodeTable& encode_table() {
   return table;
 }
 
-Rgba8Image half_size(const Rgba8Image& source, const std::array<float, 256>& decode, const EncodeTable& encoding) {
+// Codes as values, for data textures: code / 255 and back with the nearest code.
+const std::array<float, 256>& identity_decode_table() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> made{};
+    for (std::size_t code = 0; code < made.size(); ++code) made[code] = static_cast<float>(code) / 255.0f;
+    return made;
+  }();
+  return table;
+}
+
+Rgba8Image half_size(const Rgba8Image& source, const std::array<float, 256>& decode, const EncodeTable* encoding) {
   Rgba8Image result;
   result.width = std::max(1, source.width / 2);
   result.height = std::max(1, source.height / 2);
@@ -78,7 +88,10 @@ Rgba8Image half_size(const Rgba8Image& source, const std::array<float, 256>& dec
       unsigned char* out = &result.rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(result.width) +
                                          static_cast<std::size_t>(x)) *
                                         4];
-      for (int c = 0; c < 3; ++c) out[c] = encoding.encode(sum[c] / count);
+      for (int c = 0; c < 3; ++c) {
+        out[c] = encoding ? encoding->encode(sum[c] / count)
+                          : static_cast<unsigned char>(std::lround(std::clamp(sum[c] / count, 0.0, 1.0) * 255.0));
+      }
       out[3] = static_cast<unsigned char>(std::lround(std::clamp(sum[3] / count, 0.0, 1.0) * 255.0));
     }
   }
@@ -87,11 +100,12 @@ Rgba8Image half_size(const Rgba8Image& source, const std::array<float, 256>& dec
 
 }  // namespace
 
-std::vector<Rgba8Image> build_mip_chain(Rgba8Image base) {
+std::vector<Rgba8Image> build_mip_chain(Rgba8Image base, bool srgb) {
   std::vector<Rgba8Image> chain;
   chain.push_back(std::move(base));
   while (chain.back().width > 1 || chain.back().height > 1) {
-    chain.push_back(half_size(chain.back(), srgb_decode_table8(), encode_table()));
+    chain.push_back(srgb ? half_size(chain.back(), srgb_decode_table8(), &encode_table())
+                         : half_size(chain.back(), identity_decode_table(), nullptr));
   }
   return chain;
 }

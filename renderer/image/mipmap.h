@@ -11,7 +11,9 @@ namespace glint {
 
 // Level 0 is `base` itself; the last level is 1x1. Odd sizes round down (GL's rule), and the texels a
 // halving drops are folded into their neighbours' average.
-std::vector<Rgba8Image> build_mip_chain(Rgba8Image base);  // by value: a caller done with it moves it in
+// `srgb` false: the codes are data (metallic-roughness, occlusion), averaged as they are.
+std::vector<Rgba8Image> build_mip_chain(Rgba8Image base,
+                                        bool srgb = true);  // by value: a caller done with it moves it in
 
 // The 8-bit sRGB code the chain stores for a linear value: lround(srgb_encode(clamped) * 255), found by a table
 // search rather than a pow (exposed for its test).

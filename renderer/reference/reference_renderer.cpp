@@ -16,6 +16,7 @@
 #include "renderer/base/stopwatch.h"
 #include "renderer/reference/bvh.h"
 #include "renderer/reference/texture_sampler.h"
+#include "renderer/scene/phong_mapping.h"
 #include "renderer/shading/texture_decode.h"
 #include "renderer/shading/view_space.h"
 
@@ -42,6 +43,8 @@ struct ReferenceDraw {
   bool mirrored = false;              // det(model-view) < 0: the GL flips its front face
   const TextureSampler* base = nullptr;
   const TextureSampler* emissive = nullptr;
+  const TextureSampler* metallic_roughness = nullptr;
+  const TextureSampler* occlusion = nullptr;
 };
 
 // Where a triangle of the BVH comes from.
@@ -64,6 +67,11 @@ struct SurfacePoint {
   glm::dvec4 color{1.0};        // straight linear RGBA: base colour x texture x vertex colour
   glm::dvec3 emitted{0.0};
   bool front_facing = true;
+  // The Phong values to light with: the material's, or mapped from its metallic-roughness texture here; and the
+  // ambient occlusion factor (1, or from its occlusion texture).
+  glm::dvec3 specular_color{0.0};
+  double shininess = 0.0;
+  double occlusion = 1.0;
 };
 
 // Writes the unit vector of v and returns true, or false when v has no usable direction (zero, NaN or Inf).
@@ -133,7 +141,7 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
       // trilinear, and its many samples per pixel integrate the footprint instead (docs/reference.md, "Textures").
       const Sampler sampler = effective_sampler(texture.sampler, frame.texture_filter);
       samplers_[index] = std::make_unique<TextureSampler>(decode_texture_levels(scene, texture, sampler.mipmaps),
-                                                          sampler, frame.texture_lod_bias);
+                                                          sampler, frame.texture_lod_bias, texture.srgb);
     }
     return samplers_[index].get();
   };
@@ -170,6 +178,10 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
     // A black emissive colour adds nothing, so its texture is never read (as the GL engine's shader key decides).
     if (material.emissive_texture && material.emissive != glm::dvec3(0.0))
       draw.emissive = sampler_for(material.emissive_texture->texture);
+    if (material.metallic_roughness_texture)
+      draw.metallic_roughness = sampler_for(material.metallic_roughness_texture->texture);
+    if (material.occlusion_texture && material.occlusion_strength > 0.0)
+      draw.occlusion = sampler_for(material.occlusion_texture->texture);
     const auto draw_index = static_cast<std::uint32_t>(draws_.size());
     const std::size_t corners = mesh.corner_count() / 3 * 3;
     for (std::size_t corner = 0; corner < corners; corner += 3) {
@@ -278,14 +290,31 @@ SurfacePoint Tracer::surface(const Ray& ray, const RayDifferentials& differentia
     const TextureBinding& binding = *material.emissive_texture;
     point.emitted *= glm::dvec3(lookup(*draw.emissive, binding.uv_set, binding.uv_transform));
   }
+  point.specular_color = material.specular_color;
+  point.shininess = material.shininess;
+  if (draw.metallic_roughness) {
+    // The constant factors' mapping (scene/phong_mapping.h) on the factors times the texture's B and G.
+    const TextureBinding& binding = *material.metallic_roughness_texture;
+    const glm::dvec4 texel = lookup(*draw.metallic_roughness, binding.uv_set, binding.uv_transform);
+    const double metallic = std::clamp(material.metallic_factor * texel.z, 0.0, 1.0);
+    const double roughness = std::clamp(material.roughness_factor * texel.y, 0.0, 1.0);
+    point.specular_color = specular_from_pbr(material.color, metallic, roughness);
+    point.shininess = shininess_from_roughness(roughness);
+  }
+  if (draw.occlusion) {
+    const TextureBinding& binding = *material.occlusion_texture;
+    point.occlusion =
+        1.0 + material.occlusion_strength * (lookup(*draw.occlusion, binding.uv_set, binding.uv_transform).x - 1.0);
+  }
   return point;
 }
 
 // a C L, the material's coefficient where it replaces the lights' (extras.glint.phong), times the light's ambient
-// scale.
-glm::dvec3 ambient_term(const ViewSpaceLight& light, const glm::dvec3& color, const Material& material) {
+// scale and the surface's occlusion.
+glm::dvec3 ambient_term(const ViewSpaceLight& light, const glm::dvec3& color, const Material& material,
+                        const SurfacePoint& point) {
   const double coefficient = material.ambient_coefficient.value_or(light.ambient_coefficient);
-  return coefficient * light.ambient_scale * color * light.intensities;
+  return coefficient * light.ambient_scale * point.occlusion * color * light.intensities;
 }
 
 // A spot light's factor at `cosine` from its axis: glTF's smooth falloff (KHR_lights_punctual) where the light has
@@ -301,13 +330,13 @@ double spot_cone_factor(const ViewSpaceLight& light, double cosine) {
 // One light's contribution; distance_factor (attenuation, 0 outside a spot's cone) scales diffuse and specular only.
 glm::dvec3 light_term(const ViewSpaceLight& light, const glm::dvec3& to_light, double distance_factor,
                       const glm::dvec3& normal, const glm::dvec3& to_camera, const glm::dvec3& color,
-                      const Material& material) {
-  const glm::dvec3 ambient = ambient_term(light, color, material);
+                      const Material& material, const SurfacePoint& point) {
+  const glm::dvec3 ambient = ambient_term(light, color, material, point);
   const double diffuse_coefficient = std::max(0.0, glm::dot(normal, to_light));
   if (!(diffuse_coefficient > 0.0)) return ambient;
   const glm::dvec3 lit =
       diffuse_coefficient * color +
-      specular_lobe(glm::reflect(-to_light, normal), to_camera, material.shininess) * material.specular_color;
+      specular_lobe(glm::reflect(-to_light, normal), to_camera, point.shininess) * point.specular_color;
   return ambient + distance_factor * lit * light.intensities;
 }
 
@@ -325,19 +354,19 @@ glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) co
   glm::dvec3 linear(0.0);
   for (const ViewSpaceLight& light : lights_) {
     if (light.type == LightType::directional) {
-      linear += light_term(light, light.direction, 1.0, normal, to_camera, color, material);
+      linear += light_term(light, light.direction, 1.0, normal, to_camera, color, material, point);
       continue;
     }
     const glm::dvec3 surface_to_light = light.position - point.position;
     glm::dvec3 to_light;
     if (!safe_normalize(surface_to_light, to_light)) {
-      linear += ambient_term(light, color, material);  // the light on the surface: ambient only
+      linear += ambient_term(light, color, material, point);  // the light on the surface: ambient only
       continue;
     }
     double factor =
         light.attenuation > 0.0 ? 1.0 / (1.0 + light.attenuation * glm::dot(surface_to_light, surface_to_light)) : 1.0;
     if (light.type == LightType::spot) factor *= spot_cone_factor(light, glm::dot(-to_light, light.direction));
-    linear += light_term(light, to_light, factor, normal, to_camera, color, material);
+    linear += light_term(light, to_light, factor, normal, to_camera, color, material, point);
   }
   return glm::min(linear + point.emitted, glm::dvec3(largest_output));
 }

@@ -45,13 +45,14 @@ int wrap_texel(int i, int size, Wrap wrap) {
   return 0;
 }
 
-TextureSampler::TextureSampler(std::vector<Rgba8Image> levels, const Sampler& sampler, double lod_bias)
-    : levels_(std::move(levels)), sampler_(sampler), lod_bias_(lod_bias) {}
+TextureSampler::TextureSampler(std::vector<Rgba8Image> levels, const Sampler& sampler, double lod_bias, bool srgb)
+    : levels_(std::move(levels)), sampler_(sampler), lod_bias_(lod_bias), srgb_(srgb) {}
 
 glm::dvec4 TextureSampler::texel(const Rgba8Image& level, int i, int j) const {
   const std::size_t x = static_cast<std::size_t>(wrap_texel(i, level.width, sampler_.wrap_s));
   const std::size_t y = static_cast<std::size_t>(wrap_texel(j, level.height, sampler_.wrap_t));
   const unsigned char* rgba = level.rgba.data() + (y * static_cast<std::size_t>(level.width) + x) * 4;
+  if (!srgb_) return glm::dvec4(rgba[0], rgba[1], rgba[2], rgba[3]) / 255.0;
   const std::array<double, 256>& decode = exact_srgb_decode();
   return {decode[rgba[0]], decode[rgba[1]], decode[rgba[2]], rgba[3] / 255.0};
 }

@@ -14,7 +14,8 @@ namespace glint::reference {
 class TextureSampler {
  public:
   // `levels` as decode_texture_levels gives them (shading/texture_decode.h): level 0 first, rows in GL's t order.
-  TextureSampler(std::vector<Rgba8Image> levels, const Sampler& sampler, double lod_bias);
+  // `srgb` false: a data texture, whose codes are the values (code / 255).
+  TextureSampler(std::vector<Rgba8Image> levels, const Sampler& sampler, double lod_bias, bool srgb = true);
 
   // Linear RGBA (colour decoded from sRGB, alpha as stored) at `uv`, whose derivatives along the two screen axes
   // of one sample's footprint are `duv_dx` and `duv_dy`.
@@ -30,6 +31,7 @@ class TextureSampler {
   std::vector<Rgba8Image> levels_;
   Sampler sampler_;
   double lod_bias_ = 0.0;
+  bool srgb_ = true;
 };
 
 // GL's wrap of an integer texel coordinate into [0, size) (§8.14.2, table 8.20).

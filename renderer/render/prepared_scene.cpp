@@ -27,6 +27,7 @@ std::uint64_t mesh_key(const Mesh& mesh) {
 std::uint64_t texture_key(const Scene& scene, const Texture& texture) {
   ContentHash hash;
   hash.add(texture.uv_origin_bottom_left ? "rows bottom-up|" : "rows top-down|");
+  hash.add(texture.srgb ? "srgb|" : "data|");
   if (texture.builtin_crate) {
     hash.add("builtin:crate");
     return hash.value();

@@ -27,6 +27,7 @@
 #include "renderer/render/texture_footprint.h"
 #include "renderer/render/texture_levels.h"
 #include "renderer/scene/camera.h"
+#include "renderer/scene/phong_mapping.h"
 #include "renderer/shading/texture_decode.h"
 #include "renderer/shading/view_space.h"
 
@@ -79,7 +80,7 @@ struct BoundTexture {
 struct Draw {
   const gl::Program* program = nullptr;
   const GpuMesh* mesh = nullptr;
-  BoundTexture base, emissive;
+  BoundTexture base, emissive, metallic_roughness, occlusion;
   std::size_t block = 0;  // the instance's ObjectBlock in the object buffer
   bool cull_back_faces = false;
   bool mirrored = false;  // negative determinant: its front faces wind clockwise on screen
@@ -251,6 +252,13 @@ ObjectBlock object_block(const Material& material, const glm::dmat4& model_view)
   block.base_uv_transform = uv_transform_columns(material.texture_uv_transform);
   if (material.emissive_texture)
     block.emissive_uv_transform = uv_transform_columns(material.emissive_texture->uv_transform);
+  if (material.metallic_roughness_texture) {
+    block.metallic_roughness_uv_transform = uv_transform_columns(material.metallic_roughness_texture->uv_transform);
+  }
+  if (material.occlusion_texture)
+    block.occlusion_uv_transform = uv_transform_columns(material.occlusion_texture->uv_transform);
+  block.pbr_params = glm::vec4(to_gpu_float(material.metallic_factor), to_gpu_float(material.roughness_factor),
+                               to_gpu_float(material.occlusion_strength), static_cast<float>(least_mapped_alpha()));
   block.material_params.x = to_gpu_float(material.alpha_cutoff);
   block.material_params.y = to_gpu_float(material.ambient_coefficient.value_or(-1.0));
   return block;
@@ -317,8 +325,8 @@ struct Renderer::Impl {
   GLuint texture_for(const PreparedScene& prepared, const Texture& texture, const Sampler& sampler, std::uint64_t key,
                      double least_uv_lod, float lod_bias, FrameStats& stats);
   std::vector<double> least_uv_lods(const PreparedScene& prepared, const FrameView& view, bool skip_levels) const;
-  void upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level,
-                             std::size_t first_gl_level);
+  void upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level, std::size_t first_gl_level,
+                             bool srgb);
   GLuint sampler_for(const Sampler& sampler, float lod_bias);
   gl::Sampler make_sampler(const Sampler& sampler);
   Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view,
@@ -458,7 +466,7 @@ GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture&
   }
   GpuTexture& gpu = found->second;
   state.bind_texture_2d(0, gpu.texture.id());
-  upload_texture_levels(levels, static_cast<std::size_t>(first_level), upgrade ? 1 : 0);
+  upload_texture_levels(levels, static_cast<std::size_t>(first_level), upgrade ? 1 : 0, texture.srgb);
   api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()) - 1 - first_level);
   gpu.mipmapped = levels.size() > 1 || (base.width == 1 && base.height == 1);
   stats.texture_levels_skipped += first_level;
@@ -469,12 +477,13 @@ GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture&
 
 // Chain level first_level + k becomes GL level k, from GL level first_gl_level on.
 void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level,
-                                           std::size_t first_gl_level) {
+                                           std::size_t first_gl_level, bool srgb) {
   api.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   for (std::size_t gl_level = first_gl_level; first_level + gl_level < levels.size(); ++gl_level) {
     const Rgba8Image& image = levels[first_level + gl_level];
-    api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(gl_level), GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA,
-                   GL_UNSIGNED_BYTE, image.rgba.data());
+    // Colour textures are decoded from sRGB by the GPU; data textures (metallic-roughness, occlusion) are not.
+    api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(gl_level), srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, image.width,
+                   image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
   }
 }
 
@@ -643,7 +652,13 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   const Instance& instance = scene.instances[index];
   const Material& material = scene.materials.at(instance.material);
   ShaderKey key = prepared.shader_keys.at(index);
-  if (view.vertex_lighting && !key.has(ShaderFeature::unlit)) key.set(ShaderFeature::vertex_lighting);
+  if (view.vertex_lighting && !key.has(ShaderFeature::unlit)) {
+    // Lit per vertex, a material has its constant Phong values: the data textures are per-pixel quantities
+    // (docs/shading.md, "Vertex lighting").
+    key.set(ShaderFeature::vertex_lighting);
+    key.set(ShaderFeature::metallic_roughness_textured, false).set(ShaderFeature::metallic_roughness_uv1, false);
+    key.set(ShaderFeature::occlusion_textured, false).set(ShaderFeature::occlusion_uv1, false);
+  }
   if (std::find(stats.variants.begin(), stats.variants.end(), key) == stats.variants.end())
     stats.variants.push_back(key);
   Draw draw;
@@ -653,6 +668,13 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, least_lods[*sampled.base], sampling, stats);
   if (sampled.emissive) {
     draw.emissive = bound_texture(prepared, *sampled.emissive, least_lods[*sampled.emissive], sampling, stats);
+  }
+  if (sampled.metallic_roughness) {
+    draw.metallic_roughness =
+        bound_texture(prepared, *sampled.metallic_roughness, least_lods[*sampled.metallic_roughness], sampling, stats);
+  }
+  if (sampled.occlusion) {
+    draw.occlusion = bound_texture(prepared, *sampled.occlusion, least_lods[*sampled.occlusion], sampling, stats);
   }
   draw.block = index;
   draw.cull_back_faces = !material.double_sided;
@@ -683,7 +705,9 @@ void Renderer::Impl::execute(const Draw& draw) {
   state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::object), object_buffer.id(),
                           static_cast<GLintptr>(draw.block * object_stride), sizeof(ObjectBlock));
   const std::pair<const BoundTexture&, GLint> units[] = {{draw.base, gl::texture_unit_base},
-                                                         {draw.emissive, gl::texture_unit_emissive}};
+                                                         {draw.emissive, gl::texture_unit_emissive},
+                                                         {draw.metallic_roughness, gl::texture_unit_metallic_roughness},
+                                                         {draw.occlusion, gl::texture_unit_occlusion}};
   for (const auto& [bound, unit] : units) {
     if (!bound.texture) continue;
     state.bind_texture_2d(static_cast<GLuint>(unit), bound.texture);
@@ -761,7 +785,7 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
     const Instance& instance = scene.instances[i];
     const Material& material = scene.materials.at(instance.material);
     const MaterialTextures sampled = sampled_textures(material, prepared.shader_keys.at(i));
-    if (!sampled.base && !sampled.emissive) continue;
+    if (!sampled.base && !sampled.emissive && !sampled.metallic_roughness && !sampled.occlusion) continue;
     textured_triangles += scene.meshes.at(instance.mesh).corner_count() / 3;
     if (textured_triangles > footprint_triangle_limit) return none;
     const glm::dmat4 clip_from_model = view.projection * view.view * instance.world;
@@ -775,8 +799,10 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
       if (!added) found->second = std::min(found->second, least);
     };
     bound(sampled.base, material.texture_uv_set, material.texture_uv_transform);
-    if (material.emissive_texture) {
-      bound(sampled.emissive, material.emissive_texture->uv_set, material.emissive_texture->uv_transform);
+    for (const auto& [texture, binding] : {std::pair{sampled.emissive, &material.emissive_texture},
+                                           std::pair{sampled.metallic_roughness, &material.metallic_roughness_texture},
+                                           std::pair{sampled.occlusion, &material.occlusion_texture}}) {
+      if (*binding) bound(texture, (*binding)->uv_set, (*binding)->uv_transform);
     }
   }
   std::vector<double> least = none;

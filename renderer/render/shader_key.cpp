@@ -16,8 +16,11 @@ std::uint8_t count_lights(const Scene& scene, LightType type) {
 
 bool has_uv_transform(const Material& material) {
   const glm::dmat3 identity(1.0);
-  return (material.texture && material.texture_uv_transform != identity) ||
-         (material.emissive_texture && material.emissive_texture->uv_transform != identity);
+  const auto transformed = [&](const std::optional<TextureBinding>& binding) {
+    return binding && binding->uv_transform != identity;
+  };
+  return (material.texture && material.texture_uv_transform != identity) || transformed(material.emissive_texture) ||
+         transformed(material.metallic_roughness_texture) || transformed(material.occlusion_texture);
 }
 
 }  // namespace
@@ -40,7 +43,18 @@ ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& m
   key.set(vertex_color, mesh.has_vertex_colors);
   key.set(texture_uv1, is_textured && material.texture_uv_set == 1);
   key.set(emissive_uv1, is_emissive_textured && material.emissive_texture->uv_set == 1);
-  key.set(uv_transform, (is_textured || is_emissive_textured) && has_uv_transform(material));
+  // Data textures of the lit path only: points and lines without normals (below) have no specular or ambient.
+  const bool lit = mesh.mode == PrimitiveMode::triangles || mesh.has_normals;
+  const bool is_pbr_textured = lit && material.metallic_roughness_texture.has_value();
+  const bool is_occlusion_textured = lit && material.occlusion_texture.has_value() && material.occlusion_strength > 0.0;
+  key.set(metallic_roughness_textured, is_pbr_textured);
+  key.set(metallic_roughness_uv1, is_pbr_textured && material.metallic_roughness_texture->uv_set == 1);
+  key.set(occlusion_textured, is_occlusion_textured);
+  key.set(occlusion_uv1, is_occlusion_textured && material.occlusion_texture->uv_set == 1);
+  // The texture's specular colour is black only where roughness is 1: the lobe stays in the program.
+  if (is_pbr_textured) key.set(specular);
+  key.set(uv_transform, (is_textured || is_emissive_textured || is_pbr_textured || is_occlusion_textured) &&
+                            has_uv_transform(material));
   key.set(alpha_mask, material.alpha_mode == AlphaMode::mask);
   key.set(alpha_blend, material.alpha_mode == AlphaMode::blend);
   // Single-sided materials are culled, and points and lines have no back: neither ever shows a back face.
@@ -71,6 +85,9 @@ MaterialTextures sampled_textures(const Material& material, const ShaderKey& key
   MaterialTextures textures;
   if (key.has(ShaderFeature::textured)) textures.base = *material.texture;
   if (key.has(ShaderFeature::emissive_textured)) textures.emissive = material.emissive_texture->texture;
+  if (key.has(ShaderFeature::metallic_roughness_textured))
+    textures.metallic_roughness = material.metallic_roughness_texture->texture;
+  if (key.has(ShaderFeature::occlusion_textured)) textures.occlusion = material.occlusion_texture->texture;
   return textures;
 }
 
@@ -80,7 +97,7 @@ std::vector<std::size_t> sampled_textures(const Scene& scene, Projection project
     const Material& material = scene.materials.at(instance.material);
     const MaterialTextures textures =
         sampled_textures(material, shader_key(scene, material, scene.meshes.at(instance.mesh), projection));
-    for (const auto& texture : {textures.base, textures.emissive}) {
+    for (const auto& texture : {textures.base, textures.emissive, textures.metallic_roughness, textures.occlusion}) {
       if (texture) sampled.insert(*texture);
     }
   }

@@ -19,7 +19,7 @@ std::vector<ShaderKey> required_shader_keys(const Scene& scene, Projection proje
 // The textures (indices into Scene::textures) a draw of `material` under `key` samples: the base colour texture
 // where the key is textured, the emissive one where it is emissive-textured.
 struct MaterialTextures {
-  std::optional<std::size_t> base, emissive;
+  std::optional<std::size_t> base, emissive, metallic_roughness, occlusion;
 };
 MaterialTextures sampled_textures(const Material& material, const ShaderKey& key);
 

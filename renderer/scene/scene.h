@@ -71,6 +71,9 @@ struct Texture {
   // JSON scenes follow the tutorial (docs/shading.md, "The tutorial": UV (0,0) is the picture's bottom-left corner);
   // glTF puts (0,0) at the top-left, so its images are uploaded without the vertical flip.
   bool uv_origin_bottom_left = true;
+  // Colour (base colour, emissive: sRGB-encoded, decoded by the GPU) or data (metallic-roughness, occlusion:
+  // the codes are the values). The glTF loader makes one Texture per use, so an image used both ways is two.
+  bool srgb = true;
 };
 
 // A material's use of a texture: which one, which UV set, and KHR_texture_transform's matrix.
@@ -94,6 +97,14 @@ struct Material {
   glm::dvec3 specular_color{0.0};  // linear RGB
   glm::dvec3 emissive{0.0};        // linear RGB (glTF: emissiveFactor x KHR_materials_emissive_strength)
   std::optional<TextureBinding> emissive_texture;  // multiplies `emissive`
+  // glTF's metallic-roughness texture (B: metallic, G: roughness, linear), times these factors, maps to shininess
+  // and specular colour per pixel by the same formulas as the constant factors (docs/shading.md, "glTF materials").
+  std::optional<TextureBinding> metallic_roughness_texture;
+  double metallic_factor = 1.0;
+  double roughness_factor = 1.0;
+  // glTF's occlusion texture (R, linear): the ambient term is scaled by 1 + strength x (R - 1).
+  std::optional<TextureBinding> occlusion_texture;
+  double occlusion_strength = 1.0;
   AlphaMode alpha_mode = AlphaMode::opaque;
   double alpha_cutoff = 0.5;  // AlphaMode::mask
   // JSON scenes draw both sides, as the tutorial does; glTF materials cull back faces unless doubleSided.

@@ -45,7 +45,7 @@ std::vector<Rgba8Image> decode_texture_levels(const Scene& scene, const Texture&
   Rgba8Image base = decode_texture(scene, texture);
   std::vector<Rgba8Image> levels;
   if (mipmaps) {
-    levels = build_mip_chain(std::move(base));
+    levels = build_mip_chain(std::move(base), texture.srgb);
   } else {
     levels.push_back(std::move(base));
   }

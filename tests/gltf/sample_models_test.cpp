@@ -119,11 +119,12 @@ TEST(SharedAssets, ACameraOverrideNeverLosesTheModel) {
 
 TEST(SharedAssets, UnusedImagesAreNeverDecoded) {
   SKIP_WITHOUT_ASSETS();
-  // WaterBottle's normal map and occlusion/roughness/metallic image are not sampled by the Phong shading.
+  // WaterBottle's normal map is not sampled by the Phong shading (yet); its occlusion/roughness/metallic image is,
+  // once, as data, for both the metallic-roughness and the occlusion texture.
   const Scene scene = load_scene(assets_dir() / "glb" / "WaterBottle" / "WaterBottle.gltf", LoadOptions{});
   ASSERT_FALSE(scene.load_report.empty());
-  EXPECT_EQ(scene.load_report.front(), "images: 4 in the file, 2 used by rendered materials, 2 never decoded");
-  EXPECT_EQ(scene.textures.size(), 2u);
+  EXPECT_EQ(scene.load_report.front(), "images: 4 in the file, 3 used by rendered materials, 1 never decoded");
+  EXPECT_EQ(scene.textures.size(), 3u);
 }
 
 glm::dvec3 world_centroid(const Scene& scene, const Instance& instance) {

@@ -3,9 +3,11 @@
 // every point has a closed form. The GL engine's test (render/analytic_test.cpp) and the reference engine's
 // (unit/reference/reference_renderer_test.cpp) both check against it.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <optional>
+#include <vector>
 
 #include "renderer/scene/builtin_meshes.h"
 #include "renderer/scene/camera.h"
@@ -106,6 +108,93 @@ inline glm::dvec3 plane_point_at_pixel(const PlaneSetup& s, int width, int heigh
   const double ndc_x = (2.0 * x / width - 1.0) * tan_half * aspect;
   const double ndc_y = (1.0 - 2.0 * y / height) * tan_half;
   return s.camera + glm::dvec3{ndc_x, ndc_y, -1.0} * s.camera.z;
+}
+
+// The analytic plane with a glTF-style occlusion-roughness-metallic texture (R occlusion, G roughness, B metallic;
+// data, not colour) of 2 x 2 texels, nearest-sampled: each texel's shininess, specular colour and ambient factor come
+// from the mapping of the constant factors (README, "From PBR to Phong"), written out below from its formulas.
+// Both engines' tests check against it (render/analytic_test.cpp, unit/reference/reference_renderer_test.cpp).
+struct OrmPlane {
+  // Top row first, as 8-bit codes: (occlusion, roughness, metallic).
+  std::array<glm::ivec3, 4> codes = {glm::ivec3{255, 51, 0}, {128, 153, 255}, {64, 102, 128}, {200, 230, 64}};
+  double metallic_factor = 0.8, roughness_factor = 0.9, occlusion_strength = 0.7;
+};
+
+// `png` holds the texels as an 8-bit PNG (orm_texels gives them as linear values for glint's PNG writer).
+inline Scene orm_plane_scene(const PlaneSetup& s, const OrmPlane& orm, int width, int height,
+                             std::vector<unsigned char> png) {
+  Scene scene = plane_scene(s, width, height);
+  Texture texture;
+  texture.name = "orm";
+  texture.source_path = "/textures/orm";
+  texture.encoded = std::move(png);
+  texture.mime_type = "image/png";
+  texture.sampler.mag = texture.sampler.min = Filter::nearest;
+  texture.sampler.mipmaps = false;
+  texture.sampler.wrap_s = texture.sampler.wrap_t = Wrap::clamp_to_edge;
+  texture.srgb = false;
+  scene.textures.push_back(std::move(texture));
+  Material& material = scene.materials[0];
+  material.metallic_factor = orm.metallic_factor;
+  material.roughness_factor = orm.roughness_factor;
+  material.occlusion_strength = orm.occlusion_strength;
+  material.metallic_roughness_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
+  material.occlusion_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
+  return scene;
+}
+
+// The texels as linear values whose sRGB encoding is each code: what makes a linear-to-sRGB PNG writer store it.
+inline std::vector<glm::dvec4> orm_texels(const OrmPlane& orm) {
+  const auto decode = [](int code) {
+    const double c = code / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  std::vector<glm::dvec4> texels;
+  for (const glm::ivec3& code : orm.codes) texels.emplace_back(decode(code.x), decode(code.y), decode(code.z), 1.0);
+  return texels;
+}
+
+struct OrmExpectation {
+  glm::dvec3 radiance{0.0};
+  glm::dvec3 highlight{0.0};  // the specular part of `radiance`
+  double shininess = 0.0;
+};
+
+// The texel's code at pixel (x, y)'s centre, or nothing within `margin_px` pixels of the plane's edges or of the
+// texels' boundary. The texture's UV origin is its bottom-left corner (Texture's default), so t >= 0.5 is the top row.
+inline std::optional<glm::ivec3> orm_code_at(const PlaneSetup& s, const OrmPlane& orm, int width, int height, int x,
+                                             int y, double margin_px) {
+  const glm::dvec3 p = plane_point_at_pixel(s, width, height, x + 0.5, y + 0.5);
+  const double pixel_in_uv =
+      2.0 * s.camera.z * std::tan(glm::radians(s.fov_y_deg) / 2.0) / height / (2.0 * s.half_size);
+  const double margin = margin_px * pixel_in_uv;
+  const double u = (p.x / s.half_size + 1.0) / 2.0, v = (p.y / s.half_size + 1.0) / 2.0;
+  if (u < margin || u > 1 - margin || v < margin || v > 1 - margin) return std::nullopt;
+  if (std::abs(u - 0.5) < margin || std::abs(v - 0.5) < margin) return std::nullopt;
+  const std::size_t row = v >= 0.5 ? 0 : 1, column = u >= 0.5 ? 1 : 0;
+  return orm.codes[row * 2 + column];
+}
+
+inline OrmExpectation expected_orm_radiance(const PlaneSetup& s, const OrmPlane& orm, const glm::dvec3& p,
+                                            const glm::ivec3& code) {
+  const double occlusion = 1.0 + orm.occlusion_strength * (code.x / 255.0 - 1.0);
+  const double roughness = orm.roughness_factor * code.y / 255.0, metallic = orm.metallic_factor * code.z / 255.0;
+  const double alpha = std::max(roughness * roughness, std::sqrt(2.0 / (1e6 + 2.0)));
+  OrmExpectation expected;
+  expected.shininess = std::max(0.0, 2.0 / (alpha * alpha) - 2.0);
+  const glm::dvec3 specular = glm::mix(glm::dvec3(0.04), s.color, metallic) * (1.0 - roughness);
+  const glm::dvec3 normal{0, 0, 1};
+  const glm::dvec3 to_light = glm::normalize(s.light - p), to_camera = glm::normalize(s.camera - p);
+  const double diffuse = std::max(0.0, glm::dot(normal, to_light));
+  const double lobe =
+      diffuse > 0.0 ? std::pow(std::max(0.0, glm::dot(to_camera, glm::reflect(-to_light, normal))), expected.shininess)
+                    : 0.0;
+  const double distance = glm::length(s.light - p);
+  const double attenuation = 1.0 / (1.0 + s.attenuation * distance * distance);
+  expected.highlight = attenuation * lobe * specular * s.intensities;
+  expected.radiance = s.ambient * occlusion * s.color * s.intensities +
+                      attenuation * diffuse * s.color * s.intensities + expected.highlight;
+  return expected;
 }
 
 }  // namespace glint

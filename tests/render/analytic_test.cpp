@@ -11,6 +11,7 @@
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
 #include "tests/render/analytic_plane.h"
+#include "tests/render/feature_scenes.h"
 #include "tests/render/test_support.h"
 
 namespace glint {
@@ -113,6 +114,47 @@ TEST(Analytic, PlaneUnderSmoothSpotLightMatchesDoubleEvaluation) {
   EXPECT_GT(outside, 200);
   std::printf("smooth spot: %d pixels inside the inner cone, %d between the cones, %d outside\n", inside, between,
               outside);
+}
+
+// The ORM plane (analytic_plane.h): metallic-roughness and occlusion textures mapped per pixel as the factors are.
+TEST(Analytic, MetallicRoughnessAndOcclusionTexturesMapPerPixelAsTheFactorsDo) {
+  PlaneSetup setup;
+  setup.ambient = 0.2;
+  const OrmPlane orm;
+  const int width = 160, height = 120;
+  std::vector<glm::vec4> texels;
+  for (const glm::dvec4& texel : orm_texels(orm)) texels.emplace_back(texel);
+  const Scene scene =
+      orm_plane_scene(setup, orm, width, height, test::encoded_image(test::texel_image(2, 2, texels), "png"));
+  RenderSettings settings;
+  settings.frame.msaa = 1;
+  settings.frame.precision = Precision::rgba32f;
+  Renderer renderer(BackendKind::automatic, 0);
+  const Image image = renderer.render(scene, settings);
+  int compared = 0;
+  double worst = 0.0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::optional<glm::ivec3> code = orm_code_at(setup, orm, width, height, x, y, 2.0);
+      if (!code) continue;
+      const OrmExpectation expected =
+          expected_orm_radiance(setup, orm, plane_point_at_pixel(setup, width, height, x + 0.5, y + 0.5), *code);
+      const float* actual = image.pixel(x, y);
+      for (int c = 0; c < 3; ++c) {
+        // The point light's budget, plus the lobe's: its relative error is about the shininess times the float
+        // error of the cosine (~4e-7).
+        const double bound = 5e-5 * expected.radiance[c] + expected.shininess * 4e-7 * expected.highlight[c];
+        const double error = std::abs(actual[c] - expected.radiance[c]);
+        worst = std::max(worst, error / bound);
+        ASSERT_LE(error, bound) << "pixel (" << x << ", " << y << ") channel " << c << " codes " << code->x << " "
+                                << code->y << " " << code->z << ": expected " << expected.radiance[c] << ", rendered "
+                                << actual[c];
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, width * height / 2);
+  std::printf("metallic-roughness and occlusion: %d pixels compared, worst error %.2f of its bound\n", compared, worst);
 }
 
 }  // namespace

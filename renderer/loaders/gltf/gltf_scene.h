@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "renderer/base/settings.h"
+#include "renderer/scene/phong_mapping.h"
 #include "renderer/scene/scene.h"
 
 namespace glint {
@@ -49,14 +50,7 @@ struct GltfPart {
 // `display_file`), and returns the placed parts. Cameras and lights of the glTF file are ignored.
 std::vector<GltfPart> append_gltf_model(Scene& scene, const std::filesystem::path& file, bool allow_external);
 
-// The PBR -> Phong mapping (docs/shading.md, "From PBR to Phong"): shininess = 2/alpha^2 - 2 with alpha = roughness^2
-// (capped at max_mapped_shininess, where roughness 0 would make it infinite); specular colour = F0 (1 - roughness) with
-// F0 = mix(0.04, base colour, metallic). The (1 - roughness) factor is glint's own: at roughness 1 the exponent is 0,
-// and the tutorial's x^0 = 1 would add F0 (for glTF's default material, the full base colour) to every lit pixel;
-// fading the highlight as the lobe widens keeps rough materials diffuse, as they look in every PBR viewer.
-inline constexpr double max_mapped_shininess = 1e6;
-double shininess_from_roughness(double roughness);
-glm::dvec3 specular_from_pbr(const glm::dvec3& base_color, double metallic, double roughness);
+// The PBR -> Phong mapping (shininess_from_roughness, specular_from_pbr) is renderer/scene/phong_mapping.h's.
 
 // KHR_texture_transform's matrix: T(offset) R(rotation) S(scale), applied to (u, v, 1).
 glm::dmat3 texture_transform_matrix(const glm::dvec2& offset, double rotation, const glm::dvec2& scale);

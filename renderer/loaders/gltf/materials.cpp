@@ -14,17 +14,6 @@
 
 namespace glint {
 
-double shininess_from_roughness(double roughness) {
-  const double alpha = roughness * roughness;
-  const double alpha_min = std::sqrt(2.0 / (max_mapped_shininess + 2.0));
-  const double a = std::max(alpha, alpha_min);
-  return std::max(0.0, 2.0 / (a * a) - 2.0);
-}
-
-glm::dvec3 specular_from_pbr(const glm::dvec3& base_color, double metallic, double roughness) {
-  return glm::mix(glm::dvec3(0.04), base_color, metallic) * (1.0 - roughness);
-}
-
 glm::dmat3 texture_transform_matrix(const glm::dvec2& offset, double rotation, const glm::dvec2& scale) {
   // Column-major: the KHR_texture_transform README writes these row by row.
   const glm::dmat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
@@ -108,13 +97,13 @@ std::size_t MaterialBuilder::material_for(int index, const Mesh& mesh, const std
   return result;
 }
 
-MaterialBuilder::TextureUse MaterialBuilder::texture_use(const tinygltf::TextureInfo& info, const json& info_json,
-                                                         const Mesh& mesh) {
+MaterialBuilder::TextureUse MaterialBuilder::texture_use(int index, int tex_coord, const json& info_json,
+                                                         const Mesh& mesh, bool srgb) {
   TextureUse use;
   // A texture without an image samples as white: the factor alone.
-  if (info.index < 0 || model_.textures[static_cast<std::size_t>(info.index)].source < 0) return use;
+  if (index < 0 || model_.textures[static_cast<std::size_t>(index)].source < 0) return use;
   TextureBinding binding;
-  binding.uv_set = info.texCoord;
+  binding.uv_set = tex_coord;
   if (info_json.contains("extensions") && info_json["extensions"].contains("KHR_texture_transform")) {
     const json& t = info_json["extensions"]["KHR_texture_transform"];
     const glm::dvec2 offset =
@@ -129,18 +118,19 @@ MaterialBuilder::TextureUse MaterialBuilder::texture_use(const tinygltf::Texture
     use.missing_uv = true;
     return use;
   }
-  binding.texture = texture_for(static_cast<std::size_t>(info.index));
+  binding.texture = texture_for(static_cast<std::size_t>(index), srgb);
   use.binding = binding;
   return use;
 }
 
-std::size_t MaterialBuilder::texture_for(std::size_t index) {
-  if (auto found = textures_.find(index); found != textures_.end()) return found->second;
+std::size_t MaterialBuilder::texture_for(std::size_t index, bool srgb) {
+  if (auto found = textures_.find({index, srgb}); found != textures_.end()) return found->second;
   const tinygltf::Texture& source = model_.textures[index];
   Texture texture;
   texture.name = source.name;
   texture.source_path = fmt::format("/textures/{}", index);
   texture.uv_origin_bottom_left = false;
+  texture.srgb = srgb;
   if (source.sampler >= 0) texture.sampler = sampler_from(model_.samplers[static_cast<std::size_t>(source.sampler)]);
   {
     const auto image_index = static_cast<std::size_t>(source.source);
@@ -157,7 +147,7 @@ std::size_t MaterialBuilder::texture_for(std::size_t index) {
   }
   const std::size_t result = scene_.textures.size();
   scene_.textures.push_back(std::move(texture));
-  textures_.emplace(index, result);
+  textures_.emplace(std::pair{index, srgb}, result);
   return result;
 }
 
@@ -174,8 +164,9 @@ Material MaterialBuilder::convert_material(std::size_t index, const Mesh& mesh, 
   material.alpha = base.w;
   const json empty = json::object();
   const json& pbr_json = source_json.contains("pbrMetallicRoughness") ? source_json["pbrMetallicRoughness"] : empty;
-  const TextureUse base_texture = texture_use(
-      pbr.baseColorTexture, pbr_json.contains("baseColorTexture") ? pbr_json["baseColorTexture"] : empty, mesh);
+  const TextureUse base_texture =
+      texture_use(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                  pbr_json.contains("baseColorTexture") ? pbr_json["baseColorTexture"] : empty, mesh, true);
   if (base_texture.binding) {
     material.texture = base_texture.binding->texture;
     material.texture_uv_set = base_texture.binding->uv_set;
@@ -188,13 +179,32 @@ Material MaterialBuilder::convert_material(std::size_t index, const Mesh& mesh, 
   }
   material.shininess = shininess_from_roughness(pbr.roughnessFactor);
   material.specular_color = specular_from_pbr(material.color, pbr.metallicFactor, pbr.roughnessFactor);
+  material.metallic_factor = pbr.metallicFactor;
+  material.roughness_factor = pbr.roughnessFactor;
+  const auto data_texture = [&](int texture, int tex_coord, const json& holder, const char* key) {
+    const TextureUse use = texture_use(texture, tex_coord, holder.contains(key) ? holder[key] : empty, mesh, false);
+    if (use.missing_uv) {
+      scene_.warnings.push_back(fmt::format("{}: {}: material {} has a {} but the primitive has no TEXCOORD_{}; {}",
+                                            scene_.file, primitive_path, index, key, tex_coord,
+                                            std::string_view(key) == "occlusionTexture"
+                                                ? "no occlusion is applied"
+                                                : "the metallic and roughness factors alone are used"));
+    }
+    return use.binding;
+  };
+  material.metallic_roughness_texture = data_texture(
+      pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, pbr_json, "metallicRoughnessTexture");
+  material.occlusion_texture =
+      data_texture(source.occlusionTexture.index, source.occlusionTexture.texCoord, source_json, "occlusionTexture");
+  material.occlusion_strength = source.occlusionTexture.strength;
   double strength = 1.0;
   if (source_json.contains("extensions") && source_json["extensions"].contains("KHR_materials_emissive_strength")) {
     strength = source_json["extensions"]["KHR_materials_emissive_strength"].value("emissiveStrength", 1.0);
   }
   material.emissive = rgb(source.emissiveFactor, glm::dvec3(0.0)) * strength;
-  const TextureUse emissive_texture = texture_use(
-      source.emissiveTexture, source_json.contains("emissiveTexture") ? source_json["emissiveTexture"] : empty, mesh);
+  const TextureUse emissive_texture =
+      texture_use(source.emissiveTexture.index, source.emissiveTexture.texCoord,
+                  source_json.contains("emissiveTexture") ? source_json["emissiveTexture"] : empty, mesh, true);
   if (emissive_texture.binding && material.emissive != glm::dvec3(0.0))
     material.emissive_texture = emissive_texture.binding;
   material.alpha_mode = source.alphaMode == "MASK"    ? AlphaMode::mask
@@ -219,6 +229,8 @@ void MaterialBuilder::apply_phong_override(const json& source, const std::string
   if (!phong.is_object()) throw InputError(scene_.file, phong_at, "must be an object");
   for (const auto& [key, value] : phong.items()) {
     const std::string key_at = fmt::format("{}/{}", phong_at, key);
+    // Phong values of the material's own replace what its metallic-roughness texture would map to, per pixel too.
+    if (key == "shininess" || key == "specular_color") material.metallic_roughness_texture.reset();
     if (key == "shininess" || key == "ambient_coefficient") {
       if (!value.is_number()) throw InputError(scene_.file, key_at, "must be a number");
       (key == "shininess" ? material.shininess : material.ambient_coefficient.emplace()) = value.get<double>();

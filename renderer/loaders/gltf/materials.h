@@ -1,7 +1,7 @@
 #pragma once
-// glTF materials -> Scene materials: metallic-roughness to Phong (the mapping is declared in gltf_scene.h),
-// the base colour texture with its sampler and KHR_texture_transform, emissive and its strength
-// (KHR_materials_emissive_strength), alpha mode and cutoff, double-sidedness, and the extras.glint.phong
+// glTF materials -> Scene materials: metallic-roughness to Phong (the mapping is declared in gltf_scene.h), the
+// base colour, metallic-roughness and occlusion textures with their samplers and KHR_texture_transform, emissive and
+// its strength (KHR_materials_emissive_strength), alpha mode and cutoff, double-sidedness, and the extras.glint.phong
 // override. Only the textures of built materials are made; their images are decoded later, by the renderer.
 // Private to the glTF loader.
 #include <cstddef>
@@ -38,8 +38,9 @@ class MaterialBuilder {
     bool missing_uv = false;
   };
 
-  TextureUse texture_use(const tinygltf::TextureInfo& info, const nlohmann::json& info_json, const Mesh& mesh);
-  std::size_t texture_for(std::size_t index);
+  // A texture info's binding: glTF texture `index` read through TEXCOORD_`tex_coord`, as colour (`srgb`) or data.
+  TextureUse texture_use(int index, int tex_coord, const nlohmann::json& info_json, const Mesh& mesh, bool srgb);
+  std::size_t texture_for(std::size_t index, bool srgb);
   Material convert_material(std::size_t index, const Mesh& mesh, const std::string& primitive_path);
   void apply_phong_override(const nlohmann::json& source, const std::string& path, Material& material) const;
 
@@ -49,7 +50,7 @@ class MaterialBuilder {
   std::filesystem::path base_dir_;
   bool allow_external_;
   std::map<std::tuple<int, bool, bool>, std::size_t> materials_;
-  std::map<std::size_t, std::size_t> textures_;
+  std::map<std::pair<std::size_t, bool>, std::size_t> textures_;  // (glTF texture, srgb) -> Scene texture
   std::set<std::size_t> used_images_;
 };
 

@@ -169,6 +169,42 @@ TEST_F(GltfSceneTest, ATextureWithoutItsUvSetIsDroppedWithAWarning) {
   EXPECT_EQ(scene.load_report.at(0), "images: 1 in the file, 0 used by rendered materials, 1 never decoded");
 }
 
+TEST_F(GltfSceneTest, MetallicRoughnessAndOcclusionTexturesAreDataTexturesOfTheirOwn) {
+  json doc = triangle_document();
+  // TEXCOORD_0 for the triangle (three UVs after the positions' 48 bytes and the indices' 8).
+  doc["buffers"].push_back(
+      {{"byteLength", 24}, {"uri", "data:application/octet-stream;base64,AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/"}});
+  doc["bufferViews"].push_back({{"buffer", 1}, {"byteLength", 24}});
+  doc["accessors"].push_back({{"bufferView", 2}, {"componentType", 5126}, {"count", 3}, {"type", "VEC2"}});
+  doc["accessors"][0]["count"] = 3;
+  doc["accessors"][0]["max"] = {1, 1, 0};
+  doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2;
+  doc["images"] = {{{"uri", "orm.png"}}};
+  doc["textures"] = {{{"source", 0}}};
+  json& pbr = doc["materials"][0]["pbrMetallicRoughness"];
+  pbr["baseColorTexture"] = {{"index", 0}};
+  pbr["metallicRoughnessTexture"] = {{"index", 0}};
+  doc["materials"][0]["occlusionTexture"] = {{"index", 0}, {"strength", 0.25}};
+  const unsigned char png[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13,  'I', 'H', 'D', 'R', 0, 0, 0,
+                               1,    0,   0,   0,   1,    8,    6,    0,    0, 0, 0, 0,   0,   0,   0,   0,   0, 0, 'I',
+                               'D',  'A', 'T', 0,   0,    0,    0,    0,    0, 0, 0, 'I', 'E', 'N', 'D', 0,   0, 0, 0};
+  std::ofstream(folder_ / "orm.png", std::ios::binary).write(reinterpret_cast<const char*>(png), sizeof(png));
+  const Scene scene = load(doc);
+  const Material& material = scene.materials.at(0);
+  ASSERT_TRUE(material.texture && material.metallic_roughness_texture && material.occlusion_texture);
+  EXPECT_TRUE(scene.textures.at(*material.texture).srgb);
+  // One image, two uses: colour for the base, data for the other two, which share one texture.
+  EXPECT_NE(material.metallic_roughness_texture->texture, *material.texture);
+  EXPECT_EQ(material.occlusion_texture->texture, material.metallic_roughness_texture->texture);
+  EXPECT_FALSE(scene.textures.at(material.occlusion_texture->texture).srgb);
+  EXPECT_EQ(material.metallic_factor, 0.0);
+  EXPECT_EQ(material.roughness_factor, 0.5);
+  EXPECT_EQ(material.occlusion_strength, 0.25);
+  // Phong values of the material's own replace the texture's mapping.
+  doc["materials"][0]["extras"]["glint"]["phong"] = {{"shininess", 12}};
+  EXPECT_FALSE(load(doc).materials.at(0).metallic_roughness_texture);
+}
+
 TEST_F(GltfSceneTest, UsedExtensionsGlintLacksAreIgnoredWithOneWarning) {
   json doc = triangle_document();
   doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_texture_transform", "KHR_xmp_json_ld"};

@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
+#include "renderer/image/image_io.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/scene/builtin_meshes.h"
 #include "renderer/scene/camera.h"
@@ -45,6 +49,44 @@ TEST(Reference, AnalyticPlaneMatchesTheDoubleEvaluationTo1e12) {
   }
   EXPECT_GT(compared, width * height / 2);
   std::printf("reference analytic plane: %d pixels, worst relative error %.3g\n", compared, worst);
+}
+
+// The ORM plane (analytic_plane.h): the reference maps metallic-roughness and occlusion textures per pixel as the
+// constant factors are, to double precision.
+TEST(Reference, MetallicRoughnessAndOcclusionTexturesMatchTheDoubleEvaluation) {
+  PlaneSetup setup;
+  setup.ambient = 0.2;
+  const OrmPlane orm;
+  const int width = 80, height = 60;
+  Image texels(2, 2);
+  const std::vector<glm::dvec4> values = orm_texels(orm);
+  for (int i = 0; i < 4; ++i) {
+    for (int c = 0; c < 4; ++c)
+      texels.pixel(i % 2, i / 2)[c] = static_cast<float>(values[static_cast<std::size_t>(i)][c]);
+  }
+  const std::filesystem::path png = std::filesystem::temp_directory_path() / "glint-reference-orm.png";
+  write_image(texels, png, ImageFormat::png, EncodeOptions{});
+  std::ifstream in(png, std::ios::binary);
+  const Scene scene = orm_plane_scene(setup, orm, width, height,
+                                      {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+  std::filesystem::remove(png);
+  const ReferenceImage image = render_reference_exact(scene, samples(1));
+  int compared = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::optional<glm::ivec3> code = orm_code_at(setup, orm, width, height, x, y, 1.0);
+      if (!code) continue;
+      const glm::dvec3 expected =
+          expected_orm_radiance(setup, orm, plane_point_at_pixel(setup, width, height, x + 0.5, y + 0.5), *code)
+              .radiance;
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_LE(std::abs(image.at(x, y)[c] - expected[c]), 1e-10 * expected[c])
+            << "pixel (" << x << ", " << y << ") channel " << c;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, width * height / 2);
 }
 
 TEST(Reference, PlaneMeanOverSubPixelsIsTheMeanOfTheirCentres) {

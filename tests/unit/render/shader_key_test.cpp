@@ -124,6 +124,27 @@ TEST(ShaderVariant, TextureBindingsChooseUvSetsAndTransforms) {
       "textured emissive emissive-textured texture-uv1 emissive-uv1 uv-transform | 1 point, 0 directional, 0 spot");
 }
 
+TEST(ShaderVariant, DataTexturesAreVariantBitsOnlyTheirMaterialsGet) {
+  PlainScene plain;
+  Material& material = plain.scene.materials[0];
+  EXPECT_FALSE(plain.key().has(ShaderFeature::metallic_roughness_textured));
+  EXPECT_FALSE(plain.key().has(ShaderFeature::occlusion_textured));
+  material.metallic_roughness_texture = TextureBinding{0, 1, glm::dmat3(1.0)};
+  material.occlusion_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
+  material.occlusion_strength = 0.0;
+  const ShaderKey key = plain.key();
+  EXPECT_TRUE(key.has(ShaderFeature::metallic_roughness_textured));
+  EXPECT_TRUE(key.has(ShaderFeature::metallic_roughness_uv1));
+  EXPECT_TRUE(key.has(ShaderFeature::specular)) << "the texture's specular colour is black only at roughness 1";
+  EXPECT_FALSE(key.has(ShaderFeature::occlusion_textured)) << "strength 0 occludes nothing: never sampled";
+  const MaterialTextures sampled = sampled_textures(material, key);
+  EXPECT_EQ(sampled.metallic_roughness, std::optional<std::size_t>(0));
+  EXPECT_FALSE(sampled.occlusion);
+  material.occlusion_strength = 1.0;
+  EXPECT_TRUE(plain.key().has(ShaderFeature::occlusion_textured));
+  EXPECT_NE(plain.key().glsl_defines().find("#define GLINT_OCCLUSION_TEXTURE"), std::string::npos);
+}
+
 TEST(ShaderVariant, AlphaModesAreDefines) {
   PlainScene plain;
   plain.scene.materials[0].alpha_mode = AlphaMode::mask;
