@@ -10,17 +10,19 @@ layout(std140) uniform FrameBlock {
 };
 
 layout(std140) uniform ObjectBlock {
-  mat4 model_view;       // camera-relative: composed in double on the CPU, then rounded once
-  mat4 normal_matrix;    // mat3 in the upper-left: the rescaled cofactor of mat3(model_view), from the CPU
-  vec4 base_color;       // linear RGB, alpha
-  vec4 specular;         // rgb: linear specular colour, a: shininess
-  vec4 emissive;         // rgb: linear emissive colour
-  vec4 base_uv_transform[3];      // KHR_texture_transform: the columns of a mat3 acting on (u, v, 1)
+  mat4 model_view;            // camera-relative: composed in double on the CPU, then rounded once
+  mat4 normal_matrix;         // mat3 in the upper-left: the rescaled cofactor of mat3(model_view), from the CPU
+  vec4 base_color;            // linear RGB, alpha
+  vec4 specular;              // rgb: linear specular colour, a: shininess
+  vec4 emissive;              // rgb: linear emissive colour
+  vec4 base_uv_transform[3];  // KHR_texture_transform: the columns of a mat3 acting on (u, v, 1)
   vec4 emissive_uv_transform[3];
   vec4 material_params;  // x: alpha cutoff (mask); y: ambient coefficient replacing every light's (< 0: none)
   vec4 metallic_roughness_uv_transform[3];
   vec4 occlusion_uv_transform[3];
   vec4 pbr_params;  // x: metallic factor, y: roughness factor, z: occlusion strength, w: least alpha (roughness^2)
+  vec4 normal_uv_transform[3];
+  vec4 normal_params;  // x: normal scale; y: the side of +v the green channel points to (glTF: -1)
 };
 
 // A light in view space. position.xyz: point and spot; direction.xyz: the unit vector from the surface

@@ -12,6 +12,13 @@ in vec2 metallic_roughness_uv;
 #ifdef GLINT_OCCLUSION_TEXTURE
 in vec2 occlusion_uv;
 #endif
+#ifdef GLINT_NORMAL_TEXTURE
+in vec2 normal_uv;
+#ifdef GLINT_NORMAL_TANGENTS
+in vec3 view_tangent;
+in vec3 view_bitangent;
+#endif
+#endif
 #ifdef GLINT_VERTEX_COLOR
 in vec4 vertex_color;
 #endif
@@ -38,21 +45,58 @@ uniform sampler2D metallic_roughness_texture;  // unit 2: B metallic, G roughnes
 #ifdef GLINT_OCCLUSION_TEXTURE
 uniform sampler2D occlusion_texture;  // unit 3: R occlusion
 #endif
+#ifdef GLINT_NORMAL_TEXTURE
+uniform sampler2D normal_texture;  // unit 4: the tangent-space normal as 0.5 + 0.5 n
+#endif
 
 out vec4 frag_color;
 
-// The unit normal to light with. Zero or cancelling vertex normals fall back to the face normal from the
-// screen-space derivatives, which faces the camera whichever side is seen.
-vec3 surface_normal() {
-  vec3 interpolated = view_normal;
-#ifdef GLINT_FLIP_BACK_NORMALS
-  if (!gl_FrontFacing) interpolated = -interpolated;  // glTF: a double-sided back face lights as its front would
+#ifdef GLINT_NORMAL_TEXTURE
+// The normal texture's normal about the unit `normal` (docs/shading.md, "Normal maps"). The tangent is the file's,
+// else dp/du from the screen-space derivatives of position and UV (as MikkTSpace takes it from the triangle); either
+// is made orthogonal to `normal`, and the bitangent is normal x tangent on the side the file's bitangent, or the
+// side of +v that normal_params.y names, lies. The texel's x and y are scaled by the texture's scale. Without a
+// frame (UVs that do not vary, a tangent along the normal) the normal is left as it is.
+vec3 mapped_normal(vec3 normal, vec3 texel, vec3 dp_dx, vec3 dp_dy, vec2 duv_dx, vec2 duv_dy) {
+#ifdef GLINT_NORMAL_TANGENTS
+  vec3 along_u = view_tangent;
+  vec3 bitangent_side = view_bitangent;
+#else
+  // [dp/du dp/dv] = [dp_dx dp_dy] [duv_dx duv_dy]^-1, up to the determinant's magnitude (only directions matter).
+  float determinant = duv_dx.x * duv_dy.y - duv_dy.x * duv_dx.y;
+  if (determinant == 0.0) return normal;
+  float orientation = determinant > 0.0 ? 1.0 : -1.0;
+  vec3 along_u = orientation * (dp_dx * duv_dy.y - dp_dy * duv_dx.y);
+  vec3 bitangent_side = orientation * normal_params.y * (dp_dy * duv_dx.x - dp_dx * duv_dy.x);
 #endif
+  vec3 tangent;
+  if (!safe_normalize(along_u - normal * dot(normal, along_u), tangent)) return normal;
+  vec3 bitangent = cross(normal, tangent);
+  if (dot(bitangent, bitangent_side) < 0.0) bitangent = -bitangent;
+  vec3 m = texel * 2.0 - 1.0;
+  vec3 mapped;
+  if (!safe_normalize(tangent * (m.x * normal_params.x) + bitangent * (m.y * normal_params.x) + normal * m.z, mapped))
+    return normal;
+  return mapped;
+}
+#endif
+
+// The unit normal to light with. Zero or cancelling vertex normals fall back to the face normal from the
+// screen-space derivatives, which faces the camera whichever side is seen. A normal texture perturbs the front
+// face's normal; a double-sided glTF back face then lights with all of it reversed.
+vec3 surface_normal(vec3 dp_dx, vec3 dp_dy, vec3 texel, vec2 duv_dx, vec2 duv_dy) {
   vec3 normal;
-  if (!safe_normalize(interpolated, normal)) {
-    vec3 face = cross(dFdx(view_position), dFdy(view_position));
+  if (!safe_normalize(view_normal, normal)) {
+    vec3 face = cross(dp_dx, dp_dy);
     if (!safe_normalize(face, normal)) normal = vec3(0.0, 0.0, 1.0);
+    return normal;
   }
+#ifdef GLINT_NORMAL_TEXTURE
+  normal = mapped_normal(normal, texel, dp_dx, dp_dy, duv_dx, duv_dy);
+#endif
+#ifdef GLINT_FLIP_BACK_NORMALS
+  if (!gl_FrontFacing) normal = -normal;  // glTF: a double-sided back face lights as its front would
+#endif
   return normal;
 }
 
@@ -60,7 +104,15 @@ void main() {
   // Everything that takes screen-space derivatives (the face normal, texture lookups) comes before the
   // alpha mask's discard: derivatives are undefined once neighbouring fragments may have left.
 #if !defined(GLINT_UNLIT) && !defined(GLINT_VERTEX_LIGHTING)
-  vec3 normal = surface_normal();
+  vec3 dp_dx = dFdx(view_position), dp_dy = dFdy(view_position);
+  vec3 normal_texel = vec3(0.5, 0.5, 1.0);
+  vec2 duv_dx = vec2(0.0), duv_dy = vec2(0.0);
+#ifdef GLINT_NORMAL_TEXTURE
+  normal_texel = texture(normal_texture, normal_uv).rgb;
+  duv_dx = dFdx(normal_uv);
+  duv_dy = dFdy(normal_uv);
+#endif
+  vec3 normal = surface_normal(dp_dx, dp_dy, normal_texel, duv_dx, duv_dy);
   vec3 to_camera = direction_to_camera(view_position);
 #endif
   vec4 surface = base_color;

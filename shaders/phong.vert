@@ -4,8 +4,11 @@ layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 #if defined(GLINT_TEXTURE_UV1) || defined(GLINT_EMISSIVE_UV1) || defined(GLINT_METALLIC_ROUGHNESS_UV1) || \
-    defined(GLINT_OCCLUSION_UV1)
+    defined(GLINT_OCCLUSION_UV1) || defined(GLINT_NORMAL_UV1)
 layout(location = 3) in vec2 in_uv1;
+#endif
+#ifdef GLINT_NORMAL_TANGENTS
+layout(location = 5) in vec4 in_tangent;  // glTF's TANGENT: xyz, and w the bitangent's handedness
 #endif
 #ifdef GLINT_VERTEX_COLOR
 layout(location = 4) in vec4 in_color;
@@ -22,6 +25,15 @@ out vec2 metallic_roughness_uv;
 #endif
 #ifdef GLINT_OCCLUSION_TEXTURE
 out vec2 occlusion_uv;
+#endif
+#ifdef GLINT_NORMAL_TEXTURE
+out vec2 normal_uv;
+#ifdef GLINT_NORMAL_TANGENTS
+// Both transformed as the vectors along the surface they are (by the model-view matrix, not the normal matrix): the
+// bitangent is w (N x T) in the model's space, so its side survives any mirroring transform.
+out vec3 view_tangent;
+out vec3 view_bitangent;
+#endif
 #endif
 #ifdef GLINT_VERTEX_COLOR
 out vec4 vertex_color;
@@ -72,6 +84,17 @@ void main() {
   occlusion_uv = in_uv;
 #endif
 #endif
+#ifdef GLINT_NORMAL_TEXTURE
+#ifdef GLINT_NORMAL_UV1
+  normal_uv = in_uv1;
+#else
+  normal_uv = in_uv;
+#endif
+#ifdef GLINT_NORMAL_TANGENTS
+  view_tangent = mat3(model_view) * in_tangent.xyz;
+  view_bitangent = mat3(model_view) * (in_tangent.w * cross(in_normal, in_tangent.xyz));
+#endif
+#endif
 #ifdef GLINT_UV_TRANSFORM
   uv = transform_uv(base_uv_transform, uv);
 #ifdef GLINT_EMISSIVE_TEXTURED
@@ -82,6 +105,9 @@ void main() {
 #endif
 #ifdef GLINT_OCCLUSION_TEXTURE
   occlusion_uv = transform_uv(occlusion_uv_transform, occlusion_uv);
+#endif
+#ifdef GLINT_NORMAL_TEXTURE
+  normal_uv = transform_uv(normal_uv_transform, normal_uv);
 #endif
 #endif
 #ifdef GLINT_VERTEX_COLOR

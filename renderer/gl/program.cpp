@@ -66,6 +66,7 @@ Program build_program(const Api& api, State& state, const std::string& vertex_so
                                    {"emissive_texture", texture_unit_emissive},
                                    {"metallic_roughness_texture", texture_unit_metallic_roughness},
                                    {"occlusion_texture", texture_unit_occlusion},
+                                   {"normal_texture", texture_unit_normal},
                                    {"multisampled_color", texture_unit_base}}) {
     const GLint sampler = api.GetUniformLocation(program.id(), name);
     if (sampler >= 0) api.Uniform1i(sampler, unit);

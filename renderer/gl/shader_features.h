@@ -32,6 +32,9 @@ enum class ShaderFeature : std::uint8_t {
   metallic_roughness_uv1,
   occlusion_textured,
   occlusion_uv1,
+  normal_textured,
+  normal_uv1,
+  normal_tangents,
 };
 
 struct ShaderFeatureRow {
@@ -42,7 +45,7 @@ struct ShaderFeatureRow {
 };
 
 // In the order descriptions list them and the defines are written.
-inline constexpr std::array<ShaderFeatureRow, 19> shader_features{{
+inline constexpr std::array<ShaderFeatureRow, 22> shader_features{{
     {ShaderFeature::textured, "textured", "GLINT_TEXTURED", "base colour x an sRGB texture on unit 0"},
     {ShaderFeature::specular, "specular", "GLINT_SPECULAR", "a non-black specular colour: the Phong lobe"},
     {ShaderFeature::attenuation, "attenuation", "GLINT_ATTENUATION", "a point or spot light has k > 0"},
@@ -70,6 +73,11 @@ inline constexpr std::array<ShaderFeatureRow, 19> shader_features{{
     {ShaderFeature::occlusion_textured, "occlusion-textured", "GLINT_OCCLUSION_TEXTURE",
      "the ambient term scaled by an occlusion texture on unit 3"},
     {ShaderFeature::occlusion_uv1, "occlusion-uv1", "GLINT_OCCLUSION_UV1", "the occlusion texture reads TEXCOORD_1"},
+    {ShaderFeature::normal_textured, "normal-textured", "GLINT_NORMAL_TEXTURE",
+     "the normal from a tangent-space normal texture on unit 4"},
+    {ShaderFeature::normal_uv1, "normal-uv1", "GLINT_NORMAL_UV1", "the normal texture reads TEXCOORD_1"},
+    {ShaderFeature::normal_tangents, "normal-tangents", "GLINT_NORMAL_TANGENTS",
+     "the normal texture's frame from the mesh's TANGENT (else from screen-space derivatives)"},
 }};
 
 constexpr int max_lights_per_type = 64;  // 3 x 64 lights x 64 bytes fits the 16 KiB minimum block size

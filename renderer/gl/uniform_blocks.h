@@ -30,8 +30,12 @@ struct ObjectBlock {
   UvTransform occlusion_uv_transform;
   // x metallic factor, y roughness factor, z occlusion strength, w the least alpha of the roughness mapping
   glm::vec4 pbr_params{1.0f, 1.0f, 1.0f, 0.0f};
+  UvTransform normal_uv_transform;
+  // x the normal texture's scale; y the side of +v its green channel points to: -1 for glTF's UVs (origin at the
+  // image's top-left, green up the image), +1 for a texture whose UV origin is its bottom-left corner
+  glm::vec4 normal_params{1.0f, -1.0f, 0.0f, 0.0f};
 };
-static_assert(sizeof(ObjectBlock) == 400);
+static_assert(sizeof(ObjectBlock) == 464);
 static_assert(offsetof(ObjectBlock, pbr_params) == 384);
 static_assert(offsetof(ObjectBlock, base_color) == 128);
 static_assert(offsetof(ObjectBlock, base_uv_transform) == 176);

@@ -45,6 +45,13 @@ struct ReferenceDraw {
   const TextureSampler* emissive = nullptr;
   const TextureSampler* metallic_roughness = nullptr;
   const TextureSampler* occlusion = nullptr;
+  const TextureSampler* normal = nullptr;
+  // With a normal texture and the mesh's tangents: per vertex, in view space, the tangent and w (N x T), each moved
+  // by the model-view matrix as the vectors along the surface they are.
+  std::vector<glm::dvec3> tangents, bitangent_sides;
+  // Which side of +v the normal texture's green channel points to: -1 for glTF's UVs (green up the image, whose top
+  // row is v = 0), +1 for a texture whose UV origin is its bottom-left corner.
+  double normal_v_side = -1.0;
 };
 
 // Where a triangle of the BVH comes from.
@@ -72,6 +79,11 @@ struct SurfacePoint {
   glm::dvec3 specular_color{0.0};
   double shininess = 0.0;
   double occlusion = 1.0;
+  // A normal texture's texel (0.5 + 0.5 n) and the tangent frame to read it in: dp/du (the file's tangent where the
+  // mesh has them), and a vector on the bitangent's side; `mapped` says whether there is a normal texture.
+  bool mapped = false;
+  glm::dvec3 normal_texel{0.5, 0.5, 1.0};
+  glm::dvec3 along_u{0.0}, bitangent_side{0.0};
 };
 
 // Writes the unit vector of v and returns true, or false when v has no usable direction (zero, NaN or Inf).
@@ -182,6 +194,17 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
       draw.metallic_roughness = sampler_for(material.metallic_roughness_texture->texture);
     if (material.occlusion_texture && material.occlusion_strength > 0.0)
       draw.occlusion = sampler_for(material.occlusion_texture->texture);
+    if (material.normal_texture && mesh.has_normals) {
+      draw.normal = sampler_for(material.normal_texture->texture);
+      draw.normal_v_side = scene.textures.at(material.normal_texture->texture).uv_origin_bottom_left ? 1.0 : -1.0;
+      const glm::dmat3 along(model_view);
+      for (std::size_t v = 0; v < mesh.tangents.size(); ++v) {
+        const glm::dvec4 tangent(mesh.tangents[v]);
+        draw.tangents.push_back(along * glm::dvec3(tangent));
+        draw.bitangent_sides.push_back(
+            along * (tangent.w * glm::cross(glm::dvec3(mesh.vertices[v].normal), glm::dvec3(tangent))));
+      }
+    }
     const auto draw_index = static_cast<std::uint32_t>(draws_.size());
     const std::size_t corners = mesh.corner_count() / 3 * 3;
     for (std::size_t corner = 0; corner < corners; corner += 3) {
@@ -301,6 +324,30 @@ SurfacePoint Tracer::surface(const Ray& ray, const RayDifferentials& differentia
     point.specular_color = specular_from_pbr(material.color, metallic, roughness);
     point.shininess = shininess_from_roughness(roughness);
   }
+  if (draw.normal) {
+    const TextureBinding& binding = *material.normal_texture;
+    point.mapped = true;
+    point.normal_texel = glm::dvec3(lookup(*draw.normal, binding.uv_set, binding.uv_transform));
+    if (!draw.tangents.empty()) {
+      for (int k = 0; k < 3; ++k) {
+        point.along_u += weight[k] * draw.tangents[vertex[k]];
+        point.bitangent_side += weight[k] * draw.bitangent_sides[vertex[k]];
+      }
+    } else {
+      // The triangle's own dp/du and dp/dv, from its corners' transformed UVs (what the GL's derivatives estimate).
+      glm::dvec2 uv_at[3];
+      for (int k = 0; k < 3; ++k) {
+        const Vertex& v = mesh.vertices[vertex[k]];
+        uv_at[k] = glm::dvec2(binding.uv_transform * glm::dvec3(glm::dvec2(binding.uv_set == 1 ? v.uv1 : v.uv), 1.0));
+      }
+      const glm::dvec2 duv1 = uv_at[1] - uv_at[0], duv2 = uv_at[2] - uv_at[0];
+      const double determinant = duv1.x * duv2.y - duv2.x * duv1.y;
+      if (determinant != 0.0) {
+        point.along_u = (e1 * duv2.y - e2 * duv1.y) / determinant;
+        point.bitangent_side = draw.normal_v_side * (e2 * duv1.x - e1 * duv2.x) / determinant;
+      }
+    }
+  }
   if (draw.occlusion) {
     const TextureBinding& binding = *material.occlusion_texture;
     point.occlusion =
@@ -340,13 +387,30 @@ glm::dvec3 light_term(const ViewSpaceLight& light, const glm::dvec3& to_light, d
   return ambient + distance_factor * lit * light.intensities;
 }
 
+// A normal texture's normal about the unit `normal` (docs/shading.md, "Normal maps"), as the GL engine's
+// mapped_normal takes it: the tangent made orthogonal to the normal, the bitangent normal x tangent on the side of
+// the file's bitangent or of the UVs' (up the image), the texel's x and y times `scale`.
+glm::dvec3 mapped_normal(const SurfacePoint& point, const glm::dvec3& normal, double scale) {
+  glm::dvec3 tangent;
+  if (!safe_normalize(point.along_u - normal * glm::dot(normal, point.along_u), tangent)) return normal;
+  glm::dvec3 bitangent = glm::cross(normal, tangent);
+  if (glm::dot(bitangent, point.bitangent_side) < 0.0) bitangent = -bitangent;
+  const glm::dvec3 m = point.normal_texel * 2.0 - 1.0;
+  glm::dvec3 mapped;
+  if (!safe_normalize(tangent * (m.x * scale) + bitangent * (m.y * scale) + normal * m.z, mapped)) return normal;
+  return mapped;
+}
+
 // docs/shading.md, "The Phong model": the sum over lights plus emissive, with the GL engine's fallbacks (a zero
 // normal lights with the face normal, a light on the surface adds its ambient term only).
 glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) const {
-  glm::dvec3 interpolated = point.interpolated_normal;
-  if (!point.front_facing && material.double_sided && material.flip_back_face_normals) interpolated = -interpolated;
   glm::dvec3 normal;
-  if (!safe_normalize(interpolated, normal) && !safe_normalize(point.face_normal, normal)) normal = {0.0, 0.0, 1.0};
+  if (safe_normalize(point.interpolated_normal, normal)) {
+    if (point.mapped) normal = mapped_normal(point, normal, material.normal_scale);
+    if (!point.front_facing && material.double_sided && material.flip_back_face_normals) normal = -normal;
+  } else if (!safe_normalize(point.face_normal, normal)) {
+    normal = {0.0, 0.0, 1.0};
+  }
   glm::dvec3 to_camera(0.0, 0.0, 1.0);
   if (camera_.camera.projection != Projection::orthographic && !safe_normalize(-point.position, to_camera))
     to_camera = {0.0, 0.0, 1.0};

@@ -16,6 +16,8 @@ namespace {
 std::uint64_t mesh_key(const Mesh& mesh) {
   ContentHash hash;
   hash.add_values(std::span<const Vertex>(mesh.vertices));
+  hash.add("|tangents|");
+  hash.add_values(std::span<const glm::vec4>(mesh.tangents));
   hash.add("|indices|");
   hash.add_values(std::span<const std::uint32_t>(mesh.indices));
   hash.add(fmt::format("|mode {}", static_cast<int>(mesh.mode)));
@@ -60,7 +62,7 @@ PreparedScene prepare_scene(const Scene& scene) {
     const ShaderKey& shader = prepared.shader_keys.emplace_back(
         shader_key(scene, material, scene.meshes[instance.mesh], scene.camera.projection));
     const MaterialTextures textures = sampled_textures(material, shader);
-    for (const auto& texture : {textures.base, textures.emissive}) {
+    for (const auto& texture : textures.all()) {
       if (texture) sampled.insert(*texture);
     }
   }

@@ -37,6 +37,7 @@ namespace {
 struct GpuMesh {
   gl::VertexArray vertex_array;
   gl::Buffer vertices, indices;
+  gl::Buffer tangents;  // glTF's TANGENT, attribute 5, where the mesh has them
   GLsizei count = 0;
   bool indexed = false;
   GLenum mode = GL_TRIANGLES;
@@ -80,7 +81,7 @@ struct BoundTexture {
 struct Draw {
   const gl::Program* program = nullptr;
   const GpuMesh* mesh = nullptr;
-  BoundTexture base, emissive, metallic_roughness, occlusion;
+  BoundTexture base, emissive, metallic_roughness, occlusion, normal;
   std::size_t block = 0;  // the instance's ObjectBlock in the object buffer
   bool cull_back_faces = false;
   bool mirrored = false;  // negative determinant: its front faces wind clockwise on screen
@@ -242,7 +243,7 @@ UvTransform uv_transform_columns(const glm::dmat3& transform) {
   return columns;
 }
 
-ObjectBlock object_block(const Material& material, const glm::dmat4& model_view) {
+ObjectBlock object_block(const Scene& scene, const Material& material, const glm::dmat4& model_view) {
   ObjectBlock block;
   block.model_view = glm::mat4(model_view);
   block.normal_matrix = glm::mat4(glm::mat3(normal_matrix(glm::dmat3(model_view))));
@@ -257,6 +258,11 @@ ObjectBlock object_block(const Material& material, const glm::dmat4& model_view)
   }
   if (material.occlusion_texture)
     block.occlusion_uv_transform = uv_transform_columns(material.occlusion_texture->uv_transform);
+  if (material.normal_texture) {
+    block.normal_uv_transform = uv_transform_columns(material.normal_texture->uv_transform);
+    block.normal_params.x = to_gpu_float(material.normal_scale);
+    block.normal_params.y = scene.textures.at(material.normal_texture->texture).uv_origin_bottom_left ? 1.0f : -1.0f;
+  }
   block.pbr_params = glm::vec4(to_gpu_float(material.metallic_factor), to_gpu_float(material.roughness_factor),
                                to_gpu_float(material.occlusion_strength), static_cast<float>(least_mapped_alpha()));
   block.material_params.x = to_gpu_float(material.alpha_cutoff);
@@ -398,6 +404,14 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, std::uint64_t key, Fra
   attribute(2, 2, offsetof(Vertex, uv));
   attribute(3, 2, offsetof(Vertex, uv1));
   attribute(4, 4, offsetof(Vertex, color));
+  if (!mesh.tangents.empty()) {
+    gpu.tangents = gl::Buffer(api);
+    state.bind_buffer(GL_ARRAY_BUFFER, gpu.tangents.id());
+    api.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.tangents.size() * sizeof(glm::vec4)),
+                   mesh.tangents.data(), GL_STATIC_DRAW);
+    api.EnableVertexAttribArray(5);
+    api.VertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(glm::vec4), nullptr);
+  }
   gpu.indexed = !mesh.indices.empty();
   if (gpu.indexed) {
     gpu.indices = gl::Buffer(api);
@@ -676,6 +690,9 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   if (sampled.occlusion) {
     draw.occlusion = bound_texture(prepared, *sampled.occlusion, least_lods[*sampled.occlusion], sampling, stats);
   }
+  if (sampled.normal) {
+    draw.normal = bound_texture(prepared, *sampled.normal, least_lods[*sampled.normal], sampling, stats);
+  }
   draw.block = index;
   draw.cull_back_faces = !material.double_sided;
   draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
@@ -707,7 +724,8 @@ void Renderer::Impl::execute(const Draw& draw) {
   const std::pair<const BoundTexture&, GLint> units[] = {{draw.base, gl::texture_unit_base},
                                                          {draw.emissive, gl::texture_unit_emissive},
                                                          {draw.metallic_roughness, gl::texture_unit_metallic_roughness},
-                                                         {draw.occlusion, gl::texture_unit_occlusion}};
+                                                         {draw.occlusion, gl::texture_unit_occlusion},
+                                                         {draw.normal, gl::texture_unit_normal}};
   for (const auto& [bound, unit] : units) {
     if (!bound.texture) continue;
     state.bind_texture_2d(static_cast<GLuint>(unit), bound.texture);
@@ -785,7 +803,7 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
     const Instance& instance = scene.instances[i];
     const Material& material = scene.materials.at(instance.material);
     const MaterialTextures sampled = sampled_textures(material, prepared.shader_keys.at(i));
-    if (!sampled.base && !sampled.emissive && !sampled.metallic_roughness && !sampled.occlusion) continue;
+    if (!sampled.any()) continue;
     textured_triangles += scene.meshes.at(instance.mesh).corner_count() / 3;
     if (textured_triangles > footprint_triangle_limit) return none;
     const glm::dmat4 clip_from_model = view.projection * view.view * instance.world;
@@ -801,7 +819,8 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
     bound(sampled.base, material.texture_uv_set, material.texture_uv_transform);
     for (const auto& [texture, binding] : {std::pair{sampled.emissive, &material.emissive_texture},
                                            std::pair{sampled.metallic_roughness, &material.metallic_roughness_texture},
-                                           std::pair{sampled.occlusion, &material.occlusion_texture}}) {
+                                           std::pair{sampled.occlusion, &material.occlusion_texture},
+                                           std::pair{sampled.normal, &material.normal_texture}}) {
       if (*binding) bound(texture, (*binding)->uv_set, (*binding)->uv_transform);
     }
   }
@@ -824,7 +843,7 @@ std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, c
     const Instance& instance = scene.instances[i];
     const glm::dmat4 model_view = view.view * instance.world;  // in double: camera-relative before rounding
     draws.push_back(prepare_draw(prepared, i, model_view, view, least_lods, stats));
-    const ObjectBlock block = object_block(scene.materials.at(instance.material), model_view);
+    const ObjectBlock block = object_block(scene, scene.materials.at(instance.material), model_view);
     std::memcpy(object_bytes.data() + i * object_stride, &block, sizeof(block));
   }
   order_for_blending(draws);

@@ -20,7 +20,8 @@ bool has_uv_transform(const Material& material) {
     return binding && binding->uv_transform != identity;
   };
   return (material.texture && material.texture_uv_transform != identity) || transformed(material.emissive_texture) ||
-         transformed(material.metallic_roughness_texture) || transformed(material.occlusion_texture);
+         transformed(material.metallic_roughness_texture) || transformed(material.occlusion_texture) ||
+         transformed(material.normal_texture);
 }
 
 }  // namespace
@@ -51,10 +52,17 @@ ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& m
   key.set(metallic_roughness_uv1, is_pbr_textured && material.metallic_roughness_texture->uv_set == 1);
   key.set(occlusion_textured, is_occlusion_textured);
   key.set(occlusion_uv1, is_occlusion_textured && material.occlusion_texture->uv_set == 1);
+  // A normal texture on triangles with normals: lines and points have no surface frame.
+  const bool is_normal_textured =
+      material.normal_texture.has_value() && mesh.mode == PrimitiveMode::triangles && mesh.has_normals;
+  key.set(normal_textured, is_normal_textured);
+  key.set(normal_uv1, is_normal_textured && material.normal_texture->uv_set == 1);
+  key.set(normal_tangents, is_normal_textured && !mesh.tangents.empty());
   // The texture's specular colour is black only where roughness is 1: the lobe stays in the program.
   if (is_pbr_textured) key.set(specular);
-  key.set(uv_transform, (is_textured || is_emissive_textured || is_pbr_textured || is_occlusion_textured) &&
-                            has_uv_transform(material));
+  key.set(uv_transform,
+          (is_textured || is_emissive_textured || is_pbr_textured || is_occlusion_textured || is_normal_textured) &&
+              has_uv_transform(material));
   key.set(alpha_mask, material.alpha_mode == AlphaMode::mask);
   key.set(alpha_blend, material.alpha_mode == AlphaMode::blend);
   // Single-sided materials are culled, and points and lines have no back: neither ever shows a back face.
@@ -88,6 +96,7 @@ MaterialTextures sampled_textures(const Material& material, const ShaderKey& key
   if (key.has(ShaderFeature::metallic_roughness_textured))
     textures.metallic_roughness = material.metallic_roughness_texture->texture;
   if (key.has(ShaderFeature::occlusion_textured)) textures.occlusion = material.occlusion_texture->texture;
+  if (key.has(ShaderFeature::normal_textured)) textures.normal = material.normal_texture->texture;
   return textures;
 }
 
@@ -97,7 +106,7 @@ std::vector<std::size_t> sampled_textures(const Scene& scene, Projection project
     const Material& material = scene.materials.at(instance.material);
     const MaterialTextures textures =
         sampled_textures(material, shader_key(scene, material, scene.meshes.at(instance.mesh), projection));
-    for (const auto& texture : {textures.base, textures.emissive, textures.metallic_roughness, textures.occlusion}) {
+    for (const auto& texture : textures.all()) {
       if (texture) sampled.insert(*texture);
     }
   }

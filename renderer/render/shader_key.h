@@ -1,6 +1,8 @@
 #pragma once
 // Which shader features (gl/shader_features.h) a draw needs, decided from the Scene: only what its material,
 // mesh, the lights and the camera use.
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -19,7 +21,15 @@ std::vector<ShaderKey> required_shader_keys(const Scene& scene, Projection proje
 // The textures (indices into Scene::textures) a draw of `material` under `key` samples: the base colour texture
 // where the key is textured, the emissive one where it is emissive-textured.
 struct MaterialTextures {
-  std::optional<std::size_t> base, emissive, metallic_roughness, occlusion;
+  std::optional<std::size_t> base, emissive, metallic_roughness, occlusion, normal;
+  // Every one of them, for what is done to each alike (their content keys, their footprints).
+  std::array<std::optional<std::size_t>, 5> all() const {
+    return {base, emissive, metallic_roughness, occlusion, normal};
+  }
+  bool any() const {
+    const auto uses = all();
+    return std::any_of(uses.begin(), uses.end(), [](const auto& texture) { return texture.has_value(); });
+  }
 };
 MaterialTextures sampled_textures(const Material& material, const ShaderKey& key);
 

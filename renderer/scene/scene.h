@@ -38,6 +38,9 @@ struct Mesh {
   // NORMAL present. Triangles without it get flat normals from the loader; points and lines without it are
   // drawn unlit, base colour plus emissive (glTF 2.0, "Point and Line Materials").
   bool has_normals = true;
+  // glTF's TANGENT, one per vertex (xyz the tangent, w the bitangent's handedness: B = w (N x T)); empty where the
+  // file gives none (or the mesh is deformed on the CPU), and a normal map then derives the frame per pixel.
+  std::vector<glm::vec4> tangents;
   // The vertices a draw visits: the indices, or the vertices in order.
   std::size_t corner_count() const { return indices.empty() ? vertices.size() : indices.size(); }
 };
@@ -105,6 +108,10 @@ struct Material {
   // glTF's occlusion texture (R, linear): the ambient term is scaled by 1 + strength x (R - 1).
   std::optional<TextureBinding> occlusion_texture;
   double occlusion_strength = 1.0;
+  // glTF's normal texture (RGB, linear): the tangent-space normal 2 x rgb - 1, its x and y times `normal_scale`,
+  // replaces the interpolated normal (docs/shading.md, "Normal maps").
+  std::optional<TextureBinding> normal_texture;
+  double normal_scale = 1.0;
   AlphaMode alpha_mode = AlphaMode::opaque;
   double alpha_cutoff = 0.5;  // AlphaMode::mask
   // JSON scenes draw both sides, as the tutorial does; glTF materials cull back faces unless doubleSided.

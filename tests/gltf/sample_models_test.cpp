@@ -117,14 +117,29 @@ TEST(SharedAssets, ACameraOverrideNeverLosesTheModel) {
   }
 }
 
-TEST(SharedAssets, UnusedImagesAreNeverDecoded) {
+TEST(SharedAssets, EachImageIsDecodedOncePerUse) {
   SKIP_WITHOUT_ASSETS();
-  // WaterBottle's normal map is not sampled by the Phong shading (yet); its occlusion/roughness/metallic image is,
-  // once, as data, for both the metallic-roughness and the occlusion texture.
+  // WaterBottle samples all four of its images: base colour and emissive as colour, the normal map and the
+  // occlusion/roughness/metallic image as data, the latter once for both of its uses. (An image no rendered material
+  // samples is never decoded: GltfSceneTest.ATextureWithoutItsUvSetIsDroppedWithAWarning.)
   const Scene scene = load_scene(assets_dir() / "glb" / "WaterBottle" / "WaterBottle.gltf", LoadOptions{});
   ASSERT_FALSE(scene.load_report.empty());
-  EXPECT_EQ(scene.load_report.front(), "images: 4 in the file, 3 used by rendered materials, 1 never decoded");
-  EXPECT_EQ(scene.textures.size(), 3u);
+  EXPECT_EQ(scene.load_report.front(), "images: 4 in the file, 4 used by rendered materials, 0 never decoded");
+  EXPECT_EQ(scene.textures.size(), 4u);
+}
+
+TEST(SharedAssets, TangentsAreReadForNormalTextures) {
+  SKIP_WITHOUT_ASSETS();
+  // Avocado ships MikkTSpace tangents with its normal texture: they are kept, one per vertex, with w = +-1.
+  const Scene scene = load_scene(assets_dir() / "glb" / "Avocado" / "Avocado.gltf", LoadOptions{});
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  const Mesh& mesh = scene.meshes[0];
+  ASSERT_EQ(mesh.tangents.size(), mesh.vertices.size());
+  for (const glm::vec4& tangent : mesh.tangents) {
+    ASSERT_NEAR(glm::length(glm::vec3(tangent)), 1.0f, 0.01f);
+    ASSERT_EQ(std::abs(tangent.w), 1.0f);
+  }
+  ASSERT_TRUE(scene.materials.at(scene.instances.at(0).material).normal_texture);
 }
 
 glm::dvec3 world_centroid(const Scene& scene, const Instance& instance) {

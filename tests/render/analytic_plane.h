@@ -7,6 +7,7 @@
 #include <cmath>
 #include <glm/glm.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "renderer/scene/builtin_meshes.h"
@@ -120,20 +121,28 @@ struct OrmPlane {
   double metallic_factor = 0.8, roughness_factor = 0.9, occlusion_strength = 0.7;
 };
 
-// `png` holds the texels as an 8-bit PNG (orm_texels gives them as linear values for glint's PNG writer).
-inline Scene orm_plane_scene(const PlaneSetup& s, const OrmPlane& orm, int width, int height,
-                             std::vector<unsigned char> png) {
-  Scene scene = plane_scene(s, width, height);
+// A data texture (codes are values) of `png`'s bytes, nearest-sampled without mipmaps, clamped; its UV origin at
+// the picture's bottom-left corner (JSON's) or, with `bottom_left_origin` false, at its top-left (glTF's).
+inline void add_nearest_data_texture(Scene& scene, const std::string& name, std::vector<unsigned char> png,
+                                     bool bottom_left_origin) {
   Texture texture;
-  texture.name = "orm";
-  texture.source_path = "/textures/orm";
+  texture.name = name;
+  texture.source_path = "/textures/" + name;
   texture.encoded = std::move(png);
   texture.mime_type = "image/png";
   texture.sampler.mag = texture.sampler.min = Filter::nearest;
   texture.sampler.mipmaps = false;
   texture.sampler.wrap_s = texture.sampler.wrap_t = Wrap::clamp_to_edge;
   texture.srgb = false;
+  texture.uv_origin_bottom_left = bottom_left_origin;
   scene.textures.push_back(std::move(texture));
+}
+
+// `png` holds the texels as an 8-bit PNG (orm_texels gives them as linear values for glint's PNG writer).
+inline Scene orm_plane_scene(const PlaneSetup& s, const OrmPlane& orm, int width, int height,
+                             std::vector<unsigned char> png) {
+  Scene scene = plane_scene(s, width, height);
+  add_nearest_data_texture(scene, "orm", std::move(png), true);
   Material& material = scene.materials[0];
   material.metallic_factor = orm.metallic_factor;
   material.roughness_factor = orm.roughness_factor;
@@ -194,6 +203,70 @@ inline OrmExpectation expected_orm_radiance(const PlaneSetup& s, const OrmPlane&
   expected.highlight = attenuation * lobe * specular * s.intensities;
   expected.radiance = s.ambient * occlusion * s.color * s.intensities +
                       attenuation * diffuse * s.color * s.intensities + expected.highlight;
+  return expected;
+}
+
+// The analytic plane with a constant normal texture (glTF's convention: UV origin at the image's top-left, green up
+// the image): every texel stores one tangent-space normal, so the whole plane lights as if its normal were
+// T m.x s + B m.y s + N m.z, normalized, with T = +x (dp/du of make_plane's UVs), N = +z and B = -y, the side up the
+// image (make_plane's v runs along +y, so up the image is -v). A file tangent (1, 0, 0, w) gives B = w y instead.
+struct NormalMappedPlane {
+  glm::ivec3 code{221, 167, 208};  // about 35 degrees from N, 60 degrees round from T
+  double scale = 1.0;
+  std::optional<double> tangent_w;  // the mesh's TANGENT (1, 0, 0, w); none: the frame from derivatives
+  bool mirrored_u = false;          // UVs mirrored in u (a texture transform u -> 1 - u): T = -x from derivatives
+};
+
+inline Scene normal_mapped_plane_scene(const PlaneSetup& s, const NormalMappedPlane& plane, int width, int height,
+                                       std::vector<unsigned char> png) {
+  Scene scene = plane_scene(s, width, height);
+  add_nearest_data_texture(scene, "normal", std::move(png), false);
+  Material& material = scene.materials[0];
+  material.normal_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
+  if (plane.mirrored_u) material.normal_texture->uv_transform = glm::dmat3(-1, 0, 0, 0, 1, 0, 1, 0, 1);
+  material.normal_scale = plane.scale;
+  if (plane.tangent_w) {
+    scene.meshes[0].tangents.assign(scene.meshes[0].vertices.size(),
+                                    glm::vec4(1.0f, 0.0f, 0.0f, static_cast<float>(*plane.tangent_w)));
+  }
+  return scene;
+}
+
+// The texel as the linear value whose sRGB encoding is its code (for a linear-to-sRGB PNG writer).
+inline glm::dvec4 normal_texel_value(const NormalMappedPlane& plane) {
+  const auto decode = [](int code) {
+    const double c = code / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  return {decode(plane.code.x), decode(plane.code.y), decode(plane.code.z), 1.0};
+}
+
+// The unit normal the plane lights with, from the texel's code as glTF defines it (2 code / 255 - 1).
+inline glm::dvec3 mapped_plane_normal(const NormalMappedPlane& plane) {
+  const glm::dvec3 m = glm::dvec3(plane.code) / 255.0 * 2.0 - 1.0;
+  const glm::dvec3 bitangent = plane.tangent_w ? glm::dvec3(0, *plane.tangent_w, 0) : glm::dvec3(0, -1, 0);
+  const glm::dvec3 tangent(plane.mirrored_u && !plane.tangent_w ? -1 : 1, 0, 0);
+  return glm::normalize(tangent * (m.x * plane.scale) + bitangent * (m.y * plane.scale) + glm::dvec3(0, 0, 1) * m.z);
+}
+
+struct PhongExpectation {
+  glm::dvec3 radiance{0.0};
+  glm::dvec3 highlight{0.0};  // the specular part of `radiance`
+};
+
+// The Phong model at `p` on the plane with normal `normal`.
+inline PhongExpectation expected_radiance_with_normal(const PlaneSetup& s, const glm::dvec3& p,
+                                                      const glm::dvec3& normal) {
+  const glm::dvec3 to_light = glm::normalize(s.light - p), to_camera = glm::normalize(s.camera - p);
+  const double diffuse = std::max(0.0, glm::dot(normal, to_light));
+  const double lobe =
+      diffuse > 0.0 ? std::pow(std::max(0.0, glm::dot(to_camera, glm::reflect(-to_light, normal))), s.shininess) : 0.0;
+  const double distance = glm::length(s.light - p);
+  const double attenuation = 1.0 / (1.0 + s.attenuation * distance * distance);
+  PhongExpectation expected;
+  expected.highlight = attenuation * lobe * s.specular * s.intensities;
+  expected.radiance =
+      s.ambient * s.color * s.intensities + attenuation * diffuse * s.color * s.intensities + expected.highlight;
   return expected;
 }
 

@@ -157,5 +157,59 @@ TEST(Analytic, MetallicRoughnessAndOcclusionTexturesMapPerPixelAsTheFactorsDo) {
   std::printf("metallic-roughness and occlusion: %d pixels compared, worst error %.2f of its bound\n", compared, worst);
 }
 
+// The normal-mapped plane (analytic_plane.h): a constant normal texture tilts N by a known angle, with the frame
+// from derivatives, from a file tangent of either handedness, and at half the scale.
+TEST(Analytic, NormalTextureTiltsTheNormalByItsTexel) {
+  const PlaneSetup setup;
+  const int width = 160, height = 120;
+  struct Case {
+    const char* label;
+    NormalMappedPlane plane;
+  };
+  NormalMappedPlane derived, tangent_minus, tangent_plus, half, mirrored;
+  tangent_minus.tangent_w = -1.0;
+  tangent_plus.tangent_w = 1.0;
+  half.scale = 0.5;
+  mirrored.mirrored_u = true;
+  const Case cases[] = {{"frame from derivatives", derived},
+                        {"file tangent, w = -1 (the same frame)", tangent_minus},
+                        {"file tangent, w = +1 (mirrored: B = +y)", tangent_plus},
+                        {"scale 0.5", half},
+                        {"UVs mirrored in u: T = -x from the derivatives", mirrored}};
+  Renderer renderer(BackendKind::automatic, 0);
+  RenderSettings settings;
+  settings.frame.msaa = 1;
+  settings.frame.precision = Precision::rgba32f;
+  const double tan_half = std::tan(glm::radians(setup.fov_y_deg) / 2.0);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.label);
+    const std::vector<glm::vec4> texels(4, glm::vec4(normal_texel_value(c.plane)));
+    const Scene scene = normal_mapped_plane_scene(setup, c.plane, width, height,
+                                                  test::encoded_image(test::texel_image(2, 2, texels), "png"));
+    const Image image = renderer.render(scene, settings);
+    const glm::dvec3 normal = mapped_plane_normal(c.plane);
+    int compared = 0;
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const glm::dvec3 p = plane_point_at_pixel(setup, width, height, x + 0.5, y + 0.5);
+        const double margin = 2.0 * setup.camera.z * tan_half * 2.0 / height;
+        if (std::abs(p.x) > setup.half_size - margin || std::abs(p.y) > setup.half_size - margin) continue;
+        const PhongExpectation expected = expected_radiance_with_normal(setup, p, normal);
+        const float* actual = image.pixel(x, y);
+        for (int c2 = 0; c2 < 3; ++c2) {
+          // The point light's budget, plus the float error of the mapped normal (a few ulp of each of its terms)
+          // in the diffuse cosine and, s times over, in the lobe.
+          const double bound = 1e-4 * expected.radiance[c2] + setup.shininess * 2e-6 * expected.highlight[c2];
+          ASSERT_LE(std::abs(actual[c2] - expected.radiance[c2]), bound)
+              << "pixel (" << x << ", " << y << ") channel " << c2 << ": expected " << expected.radiance[c2]
+              << ", rendered " << actual[c2];
+        }
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, width * height / 2);
+  }
+}
+
 }  // namespace
 }  // namespace glint

@@ -68,11 +68,15 @@ void drop_unreferenced_vertices(Mesh& mesh) {
   }
   if (kept == mesh.vertices.size()) return;
   std::vector<Vertex> vertices(kept);
+  std::vector<glm::vec4> tangents(mesh.tangents.empty() ? 0 : kept);
   for (std::size_t i = 0; i < remap.size(); ++i) {
-    if (remap[i] != unused) vertices[remap[i]] = mesh.vertices[i];
+    if (remap[i] == unused) continue;
+    vertices[remap[i]] = mesh.vertices[i];
+    if (!tangents.empty()) tangents[remap[i]] = mesh.tangents[i];
   }
   for (std::uint32_t& index : mesh.indices) index = remap[index];
   mesh.vertices = std::move(vertices);
+  mesh.tangents = std::move(tangents);
 }
 
 // glTF: "When normals are not specified, client implementations MUST calculate flat normals": every
@@ -175,6 +179,15 @@ Mesh MeshBuilder::build_mesh(const tinygltf::Primitive& primitive, const Accesso
       } else {
         mesh.vertices[i].normal = glm::vec3(0.0f);  // as the deformed path leaves it: flat normals come later
       }
+    }
+  }
+  // The file's tangents belong to its normals: kept where those are read as they are (glTF ignores tangents
+  // without normals; a deformed mesh would need them deformed too, and derives them per pixel instead).
+  if (const auto tangents = attribute(primitive, "TANGENT"); tangents && normals && !deformed) {
+    mesh.tangents.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      tangents->get(i, element);
+      mesh.tangents[i] = glm::vec4(glm::dvec4(element[0], element[1], element[2], element[3] < 0.0 ? -1.0 : 1.0));
     }
   }
   const auto uv0 = attribute(primitive, "TEXCOORD_0");

@@ -186,8 +186,9 @@ Material MaterialBuilder::convert_material(std::size_t index, const Mesh& mesh, 
     if (use.missing_uv) {
       scene_.warnings.push_back(fmt::format("{}: {}: material {} has a {} but the primitive has no TEXCOORD_{}; {}",
                                             scene_.file, primitive_path, index, key, tex_coord,
-                                            std::string_view(key) == "occlusionTexture"
-                                                ? "no occlusion is applied"
+                                            std::string_view(key) == "occlusionTexture" ? "no occlusion is applied"
+                                            : std::string_view(key) == "normalTexture"
+                                                ? "the vertex normals are used"
                                                 : "the metallic and roughness factors alone are used"));
     }
     return use.binding;
@@ -197,6 +198,9 @@ Material MaterialBuilder::convert_material(std::size_t index, const Mesh& mesh, 
   material.occlusion_texture =
       data_texture(source.occlusionTexture.index, source.occlusionTexture.texCoord, source_json, "occlusionTexture");
   material.occlusion_strength = source.occlusionTexture.strength;
+  material.normal_texture =
+      data_texture(source.normalTexture.index, source.normalTexture.texCoord, source_json, "normalTexture");
+  material.normal_scale = source.normalTexture.scale;
   double strength = 1.0;
   if (source_json.contains("extensions") && source_json["extensions"].contains("KHR_materials_emissive_strength")) {
     strength = source_json["extensions"]["KHR_materials_emissive_strength"].value("emissiveStrength", 1.0);

@@ -200,6 +200,12 @@ TEST_F(GltfSceneTest, MetallicRoughnessAndOcclusionTexturesAreDataTexturesOfThei
   EXPECT_EQ(material.metallic_factor, 0.0);
   EXPECT_EQ(material.roughness_factor, 0.5);
   EXPECT_EQ(material.occlusion_strength, 0.25);
+  doc["materials"][0]["normalTexture"] = {{"index", 0}, {"scale", 0.5}};
+  const Scene with_normals = load(doc);
+  ASSERT_TRUE(with_normals.materials.at(0).normal_texture);
+  EXPECT_EQ(with_normals.materials.at(0).normal_scale, 0.5);
+  EXPECT_FALSE(with_normals.textures.at(with_normals.materials.at(0).normal_texture->texture).srgb);
+  EXPECT_TRUE(with_normals.meshes.at(0).tangents.empty()) << "no TANGENT in the file: derived per pixel";
   // Phong values of the material's own replace the texture's mapping.
   doc["materials"][0]["extras"]["glint"]["phong"] = {{"shininess", 12}};
   EXPECT_FALSE(load(doc).materials.at(0).metallic_roughness_texture);

@@ -89,6 +89,41 @@ TEST(Reference, MetallicRoughnessAndOcclusionTexturesMatchTheDoubleEvaluation) {
   EXPECT_GT(compared, width * height / 2);
 }
 
+// The normal-mapped plane (analytic_plane.h), frames from the triangle and from file tangents of both handedness.
+TEST(Reference, NormalTextureTiltsTheNormalByItsTexel) {
+  const PlaneSetup setup;
+  const int width = 40, height = 30;
+  NormalMappedPlane derived, tangent_minus, tangent_plus, mirrored;
+  tangent_minus.tangent_w = -1.0;
+  tangent_plus.tangent_w = 1.0;
+  mirrored.mirrored_u = true;
+  for (const NormalMappedPlane& plane : {derived, tangent_minus, tangent_plus, mirrored}) {
+    Image texels(2, 2);
+    for (int i = 0; i < 4; ++i) {
+      for (int c = 0; c < 4; ++c) texels.pixel(i % 2, i / 2)[c] = static_cast<float>(normal_texel_value(plane)[c]);
+    }
+    const std::filesystem::path png = std::filesystem::temp_directory_path() / "glint-reference-normal.png";
+    write_image(texels, png, ImageFormat::png, EncodeOptions{});
+    std::ifstream in(png, std::ios::binary);
+    const Scene scene = normal_mapped_plane_scene(
+        setup, plane, width, height, {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()});
+    std::filesystem::remove(png);
+    const ReferenceImage image = render_reference_exact(scene, samples(1));
+    const glm::dvec3 normal = mapped_plane_normal(plane);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const glm::dvec3 p = plane_point_at_pixel(setup, width, height, x + 0.5, y + 0.5);
+        if (std::abs(p.x) > setup.half_size * 0.999 || std::abs(p.y) > setup.half_size * 0.999) continue;
+        const glm::dvec3 expected = expected_radiance_with_normal(setup, p, normal).radiance;
+        for (int c = 0; c < 3; ++c) {
+          ASSERT_LE(std::abs(image.at(x, y)[c] - expected[c]), 1e-10 * expected[c])
+              << "pixel (" << x << ", " << y << ") channel " << c << " tangent w " << plane.tangent_w.value_or(0.0);
+        }
+      }
+    }
+  }
+}
+
 TEST(Reference, PlaneMeanOverSubPixelsIsTheMeanOfTheirCentres) {
   // S x S samples sit at the centres of an S x S grid of sub-pixels: the pixel is their mean, exactly.
   const PlaneSetup setup;

@@ -142,6 +142,13 @@ TEST(ShaderVariant, DataTexturesAreVariantBitsOnlyTheirMaterialsGet) {
   EXPECT_FALSE(sampled.occlusion);
   material.occlusion_strength = 1.0;
   EXPECT_TRUE(plain.key().has(ShaderFeature::occlusion_textured));
+  material.normal_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
+  EXPECT_TRUE(plain.key().has(ShaderFeature::normal_textured));
+  EXPECT_FALSE(plain.key().has(ShaderFeature::normal_tangents)) << "the mesh has no TANGENT";
+  plain.scene.meshes[0].tangents.assign(3, glm::vec4(1, 0, 0, 1));
+  EXPECT_TRUE(plain.key().has(ShaderFeature::normal_tangents));
+  plain.scene.meshes[0].mode = PrimitiveMode::lines;
+  EXPECT_FALSE(plain.key().has(ShaderFeature::normal_textured)) << "lines have no surface frame";
   EXPECT_NE(plain.key().glsl_defines().find("#define GLINT_OCCLUSION_TEXTURE"), std::string::npos);
 }
 
