@@ -215,6 +215,9 @@ struct NormalMappedPlane {
   double scale = 1.0;
   std::optional<double> tangent_w;  // the mesh's TANGENT (1, 0, 0, w); none: the frame from derivatives
   bool mirrored_u = false;          // UVs mirrored in u (a texture transform u -> 1 - u): T = -x from derivatives
+  // The plane turned 180 degrees about y, so the camera sees its back, double-sided with glTF's flipped back
+  // normals: the front's mapped normal, now T = -x, B = -y, N = -z, reversed.
+  bool back_face = false;
 };
 
 inline Scene normal_mapped_plane_scene(const PlaneSetup& s, const NormalMappedPlane& plane, int width, int height,
@@ -224,6 +227,11 @@ inline Scene normal_mapped_plane_scene(const PlaneSetup& s, const NormalMappedPl
   Material& material = scene.materials[0];
   material.normal_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
   if (plane.mirrored_u) material.normal_texture->uv_transform = glm::dmat3(-1, 0, 0, 0, 1, 0, 1, 0, 1);
+  if (plane.back_face) {
+    material.double_sided = true;
+    material.flip_back_face_normals = true;
+    scene.instances[0].world = compose_transform({0, 0, 0}, {0, 1, 0}, 180, {s.half_size, s.half_size, 1});
+  }
   material.normal_scale = plane.scale;
   if (plane.tangent_w) {
     scene.meshes[0].tangents.assign(scene.meshes[0].vertices.size(),
@@ -246,7 +254,10 @@ inline glm::dvec3 mapped_plane_normal(const NormalMappedPlane& plane) {
   const glm::dvec3 m = glm::dvec3(plane.code) / 255.0 * 2.0 - 1.0;
   const glm::dvec3 bitangent = plane.tangent_w ? glm::dvec3(0, *plane.tangent_w, 0) : glm::dvec3(0, -1, 0);
   const glm::dvec3 tangent(plane.mirrored_u && !plane.tangent_w ? -1 : 1, 0, 0);
-  return glm::normalize(tangent * (m.x * plane.scale) + bitangent * (m.y * plane.scale) + glm::dvec3(0, 0, 1) * m.z);
+  const glm::dvec3 front =
+      glm::normalize(tangent * (m.x * plane.scale) + bitangent * (m.y * plane.scale) + glm::dvec3(0, 0, 1) * m.z);
+  // Turned about y: x and z change sign, and the back face lights with the result reversed.
+  return plane.back_face ? -glm::dvec3(-front.x, front.y, -front.z) : front;
 }
 
 struct PhongExpectation {

@@ -166,12 +166,14 @@ TEST(Analytic, NormalTextureTiltsTheNormalByItsTexel) {
     const char* label;
     NormalMappedPlane plane;
   };
-  NormalMappedPlane derived, tangent_minus, tangent_plus, half, mirrored;
+  NormalMappedPlane derived, tangent_minus, tangent_plus, half, mirrored, back;
   tangent_minus.tangent_w = -1.0;
   tangent_plus.tangent_w = 1.0;
   half.scale = 0.5;
   mirrored.mirrored_u = true;
-  const Case cases[] = {{"frame from derivatives", derived},
+  back.back_face = true;
+  const Case cases[] = {{"a double-sided back face: the mapped normal reversed", back},
+                        {"frame from derivatives", derived},
                         {"file tangent, w = -1 (the same frame)", tangent_minus},
                         {"file tangent, w = +1 (mirrored: B = +y)", tangent_plus},
                         {"scale 0.5", half},

@@ -93,11 +93,12 @@ TEST(Reference, MetallicRoughnessAndOcclusionTexturesMatchTheDoubleEvaluation) {
 TEST(Reference, NormalTextureTiltsTheNormalByItsTexel) {
   const PlaneSetup setup;
   const int width = 40, height = 30;
-  NormalMappedPlane derived, tangent_minus, tangent_plus, mirrored;
+  NormalMappedPlane derived, tangent_minus, tangent_plus, mirrored, back;
   tangent_minus.tangent_w = -1.0;
   tangent_plus.tangent_w = 1.0;
   mirrored.mirrored_u = true;
-  for (const NormalMappedPlane& plane : {derived, tangent_minus, tangent_plus, mirrored}) {
+  back.back_face = true;
+  for (const NormalMappedPlane& plane : {derived, tangent_minus, tangent_plus, mirrored, back}) {
     Image texels(2, 2);
     for (int i = 0; i < 4; ++i) {
       for (int c = 0; c < 4; ++c) texels.pixel(i % 2, i / 2)[c] = static_cast<float>(normal_texel_value(plane)[c]);
