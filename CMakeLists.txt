@@ -19,6 +19,18 @@ if(GLINT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz/, issue 15): a tree of its own, built with clang, every library instrumented for
+# coverage and the sanitizers; the test command builds it and CTest runs each target for a bounded time.
+option(GLINT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(GLINT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "glint: GLINT_FUZZ needs clang (apt-get install clang libclang-rt-14-dev; "
+                        "-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GlintDependencies)
 include(GlintEmbed)
@@ -46,6 +58,10 @@ endif()
 if(GLINT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GLINT_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # cmake --install (README, "Installing"): the executable, its OpenImageIO module and plot script in a private

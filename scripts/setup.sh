@@ -18,6 +18,7 @@ packages=(
   libcli11-dev libfmt-dev libgtest-dev googletest libbenchmark-dev
   python3-numpy python3-matplotlib clang-format clang-tidy
   parallel slurm-wlm munge  # the sharding tests: GNU parallel, and a Slurm cluster the test starts itself
+  clang libclang-rt-14-dev libfuzzer-14-dev  # the libFuzzer targets (tests/fuzz): clang's sanitizer and fuzzer runtimes
 )
 
 missing=()
@@ -96,6 +97,16 @@ case "$mode" in
     cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
     (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit|Webp')
+    # The libFuzzer targets (tests/fuzz), in a clang tree of their own: each runs GLINT_FUZZ_SECONDS (30) on its
+    # seeds, and every input once kept in tests/fuzz/regressions is replayed (CTest label fuzz).
+    fuzz=${FUZZ_BUILD_DIR:-$build-fuzz}
+    seeds=()
+    [[ -d $here/../shared/assets ]] && seeds=(-DGLINT_FUZZ_SEEDS="$here/../shared/assets")
+    cmake -S "$here" -B "$fuzz" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+      -DCMAKE_C_COMPILER=clang-14 -DGLINT_FUZZ=ON -DGLINT_BUILD_TESTS=OFF -DGLINT_BUILD_BENCHMARKS=OFF "${seeds[@]}" \
+      >/dev/null
+    cmake --build "$fuzz" --parallel "$(nproc)" --target glint_fuzzers
+    (cd "$fuzz" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L fuzz)
     ;;
   *)
     echo "usage: scripts/setup.sh demo|test" >&2

@@ -427,15 +427,43 @@ void collect_text(png_structp png, png_infop info, std::map<std::string, std::st
 }
 
 // From `stream` (owned: closed here) or, when it is null, from `memory`; `name` is what errors call the image.
+// Every chunk's declared length fits in the bytes after its header (the signature and lengths are libpng's to
+// judge; this only keeps it from allocating for a chunk that cannot be there).
+void check_chunk_lengths(std::span<const unsigned char> bytes, const std::string& name) {
+  std::size_t offset = 8;
+  while (offset + 8 <= bytes.size()) {
+    const std::uint32_t length = static_cast<std::uint32_t>(bytes[offset]) << 24 |
+                                 static_cast<std::uint32_t>(bytes[offset + 1]) << 16 |
+                                 static_cast<std::uint32_t>(bytes[offset + 2]) << 8 | bytes[offset + 3];
+    const std::string_view type(reinterpret_cast<const char*>(bytes.data() + offset + 4), 4);
+    if (length > bytes.size() - offset - 8) {
+      throw InputError(
+          name, "",
+          fmt::format("cannot read PNG: chunk '{}' declares {} bytes, more than the file holds", type, length));
+    }
+    if (type == "IEND") return;
+    offset += 12 + static_cast<std::size_t>(length);
+  }
+}
+
 DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& name) {
   PngErrorState state{};
   PngReadHandle handle(stream, &state);
   if (!handle.valid()) throw InputError(name, "", "cannot read PNG: out of memory");
 
   DecodedPng decoded;
+  // No chunk can be longer than the stream it is in, but libpng 1.6.39 allocates what a text chunk's header declares
+  // before it reads the chunk (a 272-byte file declared 1.9 GB; the texture fuzzer found it): the chunk lengths are
+  // checked against the bytes first.
+  if (memory) check_chunk_lengths(memory->bytes, name);
   if (!run_png_read_info(handle.png(), handle.info(), handle.file(), memory, &decoded.header))
     throw InputError(name, "", fmt::format("cannot read PNG: {}", state.message));
   const PngHeader& header = decoded.header;
+  if (static_cast<long long>(header.width) * header.height > max_image_pixels) {
+    throw InputError(name, "",
+                     fmt::format("cannot read PNG: {} x {} is more than the {} pixels glint decodes", header.width,
+                                 header.height, max_image_pixels));
+  }
   if (header.channels != 4 || (header.bit_depth != 8 && header.bit_depth != 16))
     throw InputError(name, "", "cannot read PNG: unexpected layout after expansion");
 
@@ -453,7 +481,16 @@ DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& nam
 DecodedPng decode_png(const fs::path& file) {
   FILE* stream = std::fopen(file.c_str(), "rb");
   if (!stream) throw InputError(file.string(), "", "cannot open: " + errno_message(errno));
-  return decode_png(stream, nullptr, file.string());
+  // Read whole, so that its chunk lengths are checked against its size before libpng sees it.
+  std::vector<unsigned char> bytes;
+  unsigned char block[1 << 16];
+  for (std::size_t got; (got = std::fread(block, 1, sizeof block, stream)) > 0;)
+    bytes.insert(bytes.end(), block, block + got);
+  const bool failed = std::ferror(stream) != 0;
+  std::fclose(stream);
+  if (failed) throw InputError(file.string(), "", "cannot read: " + errno_message(errno));
+  MemorySource memory{bytes};
+  return decode_png(nullptr, &memory, file.string());
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <png.h>
 #include <unistd.h>
 #include <webp/encode.h>
+#include <zlib.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -314,6 +315,33 @@ TEST_F(MadeHere, WebpDecodesAsOpenImageIoDoesAndLosslessIsExact) {
       }
       EXPECT_EQ(decoded.rgba, expected);
     }
+  }
+}
+
+// A PNG whose header declares more pixels than glint decodes (image.h, max_image_pixels) is refused before any pixel
+// memory is allocated: its IHDR alone, a few bytes, would otherwise cost 9000 x 9000 x 4 bytes.
+TEST(TextureDecode, ImagesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
+  std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
+  const auto chunk = [&](const char* type, std::vector<unsigned char> data) {
+    const auto put32 = [&](std::uint32_t v) {
+      for (int shift = 24; shift >= 0; shift -= 8) png.push_back(static_cast<unsigned char>(v >> shift));
+    };
+    put32(static_cast<std::uint32_t>(data.size()));
+    std::vector<unsigned char> typed(type, type + 4);
+    typed.insert(typed.end(), data.begin(), data.end());
+    png.insert(png.end(), typed.begin(), typed.end());
+    put32(static_cast<std::uint32_t>(crc32(0, typed.data(), static_cast<unsigned>(typed.size()))));
+  };
+  // 9000 x 9000, 8-bit RGBA; one byte of (broken) image data.
+  chunk("IHDR", {0, 0, 0x23, 0x28, 0, 0, 0x23, 0x28, 8, 6, 0, 0, 0});
+  chunk("IDAT", {0x78});
+  chunk("IEND", {});
+  try {
+    read_texture_rgba8_from_memory(png, "image/png");
+    FAIL() << "decoded";
+  } catch (const InputError& error) {
+    EXPECT_NE(error.message().find("9000 x 9000 is more than the 67108864 pixels glint decodes"), std::string::npos)
+        << error.message();
   }
 }
 

@@ -1,0 +1,73 @@
+# libFuzzer targets, one per entry point a stranger's bytes reach (README, "Bad and hostile files"), built only in a
+# GLINT_FUZZ tree (clang, -fsanitize=fuzzer,address,undefined). CTest runs each for GLINT_FUZZ_SECONDS on seed
+# corpora (label fuzz), and replays every input kept in regressions/TARGET/ (label fuzz too). A crash, a leak, a
+# timeout (-timeout=10 s an input) or an input past -rss_limit_mb=2048 fails the test; libFuzzer writes the input
+# to build-fuzz/fuzz-artifacts/.
+set(GLINT_FUZZ_SECONDS 30 CACHE STRING "How long CTest runs each fuzz target")
+set(GLINT_FUZZ_SEEDS "" CACHE STRING "Further seed folders for every target (;-separated), e.g. the shared assets")
+
+# The glTF fixture generator (it links nothing of glint) makes seeds for the glTF, GLB and texture targets.
+set(fixtures ${CMAKE_CURRENT_BINARY_DIR}/seeds/gltf-fixtures)
+add_executable(glint_fuzz_fixture_generator
+               ../gltf/fixtures/main.cpp ../gltf/fixtures/fixture_builder.cpp ../gltf/fixtures/containers_fixtures.cpp
+               ../gltf/fixtures/accessors_fixtures.cpp ../gltf/fixtures/primitives_fixtures.cpp
+               ../gltf/fixtures/nodes_fixtures.cpp ../gltf/fixtures/scenes_cameras_fixtures.cpp
+               ../gltf/fixtures/materials_fixtures.cpp ../gltf/fixtures/textures_fixtures.cpp
+               ../gltf/fixtures/lights_fixtures.cpp ../gltf/fixtures/deformation_fixtures.cpp)
+target_link_libraries(glint_fuzz_fixture_generator PRIVATE glm::glm nlohmann_json::nlohmann_json fmt::fmt)
+target_include_directories(glint_fuzz_fixture_generator PRIVATE ${PROJECT_SOURCE_DIR})
+# Built with the tree's sanitizers, the generator's own allocations (nlohmann::ordered_json's, at exit) would stop
+# the build on LeakSanitizer's report: it is test code making seeds, not a target, so leaks are not checked there.
+add_custom_command(OUTPUT ${fixtures}/index.json
+                   COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0 $<TARGET_FILE:glint_fuzz_fixture_generator>
+                           ${fixtures}
+                   DEPENDS glint_fuzz_fixture_generator COMMENT "Generating glTF fixtures as fuzz seeds")
+add_custom_target(glint_fuzz_seeds DEPENDS ${fixtures}/index.json)
+
+add_custom_target(glint_fuzzers)
+# glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY SEED_FOLDERS... [DEFINE value])
+function(glint_fuzzer name source libraries dictionary)
+  cmake_parse_arguments(PARSE_ARGV 4 arg "" "DEFINE" "SEEDS")
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${libraries} glint_warnings)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  if(arg_DEFINE)
+    target_compile_definitions(${name} PRIVATE ${arg_DEFINE})
+  endif()
+  add_dependencies(${name} glint_fuzz_seeds)
+  add_dependencies(glint_fuzzers ${name})
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
+  set(artifacts ${CMAKE_CURRENT_BINARY_DIR}/../../fuzz-artifacts)
+  file(MAKE_DIRECTORY ${work} ${artifacts})
+  set(dictionary_option)
+  if(dictionary)
+    set(dictionary_option -dict=${CMAKE_CURRENT_SOURCE_DIR}/${dictionary})
+  endif()
+  set(seeds)
+  foreach(folder IN LISTS arg_SEEDS GLINT_FUZZ_SEEDS)
+    if(EXISTS ${folder} OR folder MATCHES "gltf-fixtures")
+      list(APPEND seeds ${folder})
+    endif()
+  endforeach()
+  add_test(NAME fuzz.${name}
+           COMMAND ${name} -max_total_time=${GLINT_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
+                   -artifact_prefix=${artifacts}/${name}- ${dictionary_option} -print_final_stats=1 ${work} ${seeds})
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
+  # Every input that ever made a target fail, replayed once each.
+  set(kept ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  if(EXISTS ${kept})
+    add_test(NAME fuzz.${name}.regressions COMMAND ${name} -runs=0 -rss_limit_mb=2048 -timeout=10 ${kept})
+    set_tests_properties(fuzz.${name}.regressions PROPERTIES LABELS fuzz)
+  endif()
+endfunction()
+
+set(source ${PROJECT_SOURCE_DIR})
+glint_fuzzer(json_scene_fuzzer scene_fuzzer.cpp glint_loaders json.dict DEFINE GLINT_FUZZ_EXTENSION=".json"
+             SEEDS ${source}/scenes ${CMAKE_CURRENT_SOURCE_DIR}/seeds/json)
+glint_fuzzer(gltf_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINE GLINT_FUZZ_EXTENSION=".gltf"
+             SEEDS ${fixtures} ${CMAKE_CURRENT_SOURCE_DIR}/seeds/gltf)
+glint_fuzzer(glb_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINE GLINT_FUZZ_EXTENSION=".glb"
+             SEEDS ${fixtures})
+glint_fuzzer(texture_fuzzer texture_fuzzer.cpp glint_image "" SEEDS ${fixtures} ${source}/golden)
+glint_fuzzer(image_file_fuzzer image_file_fuzzer.cpp glint_image "" SEEDS ${source}/golden)
+glint_fuzzer(manifest_fuzzer manifest_fuzzer.cpp glint_batch json.dict SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/manifest)
