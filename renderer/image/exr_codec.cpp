@@ -13,7 +13,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <exception>
+#include <fstream>
+#include <string>
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
@@ -35,7 +38,49 @@ Imath::half to_half(float value) {
   return Imath::half(std::clamp(value, -half_max, half_max));
 }
 
+// Every attribute of the file's header(s) fits in the file. OpenEXR 3.1 allocates and clears what an attribute's
+// size field declares before it reads the value (the image-file fuzzer's first timeout: a small file declaring an
+// attribute of hundreds of megabytes). A header this walk cannot follow is left for OpenEXR to report.
+void check_exr_attribute_sizes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::error_code error;
+  const auto size = static_cast<long long>(fs::file_size(file, error));
+  unsigned char start[8];
+  if (error || !in.read(reinterpret_cast<char*>(start), sizeof start)) return;
+  const bool multipart = (start[5] & 0x10) != 0;  // the version field's bit 12
+  const auto read_name = [&in](std::string& name) {
+    name.clear();
+    for (char c; in.get(c);) {
+      if (c == '\0') return true;
+      if (name.size() == 255) return false;
+      name += c;
+    }
+    return false;
+  };
+  std::string name, type;
+  for (bool first_header = true;; first_header = false) {
+    bool empty_header = true;
+    while (read_name(name) && !name.empty()) {
+      empty_header = false;
+      unsigned char length[4];
+      if (!read_name(type) || !in.read(reinterpret_cast<char*>(length), sizeof length)) return;
+      const std::int32_t declared = static_cast<std::int32_t>(
+          static_cast<std::uint32_t>(length[0]) | static_cast<std::uint32_t>(length[1]) << 8 |
+          static_cast<std::uint32_t>(length[2]) << 16 | static_cast<std::uint32_t>(length[3]) << 24);
+      const long long remaining = size - static_cast<long long>(in.tellg());
+      if (declared < 0 || declared > remaining) {
+        throw InputError(
+            file.string(), "",
+            fmt::format("the EXR attribute '{}' declares {} bytes, more than the file holds", name, declared));
+      }
+      in.seekg(declared, std::ios::cur);
+    }
+    if (!multipart || (empty_header && !first_header) || !in) return;
+  }
+}
+
 Image read_exr_pixels(const fs::path& file, ImageFileInfo* info) {
+  check_exr_attribute_sizes(file);
   Imf::InputFile input(file.c_str());
   const Imath::Box2i window = input.header().dataWindow();
   // In 64 bits: a hostile window's corners are any two ints.
@@ -137,6 +182,7 @@ Image read_exr(const fs::path& file, ImageFileInfo* info) {
 }
 
 std::map<std::string, std::string> read_exr_metadata(const fs::path& file) {
+  check_exr_attribute_sizes(file);
   try {
     Imf::InputFile input(file.c_str());
     std::map<std::string, std::string> metadata;
