@@ -446,7 +446,7 @@ void check_chunk_lengths(std::span<const unsigned char> bytes, const std::string
   }
 }
 
-DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& name) {
+DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& name, long long max_pixels) {
   PngErrorState state{};
   PngReadHandle handle(stream, &state);
   if (!handle.valid()) throw InputError(name, "", "cannot read PNG: out of memory");
@@ -459,10 +459,10 @@ DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& nam
   if (!run_png_read_info(handle.png(), handle.info(), handle.file(), memory, &decoded.header))
     throw InputError(name, "", fmt::format("cannot read PNG: {}", state.message));
   const PngHeader& header = decoded.header;
-  if (static_cast<long long>(header.width) * header.height > max_image_pixels) {
+  if (static_cast<long long>(header.width) * header.height > max_pixels) {
     throw InputError(name, "",
                      fmt::format("cannot read PNG: {} x {} is more than the {} pixels glint decodes", header.width,
-                                 header.height, max_image_pixels));
+                                 header.height, max_pixels));
   }
   if (header.channels != 4 || (header.bit_depth != 8 && header.bit_depth != 16))
     throw InputError(name, "", "cannot read PNG: unexpected layout after expansion");
@@ -490,7 +490,7 @@ DecodedPng decode_png(const fs::path& file) {
   std::fclose(stream);
   if (failed) throw InputError(file.string(), "", "cannot read: " + errno_message(errno));
   MemorySource memory{bytes};
-  return decode_png(nullptr, &memory, file.string());
+  return decode_png(nullptr, &memory, file.string(), max_float_image_pixels);
 }
 
 }  // namespace
@@ -587,7 +587,7 @@ Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::str
   MemorySource memory{bytes};
   DecodedPng decoded;
   try {
-    decoded = decode_png(nullptr, &memory, name);
+    decoded = decode_png(nullptr, &memory, name, max_texture_pixels);
   } catch (const InputError& error) {
     throw InputError(name, "", "cannot decode image: " + error.message());  // as every texture decoder words it
   }

@@ -4,6 +4,10 @@
 # timeout (-timeout=10 s an input) or an input past -rss_limit_mb=2048 fails the test; libFuzzer writes the input
 # to build-fuzz/fuzz-artifacts/.
 set(GLINT_FUZZ_SECONDS 30 CACHE STRING "How long CTest runs each fuzz target")
+# With a fixed seed, a run from the seeds alone (a fresh tree) tries the same inputs in the same order on every
+# machine, so a CTest run tries a prefix of what a longer run with the same seed tried before it was committed:
+# CI does not fail on an input no one has seen. Runs with other seeds, which find new inputs, are run by hand
+# (README, "Bad and hostile files"); what they find is fixed and kept in regressions/.
 set(GLINT_FUZZ_SEEDS "" CACHE STRING "Further seed folders for every target (;-separated), e.g. the shared assets")
 
 # The glTF fixture generator (it links nothing of glint) makes seeds for the glTF, GLB and texture targets.
@@ -25,7 +29,7 @@ add_custom_command(OUTPUT ${fixtures}/index.json
 add_custom_target(glint_fuzz_seeds DEPENDS ${fixtures}/index.json)
 
 add_custom_target(glint_fuzzers)
-# glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY SEED_FOLDERS... [DEFINE value])
+# glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY [DEFINE value] SEEDS folders...)
 function(glint_fuzzer name source libraries dictionary)
   cmake_parse_arguments(PARSE_ARGV 4 arg "" "DEFINE" "SEEDS")
   add_executable(${name} ${source})
@@ -50,7 +54,7 @@ function(glint_fuzzer name source libraries dictionary)
     endif()
   endforeach()
   add_test(NAME fuzz.${name}
-           COMMAND ${name} -max_total_time=${GLINT_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
+           COMMAND ${name} -seed=1 -max_total_time=${GLINT_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
                    -artifact_prefix=${artifacts}/${name}- ${dictionary_option} -print_final_stats=1 ${work} ${seeds})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
   # Every input that ever made a target fail, replayed once each.

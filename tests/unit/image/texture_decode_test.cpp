@@ -318,7 +318,7 @@ TEST_F(MadeHere, WebpDecodesAsOpenImageIoDoesAndLosslessIsExact) {
   }
 }
 
-// A PNG whose header declares more pixels than glint decodes (image.h, max_image_pixels) is refused before any pixel
+// A PNG whose header declares more pixels than glint decodes (image.h, max_texture_pixels) is refused before any pixel
 // memory is allocated: its IHDR alone, a few bytes, would otherwise cost 9000 x 9000 x 4 bytes.
 TEST(TextureDecode, ImagesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
   std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
