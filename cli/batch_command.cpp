@@ -35,6 +35,7 @@
 #include "cli/report.h"
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/file_confinement.h"
 #include "renderer/base/stopwatch.h"
 #include "renderer/batch/manifest.h"
 #include "renderer/batch/output_template.h"
@@ -173,7 +174,15 @@ std::size_t file_key(const std::string& file) {
 // What the manifest may not say, found before anything renders: a bad output template, a job choosing the GL
 // back-end (the batch's one context is the command line's), two jobs writing one file. Files named through
 // {scene} or {camera} are known only once their scene is loaded; run_batch checks those as it goes.
-void check_manifest(const std::vector<ManifestLine>& lines, const std::string& name) {
+// The files a manifest names, scenes and outputs alike, stay inside the working folder (where its relative paths
+// start) unless the command line says --allow-external; a job cannot say it for itself (README, "Bad and hostile
+// files").
+void check_manifest(const std::vector<ManifestLine>& lines, const std::string& name, bool allow_external) {
+  const FileConfinement confinement{
+      {},
+      "the working folder",
+      allow_external,
+      "run glint batch from a folder that holds the files, or pass --allow-external to glint batch"};
   std::unordered_map<std::size_t, std::size_t> writers;  // file_key -> the manifest line that writes it
   for (const ManifestLine& line : lines) {
     const BatchJob job = parse_job(line, name);
@@ -182,6 +191,10 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       throw InputError(location, job.options.backend ? "/backend" : "/device",
                        "the batch renders every job with one GL context",
                        "give --backend and --device on the glint batch command line");
+    if (job.options.allow_external)
+      throw InputError(location, "/allow_external", "a manifest cannot widen what its own files may reach",
+                       "give --allow-external on the glint batch command line");
+    if (job.scene) confine_path(*job.scene, confinement, location, "/scene", fmt::format("'{}'", job.scene->string()));
     const TemplateValues values = file_template_values(job.scene, job.index);
     for (std::size_t i = 0; i < job.outputs.size(); ++i) {
       const std::string pointer = fmt::format("/outputs/{}", i);
@@ -191,6 +204,11 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       } catch (const UsageError& error) {
         throw InputError(location, pointer, error.message(), error.hint());
       }
+      // {scene} and {camera} are known only once the scene is loaded, but expand to one path component inside
+      // the template's folder (output_template.h), so any name stands in for them here.
+      const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_')};
+      const std::string written = expand_output_template(job.outputs[i], stand_in);
+      confine_path(written, confinement, location, pointer, fmt::format("'{}'", written));
       if (fields.scene || fields.camera) continue;
       const std::string file = expand_output_template(job.outputs[i], values);
       const auto [at, first] = writers.emplace(file_key(file), job.line);
@@ -234,7 +252,8 @@ int run_batch(const BatchArguments& arguments) {
   const auto batch_start = Clock::now();
   std::string name;
   const std::vector<ManifestLine> jobs = read_manifest(arguments.manifest, name);
-  check_manifest(jobs, name);
+  const RenderOptions defaults = arguments.options->layer();
+  check_manifest(jobs, name, defaults.allow_external.value_or(false));
   const Shard shard =
       arguments.shard.empty() ? Shard{} : parse_shard(arguments.shard, arguments.shard_count, process_environment);
   if (arguments.shard.empty() && arguments.shard_count)
@@ -243,7 +262,6 @@ int run_batch(const BatchArguments& arguments) {
     throw UsageError(
         "--job-timeout needs a manifest file: after a job that timed out the batch restarts itself "
         "and reads the manifest again");
-  const RenderOptions defaults = arguments.options->layer();
   std::vector<const ManifestLine*> mine;
   std::size_t shard_jobs = 0;  // this shard's, including those done before a restart
   for (const ManifestLine& line : jobs) {

@@ -443,7 +443,8 @@ const std::vector<OptionRow>& table() {
       // JSON scenes may hold glTF meshes, whose URIs this governs too.
       row<&O::allow_external, &S::load, &LoadOptions::allow_external, Flag>(
           {.name = "allow_external",
-           .help = "let glTF URIs reach outside the scene's folder (absolute paths, .., file: URLs)",
+           .help = "let the files a scene (or a batch manifest) names reach outside its folder (absolute paths, "
+                   ".., symbolic links, file: URLs)",
            .before_load = true,
            .flag = true}),
       row<&O::light_falloff, &S::load, &LoadOptions::light_falloff, Choice<LightFalloff>>(

@@ -16,6 +16,7 @@
 #include <variant>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_confinement.h"
 #include "renderer/base/strict_json.h"
 #include "renderer/loaders/gltf/gltf_scene.h"
 #include "renderer/scene/builtin_meshes.h"
@@ -199,7 +200,7 @@ class SceneParser {
       } else if (file.empty()) {
         reader_.fail(file_pointer, "must name an image file (relative to the scene's folder) or builtin:crate");
       } else {
-        texture.file = base_dir_ / std::filesystem::path(file);
+        texture.file = scene_file(file, file_pointer);
       }
       texture_names_.add(name, scene_.textures.size());
       scene_.textures.push_back(std::move(texture));
@@ -245,7 +246,7 @@ class SceneParser {
         const std::string file = reader_.string(*gltf, child(pointer, "gltf"));
         if (file.empty()) reader_.fail(child(pointer, "gltf"), "must name a .gltf or .glb file");
         // The model's meshes, materials and textures join the scene; its own URIs stay confined to its folder.
-        gltf_meshes_[name] = append_gltf_model(scene_, base_dir_ / std::filesystem::path(file), allow_external_);
+        gltf_meshes_[name] = append_gltf_model(scene_, scene_file(file, child(pointer, "gltf")), allow_external_);
         continue;
       }
       reader_.check_keys(value, pointer, {"builtin", "segments"}, "a mesh");
@@ -387,6 +388,25 @@ class SceneParser {
     }
   }
 
+  // A file the scene names: a path relative to the scene's folder, and confined to it unless --allow-external,
+  // as glTF URIs are (README, "Bad and hostile files"). Not a URI: no percent-decoding, and a file: URL only with
+  // --allow-external.
+  std::filesystem::path scene_file(const std::string& name, const std::string& pointer) const {
+    const FileConfinement confinement{base_dir_, "the scene's folder", allow_external_,
+                                      "pass --allow-external to let a scene read files outside its folder"};
+    const std::string quoted = fmt::format("'{}'", name);
+    if (name.find('\0') != std::string::npos) reader_.fail(pointer, "the file name contains a NUL byte");
+    if (name.starts_with("file:")) {
+      if (!allow_external_) {
+        throw InputError(reader_.file(), pointer, quoted + " is a file: URL; a scene names files by path",
+                         confinement.hint);
+      }
+      if (!name.starts_with("file://")) reader_.fail(pointer, quoted + " is not a file:// URL");
+      return std::filesystem::path(name.substr(7));
+    }
+    return confine_path(name, confinement, reader_.file(), pointer, quoted);
+  }
+
   glm::dmat4 parse_matrix(const json& value, const std::string& pointer) const {
     const std::vector<double> elements = reader_.numbers(value, pointer, 16, 16);
     glm::dmat4 m(1.0);
@@ -418,9 +438,9 @@ class SceneParser {
     }
     if (const json* s = Reader::find(value, "scale")) {
       const std::string scale_pointer = child(pointer, "scale");
+      // A zero component flattens the instance; its normals come from the cofactor matrix, which stays defined
+      // (docs/numerics.md, "Normal matrix"), as a glTF node's zero scale does.
       scale = reader_.vec3(*s, scale_pointer);
-      // A zero scale flattens the instance and leaves its normals undefined.
-      if (scale.x == 0 || scale.y == 0 || scale.z == 0) reader_.fail(scale_pointer, "scale components must not be 0");
     }
     return compose_transform(translate, axis, degrees, scale);
   }

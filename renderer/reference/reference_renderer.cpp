@@ -16,6 +16,7 @@
 #include "renderer/base/stopwatch.h"
 #include "renderer/reference/bvh.h"
 #include "renderer/reference/texture_sampler.h"
+#include "renderer/scene/camera.h"
 #include "renderer/scene/phong_mapping.h"
 #include "renderer/shading/texture_decode.h"
 #include "renderer/shading/view_space.h"
@@ -41,6 +42,7 @@ struct ReferenceDraw {
   std::vector<glm::dvec3> positions;  // per vertex, in view space
   std::vector<glm::dvec3> normals;    // per vertex: the normal matrix times the vertex normal (not unit)
   bool mirrored = false;              // det(model-view) < 0: the GL flips its front face
+  bool flattened = false;             // scene/camera.h, flattens: back faces light with the normal reversed
   const TextureSampler* base = nullptr;
   const TextureSampler* emissive = nullptr;
   const TextureSampler* metallic_roughness = nullptr;
@@ -74,6 +76,7 @@ struct SurfacePoint {
   glm::dvec4 color{1.0};        // straight linear RGBA: base colour x texture x vertex colour
   glm::dvec3 emitted{0.0};
   bool front_facing = true;
+  bool flip_back_normal = false;  // a double-sided back face lights with the normal reversed (glTF, or flattened)
   // The Phong values to light with: the material's, or mapped from its metallic-roughness texture here; and the
   // ambient occlusion factor (1, or from its occlusion texture).
   glm::dvec3 specular_color{0.0};
@@ -180,6 +183,7 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
     const glm::dmat4 model_view = camera_.view * instance.world;  // in double, as the GL engine composes it
     const glm::dmat3 normals = normal_matrix(glm::dmat3(model_view));
     draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
+    draw.flattened = flattens(instance.world);
     draw.positions.reserve(mesh.vertices.size());
     draw.normals.reserve(mesh.vertices.size());
     for (const Vertex& vertex : mesh.vertices) {
@@ -261,6 +265,7 @@ SurfacePoint Tracer::surface(const Ray& ray, const RayDifferentials& differentia
   SurfacePoint point;
   point.position = ray.origin + hit.t * ray.direction;
   point.front_facing = hit.front_facing != draw.mirrored;
+  point.flip_back_normal = draw.material->double_sided && (draw.material->flip_back_face_normals || draw.flattened);
   for (int k = 0; k < 3; ++k) point.interpolated_normal += weight[k] * draw.normals[vertex[k]];
 
   const glm::dvec3 p0 = draw.positions[vertex[0]];
@@ -407,7 +412,7 @@ glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) co
   glm::dvec3 normal;
   if (safe_normalize(point.interpolated_normal, normal)) {
     if (point.mapped) normal = mapped_normal(point, normal, material.normal_scale);
-    if (!point.front_facing && material.double_sided && material.flip_back_face_normals) normal = -normal;
+    if (!point.front_facing && point.flip_back_normal) normal = -normal;
   } else if (!safe_normalize(point.face_normal, normal)) {
     normal = {0.0, 0.0, 1.0};
   }

@@ -9,6 +9,7 @@
 #include "renderer/base/errors.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/shader_key.h"
+#include "renderer/scene/camera.h"
 
 namespace glint {
 namespace {
@@ -60,7 +61,7 @@ PreparedScene prepare_scene(const Scene& scene) {
     if (key == 0) key = mesh_key(scene.meshes[instance.mesh]);
     const Material& material = scene.materials.at(instance.material);
     const ShaderKey& shader = prepared.shader_keys.emplace_back(
-        shader_key(scene, material, scene.meshes[instance.mesh], scene.camera.projection));
+        shader_key(scene, material, scene.meshes[instance.mesh], scene.camera.projection, flattens(instance.world)));
     const MaterialTextures textures = sampled_textures(material, shader);
     for (const auto& texture : textures.all()) {
       if (texture) sampled.insert(*texture);

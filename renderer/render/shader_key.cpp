@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <set>
 
+#include "renderer/scene/camera.h"
+
 namespace glint {
 namespace {
 
@@ -26,7 +28,8 @@ bool has_uv_transform(const Material& material) {
 
 }  // namespace
 
-ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& mesh, Projection projection) {
+ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& mesh, Projection projection,
+                     bool flattened) {
   using enum ShaderFeature;
   ShaderKey key;
   const bool is_textured = material.texture.has_value();
@@ -66,8 +69,8 @@ ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& m
   key.set(alpha_mask, material.alpha_mode == AlphaMode::mask);
   key.set(alpha_blend, material.alpha_mode == AlphaMode::blend);
   // Single-sided materials are culled, and points and lines have no back: neither ever shows a back face.
-  key.set(flip_back_normals,
-          material.double_sided && material.flip_back_face_normals && mesh.mode == PrimitiveMode::triangles);
+  key.set(flip_back_normals, material.double_sided && (material.flip_back_face_normals || flattened) &&
+                                 mesh.mode == PrimitiveMode::triangles);
   if (mesh.mode != PrimitiveMode::triangles && !mesh.has_normals) {
     key.set(unlit);
     key.set(specular, false).set(attenuation, false);  // no light reaches it: leave out every lighting feature
@@ -82,8 +85,8 @@ ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& m
 std::vector<ShaderKey> required_shader_keys(const Scene& scene, Projection projection) {
   std::vector<ShaderKey> keys;
   for (const Instance& instance : scene.instances) {
-    const ShaderKey key =
-        shader_key(scene, scene.materials.at(instance.material), scene.meshes.at(instance.mesh), projection);
+    const ShaderKey key = shader_key(scene, scene.materials.at(instance.material), scene.meshes.at(instance.mesh),
+                                     projection, flattens(instance.world));
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
   }
   return keys;

@@ -12,8 +12,10 @@
 
 namespace glint {
 
-// The key for drawing `mesh` with `material` under the scene's lights and camera.
-ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& mesh, Projection projection);
+// The key for drawing `mesh` with `material` under the scene's lights and camera; `flattened`: the instance's
+// transform flattens it (scene/camera.h, flattens).
+ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& mesh, Projection projection,
+                     bool flattened = false);
 
 // The distinct keys the rendered instances need, in first-use order.
 std::vector<ShaderKey> required_shader_keys(const Scene& scene, Projection projection);

@@ -141,6 +141,10 @@ glm::dmat3 normal_matrix(const glm::dmat3& m) {
   return cofactor;
 }
 
+bool flattens(const glm::dmat4& world) {
+  return glm::determinant(glm::dmat3(world)) == 0.0;
+}
+
 glm::dmat4 compose_transform(const glm::dvec3& translate, const glm::dvec3& rotation_axis, double rotation_deg,
                              const glm::dvec3& scale) {
   glm::dmat4 world = glm::translate(glm::dmat4(1.0), translate);

@@ -4,6 +4,7 @@
 // the Phong model (docs/shading.md, "The Phong model").
 #include <cstdio>
 
+#include "renderer/loaders/json_scene.h"
 #include "renderer/scene/builtin_meshes.h"
 #include "tests/stability/stability_support.h"
 
@@ -126,6 +127,39 @@ TEST(Stability, UniformInstanceScalesOf1e13AndItsInverseShadeAsScaleOne) {
   }
 }
 
+// Every pixel of a flattened sphere or cube (an orthographic view down -z of half-height `half_height`, the
+// shape's outline of radius or half-width `extent_limit`) inside the outline is shaded exactly as a plane facing
+// +z, and every pixel outside is background.
+void expect_flat_projection(const Scene& scene, const Material& material, const Image& image, bool sphere,
+                            double half_height, double extent_limit) {
+  const int n = scene.image.width;
+  const glm::dvec3 flat = spec_radiance(scene, material, {}, {0, 0, 1}, {0, 0, 1});
+  const double pixel = 2.0 * half_height / n;
+  int inside = 0, failures = 0;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const double px = half_height * (2.0 * (x + 0.5) / n - 1.0), py = half_height * (1.0 - 2.0 * (y + 0.5) / n);
+      // The disc's outline is a 64-gon: inside radius cos(pi / 64) > 0.998.
+      const double extent = sphere ? std::hypot(px, py) : std::max(std::abs(px), std::abs(py));
+      const float* p = image.pixel(x, y);
+      if (extent < 0.998 * extent_limit - pixel) {
+        ++inside;
+        for (int c = 0; c < 3; ++c) {
+          if (std::abs(p[c] - flat[c]) > 1e-5 * flat[c] && ++failures <= 5) {
+            ADD_FAILURE() << scene.file << ": pixel (" << x << ", " << y << ") channel " << c << ": expected "
+                          << flat[c] << ", rendered " << p[c];
+          }
+        }
+      } else if (extent > extent_limit + pixel) {
+        EXPECT_TRUE(is_background(p, scene.image.background))
+            << scene.file << ": pixel (" << x << ", " << y << ") lies outside the projection";
+      }
+    }
+  }
+  EXPECT_EQ(failures, 0);
+  EXPECT_GT(inside, n * n / 5);
+}
+
 // Case 6: a flattening scale (1, 1, 0). The cofactor normal of the flattened sphere or cube is +z on the
 // half facing the camera (the other half is back-facing once flattened and the material is single-sided), so
 // each renders as its projection, a disc or a square, shaded exactly as a plane facing +z.
@@ -144,33 +178,27 @@ TEST(Stability, AFlatteningScaleRendersTheProjectionWithTheCofactorNormal) {
     const bool sphere = std::string(shape) == "sphere";
     add_instance(scene, add_mesh(scene, sphere ? make_sphere(64) : make_cube(), shape),
                  add_material(scene, material, "flat"), scaling(1.0, 1.0, 0.0));
-    const Image image = render_checked(scene);
-    const glm::dvec3 flat = spec_radiance(scene, material, {}, {0, 0, 1}, {0, 0, 1});
-    const double pixel = 3.0 / n;
-    int inside = 0, failures = 0;
-    for (int y = 0; y < n; ++y) {
-      for (int x = 0; x < n; ++x) {
-        const double px = 1.5 * (2.0 * (x + 0.5) / n - 1.0), py = 1.5 * (1.0 - 2.0 * (y + 0.5) / n);
-        // The disc's outline is a 64-gon: inside radius cos(pi / 64) > 0.998.
-        const double extent = sphere ? std::hypot(px, py) : std::max(std::abs(px), std::abs(py));
-        const float* p = image.pixel(x, y);
-        if (extent < 0.998 - pixel) {
-          ++inside;
-          for (int c = 0; c < 3; ++c) {
-            if (std::abs(p[c] - flat[c]) > 1e-5 * flat[c] && ++failures <= 5) {
-              ADD_FAILURE() << scene.file << ": pixel (" << x << ", " << y << ") channel " << c << ": expected "
-                            << flat[c] << ", rendered " << p[c];
-            }
-          }
-        } else if (extent > 1.0 + pixel) {
-          EXPECT_TRUE(is_background(p, scene.image.background))
-              << scene.file << ": pixel (" << x << ", " << y << ") lies outside the projection";
-        }
-      }
-    }
-    EXPECT_EQ(failures, 0);
-    EXPECT_GT(inside, n * n / 5);
+    expect_flat_projection(scene, material, render_checked(scene), sphere, 1.5, 1.0);
   }
+}
+
+// The same through a JSON scene, which glTF's meaning of a zero scale now holds for too (issue 15.5): the
+// instance scale [0.4, 0.4, 0] of a double-sided sphere is a disc of radius 0.4, both of its flattened halves
+// facing the camera with the cofactor normal +z.
+TEST(Stability, AJsonInstanceWithAZeroScaleIsTheDiscItFlattensTo) {
+  const std::string text = R"({
+    "glint": 1,
+    "image": {"width": 64, "height": 64, "background": [0, 0, 0, 1]},
+    "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "projection": "orthographic", "height": 1,
+               "near": 0.5, "far": 20},
+    "materials": {"flat": {"color": [0.75, 0.5, 0.25], "specular_color": [0.25, 0.25, 0.25], "shininess": 8}},
+    "meshes": {"sphere": {"builtin": "sphere", "segments": 64}},
+    "lights": [{"type": "directional", "direction": [-0.3, -0.4, -0.866], "ambient_coefficient": 0.125}],
+    "instances": [{"mesh": "sphere", "material": "flat", "scale": [0.4, 0.4, 0]}]
+  })";
+  const Scene scene = load_json_scene_text(text, "flattened.json", ".");
+  ASSERT_EQ(scene.materials.size(), 1u);
+  expect_flat_projection(scene, scene.materials[0], render_checked(scene), true, 0.5, 0.4);
 }
 
 // Case 6: the non-uniform scale (1e-6, 1, 1e6) on a plane turned 30 degrees about y. The surface ends up

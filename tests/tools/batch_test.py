@@ -130,6 +130,31 @@ def test_manifest_refused_whole():
           f"a missing manifest: {result.returncode} {result.stderr}")
 
 
+def test_manifest_files_stay_in_the_working_folder():
+    folder = fresh("confined")
+    inner = os.path.join(folder, "inner")
+    os.makedirs(inner)
+    os.symlink(folder, os.path.join(inner, "link"))
+    cases = [
+        ({"scene": "../scene.json", **small(["a.png"])}, "jobs.jsonl:1: /scene: '../scene.json' lies outside"),
+        (small(["../a.png"]), "jobs.jsonl:1: /outputs/0: '../a.png' lies outside the working folder"),
+        (small([f"{folder}/a.png"]), f"jobs.jsonl:1: /outputs/0: '{folder}/a.png' lies outside"),
+        (small(["link/a.png"]), "jobs.jsonl:1: /outputs/0: 'link/a.png' resolves, through a symbolic link"),
+        (small(["a.png"], allow_external=True), "jobs.jsonl:1: /allow_external: a manifest cannot widen"),
+    ]
+    for job, message in cases:
+        result, lines = batch(write_manifest(inner, [job]), cwd=inner)
+        check(result.returncode == 3, f"{message}: exit 3, got {result.returncode}: {result.stderr}")
+        check(message in result.stderr, f"expected '{message}' in: {result.stderr}")
+        check("--allow-external" in result.stderr, f"{message}: a hint at --allow-external: {result.stderr}")
+        check(not lines and not os.path.exists(f"{folder}/a.png") and not os.path.exists(f"{inner}/a.png"),
+              f"{message}: nothing rendered")
+    inside = small([f"{inner}/b.png"])  # an absolute path that stays inside is a path like any other
+    result, _ = batch(write_manifest(inner, [inside, small(["../a.png"], width=20)]), "--allow-external", cwd=inner)
+    check(result.returncode == 0, f"--allow-external on the command line: exit 0: {result.stderr}")
+    check(os.path.exists(f"{folder}/a.png") and os.path.exists(f"{inner}/b.png"), "--allow-external wrote both")
+
+
 def test_skip_existing_resumes():
     folder = fresh("resume")
     manifest = write_manifest(folder, [small([f"{folder}/{i}.png"]) for i in range(3)])

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_confinement.h"
 
 namespace glint {
 namespace {
@@ -184,14 +185,8 @@ std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesyst
   if (allow_external) return joined;
   const fs::path lexical = relative.lexically_normal();
   if (!lexical.empty() && *lexical.begin() == "..") throw refuse("leaves the scene's folder");
-  // A symbolic link inside the folder may still point outside it: compare the resolved paths.
-  std::error_code error;
-  const fs::path real_base = fs::weakly_canonical(base, error);
-  const fs::path real_target = fs::weakly_canonical(joined, error);
-  if (!error) {
-    const fs::path inside = real_target.lexically_relative(real_base);
-    if (inside.empty() || *inside.begin() == "..") throw refuse("resolves to a file outside the scene's folder");
-  }
+  // A symbolic link inside the folder may still point outside it.
+  if (!lies_inside(joined, base)) throw refuse("resolves to a file outside the scene's folder");
   return joined;
 }
 

@@ -176,6 +176,18 @@ TEST(GltfDocumentTest, RejectsNonUnitRotationsAndMatrixWithTrs) {
   EXPECT_EQ(path_of(doc), "/nodes/0/matrix");
 }
 
+// The same rules for a node's transform as for a JSON instance's (README, "Bad and hostile files"): a projective
+// matrix is refused, a zero scale is not.
+TEST(GltfDocumentTest, RejectsAProjectiveMatrixButNotAZeroScale) {
+  json doc = triangle();
+  doc["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.5, 0, 0, 0, 1};
+  EXPECT_EQ(path_of(doc), "/nodes/0/matrix");
+  EXPECT_NE(problem(doc).find("must be an affine transform"), std::string::npos);
+  doc = triangle();
+  doc["nodes"][0]["scale"] = {0.4, 0.4, 0};
+  EXPECT_EQ(problem(doc), "ok");
+}
+
 TEST(GltfDocumentTest, BufferUrisMayNotLeaveTheFolder) {
   json doc = triangle();
   doc["buffers"][0]["uri"] = "../outside.bin";

@@ -340,6 +340,71 @@ TEST(JsonScene, TexturePathsAreRelativeToTheSceneFolder) {
                      "No such file or directory");
 }
 
+// The files a JSON scene names stay inside its folder unless --allow-external, as glTF URIs do
+// (tests/unit/loaders/gltf_container_test.cpp, UriPolicyTest): every way out is refused at the file's pointer.
+class JsonSceneFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = std::filesystem::temp_directory_path() / ("glint-json-files-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(root_);
+    std::filesystem::create_directories(root_ / "scene" / "images");
+    std::ofstream(root_ / "secret.png") << "outside";
+    std::ofstream(root_ / "scene" / "images" / "wood.png") << "inside";
+    std::filesystem::create_symlink(root_ / "secret.png", root_ / "scene" / "link.png");
+    write_two_node_gltf(root_);  // root_/two.gltf, outside the scene's folder
+  }
+  void TearDown() override { std::filesystem::remove_all(root_); }
+  std::filesystem::path scene() const { return root_ / "scene"; }
+  Scene load(const json& doc, bool allow_external = false) const {
+    return load_json_scene_text(doc.dump(), "test.json", scene(), {}, allow_external);
+  }
+  static json with_texture(const std::string& file) {
+    json doc = minimal_document();
+    doc["textures"]["t"] = {{"file", file}};
+    return doc;
+  }
+  std::vector<std::string> ways_out() const {
+    return {"../secret.png", "images/../../secret.png", (root_ / "secret.png").string(),
+            "file://" + (root_ / "secret.png").string(), "link.png"};
+  }
+  std::filesystem::path root_;
+};
+
+TEST_F(JsonSceneFiles, EveryWayOutOfTheFolderIsRefusedUnlessAllowed) {
+  for (const std::string& file : ways_out()) {
+    try {
+      load(with_texture(file));
+      ADD_FAILURE() << file << ": accepted";
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.code(), ExitCode::invalid_input);
+      EXPECT_EQ(error.path(), "/textures/t/file") << error.what();
+      EXPECT_NE(error.message().find("'" + file + "'"), std::string::npos) << error.what();
+      EXPECT_NE(error.hint().find("--allow-external"), std::string::npos) << error.what();
+    }
+    const Scene scene = load(with_texture(file), true);
+    EXPECT_EQ(std::filesystem::weakly_canonical(scene.textures[0].file),
+              std::filesystem::weakly_canonical(root_ / "secret.png"))
+        << file;
+  }
+}
+
+TEST_F(JsonSceneFiles, AGltfMeshOutsideTheFolderIsRefusedUnlessAllowed) {
+  json doc = crates_document();
+  doc["meshes"]["model"] = {{"gltf", "../two.gltf"}};
+  doc["instances"] = json::array({{{"mesh", "model"}}});
+  expect_input_error([&] { load(doc); }, "/meshes/model/gltf", "lies outside the scene's folder");
+  EXPECT_EQ(load(doc, true).instances.size(), 2u);
+}
+
+TEST_F(JsonSceneFiles, PathsInsideTheFolderAreReadAndNamesAreNotPercentDecoded) {
+  EXPECT_EQ(load(with_texture("images/wood.png")).textures[0].file, scene() / "images" / "wood.png");
+  const std::string absolute_inside = (scene() / "images" / "wood.png").string();
+  EXPECT_EQ(load(with_texture(absolute_inside)).textures[0].file, scene() / "images" / "wood.png");
+  // A path, not a URI: "%2E%2E" is a folder of that name inside the scene's folder, which does not exist.
+  expect_input_error([&] { load(with_texture("%2E%2E/secret.png")); }, "/textures/t/file", "No such file or directory");
+  expect_input_error([&] { load(with_texture("file:secret.png"), true); }, "/textures/t/file", "not a file:// URL");
+}
+
 TEST(JsonScene, PointerTokensAreEscaped) {
   json doc = minimal_document();
   doc["materials"]["a/b~c"] = {{"shininess", -1}};
@@ -548,12 +613,18 @@ TEST(JsonSceneErrors, Instances) {
         d["instances"][0]["rotate"] = {{"axis", {0, 1, 0}}};
       },
       "/instances/0/rotate", "missing required key \"deg\"");
-  expect_crates_rejected(
-      [](json& d) {
-        d["instances"][1]["scale"] = {1, 0, 1};
-      },
-      "/instances/1/scale", "must not be 0");
   expect_crates_rejected([](json& d) { d["instances"][0] = 5; }, "/instances/0", "expected an object");
+}
+
+// A zero scale component flattens an instance, as in glTF (where animations use it to hide parts): accepted, the
+// normals coming from the cofactor matrix (docs/numerics.md, "Normal matrix"; rendered in
+// tests/stability/transform_test.cpp).
+TEST(JsonScene, AZeroScaleComponentFlattensTheInstance) {
+  json doc = crates_document();
+  doc["instances"][1]["scale"] = {0.4, 0.4, 0};
+  const glm::dmat4 world = load_doc(doc).instances[1].world;
+  EXPECT_EQ(glm::dvec3(world[2]), glm::dvec3(0.0));
+  EXPECT_NEAR(glm::length(glm::dvec3(world[0])), 0.4, 1e-15);
 }
 
 TEST(JsonScene, InstanceRotationComposesTranslateRotateScale) {

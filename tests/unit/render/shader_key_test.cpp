@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
 #include <set>
 
 #include "renderer/loaders/json_scene.h"
+#include "renderer/scene/camera.h"
 
 namespace glint {
 namespace {
@@ -173,6 +175,22 @@ TEST(ShaderVariant, BackFaceNormalsFlipOnlyForDoubleSidedTrianglesThatAskForIt) 
   material.double_sided = true;
   plain.scene.meshes[0].mode = PrimitiveMode::lines;
   EXPECT_FALSE(plain.key().has(ShaderFeature::flip_back_normals)) << "lines have no back";
+}
+
+TEST(ShaderVariant, AFlattenedInstanceFlipsItsBackNormalsWhateverTheMaterial) {
+  PlainScene plain;
+  const Material& material = plain.scene.materials[0];  // JSON's: double-sided, no flip
+  const Mesh& mesh = plain.scene.meshes[0];
+  EXPECT_TRUE(
+      shader_key(plain.scene, material, mesh, Projection::perspective, true).has(ShaderFeature::flip_back_normals));
+  Instance flattened;
+  flattened.world = glm::scale(glm::dmat4(1.0), glm::dvec3(0.4, 0.4, 0.0));
+  plain.scene.instances.push_back(flattened);
+  EXPECT_TRUE(flattens(flattened.world));
+  EXPECT_FALSE(flattens(glm::scale(glm::dmat4(1.0), glm::dvec3(0.4, 0.4, 1e-300))));
+  const std::vector<ShaderKey> keys = required_shader_keys(plain.scene, Projection::perspective);
+  ASSERT_EQ(keys.size(), 1u);
+  EXPECT_TRUE(keys[0].has(ShaderFeature::flip_back_normals));
 }
 
 TEST(ShaderVariant, PointsAndLinesWithoutNormalsAreUnlitAndNeedNoLights) {

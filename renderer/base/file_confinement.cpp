@@ -1,0 +1,48 @@
+#include "renderer/base/file_confinement.h"
+
+#include <fmt/format.h>
+
+#include <system_error>
+
+#include "renderer/base/errors.h"
+
+namespace glint {
+
+namespace fs = std::filesystem;
+
+bool lies_inside(const fs::path& path, const fs::path& folder) {
+  const fs::path lexical = path.lexically_normal().lexically_relative(folder.lexically_normal());
+  if (lexical.empty() || *lexical.begin() == "..") return false;
+  // A symbolic link inside the folder may still point outside it: compare the resolved paths too.
+  std::error_code error;
+  const fs::path real_folder = fs::weakly_canonical(folder, error);
+  if (error) return true;  // the folder itself cannot be resolved: nothing below it can be opened either
+  const fs::path real_path = fs::weakly_canonical(path, error);
+  if (error) return true;
+  const fs::path inside = real_path.lexically_relative(real_folder);
+  return !inside.empty() && *inside.begin() != "..";
+}
+
+fs::path confine_path(const fs::path& name, const FileConfinement& confinement, const std::string& file,
+                      const std::string& pointer, const std::string& quoted) {
+  const fs::path folder = confinement.folder.empty() ? fs::path(".") : confinement.folder;
+  fs::path joined = (folder / name).lexically_normal();
+  if (confinement.allow_external) return joined;
+  // Compared as absolute paths, so that an absolute name inside the folder is accepted.
+  std::error_code error;
+  const fs::path absolute_folder = fs::absolute(folder, error);
+  const fs::path absolute_joined = fs::absolute(joined, error);
+  if (!lies_inside(absolute_joined, absolute_folder)) {
+    const fs::path lexical = absolute_joined.lexically_normal().lexically_relative(absolute_folder.lexically_normal());
+    const bool through_link = !lexical.empty() && *lexical.begin() != "..";
+    throw InputError(file, pointer,
+                     through_link ? fmt::format("{} resolves, through a symbolic link, to a file outside {}", quoted,
+                                                confinement.folder_name)
+                                  : fmt::format("{} lies outside {} ({})", quoted, confinement.folder_name,
+                                                absolute_folder.lexically_normal().string()),
+                     confinement.hint);
+  }
+  return joined;
+}
+
+}  // namespace glint

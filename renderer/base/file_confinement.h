@@ -1,0 +1,28 @@
+#pragma once
+// Where a file named by a scene or a manifest may lie (README, "Bad and hostile files"): inside one folder (a
+// JSON scene's own folder; for a batch manifest, the working folder its relative paths start from) unless
+// --allow-external. The check is on the resolved path, symbolic links followed, so "..", an absolute path and a
+// link pointing out are all refused alike, and an absolute path that stays inside is not. glTF URIs have their
+// own rules on top (percent-decoding, schemes; loaders/gltf/container.h) and end in the same check.
+#include <filesystem>
+#include <string>
+
+namespace glint {
+
+struct FileConfinement {
+  std::filesystem::path folder;  // relative paths start here; empty means the working folder
+  std::string folder_name;       // how messages call it: "the scene's folder", "the working folder"
+  bool allow_external = false;   // --allow-external: no confinement
+  std::string hint;              // the second line of a refusal: how to allow it
+};
+
+// True when `path` (and what its symbolic links lead to) lies inside `folder`.
+bool lies_inside(const std::filesystem::path& path, const std::filesystem::path& folder);
+
+// `name` (a path as the file wrote it, already decoded) joined to the folder and normalised. Unless
+// allow_external, an InputError at (file, pointer) when it lies outside the folder; `quoted` is how the message
+// names it ("'../x.png'", "URI '%2E%2E/x.bin'").
+std::filesystem::path confine_path(const std::filesystem::path& name, const FileConfinement& confinement,
+                                   const std::string& file, const std::string& pointer, const std::string& quoted);
+
+}  // namespace glint
