@@ -29,7 +29,7 @@ add_library(glint_image STATIC image/crate_texture.cpp image/mipmap.cpp image/re
                                image/oiio_codec.cpp)
 target_link_libraries(glint_image PUBLIC glint_image_core PRIVATE glint_warnings Threads::Threads PkgConfig::PNG PkgConfig::ZLIB
                                                                   PkgConfig::JPEG PkgConfig::WEBP
-                                                                  OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
+                                                                  OpenEXR::OpenEXR OpenEXR::OpenEXRCore ${CMAKE_DL_LIBS})
 
 # libglint_oiio.so beside the glint executable, loaded on first use (image/oiio_codec.cpp): it carries its own
 # copy of what it needs of glint (image_core, base), so executables need not export their symbols to it. Only

@@ -10,12 +10,13 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/openexr.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
-#include <fstream>
 #include <string>
 
 #include "renderer/base/atomic_file.h"
@@ -38,49 +39,44 @@ Imath::half to_half(float value) {
   return Imath::half(std::clamp(value, -half_max, half_max));
 }
 
-// Every attribute of the file's header(s) fits in the file. OpenEXR 3.1 allocates and clears what an attribute's
-// size field declares before it reads the value (the image-file fuzzer's first timeout: a small file declaring an
-// attribute of hundreds of megabytes). A header this walk cannot follow is left for OpenEXR to report.
-void check_exr_attribute_sizes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::error_code error;
-  const auto size = static_cast<long long>(fs::file_size(file, error));
-  unsigned char start[8];
-  if (error || !in.read(reinterpret_cast<char*>(start), sizeof start)) return;
-  const bool multipart = (start[5] & 0x10) != 0;  // the version field's bit 12
-  const auto read_name = [&in](std::string& name) {
-    name.clear();
-    for (char c; in.get(c);) {
-      if (c == '\0') return true;
-      if (name.size() == 255) return false;
-      name += c;
-    }
-    return false;
+// The header(s) parsed first by OpenEXRCore, the C library OpenEXR 3 is fuzzed through (OSS-Fuzz), with its strict
+// header checks: every attribute's size against the file and against what its type holds, names, windows, chunk
+// tables. The C++ Imf::Header parser of OpenEXR 3.1 trusts declared sizes (it allocates and clears an opaque
+// attribute's size before reading it) and reads a channel list to its end whatever size it declares, so on a
+// hostile file it walks the header differently from any check of the sizes alone: the image-file fuzzer found a
+// 240-byte file whose channel list ended early and whose next "attribute" declared 1.9 GB. A file the core library
+// refuses never reaches it. Every allocation the core library makes is capped, so that it cannot be made to
+// allocate without bound either.
+constexpr std::size_t exr_core_allocation_cap = std::size_t{64} << 20;
+
+void* capped_allocation(std::size_t bytes) {
+  return bytes > exr_core_allocation_cap ? nullptr : std::malloc(bytes);
+}
+
+void check_exr_header(const fs::path& file) {
+  thread_local std::string core_message;
+  core_message.clear();
+  exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+  init.error_handler_fn = [](exr_const_context_t, exr_result_t, const char* message) {
+    if (core_message.empty() && message) core_message = message;
   };
-  std::string name, type;
-  for (bool first_header = true;; first_header = false) {
-    bool empty_header = true;
-    while (read_name(name) && !name.empty()) {
-      empty_header = false;
-      unsigned char length[4];
-      if (!read_name(type) || !in.read(reinterpret_cast<char*>(length), sizeof length)) return;
-      const std::int32_t declared = static_cast<std::int32_t>(
-          static_cast<std::uint32_t>(length[0]) | static_cast<std::uint32_t>(length[1]) << 8 |
-          static_cast<std::uint32_t>(length[2]) << 16 | static_cast<std::uint32_t>(length[3]) << 24);
-      const long long remaining = size - static_cast<long long>(in.tellg());
-      if (declared < 0 || declared > remaining) {
-        throw InputError(
-            file.string(), "",
-            fmt::format("the EXR attribute '{}' declares {} bytes, more than the file holds", name, declared));
-      }
-      in.seekg(declared, std::ios::cur);
-    }
-    if (!multipart || (empty_header && !first_header) || !in) return;
+  init.alloc_fn = capped_allocation;
+  init.free_fn = std::free;
+  init.max_image_width = init.max_image_height = static_cast<int>(max_float_image_pixels);
+  init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
+  exr_context_t context = nullptr;
+  const exr_result_t result = exr_start_read(&context, file.c_str(), &init);
+  exr_finish(&context);
+  if (result != EXR_ERR_SUCCESS) {
+    throw InputError(
+        file.string(), "",
+        fmt::format("cannot read EXR: {}",
+                    core_message.empty() ? std::string(exr_get_default_error_message(result)) : core_message));
   }
 }
 
 Image read_exr_pixels(const fs::path& file, ImageFileInfo* info) {
-  check_exr_attribute_sizes(file);
+  check_exr_header(file);
   Imf::InputFile input(file.c_str());
   const Imath::Box2i window = input.header().dataWindow();
   // In 64 bits: a hostile window's corners are any two ints.
@@ -182,7 +178,7 @@ Image read_exr(const fs::path& file, ImageFileInfo* info) {
 }
 
 std::map<std::string, std::string> read_exr_metadata(const fs::path& file) {
-  check_exr_attribute_sizes(file);
+  check_exr_header(file);
   try {
     Imf::InputFile input(file.c_str());
     std::map<std::string, std::string> metadata;

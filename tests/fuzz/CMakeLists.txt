@@ -1,7 +1,8 @@
 # libFuzzer targets, one per entry point a stranger's bytes reach (README, "Bad and hostile files"), built only in a
 # GLINT_FUZZ tree (clang, -fsanitize=fuzzer,address,undefined). CTest runs each on its seed
 # corpora (once, or for GLINT_FUZZ_SECONDS; label fuzz), and replays every input kept in regressions/TARGET/ (label fuzz too). A crash, a leak, a
-# timeout (-timeout=10 s an input) or an input past -rss_limit_mb=2048 fails the test; libFuzzer writes the input
+# timeout (-timeout=10 s an input), an input past -rss_limit_mb=2048 or one allocation past -malloc_limit_mb=1024
+# (the largest a valid input needs is a 2^25-pixel float image, 512 MiB) fails the test; libFuzzer writes the input
 # to build-fuzz/fuzz-artifacts/.
 # 0 (the default, which the test command uses): each target runs every seed once, deterministic. N > 0: each
 # fuzzes for N seconds. A timed run in a fresh tree found a new out-of-memory input within seconds of its first CI
@@ -59,13 +60,13 @@ function(glint_fuzzer name source libraries dictionary)
   endforeach()
   add_test(NAME fuzz.${name}
            COMMAND ${name} -seed=1 $<IF:$<BOOL:${GLINT_FUZZ_SECONDS}>,-max_total_time=${GLINT_FUZZ_SECONDS},-runs=0>
-                   -rss_limit_mb=2048 -timeout=10
+                   -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10
                    -artifact_prefix=${artifacts}/${name}- ${dictionary_option} -print_final_stats=1 ${work} ${seeds})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
   # Every input that ever made a target fail, replayed once each.
   set(kept ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   if(EXISTS ${kept})
-    add_test(NAME fuzz.${name}.regressions COMMAND ${name} -runs=0 -rss_limit_mb=2048 -timeout=10 ${kept})
+    add_test(NAME fuzz.${name}.regressions COMMAND ${name} -runs=0 -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 ${kept})
     set_tests_properties(fuzz.${name}.regressions PROPERTIES LABELS fuzz)
   endif()
 endfunction()

@@ -781,5 +781,55 @@ TEST_F(ImageIoTest, JpegIsWrittenAndReadBackApproximately) {
   EXPECT_THROW(write_image(image, file("alpha.jpg"), ImageFormat::other, with_alpha), UsageError);
 }
 
+// Every input the image fuzzers ever failed on (tests/fuzz/regressions/), replayed through the same entry point in the
+// ordinary test build too: each is refused with glint's own error (exit 3), none is read.
+TEST(ImageFuzzRegressions, EveryKeptInputIsRefusedAsInvalidInput) {
+  const fs::path kept = fs::path(GLINT_SOURCE_DIR) / "tests" / "fuzz" / "regressions";
+  int replayed = 0;
+  for (const char* target : {"image_file_fuzzer", "texture_fuzzer"}) {
+    for (const auto& entry : fs::directory_iterator(kept / target)) {
+      if (entry.path().filename() == "README") continue;
+      ++replayed;
+      try {
+        if (std::string(target) == "image_file_fuzzer") {
+          (void)read_image(entry.path());
+        } else {
+          std::ifstream in(entry.path(), std::ios::binary);
+          const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                                 std::istreambuf_iterator<char>());
+          (void)read_texture_rgba8_from_memory(bytes, "");
+        }
+        ADD_FAILURE() << entry.path() << ": read, though it is no image";
+      } catch (const InputError& error) {
+        EXPECT_EQ(error.code(), ExitCode::invalid_input) << entry.path();
+      }
+    }
+  }
+  EXPECT_GE(replayed, 5);
+}
+
+TEST_F(ImageIoTest, AnExrWhoseHeaderLiesAboutAnAttributeIsRefusedBeforeOpenExrReadsIt) {
+  const Image image = ramp(8, 4, 1.0f);
+  write_image(image, file("good.exr"), ImageFormat::exr, {});
+  std::ifstream in(file("good.exr"), std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The first attribute's size (after the 8-byte magic and version, its name and its type) set to 1.5 GB.
+  std::size_t at = 8;
+  for (int strings = 0; strings < 2; ++at) {
+    if (bytes.at(at) == '\0') ++strings;
+  }
+  const std::uint32_t huge = 1500u << 20;
+  for (int i = 0; i < 4; ++i) bytes.at(at + static_cast<std::size_t>(i)) = static_cast<char>((huge >> (8 * i)) & 0xFF);
+  std::ofstream(file("lying.exr"), std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  try {
+    (void)read_image(file("lying.exr"));
+    ADD_FAILURE() << "read an EXR whose attribute claims 1.5 GB";
+  } catch (const InputError& error) {
+    // OpenEXRCore's words: the strict header check refused it, before the C++ parser allocated the 1.5 GB.
+    EXPECT_NE(error.message().find("cannot read EXR: Attribute '"), std::string::npos) << error.what();
+    EXPECT_NE(error.message().find("Invalid size 1572864000"), std::string::npos) << error.what();
+  }
+}
+
 }  // namespace
 }  // namespace glint
