@@ -230,13 +230,18 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
                        "give them on the glint batch command line, not in a job");
     }
     result.gl_info = renderer_->gl_info();
-    if (settings.frame.auto_quality) {
-      const QualityChoice choice = choose_quality(*renderer_, scene, request.options);
-      settings = choice.settings;  // the reference engine where no GL setting is good enough
-      result.auto_quality = nlohmann::json::parse(choice.report);
-      std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
+    try {
+      if (settings.frame.auto_quality) {
+        const QualityChoice choice = choose_quality(*renderer_, scene, request.options);
+        settings = choice.settings;  // the reference engine where no GL setting is good enough
+        result.auto_quality = nlohmann::json::parse(choice.report);
+        std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
+      }
+      if (settings.frame.engine == Engine::gl) image = renderer_->render(*prepared, settings, &frame);
+    } catch (const ContextLostError&) {
+      renderer_.reset();  // its GL objects are gone: the next job starts a new context
+      throw;
     }
-    if (settings.frame.engine == Engine::gl) image = renderer_->render(*prepared, settings, &frame);
     // The GL holds the textures now: the decoded levels would only cost memory over a long batch.
     prepared->decoded_ahead.reset();
   }

@@ -124,6 +124,14 @@ glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
 add_test(NAME cli.atomic_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/atomic)
 set_tests_properties(cli.atomic_outputs PROPERTIES LABELS cli)
+# Faults on every write and read path (README, "Bad and hostile files"): real ones where the machine allows (a tmpfs
+# in a private mount namespace), and always the same through the LD_PRELOAD library tools/fault_shim.c.
+add_library(glint_fault_shim MODULE tools/fault_shim.c)
+target_link_libraries(glint_fault_shim PRIVATE ${CMAKE_DL_LIBS})
+add_test(NAME cli.fault_injection
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/fault_injection_test.sh $<TARGET_FILE:glint>
+                 $<TARGET_FILE:glint_fault_shim> ${GLINT_CLI_WORK}/faults)
+set_tests_properties(cli.fault_injection PROPERTIES LABELS cli TIMEOUT 300)
 
 # One alpha convention (README, "Alpha"): checked against oiiotool's reader, its --over and its own straight PNG.
 add_test(NAME cli.alpha_convention

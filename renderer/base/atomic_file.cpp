@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <random>
 #include <string>
@@ -95,6 +96,36 @@ void AtomicOutputs::commit() {
     if (rename_error)
       fail(i, pending[i].final_path, "cannot move the finished file into place: " + rename_error.message());
   }
+}
+
+std::string message_naming_output(std::string message, const fs::path& temporary) {
+  const std::string path = temporary.string(), name = output_display_name(temporary);
+  for (std::size_t at = message.find(path); !path.empty() && at != std::string::npos;
+       at = message.find(path, at + name.size())) {
+    message.replace(at, path.size(), name);
+  }
+  std::replace(message.begin(), message.end(), '\n', ' ');
+  return message;
+}
+
+void write_whole_file(const fs::path& file, std::span<const unsigned char> bytes) {
+  const auto fail = [&file](int error) {
+    throw OutputError(output_display_name(file), "cannot write: " + errno_message(error));
+  };
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) fail(errno);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t written = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) {
+      const int error = written < 0 ? errno : ENOSPC;
+      ::close(fd);
+      fail(error);
+    }
+    done += static_cast<std::size_t>(written);
+  }
+  if (::close(fd) != 0) fail(errno);
 }
 
 fs::path final_path_for(const fs::path& file) {

@@ -3,6 +3,7 @@
 // output of the render has been written, so a failed render never leaves a partial file or clobbers an
 // existing one. A set that is destroyed without commit() removes its temporary files.
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,13 @@ class AtomicOutputs {
   };
   std::vector<Entry> entries_;
 };
+
+// A library's error message about writing `temporary`, as one line that names the output the user asked for.
+std::string message_naming_output(std::string message, const std::filesystem::path& temporary);
+
+// Writes `bytes` as the whole of `file` (a temporary from reserve), every write checked: an OutputError naming the
+// output and the system's reason (a full disk: "No space left on device") when one fails.
+void write_whole_file(const std::filesystem::path& file, std::span<const unsigned char> bytes);
 
 // The final path that a temporary made by AtomicOutputs::reserve stands for, or `file` itself when it is not
 // such a temporary. Writers use it so that an error names the file the user asked for, not ".x.glint-Ab12Cd.png".

@@ -22,6 +22,10 @@ Error::Error(ExitCode code, std::string file, std::string path, std::string mess
       message_(std::move(message)),
       hint_(std::move(hint)) {}
 
+std::string message_with_file(const Error& error) {
+  return error.file().empty() ? error.message() : error.file() + ": " + error.message();
+}
+
 void check_failed(const char* expression, const char* file, int line) {
   std::fprintf(stderr, "glint: internal error: check failed: %s at %s:%d\n", expression, file, line);
   std::abort();

@@ -44,10 +44,19 @@ struct BackendError : Error {
   explicit BackendError(std::string message, std::string hint = {})
       : Error(ExitCode::no_backend, {}, {}, std::move(message), std::move(hint)) {}
 };
+// The GL context was lost (a GPU reset: GL_CONTEXT_LOST): the frame is gone and so is every GL object, so `glint
+// batch` goes on with a new context.
+struct ContextLostError : BackendError {
+  using BackendError::BackendError;
+};
 struct OutputError : Error {
   OutputError(std::string file, std::string message)
       : Error(ExitCode::output_failed, std::move(file), {}, std::move(message)) {}
 };
+
+// "FILE: message" (the message alone when the error names no file): for an error about one file that is reported
+// at another's path, as a texture's decoding failure is at the scene's /textures/NAME/file.
+std::string message_with_file(const Error& error);
 
 [[noreturn]] void check_failed(const char* expression, const char* file, int line);
 

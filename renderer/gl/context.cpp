@@ -65,7 +65,11 @@ void Context::finish_setup(BackendKind backend, std::string device, const ProcLo
   api_.GetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
   info_.max_viewport_width = viewport[0];
   info_.max_viewport_height = viewport[1];
-  while (api_.GetError() != GL_NO_ERROR) {
+  // What probing optional state left behind. Bounded: a lost context reports GL_CONTEXT_LOST for ever.
+  for (int left = 64; left > 0; --left) {
+    const GLenum error = api_.GetError();
+    if (error == GL_NO_ERROR) break;
+    if (error == GL_CONTEXT_LOST) throw ContextLostError("the GL context was lost as it started (GL_CONTEXT_LOST)");
   }
 }
 

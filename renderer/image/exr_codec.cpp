@@ -40,18 +40,29 @@ Imath::half to_half(float value) {
 }
 
 // The header(s) parsed first by OpenEXRCore, the C library OpenEXR 3 is fuzzed through (OSS-Fuzz), with its strict
-// header checks: every attribute's size against the file and against what its type holds, names, windows, chunk
-// tables. The C++ Imf::Header parser of OpenEXR 3.1 trusts declared sizes (it allocates and clears an opaque
-// attribute's size before reading it) and reads a channel list to its end whatever size it declares, so on a
-// hostile file it walks the header differently from any check of the sizes alone: the image-file fuzzer found a
-// 240-byte file whose channel list ended early and whose next "attribute" declared 1.9 GB. A file the core library
-// refuses never reaches it. Every allocation the core library makes is capped, so that it cannot be made to
-// allocate without bound either.
+// header checks: every attribute's size against the file and against what its type holds, names, windows. The C++
+// Imf::Header parser of OpenEXR 3.1 trusts declared sizes (it allocates and clears an opaque attribute's size before
+// reading it) and reads a channel list to its end whatever size it declares, so on a hostile file it walks the
+// header differently from any check of the sizes alone: the image-file fuzzer found a 240-byte file whose channel
+// list ended early and whose next "attribute" declared 1.9 GB. A file the core library refuses never reaches it.
+// Every allocation the core library makes is capped, so that it cannot be made to allocate without bound either.
 constexpr std::size_t exr_core_allocation_cap = std::size_t{64} << 20;
+// What the C++ reader allocates from the header before it reads a pixel, bounded here: one chunk's unpacked bytes
+// for its decompressor (a 2^25-pixel-wide line of many channels, times DWAB's 256 lines, asked for 1.6 GB: the
+// fuzzer's second EXR finding), and the chunk offset table, which the file must hold.
+constexpr std::uint64_t exr_chunk_bytes_cap = std::uint64_t{256} << 20;
 
 void* capped_allocation(std::size_t bytes) {
   return bytes > exr_core_allocation_cap ? nullptr : std::malloc(bytes);
 }
+
+struct CoreContext {
+  exr_context_t context = nullptr;
+  CoreContext() = default;
+  CoreContext(const CoreContext&) = delete;
+  CoreContext& operator=(const CoreContext&) = delete;
+  ~CoreContext() { exr_finish(&context); }
+};
 
 void check_exr_header(const fs::path& file) {
   thread_local std::string core_message;
@@ -64,14 +75,41 @@ void check_exr_header(const fs::path& file) {
   init.free_fn = std::free;
   init.max_image_width = init.max_image_height = static_cast<int>(max_float_image_pixels);
   init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
-  exr_context_t context = nullptr;
-  const exr_result_t result = exr_start_read(&context, file.c_str(), &init);
-  exr_finish(&context);
-  if (result != EXR_ERR_SUCCESS) {
-    throw InputError(
-        file.string(), "",
-        fmt::format("cannot read EXR: {}",
-                    core_message.empty() ? std::string(exr_get_default_error_message(result)) : core_message));
+  const auto refuse = [&file](const std::string& why) {
+    return InputError(file.string(), "", "cannot read EXR: " + why);
+  };
+  CoreContext core;
+  const exr_result_t result = exr_start_read(&core.context, file.c_str(), &init);
+  if (result != EXR_ERR_SUCCESS)
+    throw refuse(core_message.empty() ? std::string(exr_get_default_error_message(result)) : core_message);
+  std::error_code size_error;
+  const auto file_size = static_cast<std::uint64_t>(fs::file_size(file, size_error));
+  int parts = 0;
+  if (exr_get_count(core.context, &parts) != EXR_ERR_SUCCESS) throw refuse("no parts");
+  for (int part = 0; part < parts; ++part) {
+    exr_attr_box2i_t window{};
+    std::uint64_t chunk_bytes = 0;
+    std::int32_t chunks = 0;
+    if (exr_get_data_window(core.context, part, &window) != EXR_ERR_SUCCESS ||
+        exr_get_chunk_unpacked_size(core.context, part, &chunk_bytes) != EXR_ERR_SUCCESS ||
+        exr_get_chunk_count(core.context, part, &chunks) != EXR_ERR_SUCCESS) {
+      throw refuse(fmt::format("part {} has no data window or chunk layout", part));
+    }
+    const long long width = static_cast<long long>(window.max.x) - window.min.x + 1;
+    const long long height = static_cast<long long>(window.max.y) - window.min.y + 1;
+    if (width > 0 && height > 0 && width * height > max_float_image_pixels) {
+      throw InputError(file.string(), "",
+                       fmt::format("the EXR data window {} x {} is more than the {} pixels glint decodes", width,
+                                   height, max_float_image_pixels));
+    }
+    if (chunk_bytes > exr_chunk_bytes_cap) {
+      throw refuse(fmt::format("one chunk unpacks to {} bytes, more than the {} glint decodes", chunk_bytes,
+                               exr_chunk_bytes_cap));
+    }
+    if (!size_error && chunks > 0 && static_cast<std::uint64_t>(chunks) * 8 > file_size) {
+      throw refuse(fmt::format("part {} declares {} chunks, whose offsets alone need more than the file's {} bytes",
+                               part, chunks, file_size));
+    }
   }
 }
 
@@ -163,7 +201,8 @@ void write_exr(const Image& image, const fs::path& file, const EncodeOptions& op
   } catch (const Error&) {
     throw;
   } catch (const std::exception& error) {
-    throw OutputError(name, fmt::format("cannot write EXR: {}", error.what()));
+    // OpenEXR's message names the file it was given, the temporary.
+    throw OutputError(name, "cannot write EXR: " + message_naming_output(error.what(), file));
   }
 }
 

@@ -168,12 +168,12 @@ std::map<std::string, std::string> read_image_metadata(const std::filesystem::pa
 }
 
 std::string read_image_file_bytes(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) {
-    throw InputError(file.string(), "", fmt::format("no such file: {}", file.string()));
-  }
+  if (!std::filesystem::is_regular_file(file)) throw InputError(file.string(), "", "no such file");
+  // It may still vanish before it is opened, or fail while it is read (tests/tools/fault_injection_test.sh).
   std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot read: " + std::generic_category().message(errno));
   std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (!in.good() && !in.eof()) throw InputError(file.string(), "", fmt::format("cannot read {}", file.string()));
+  if (in.bad()) throw InputError(file.string(), "", "cannot read: " + std::generic_category().message(errno));
   return bytes;
 }
 

@@ -220,6 +220,14 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
 
   auto output = ImageOutput::create(jpeg ? "jpeg" : "tiff");
   if (!output) throw OutputError(name, fmt::format("cannot write: {}", OIIO::geterror()));
+  // JPEG is encoded into memory, then written by glint with every write checked: OpenImageIO 2.4's JPEG writer lets
+  // libjpeg exit() the process on a write error (a full disk), leaving its temporary behind (found by
+  // tests/tools/fault_injection_test.sh). Not TIFF: libtiff's patched-up offsets come out wrong through 2.4's
+  // in-memory output, and its write errors are reported.
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  if (jpeg && !(output->supports("ioproxy") && output->set_ioproxy(&memory)))
+    throw OutputError(name, "cannot write: OpenImageIO's JPEG writer cannot encode into memory");
   bool written = false;
   if (bit_depth == 16) {
     const std::vector<std::uint16_t> codes = quantize16(image, options, channels);
@@ -229,7 +237,10 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
     written = output->open(file.string(), spec) && output->write_image(type, codes.data());
   }
   written = output->close() && written;
-  if (!written) throw OutputError(name, fmt::format("cannot write: {}", output->geterror()));
+  if (!written) {
+    throw OutputError(name, "cannot write: " + message_naming_output(output->geterror(), file));
+  }
+  if (jpeg) write_whole_file(file, encoded);
 }
 
 Image read_oiio(const fs::path& file, ImageFileInfo* info) {

@@ -43,8 +43,14 @@ struct PngErrorState {
 };
 
 void on_png_error(png_structp png, png_const_charp message) {
+  const int error = errno;  // libpng's "Write Error" is a failed fwrite: say why (a full disk)
   auto* state = static_cast<PngErrorState*>(png_get_error_ptr(png));
-  std::snprintf(state->message, sizeof state->message, "%s", message);
+  if (std::strcmp(message, "Write Error") == 0 && error != 0) {
+    std::snprintf(state->message, sizeof state->message, "%s",
+                  std::error_code(error, std::generic_category()).message().c_str());
+  } else {
+    std::snprintf(state->message, sizeof state->message, "%s", message);
+  }
   png_longjmp(png, 1);
 }
 

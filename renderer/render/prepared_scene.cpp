@@ -43,7 +43,7 @@ std::uint64_t texture_key(const Scene& scene, const Texture& texture) {
   try {
     hash.add(read_image_file_bytes(texture.file));
   } catch (const InputError& failure) {
-    throw InputError(scene.file, texture.source_path + "/file", failure.message());
+    throw InputError(scene.file, texture.source_path + "/file", message_with_file(failure));
   }
   return hash.value();
 }

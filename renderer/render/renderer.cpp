@@ -656,6 +656,10 @@ void Renderer::Impl::read_rows(const RenderTarget& render_target, int first_row,
     api.ReadPixels(0, 0, width, rows, GL_RGBA, GL_FLOAT, destination);
   }
   const GLenum error = api.GetError();
+  if (error == GL_CONTEXT_LOST) {
+    throw ContextLostError("the GL context was lost while rendering (GL_CONTEXT_LOST: the GPU or its driver reset)",
+                           "render again: a new context starts clean");
+  }
   if (error != GL_NO_ERROR) throw BackendError(fmt::format("GL error 0x{:x} while rendering", error));
 }
 

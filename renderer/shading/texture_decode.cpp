@@ -22,7 +22,7 @@ Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
   try {
     return read_texture_rgba8(texture.file);
   } catch (const InputError& failure) {
-    throw InputError(scene.file, texture.source_path + "/file", failure.message());
+    throw InputError(scene.file, texture.source_path + "/file", message_with_file(failure));
   }
 }
 

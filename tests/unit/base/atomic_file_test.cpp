@@ -189,5 +189,29 @@ TEST(AtomicFinalPath, LeavesOrdinaryNamesAlone) {
   EXPECT_EQ(final_path_for(".frame.glint-Ab12Cd"), fs::path("frame"));
 }
 
+TEST_F(AtomicOutputsTest, WholeFilesAreWrittenWithEveryWriteChecked) {
+  AtomicOutputs outputs;
+  const fs::path temporary = outputs.reserve(folder_ / "frame.jpg");
+  const std::vector<unsigned char> bytes(100000, 0x5A);
+  write_whole_file(temporary, bytes);
+  EXPECT_EQ(fs::file_size(temporary), bytes.size());
+  // /dev/full accepts the open and refuses every write: a full disk, named as the system names it.
+  try {
+    write_whole_file("/dev/full", bytes);
+    ADD_FAILURE() << "wrote to /dev/full";
+  } catch (const OutputError& error) {
+    EXPECT_NE(error.message().find("No space left on device"), std::string::npos) << error.what();
+  }
+}
+
+TEST_F(AtomicOutputsTest, LibraryMessagesNameTheOutputNotItsTemporary) {
+  AtomicOutputs outputs;
+  const fs::path temporary = outputs.reserve(folder_ / "frame.exr");
+  const std::string message =
+      message_naming_output("Failed to write \"" + temporary.string() + "\".\nNo space left on device.", temporary);
+  EXPECT_EQ(message, "Failed to write \"" + (folder_ / "frame.exr").string() + "\". No space left on device.");
+  EXPECT_EQ(message_naming_output("about x.exr", "x.exr"), "about x.exr");  // not a temporary: left as it is
+}
+
 }  // namespace
 }  // namespace glint

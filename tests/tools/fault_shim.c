@@ -1,0 +1,216 @@
+// An LD_PRELOAD library that injects faults into glint's file and GL calls, for tests/tools/fault_injection_test.sh
+// (README, "Bad and hostile files"): what a test cannot arrange on a machine where it may not mount a small or
+// read-only filesystem, or make a file change between two reads, or make Mesa lose a context. Each fault is chosen by
+// an environment variable naming a substring of the paths it applies to:
+//
+//   GLINT_FAULT_DISK_FULL=S   a file whose path contains S, opened for writing (not the O_EXCL creation of an
+//                             atomic output's temporary, which stays real), writes to /dev/full: every write
+//                             fails with ENOSPC, whether through write(2), stdio or an ofstream.
+//   GLINT_FAULT_READ_ONLY=S   creating a file whose path contains S fails with EROFS.
+//   GLINT_FAULT_VANISH=S      the second time a file whose path contains S is opened for reading, it is removed
+//                             first (it vanished between identification and decoding).
+//   GLINT_FAULT_TRUNCATE=S    the same, but the file is cut to half its size first.
+//   GLINT_FAULT_NO_LIBRARY=S  dlopen of a library whose name contains S fails, as if it were not installed.
+//   GLINT_FAULT_CONTEXT_LOST=always|once  once a draw call has been issued, glGetError reports GL_CONTEXT_LOST
+//                             and glGetGraphicsResetStatus an unknown reset, as after a GPU reset (through the
+//                             pointers eglGetProcAddress hands out, which is how glint reaches GL). "once": a
+//                             context created after the loss was reported works.
+//
+// glibc's stdio and libstdc++'s file streams open files through fopen/open, which this library interposes; their
+// writes use glibc's internal write, which it cannot, hence /dev/full rather than a failing write().
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define GL_NO_ERROR 0
+#define GL_CONTEXT_LOST 0x0507
+#define GL_UNKNOWN_CONTEXT_RESET 0x8255
+
+static const char* fault(const char* name) {
+  const char* value = getenv(name);
+  return value && *value ? value : NULL;
+}
+
+static int matches(const char* variable, const char* path) {
+  const char* pattern = fault(variable);
+  return pattern && path && strstr(path, pattern) != NULL;
+}
+
+static int reads_only(int flags) {
+  return (flags & O_ACCMODE) == O_RDONLY;
+}
+
+static int reads_only_mode(const char* mode) {
+  return mode[0] == 'r' && strchr(mode, '+') == NULL;
+}
+
+// The read-opens of matching files so far: the first is the identification, the second the decode.
+static int read_opens = 0;
+
+static void before_read_open(const char* path) {
+  if (!matches("GLINT_FAULT_VANISH", path) && !matches("GLINT_FAULT_TRUNCATE", path)) return;
+  if (++read_opens != 2) return;
+  if (matches("GLINT_FAULT_VANISH", path)) {
+    unlink(path);
+  } else {
+    struct stat status;
+    if (stat(path, &status) == 0) truncate(path, status.st_size / 2);
+  }
+}
+
+typedef int (*open_function)(const char*, int, ...);
+typedef int (*openat_function)(int, const char*, int, ...);
+typedef FILE* (*fopen_function)(const char*, const char*);
+
+// -1 with errno set where a fault applies, -2 where the real call should go ahead (with `path` replaced by
+// *redirect when it is set).
+static int injected_open(const char* path, int flags, const char** redirect) {
+  *redirect = NULL;
+  if (reads_only(flags)) {
+    before_read_open(path);
+    return -2;
+  }
+  if ((flags & O_CREAT) && matches("GLINT_FAULT_READ_ONLY", path)) {
+    errno = EROFS;
+    return -1;
+  }
+  if (!(flags & O_EXCL) && matches("GLINT_FAULT_DISK_FULL", path)) *redirect = "/dev/full";
+  return -2;
+}
+
+#define DEFINE_OPEN(name)                                                \
+  int name(const char* path, int flags, ...) {                           \
+    static open_function real = NULL;                                    \
+    if (!real) real = (open_function)dlsym(RTLD_NEXT, #name);            \
+    mode_t mode = 0;                                                     \
+    if (flags & (O_CREAT | O_TMPFILE)) {                                 \
+      va_list arguments;                                                 \
+      va_start(arguments, flags);                                        \
+      mode = (mode_t)va_arg(arguments, int);                             \
+      va_end(arguments);                                                 \
+    }                                                                    \
+    const char* redirect;                                                \
+    const int injected = injected_open(path, flags, &redirect);          \
+    if (injected == -1) return -1;                                       \
+    if (redirect) return real(redirect, O_WRONLY | (flags & O_CLOEXEC)); \
+    return real(path, flags, mode);                                      \
+  }
+DEFINE_OPEN(open)
+DEFINE_OPEN(open64)
+
+#define DEFINE_OPENAT(name)                                                        \
+  int name(int folder, const char* path, int flags, ...) {                         \
+    static openat_function real = NULL;                                            \
+    if (!real) real = (openat_function)dlsym(RTLD_NEXT, #name);                    \
+    mode_t mode = 0;                                                               \
+    if (flags & (O_CREAT | O_TMPFILE)) {                                           \
+      va_list arguments;                                                           \
+      va_start(arguments, flags);                                                  \
+      mode = (mode_t)va_arg(arguments, int);                                       \
+      va_end(arguments);                                                           \
+    }                                                                              \
+    const char* redirect;                                                          \
+    const int injected = injected_open(path, flags, &redirect);                    \
+    if (injected == -1) return -1;                                                 \
+    if (redirect) return real(AT_FDCWD, redirect, O_WRONLY | (flags & O_CLOEXEC)); \
+    return real(folder, path, flags, mode);                                        \
+  }
+DEFINE_OPENAT(openat)
+DEFINE_OPENAT(openat64)
+
+#define DEFINE_FOPEN(name)                                                     \
+  FILE* name(const char* path, const char* mode) {                             \
+    static fopen_function real = NULL;                                         \
+    if (!real) real = (fopen_function)dlsym(RTLD_NEXT, #name);                 \
+    if (reads_only_mode(mode)) {                                               \
+      before_read_open(path);                                                  \
+      return real(path, mode);                                                 \
+    }                                                                          \
+    if (matches("GLINT_FAULT_READ_ONLY", path)) {                              \
+      errno = EROFS;                                                           \
+      return NULL;                                                             \
+    }                                                                          \
+    if (matches("GLINT_FAULT_DISK_FULL", path)) return real("/dev/full", "w"); \
+    return real(path, mode);                                                   \
+  }
+DEFINE_FOPEN(fopen)
+DEFINE_FOPEN(fopen64)
+
+void* dlopen(const char* file, int flags) {
+  static void* (*real)(const char*, int) = NULL;
+  if (!real) real = (void* (*)(const char*, int))dlsym(RTLD_NEXT, "dlopen");
+  // The real dlopen of a name that does not exist sets dlerror() as a missing library would.
+  if (matches("GLINT_FAULT_NO_LIBRARY", file)) return real("libglint-fault-injected-not-installed.so", flags);
+  return real(file, flags);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// GL context loss
+
+typedef void (*gl_function)(void);
+typedef unsigned int (*get_error_function)(void);
+typedef void (*draw_elements_function)(unsigned int, int, unsigned int, const void*);
+typedef void (*draw_arrays_function)(unsigned int, int, int);
+
+static int drawn = 0;          // a draw call since the context was created
+static int loss_reported = 0;  // glGetError has said GL_CONTEXT_LOST
+static int recovered = 0;      // "once", and a new context was created after the loss
+static get_error_function real_get_error = NULL;
+static draw_elements_function real_draw_elements = NULL;
+static draw_arrays_function real_draw_arrays = NULL;
+
+static unsigned int lost_get_error(void) {
+  if (drawn && !recovered) {
+    loss_reported = 1;
+    return GL_CONTEXT_LOST;
+  }
+  return real_get_error ? real_get_error() : GL_NO_ERROR;
+}
+static unsigned int lost_reset_status(void) {
+  return drawn && !recovered ? GL_UNKNOWN_CONTEXT_RESET : GL_NO_ERROR;
+}
+
+void* eglCreateContext(void* display, void* config, void* share, const int* attributes) {
+  static void* (*real)(void*, void*, void*, const int*) = NULL;
+  if (!real) real = (void* (*)(void*, void*, void*, const int*))dlsym(RTLD_NEXT, "eglCreateContext");
+  const char* mode = fault("GLINT_FAULT_CONTEXT_LOST");
+  if (mode && strcmp(mode, "once") == 0 && loss_reported) recovered = 1;
+  drawn = 0;
+  return real(display, config, share, attributes);
+}
+static void counted_draw_elements(unsigned int mode, int count, unsigned int type, const void* indices) {
+  real_draw_elements(mode, count, type, indices);
+  drawn = 1;
+}
+static void counted_draw_arrays(unsigned int mode, int first, int count) {
+  real_draw_arrays(mode, first, count);
+  drawn = 1;
+}
+
+gl_function eglGetProcAddress(const char* name) {
+  static gl_function (*real)(const char*) = NULL;
+  if (!real) real = (gl_function(*)(const char*))dlsym(RTLD_NEXT, "eglGetProcAddress");
+  gl_function function = real(name);
+  if (!fault("GLINT_FAULT_CONTEXT_LOST") || !function) return function;
+  if (strcmp(name, "glGetError") == 0) {
+    real_get_error = (get_error_function)function;
+    return (gl_function)lost_get_error;
+  }
+  if (strncmp(name, "glGetGraphicsResetStatus", 24) == 0) return (gl_function)lost_reset_status;
+  if (strcmp(name, "glDrawElements") == 0) {
+    real_draw_elements = (draw_elements_function)function;
+    return (gl_function)counted_draw_elements;
+  }
+  if (strcmp(name, "glDrawArrays") == 0) {
+    real_draw_arrays = (draw_arrays_function)function;
+    return (gl_function)counted_draw_arrays;
+  }
+  return function;
+}
