@@ -253,6 +253,12 @@ Problem sphere_segment_count(const int& segments, const RenderOptions&) {
   return std::nullopt;
 }
 
+Problem texture_pixel_budget(const int& pixels, const RenderOptions&) {
+  if (pixels < 1 || pixels > largest_max_texture_pixels)
+    return fmt::format("must be between 1 and {}, got {}", largest_max_texture_pixels, pixels);
+  return std::nullopt;
+}
+
 Problem quality_target(const std::string& text, const RenderOptions&) {
   if (!parse_quality_target(text)) {
     return fmt::format("expected psnr:DB (above 0) or levels:N (0 or more), got '{}'", text);
@@ -475,6 +481,11 @@ const std::vector<OptionRow>& table() {
            .scope = OptionScope::json,
            .before_load = true,
            .reported = true}),
+      row<&O::max_texture_pixels, &S::load, &LoadOptions::max_texture_pixels, Integer, texture_pixel_budget>(
+          {.name = "max_texture_pixels",
+           .help = "refuse (exit 3), undecoded, any texture of more pixels than this; 1 to 1073741824",
+           .default_text = "67108864 (8192 x 8192)",
+           .before_load = true}),
       // The frame and the camera.
       row<&O::width, &S::frame, &FrameSettings::width, Integer, image_size>(
           {.name = "width",

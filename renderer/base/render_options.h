@@ -31,6 +31,7 @@ struct RenderOptions {
   std::optional<double> time;
   std::optional<std::string> animation;
   std::optional<int> segments;
+  std::optional<int> max_texture_pixels;
   // The camera, the frame, the outputs, the back-end.
   std::optional<int> width, height;
   std::optional<Quality> quality;

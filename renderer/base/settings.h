@@ -71,16 +71,22 @@ std::vector<std::string_view> spellings(TextureFilter);
 std::vector<std::string_view> spellings(Lighting);
 std::vector<std::string_view> spellings(Quality);
 
+// The most pixels a texture may have before it is refused, undecoded (README, "Bad and hostile files"): 8192 x 8192,
+// 256 MiB as RGBA8 and 341 MiB with its mip chain.
+inline constexpr int default_max_texture_pixels = 8192 * 8192;
+inline constexpr int largest_max_texture_pixels = 1 << 30;
+
 // What a scene file yields: given to the loaders before the scene (and so its render block) exists.
 struct LoadOptions {
-  std::vector<std::string> set_overrides;           // --set PATH=VALUE (JSON scenes and the built-in scene)
-  std::optional<int> scene_index;                   // --scene N (glTF: which of `scenes`; default: `scene`, else 0)
-  std::optional<std::string> camera;                // --camera NAME|INDEX (glTF: default the first camera)
-  bool allow_external = false;                      // --allow-external: let glTF URIs leave the scene's folder
-  LightFalloff light_falloff = LightFalloff::gltf;  // --light-falloff (glTF point and spot lights)
-  std::optional<double> time;                       // --time T: glTF animations sampled at T seconds
-  std::optional<std::string> animation;             // --animation NAME|INDEX: only that one (default: all)
-  std::optional<int> sphere_segments;               // --segments N: every built-in sphere's (JSON scenes)
+  std::vector<std::string> set_overrides;               // --set PATH=VALUE (JSON scenes and the built-in scene)
+  std::optional<int> scene_index;                       // --scene N (glTF: which of `scenes`; default: `scene`, else 0)
+  std::optional<std::string> camera;                    // --camera NAME|INDEX (glTF: default the first camera)
+  bool allow_external = false;                          // --allow-external: let glTF URIs leave the scene's folder
+  LightFalloff light_falloff = LightFalloff::gltf;      // --light-falloff (glTF point and spot lights)
+  std::optional<double> time;                           // --time T: glTF animations sampled at T seconds
+  std::optional<std::string> animation;                 // --animation NAME|INDEX: only that one (default: all)
+  std::optional<int> sphere_segments;                   // --segments N: every built-in sphere's (JSON scenes)
+  int max_texture_pixels = default_max_texture_pixels;  // --max-texture-pixels N: larger textures are refused
 };
 
 // Overrides of the scene's camera; unset members keep the scene's.

@@ -180,20 +180,21 @@ std::string read_image_file_bytes(const std::filesystem::path& file) {
 // PNG, JPEG and WebP textures are decoded by libpng, libjpeg and libwebp directly, the libraries OpenImageIO itself
 // uses for them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load (docs/architecture.md,
 // "image"); every other format goes to OpenImageIO.
-Rgba8Image read_texture_rgba8(const std::filesystem::path& file) {
+Rgba8Image read_texture_rgba8(const std::filesystem::path& file, long long max_pixels) {
   const image_io_detail::FileKind kind = image_io_detail::sniff(file);  // the same "cannot open" as every reader
   if (kind == image_io_detail::FileKind::png || kind == image_io_detail::FileKind::other) {
     const std::string bytes = read_image_file_bytes(file);
     const std::span<const unsigned char> data(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
     const std::string_view extension = image_io_detail::memory_image_extension(data, "");
-    if (extension == "png") return image_io_detail::read_png_texture(data, file.string());
-    if (extension == "jpg") return image_io_detail::read_jpeg_texture(data, file.string());
-    if (extension == "webp") return image_io_detail::read_webp_texture(data, file.string());
+    if (extension == "png") return image_io_detail::read_png_texture(data, file.string(), max_pixels);
+    if (extension == "jpg") return image_io_detail::read_jpeg_texture(data, file.string(), max_pixels);
+    if (extension == "webp") return image_io_detail::read_webp_texture(data, file.string(), max_pixels);
   }
-  return image_io_detail::read_texture_oiio(file);
+  return image_io_detail::read_texture_oiio(file, max_pixels);
 }
 
-Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type) {
+Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type,
+                                          long long max_pixels) {
   const std::string_view extension = image_io_detail::memory_image_extension(bytes, mime_type);
   if (extension.empty() && mime_type.empty())
     throw InputError("", "", "cannot decode image: not PNG, JPEG or WebP data");
@@ -203,10 +204,10 @@ Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, 
                                  "image/jpeg and image/webp)",
                                  mime_type));
   }
-  if (extension == "png") return image_io_detail::read_png_texture(bytes, "");
-  if (extension == "jpg") return image_io_detail::read_jpeg_texture(bytes, "");
-  if (extension == "webp") return image_io_detail::read_webp_texture(bytes, "");
-  return image_io_detail::read_texture_oiio_memory(bytes, extension);
+  if (extension == "png") return image_io_detail::read_png_texture(bytes, "", max_pixels);
+  if (extension == "jpg") return image_io_detail::read_jpeg_texture(bytes, "", max_pixels);
+  if (extension == "webp") return image_io_detail::read_webp_texture(bytes, "", max_pixels);
+  return image_io_detail::read_texture_oiio_memory(bytes, extension, max_pixels);
 }
 
 namespace {

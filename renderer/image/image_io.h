@@ -41,12 +41,15 @@ std::string read_image_file_bytes(const std::filesystem::path& file);
 
 // Reads a texture file (PNG, JPEG, WebP, anything OpenImageIO reads) as 8-bit sRGB-encoded RGBA with straight
 // alpha, top row first. Throws InputError naming the file.
-Rgba8Image read_texture_rgba8(const std::filesystem::path& file);
+// A texture of more than `max_pixels` pixels is refused from its header, before any pixel memory is allocated
+// (--max-texture-pixels).
+Rgba8Image read_texture_rgba8(const std::filesystem::path& file, long long max_pixels = max_texture_pixels);
 
 // The same for an encoded image held in memory (a glTF data: URI or bufferView image). `mime_type` is
 // "image/png", "image/jpeg" or "image/webp"; an empty one is told from the first bytes. Throws InputError with an empty
 // file and path and a message beginning "cannot decode image: ", for the caller to name the texture.
-Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type);
+Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type,
+                                          long long max_pixels = max_texture_pixels);
 
 // A heat map: each of `values` (width * height, top row first, in [0,1]) through one of OpenImageIO's colour
 // maps, as a linear Image whose 8-bit PNG shows the map's own (sRGB) colours. UsageError for an unknown name.

@@ -46,16 +46,17 @@ struct Decoder {
 
 // Everything between setjmp and the end of decoding lives in `decoder` and `texture`, never on this frame, so
 // that a longjmp out of libjpeg leaves nothing with a destructor half-done. Returns false on a libjpeg error.
-bool decode(Decoder& decoder, std::span<const unsigned char> bytes, Rgba8Image& texture, std::vector<JSAMPLE>& row) {
+bool decode(Decoder& decoder, std::span<const unsigned char> bytes, long long max_pixels, Rgba8Image& texture,
+            std::vector<JSAMPLE>& row) {
   if (setjmp(decoder.error.jump)) return false;
   jpeg_create_decompress(&decoder.info);
   decoder.created = true;
   jpeg_mem_src(&decoder.info, bytes.data(), static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(&decoder.info, TRUE);
-  if (static_cast<long long>(decoder.info.image_width) * decoder.info.image_height > max_texture_pixels) {
+  if (static_cast<long long>(decoder.info.image_width) * decoder.info.image_height > max_pixels) {
     std::snprintf(decoder.error.message, sizeof decoder.error.message,
                   "%u x %u is more than the %lld pixels glint decodes", decoder.info.image_width,
-                  decoder.info.image_height, max_texture_pixels);
+                  decoder.info.image_height, max_pixels);
     return false;
   }
   if (decoder.info.jpeg_color_space == JCS_CMYK || decoder.info.jpeg_color_space == JCS_YCCK) {
@@ -85,14 +86,14 @@ bool decode(Decoder& decoder, std::span<const unsigned char> bytes, Rgba8Image& 
 
 }  // namespace
 
-Rgba8Image read_jpeg_texture(std::span<const unsigned char> bytes, const std::string& name) {
+Rgba8Image read_jpeg_texture(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
   Decoder decoder;
   decoder.info.err = jpeg_std_error(&decoder.error.manager);
   decoder.error.manager.error_exit = on_jpeg_error;
   decoder.error.manager.emit_message = on_jpeg_message;
   Rgba8Image texture;
   std::vector<JSAMPLE> row;
-  if (!decode(decoder, bytes, texture, row))
+  if (!decode(decoder, bytes, max_pixels, texture, row))
     throw InputError(name, "", fmt::format("cannot decode image: cannot read JPEG: {}", decoder.error.message));
   return texture;
 }

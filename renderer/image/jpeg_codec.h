@@ -10,6 +10,7 @@ namespace glint::image_io_detail {
 
 // The decoded RGB (gray spread to RGB, CMYK refused: OpenImageIO reads those) with alpha 255; InputError naming
 // `name` for data libjpeg cannot decode.
-Rgba8Image read_jpeg_texture(std::span<const unsigned char> bytes, const std::string& name);
+Rgba8Image read_jpeg_texture(std::span<const unsigned char> bytes, const std::string& name,
+                             long long max_pixels = max_texture_pixels);
 
 }  // namespace glint::image_io_detail

@@ -105,12 +105,13 @@ std::map<std::string, std::string> read_oiio_metadata(const fs::path& file) {
   return reader(file.string()).read_metadata(file);
 }
 
-Rgba8Image read_texture_oiio(const fs::path& file) {
-  return reader(file.string()).read_texture(file);
+Rgba8Image read_texture_oiio(const fs::path& file, long long max_pixels) {
+  return reader(file.string()).read_texture(file, max_pixels);
 }
 
-Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension) {
-  return reader("").read_texture_memory(bytes, extension);
+Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension,
+                                    long long max_pixels) {
+  return reader("").read_texture_memory(bytes, extension, max_pixels);
 }
 
 bool color_map_oiio(std::span<const float> values, int width, int height, const std::string& map_name,

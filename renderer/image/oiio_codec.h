@@ -19,9 +19,10 @@ namespace glint::image_io_detail {
 void write_oiio(const Image& image, const std::filesystem::path& file, const EncodeOptions& options);
 Image read_oiio(const std::filesystem::path& file, ImageFileInfo* info);
 std::map<std::string, std::string> read_oiio_metadata(const std::filesystem::path& file);
-Rgba8Image read_texture_oiio(const std::filesystem::path& file);
+Rgba8Image read_texture_oiio(const std::filesystem::path& file, long long max_pixels = max_texture_pixels);
 // `extension` ("png", "jpg") chooses OpenImageIO's reader; errors have an empty file and say "cannot decode image".
-Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension);
+Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension,
+                                    long long max_pixels = max_texture_pixels);
 
 // values -> the map's sRGB-encoded RGB, 3 floats per pixel; false when OpenImageIO does not know the map.
 bool color_map_oiio(std::span<const float> values, int width, int height, const std::string& map_name,
@@ -33,8 +34,8 @@ struct OiioCodec {
   void (*write)(const Image&, const std::filesystem::path&, const EncodeOptions&);
   Image (*read)(const std::filesystem::path&, ImageFileInfo*);
   std::map<std::string, std::string> (*read_metadata)(const std::filesystem::path&);
-  Rgba8Image (*read_texture)(const std::filesystem::path&);
-  Rgba8Image (*read_texture_memory)(std::span<const unsigned char>, std::string_view);
+  Rgba8Image (*read_texture)(const std::filesystem::path&, long long);
+  Rgba8Image (*read_texture_memory)(std::span<const unsigned char>, std::string_view, long long);
   bool (*color_map)(std::span<const float>, int, int, const std::string&, std::vector<float>&);
 };
 

@@ -300,8 +300,13 @@ std::map<std::string, std::string> read_oiio_metadata(const fs::path& file) {
 
 namespace {
 
-Rgba8Image texture_from(OpenedInput& opened) {
+Rgba8Image texture_from(OpenedInput& opened, long long max_pixels, const std::string& name) {
   const ImageSpec& spec = opened.spec;
+  if (static_cast<long long>(spec.width) * spec.height > max_pixels) {
+    throw InputError(name, "",
+                     fmt::format("cannot decode image: {} x {} is more than the {} pixels glint decodes", spec.width,
+                                 spec.height, max_pixels));
+  }
   const ChannelMap map = map_channels(spec);
   const auto channels = static_cast<std::size_t>(spec.nchannels);
   const std::size_t pixel_count = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height);
@@ -332,16 +337,17 @@ Rgba8Image texture_from(OpenedInput& opened) {
 
 }  // namespace
 
-Rgba8Image read_texture_oiio(const fs::path& file) {
+Rgba8Image read_texture_oiio(const fs::path& file, long long max_pixels) {
   OpenedInput opened = open_input(file);
-  return texture_from(opened);
+  return texture_from(opened, max_pixels, file.string());
 }
 
-Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension) {
+Rgba8Image read_texture_oiio_memory(std::span<const unsigned char> bytes, std::string_view extension,
+                                    long long max_pixels) {
   // OpenImageIO picks the reader by the name's extension; the bytes themselves come through the proxy.
   auto memory = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes.data(), bytes.size());
   OpenedInput opened = open_input(fmt::format("memory.{}", extension), "", "cannot decode image", std::move(memory));
-  return texture_from(opened);
+  return texture_from(opened, max_pixels, "");
 }
 
 bool color_map_oiio(std::span<const float> values, int width, int height, const std::string& map_name,

@@ -589,11 +589,11 @@ std::map<std::string, std::string> read_png_metadata(const fs::path& file) {
   return decode_png(file).text;
 }
 
-Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name) {
+Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
   MemorySource memory{bytes};
   DecodedPng decoded;
   try {
-    decoded = decode_png(nullptr, &memory, name, max_texture_pixels);
+    decoded = decode_png(nullptr, &memory, name, max_pixels);
   } catch (const InputError& error) {
     throw InputError(name, "", "cannot decode image: " + error.message());  // as every texture decoder words it
   }

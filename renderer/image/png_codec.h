@@ -20,5 +20,6 @@ Image read_png(const std::filesystem::path& file, ImageFileInfo* info);
 std::map<std::string, std::string> read_png_metadata(const std::filesystem::path& file);
 // A texture: the file's 8-bit codes as RGBA (gray spread, palettes and tRNS expanded, 16-bit rounded to 8), the
 // same pixels OpenImageIO gives, without loading it (docs/architecture.md, "image"). `name` is what errors call it.
-Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name);
+Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name,
+                            long long max_pixels = max_texture_pixels);
 }  // namespace glint::image_io_detail

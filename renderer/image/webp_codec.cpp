@@ -30,7 +30,7 @@ const char* status_text(VP8StatusCode status) {
 
 }  // namespace
 
-Rgba8Image read_webp_texture(std::span<const unsigned char> bytes, const std::string& name) {
+Rgba8Image read_webp_texture(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
   const auto fail = [&name](const char* why) {
     throw InputError(name, "", fmt::format("cannot decode image: cannot read WebP: {}", why));
   };
@@ -38,9 +38,8 @@ Rgba8Image read_webp_texture(std::span<const unsigned char> bytes, const std::st
   const VP8StatusCode status = WebPGetFeatures(bytes.data(), bytes.size(), &features);
   if (status != VP8_STATUS_OK) fail(status_text(status));
   if (features.has_animation) fail(status_text(VP8_STATUS_UNSUPPORTED_FEATURE));
-  if (static_cast<long long>(features.width) * features.height > max_texture_pixels) {
-    fail(fmt::format("{} x {} is more than the {} pixels glint decodes", features.width, features.height,
-                     max_texture_pixels)
+  if (static_cast<long long>(features.width) * features.height > max_pixels) {
+    fail(fmt::format("{} x {} is more than the {} pixels glint decodes", features.width, features.height, max_pixels)
              .c_str());
   }
   Rgba8Image texture;

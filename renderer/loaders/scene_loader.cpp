@@ -46,6 +46,7 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
       break;
   }
   flush_denormals(scene);
+  scene.max_texture_pixels = options.max_texture_pixels;
   return scene;
 }
 

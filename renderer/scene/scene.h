@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "renderer/base/render_options.h"
+#include "renderer/base/settings.h"
 
 namespace glint {
 
@@ -219,6 +220,8 @@ struct Scene {
   // What the loader read and what it skipped, for `glint info` ("images: 4 in the file, 1 used, ...").
   std::vector<std::string> load_report;
   FileContents contents;  // glTF: everything the file holds; empty for JSON scenes
+  // Textures of more pixels are refused undecoded (--max-texture-pixels; README, "Bad and hostile files").
+  long long max_texture_pixels = default_max_texture_pixels;
 };
 
 }  // namespace glint

@@ -14,13 +14,13 @@ Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
   if (texture.builtin_crate) return make_crate_texture();
   if (!texture.encoded.empty()) {
     try {
-      return read_texture_rgba8_from_memory(texture.encoded, texture.mime_type);
+      return read_texture_rgba8_from_memory(texture.encoded, texture.mime_type, scene.max_texture_pixels);
     } catch (const InputError& failure) {
       throw InputError(scene.file, texture.source_path, failure.message());
     }
   }
   try {
-    return read_texture_rgba8(texture.file);
+    return read_texture_rgba8(texture.file, scene.max_texture_pixels);
   } catch (const InputError& failure) {
     throw InputError(scene.file, texture.source_path + "/file", message_with_file(failure));
   }

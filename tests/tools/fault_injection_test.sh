@@ -154,6 +154,14 @@ for fault in VANISH TRUNCATE; do
   keep "$folder/out" out.png
 done
 "$glint" render -W 64 -H 64 -o "$folder/wood.png" >/dev/null
+# A pixel budget (--max-texture-pixels): the 64 x 64 texture passes at 4096 and is refused at 4095.
+label_now="texture over --max-texture-pixels"
+run 3 "$label_now" -- render "$folder/scene.json" --max-texture-pixels 4095 -o "$folder/out/out.png"
+grep -q "wood.png: cannot decode image: cannot read PNG: 64 x 64 is more than the 4095 pixels" <<<"$err" ||
+  fail "$label_now: $err"
+keep "$folder/out" out.png
+run 0 "texture within --max-texture-pixels" -- render "$folder/scene.json" --max-texture-pixels 4096 -o "$folder/out/fits.png"
+run 2 "--max-texture-pixels 0" -- render "$folder/scene.json" --max-texture-pixels 0 -o "$folder/out/never.png"
 # Flip bytes inside the image data: the chunk's CRC no longer matches.
 size=$(stat -c %s "$folder/wood.png")
 printf '\xde\xad\xbe\xef' | dd of="$folder/wood.png" bs=1 seek=$((size / 2)) conv=notrunc status=none

@@ -24,6 +24,7 @@ json every_option() {
           {"time", 0.25},
           {"animation", "walk"},
           {"segments", 128},
+          {"max_texture_pixels", 4096},
           {"width", 64},
           {"height", 48},
           {"quality", "draft"},

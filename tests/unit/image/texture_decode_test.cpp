@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -343,6 +344,35 @@ TEST(TextureDecode, ImagesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
     EXPECT_NE(error.message().find("9000 x 9000 is more than the 67108864 pixels glint decodes"), std::string::npos)
         << error.message();
   }
+}
+
+// --max-texture-pixels: the budget is the caller's, the same for every decoder, and N pixels pass where N - 1 do not.
+TEST(TextureDecode, ThePixelBudgetIsTheCallersForEveryFormat) {
+  std::vector<unsigned char> rgba(16 * 16 * 4, 200);
+  std::uint8_t* encoded = nullptr;
+  const std::size_t size = WebPEncodeLosslessRGBA(rgba.data(), 16, 16, 16 * 4, &encoded);
+  ASSERT_GT(size, 0u);
+  const std::vector<unsigned char> webp(encoded, encoded + size);
+  WebPFree(encoded);
+  const auto refused = [](const std::function<void()>& decode) {
+    try {
+      decode();
+    } catch (const InputError& error) {
+      return error.message().find("16 x 16 is more than the 255 pixels glint decodes") != std::string::npos;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused([&] { (void)read_texture_rgba8_from_memory(webp, "image/webp", 255); }));
+  EXPECT_EQ(read_texture_rgba8_from_memory(webp, "image/webp", 256).width, 16);
+  const fs::path folder = fs::temp_directory_path() / ("glint-budget-" + std::to_string(::getpid()));
+  fs::create_directories(folder);
+  for (const char* name : {"t.png", "t.jpg", "t.tif"}) {
+    Image image(16, 16);
+    write_image(image, folder / name, output_format(folder / name), {});
+    EXPECT_TRUE(refused([&] { (void)read_texture_rgba8(folder / name, 255); })) << name;
+    EXPECT_EQ(read_texture_rgba8(folder / name, 256).width, 16) << name;
+  }
+  fs::remove_all(folder);
 }
 
 TEST(TextureDecode, BrokenDataIsAnInputErrorSayingWhy) {
