@@ -348,7 +348,7 @@ TEST(TextureDecode, ImagesBeyondThePixelBudgetAreRefusedFromTheirHeader) {
 
 // --max-texture-pixels: the budget is the caller's, the same for every decoder, and N pixels pass where N - 1 do not.
 TEST(TextureDecode, ThePixelBudgetIsTheCallersForEveryFormat) {
-  std::vector<unsigned char> rgba(16 * 16 * 4, 200);
+  std::vector<unsigned char> rgba(std::size_t{16} * 16 * 4, 200);
   std::uint8_t* encoded = nullptr;
   const std::size_t size = WebPEncodeLosslessRGBA(rgba.data(), 16, 16, 16 * 4, &encoded);
   ASSERT_GT(size, 0u);
