@@ -171,18 +171,22 @@ std::size_t file_key(const std::string& file) {
   return std::hash<std::string>{}(std::filesystem::absolute(file).lexically_normal().string());
 }
 
-// What the manifest may not say, found before anything renders: a bad output template, a job choosing the GL
-// back-end (the batch's one context is the command line's), two jobs writing one file. Files named through
-// {scene} or {camera} are known only once their scene is loaded; run_batch checks those as it goes.
 // The files a manifest names, scenes and outputs alike, stay inside the working folder (where its relative paths
 // start) unless the command line says --allow-external; a job cannot say it for itself (README, "Bad and hostile
 // files").
+FileConfinement manifest_confinement(bool allow_external) {
+  return {{},
+          "the working folder",
+          allow_external,
+          "run glint batch from a folder that holds the files, or pass --allow-external to glint batch"};
+}
+
+// What the manifest may not say, found before anything renders: a bad output template, a job choosing the GL
+// back-end (the batch's one context is the command line's) or widening its own file access, a file outside the
+// working folder, two jobs writing one file. Files named through {scene} or {camera} are known only once their scene
+// is loaded; run_batch checks those (where they lie, and who else writes them) as it goes.
 void check_manifest(const std::vector<ManifestLine>& lines, const std::string& name, bool allow_external) {
-  const FileConfinement confinement{
-      {},
-      "the working folder",
-      allow_external,
-      "run glint batch from a folder that holds the files, or pass --allow-external to glint batch"};
+  const FileConfinement confinement = manifest_confinement(allow_external);
   std::unordered_map<std::size_t, std::size_t> writers;  // file_key -> the manifest line that writes it
   for (const ManifestLine& line : lines) {
     const BatchJob job = parse_job(line, name);
@@ -191,7 +195,7 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       throw InputError(location, job.options.backend ? "/backend" : "/device",
                        "the batch renders every job with one GL context",
                        "give --backend and --device on the glint batch command line");
-    if (job.options.allow_external)
+    if (job.options.allow_external.value_or(false))
       throw InputError(location, "/allow_external", "a manifest cannot widen what its own files may reach",
                        "give --allow-external on the glint batch command line");
     if (job.scene) confine_path(*job.scene, confinement, location, "/scene", fmt::format("'{}'", job.scene->string()));
@@ -204,8 +208,8 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       } catch (const UsageError& error) {
         throw InputError(location, pointer, error.message(), error.hint());
       }
-      // {scene} and {camera} are known only once the scene is loaded, but expand to one path component inside
-      // the template's folder (output_template.h), so any name stands in for them here.
+      // {scene} and {camera} are known only once the scene is loaded; a stand-in checks the rest of the path here,
+      // and run_batch checks the real names (a folder of that name may be a symbolic link pointing out).
       const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_')};
       const std::string written = expand_output_template(job.outputs[i], stand_in);
       confine_path(written, confinement, location, pointer, fmt::format("'{}'", written));
@@ -394,6 +398,10 @@ int run_batch(const BatchArguments& arguments) {
     try {
       const std::vector<std::string> outputs = renderer.outputs_of(request);
       line["outputs"] = outputs;
+      for (std::size_t i = 0; i < outputs.size(); ++i) {
+        confine_path(outputs[i], manifest_confinement(defaults.allow_external.value_or(false)), location,
+                     fmt::format("/outputs/{}", i), fmt::format("'{}'", outputs[i]));
+      }
       skip = arguments.skip_existing && all_exist(outputs);
       if (!skip) {
         for (const std::string& output : outputs) {

@@ -14,11 +14,12 @@ bool lies_inside(const fs::path& path, const fs::path& folder) {
   const fs::path lexical = path.lexically_normal().lexically_relative(folder.lexically_normal());
   if (lexical.empty() || *lexical.begin() == "..") return false;
   // A symbolic link inside the folder may still point outside it: compare the resolved paths too.
+  // A path that cannot be resolved (a loop of links, a component that cannot be searched) is not known to be inside.
   std::error_code error;
   const fs::path real_folder = fs::weakly_canonical(folder, error);
-  if (error) return true;  // the folder itself cannot be resolved: nothing below it can be opened either
+  if (error) return false;
   const fs::path real_path = fs::weakly_canonical(path, error);
-  if (error) return true;
+  if (error) return false;
   const fs::path inside = real_path.lexically_relative(real_folder);
   return !inside.empty() && *inside.begin() != "..";
 }
@@ -29,10 +30,10 @@ fs::path confine_path(const fs::path& name, const FileConfinement& confinement, 
   fs::path joined = (folder / name).lexically_normal();
   if (confinement.allow_external) return joined;
   // Compared as absolute paths, so that an absolute name inside the folder is accepted.
-  std::error_code error;
-  const fs::path absolute_folder = fs::absolute(folder, error);
-  const fs::path absolute_joined = fs::absolute(joined, error);
-  if (!lies_inside(absolute_joined, absolute_folder)) {
+  std::error_code folder_error, joined_error;
+  const fs::path absolute_folder = fs::absolute(folder, folder_error);
+  const fs::path absolute_joined = fs::absolute(joined, joined_error);
+  if (folder_error || joined_error || !lies_inside(absolute_joined, absolute_folder)) {
     const fs::path lexical = absolute_joined.lexically_normal().lexically_relative(absolute_folder.lexically_normal());
     const bool through_link = !lexical.empty() && *lexical.begin() != "..";
     throw InputError(file, pointer,

@@ -446,7 +446,7 @@ const std::vector<OptionRow>& table() {
                                                              .default_text = "its first camera, else auto-framed",
                                                              .scope = OptionScope::gltf,
                                                              .before_load = true}),
-      // JSON scenes may hold glTF meshes, whose URIs this governs too.
+      // A scene's own files, the URIs of a JSON scene's glTF meshes, and for glint batch the manifest's files.
       row<&O::allow_external, &S::load, &LoadOptions::allow_external, Flag>(
           {.name = "allow_external",
            .help = "let the files a scene (or a batch manifest) names reach outside its folder (absolute paths, "

@@ -81,7 +81,7 @@ struct LoadOptions {
   std::vector<std::string> set_overrides;               // --set PATH=VALUE (JSON scenes and the built-in scene)
   std::optional<int> scene_index;                       // --scene N (glTF: which of `scenes`; default: `scene`, else 0)
   std::optional<std::string> camera;                    // --camera NAME|INDEX (glTF: default the first camera)
-  bool allow_external = false;                          // --allow-external: let glTF URIs leave the scene's folder
+  bool allow_external = false;                          // --allow-external: let a scene's files leave its folder
   LightFalloff light_falloff = LightFalloff::gltf;      // --light-falloff (glTF point and spot lights)
   std::optional<double> time;                           // --time T: glTF animations sampled at T seconds
   std::optional<std::string> animation;                 // --animation NAME|INDEX: only that one (default: all)

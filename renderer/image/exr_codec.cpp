@@ -64,6 +64,8 @@ struct CoreContext {
   ~CoreContext() { exr_finish(&context); }
 };
 
+}  // namespace
+
 void check_exr_header(const fs::path& file) {
   thread_local std::string core_message;
   core_message.clear();
@@ -112,6 +114,8 @@ void check_exr_header(const fs::path& file) {
     }
   }
 }
+
+namespace {
 
 Image read_exr_pixels(const fs::path& file, ImageFileInfo* info) {
   check_exr_header(file);

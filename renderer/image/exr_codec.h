@@ -12,5 +12,9 @@ namespace glint::image_io_detail {
 // Writers get a validated, finite image; readers throw InputError and fill `info` when it is given.
 void write_exr(const Image& image, const std::filesystem::path& file, const EncodeOptions& options);
 Image read_exr(const std::filesystem::path& file, ImageFileInfo* info);
+
+// OpenEXRCore's strict header check and glint's bounds on the window and chunks (exr_codec.cpp): an InputError for a
+// file OpenEXR's C++ reader (glint's, or OpenImageIO's for an EXR texture) should never be given.
+void check_exr_header(const std::filesystem::path& file);
 std::map<std::string, std::string> read_exr_metadata(const std::filesystem::path& file);
 }  // namespace glint::image_io_detail

@@ -190,6 +190,7 @@ Rgba8Image read_texture_rgba8(const std::filesystem::path& file, long long max_p
     if (extension == "jpg") return image_io_detail::read_jpeg_texture(data, file.string(), max_pixels);
     if (extension == "webp") return image_io_detail::read_webp_texture(data, file.string(), max_pixels);
   }
+  if (kind == image_io_detail::FileKind::exr) image_io_detail::check_exr_header(file);  // before OpenImageIO reads it
   return image_io_detail::read_texture_oiio(file, max_pixels);
 }
 

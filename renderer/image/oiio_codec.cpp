@@ -61,9 +61,9 @@ LoadedCodec load() {
       continue;
     }
     using Entry = const OiioCodec* (*)();
-    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "glint_oiio_codec_v1"));
+    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "glint_oiio_codec_v2"));
     if (!entry) {
-      failures += fmt::format("{}{}: no glint_oiio_codec_v1", failures.empty() ? "" : "; ", candidate.string());
+      failures += fmt::format("{}{}: no glint_oiio_codec_v2", failures.empty() ? "" : "; ", candidate.string());
       continue;
     }
     loaded_path = candidate.string();

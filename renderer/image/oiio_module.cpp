@@ -1,7 +1,7 @@
 // The one file that includes OpenImageIO. It is built as a module of its own, libglint_oiio.so, which
 // oiio_codec.cpp loads with dlopen the first time a path needs it (docs/architecture.md, "image": Debian's
 // libOpenImageIO costs ~200 ms and 128 MiB to load, so a render that writes PNG and EXR from a scene without image
-// textures never loads it). The module exports one symbol, glint_oiio_codec_v1; everything else here is hidden, and the
+// textures never loads it). The module exports one symbol, glint_oiio_codec_v2; everything else here is hidden, and the
 // glint functions it calls (errors, quantisation, decoding tables) resolve to the executable's own copies.
 //
 // Choices made here:
@@ -218,14 +218,15 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
   }
   if (!description.empty()) spec.attribute("ImageDescription", description.dump());
 
+  // Declared before the writer, which may still write into it as it is destroyed.
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
   auto output = ImageOutput::create(jpeg ? "jpeg" : "tiff");
   if (!output) throw OutputError(name, fmt::format("cannot write: {}", OIIO::geterror()));
   // JPEG is encoded into memory, then written by glint with every write checked: OpenImageIO 2.4's JPEG writer lets
   // libjpeg exit() the process on a write error (a full disk), leaving its temporary behind (found by
   // tests/tools/fault_injection_test.sh). Not TIFF: libtiff's patched-up offsets come out wrong through 2.4's
   // in-memory output, and its write errors are reported.
-  std::vector<unsigned char> encoded;
-  OIIO::Filesystem::IOVecOutput memory(encoded);
   if (jpeg && !(output->supports("ioproxy") && output->set_ioproxy(&memory)))
     throw OutputError(name, "cannot write: OpenImageIO's JPEG writer cannot encode into memory");
   bool written = false;
@@ -363,7 +364,7 @@ bool color_map_oiio(std::span<const float> values, int width, int height, const 
 }  // namespace oiio_module
 }  // namespace glint::image_io_detail
 
-extern "C" __attribute__((visibility("default"))) const glint::image_io_detail::OiioCodec* glint_oiio_codec_v1() {
+extern "C" __attribute__((visibility("default"))) const glint::image_io_detail::OiioCodec* glint_oiio_codec_v2() {
   namespace module = glint::image_io_detail::oiio_module;
   static const glint::image_io_detail::OiioCodec codec{module::write_oiio,
                                                        module::read_oiio,

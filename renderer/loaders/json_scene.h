@@ -23,7 +23,8 @@ inline constexpr std::string_view builtin_crates_name = "builtin:crates";
 
 // Reads and parses a scene file; relative texture paths are resolved against the file's folder.
 // `set_overrides` are `--set PATH=VALUE` assignments, applied in order to the parsed document before it is
-// interpreted. `allow_external` lets the URIs of glTF meshes leave their file's folder (--allow-external). A
+// interpreted. `allow_external` lets the files it names and the URIs of its glTF meshes leave their
+// folders (--allow-external). A
 // file that cannot be read is InputError(file, "", "cannot read: ...").
 // `sphere_segments` (--segments) replaces the tessellation of every built-in sphere, its file's `segments` included.
 Scene load_json_scene(const std::filesystem::path& file, const std::vector<std::string>& set_overrides = {},

@@ -31,6 +31,8 @@ std::uint64_t texture_key(const Scene& scene, const Texture& texture) {
   ContentHash hash;
   hash.add(texture.uv_origin_bottom_left ? "rows bottom-up|" : "rows top-down|");
   hash.add(texture.srgb ? "srgb|" : "data|");
+  // A texture uploaded under one job's --max-texture-pixels is not reused by a later job with a smaller one.
+  hash.add(fmt::format("at most {} pixels|", scene.max_texture_pixels));
   if (texture.builtin_crate) {
     hash.add("builtin:crate");
     return hash.value();

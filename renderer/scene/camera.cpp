@@ -142,7 +142,11 @@ glm::dmat3 normal_matrix(const glm::dmat3& m) {
 }
 
 bool flattens(const glm::dmat4& world) {
-  return glm::determinant(glm::dmat3(world)) == 0.0;
+  // Relative to the largest determinant columns of these lengths could have (Hadamard's bound): a zero scale between
+  // two rotations (a parent's, a child's) leaves a determinant of rounding size, not 0.
+  const glm::dmat3 m(world);
+  const double bound = glm::length(m[0]) * glm::length(m[1]) * glm::length(m[2]);
+  return std::abs(glm::determinant(m)) <= 1e-12 * bound;
 }
 
 glm::dmat4 compose_transform(const glm::dvec3& translate, const glm::dvec3& rotation_axis, double rotation_deg,

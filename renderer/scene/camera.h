@@ -50,10 +50,11 @@ Camera in_view_units(const Camera& camera, double unit);
 // transpose(inverse(M)) it stays exact for uniform scales from 1e-13 to 1e13 and never divides by det.
 glm::dmat3 normal_matrix(const glm::dmat3& model_view);
 
-// Whether `world` flattens what it places onto a plane, a line or a point (a zero determinant: a zero scale
-// component, which glTF animations use to hide parts). A flattened closed mesh's two halves coincide, so each lights
-// with its normal turned to the side it is seen from, as glTF's double-sided back faces do; otherwise the half that
-// wins a depth tie would decide whether the surface is lit (docs/numerics.md, "Normal matrix").
+// Whether `world` flattens what it places onto a plane, a line or a point (a determinant of zero, or of rounding
+// size against its columns' lengths: a zero scale component, which glTF animations use to hide parts). A flattened
+// closed mesh's two halves coincide, so each lights with its normal turned to the side it is seen from, as glTF's
+// double-sided back faces do; otherwise the half that wins a depth tie would decide whether the surface is lit
+// (docs/numerics.md, "Normal matrix").
 bool flattens(const glm::dmat4& world);
 
 // The axis-aligned box around every instance's vertices in world space: what auto-framing, glTF's infinite far

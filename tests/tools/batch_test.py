@@ -149,6 +149,17 @@ def test_manifest_files_stay_in_the_working_folder():
         check("--allow-external" in result.stderr, f"{message}: a hint at --allow-external: {result.stderr}")
         check(not lines and not os.path.exists(f"{folder}/a.png") and not os.path.exists(f"{inner}/a.png"),
               f"{message}: nothing rendered")
+    # {scene} is known only once the scene is loaded: a folder of that name that links out is caught then, the job
+    # failing (exit 3 in its line) and nothing written.
+    with open(os.path.join(inner, "evil.json"), "w", encoding="utf-8") as scene:
+        scene.write('{"glint": 1, "camera": {"position": [0, 0, 5]}}')
+    os.symlink(folder, os.path.join(inner, "evil"))
+    result, lines = batch(write_manifest(inner, [{"scene": "evil.json", **small(["{scene}/x.png"])}]), cwd=inner)
+    check(result.returncode == 1 and [line["status"] for line in lines] == ["failed"],
+          f"an output linking out through {{scene}}: {result.returncode} {lines}")
+    check(lines and lines[0].get("exit_code") == 3 and "through a symbolic link" in lines[0].get("error", ""),
+          f"an output linking out through {{scene}}: the job's error: {lines}")
+    check(not os.path.exists(f"{folder}/x.png"), "an output linking out through {scene}: nothing written outside")
     inside = small([f"{inner}/b.png"])  # an absolute path that stays inside is a path like any other
     result, _ = batch(write_manifest(inner, [inside, small(["../a.png"], width=20)]), "--allow-external", cwd=inner)
     check(result.returncode == 0, f"--allow-external on the command line: exit 0: {result.stderr}")

@@ -6,8 +6,9 @@
 # same faults through the LD_PRELOAD library tests/tools/fault_shim.c, so that nothing is skipped silently.
 # Usage: fault_injection_test.sh GLINT FAULT_SHIM WORK_DIR
 set -u
-glint=$(realpath "$1") shim=$(realpath "$2") work=$3
-rm -rf "$work" && mkdir -p "$work"
+glint=$(realpath "$1") shim=$(realpath "$2")
+rm -rf "$3" && mkdir -p "$3"
+work=$(realpath "$3")
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 note() { echo "fault_injection_test: $*"; }
@@ -29,9 +30,10 @@ run() {
   [[ $code -eq $expected ]] || fail "$label: exit $code, expected $expected: $err"
   if [[ $expected -ne 0 ]]; then
     local errors hints others
+    # Lines of glint's own besides the error and its hint; a library's chatter (a libEGL warning) is not glint's.
     errors=$(grep -c '^glint: error: ' <<<"$err" || true)
     hints=$(grep -c '^glint: hint: ' <<<"$err" || true)
-    others=$(grep -vc -e '^glint: error: ' -e '^glint: hint: ' -e '^glint: warning: ' <<<"$err" || true)
+    others=$(grep '^glint: ' <<<"$err" | grep -vc -e '^glint: error: ' -e '^glint: hint: ' -e '^glint: warning: ' || true)
     [[ $errors -eq 1 && $hints -le 1 && $others -eq 0 ]] || fail "$label: not one error line: $err"
     [[ $err != *.glint-* ]] || fail "$label: the message names a temporary file, not the output: $err"
   fi
@@ -243,6 +245,7 @@ set -e
 statuses=$(python3 -c 'import json, sys; print(" ".join(json.loads(l)["status"] for l in sys.stdin if l.strip()))' <<<"$lines")
 [[ $statuses == "failed ok ok" ]] || fail "batch with a lost context: statuses '$statuses', expected 'failed ok ok'"
 [[ ! -e $folder/job0.png && -s $folder/job1.png && -s $folder/job2.png ]] || fail "batch with a lost context: files"
+[[ -z $(ls -A "$folder" | grep -F '.glint-' || true) ]] || fail "batch with a lost context: temporary files left"
 
 if ((failures > 0)); then
   echo "fault_injection_test: $failures failure(s)" >&2

@@ -51,8 +51,9 @@ static int reads_only_mode(const char* mode) {
   return mode[0] == 'r' && strchr(mode, '+') == NULL;
 }
 
-// The read-opens of matching files so far: the first is the identification, the second the decode.
-static int read_opens = 0;
+// The read-opens of matching files so far: the first is the identification, the second the decode. Textures may be
+// opened on worker threads; a test names one texture, so one count serves.
+static _Atomic int read_opens = 0;
 
 static void before_read_open(const char* path) {
   if (!matches("GLINT_FAULT_VANISH", path) && !matches("GLINT_FAULT_TRUNCATE", path)) return;

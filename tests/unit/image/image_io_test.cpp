@@ -792,6 +792,10 @@ TEST(ImageFuzzRegressions, EveryKeptInputIsRefusedAsInvalidInput) {
       ++replayed;
       try {
         if (std::string(target) == "image_file_fuzzer") {
+          // As a texture too: OpenImageIO reads EXR textures, after the same header check.
+          if (entry.path().extension() == ".exr") {
+            EXPECT_THROW((void)read_texture_rgba8(entry.path()), InputError) << entry.path();
+          }
           (void)read_image(entry.path());
         } else {
           std::ifstream in(entry.path(), std::ios::binary);

@@ -188,6 +188,11 @@ TEST(ShaderVariant, AFlattenedInstanceFlipsItsBackNormalsWhateverTheMaterial) {
   plain.scene.instances.push_back(flattened);
   EXPECT_TRUE(flattens(flattened.world));
   EXPECT_FALSE(flattens(glm::scale(glm::dmat4(1.0), glm::dvec3(0.4, 0.4, 1e-300))));
+  // A zero scale between two rotations (a parent's and a child's) leaves a determinant of rounding size.
+  const glm::dmat4 turned = glm::rotate(glm::dmat4(1.0), 0.7, glm::normalize(glm::dvec3(1, 2, 3))) *
+                            glm::scale(glm::dmat4(1.0), glm::dvec3(2.0, 0.5, 0.0)) *
+                            glm::rotate(glm::dmat4(1.0), -1.1, glm::normalize(glm::dvec3(-2, 1, 1)));
+  EXPECT_TRUE(flattens(turned));
   const std::vector<ShaderKey> keys = required_shader_keys(plain.scene, Projection::perspective);
   ASSERT_EQ(keys.size(), 1u);
   EXPECT_TRUE(keys[0].has(ShaderFeature::flip_back_normals));
