@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <system_error>
 
 #include "renderer/base/errors.h"
@@ -10,17 +11,16 @@ namespace glint {
 
 namespace fs = std::filesystem;
 
-bool lies_inside(const fs::path& path, const fs::path& folder) {
+bool lies_inside(const fs::path& path, const fs::path& folder, const FileSource& files) {
   const fs::path lexical = path.lexically_normal().lexically_relative(folder.lexically_normal());
   if (lexical.empty() || *lexical.begin() == "..") return false;
   // A symbolic link inside the folder may still point outside it: compare the resolved paths too.
   // A path that cannot be resolved (a loop of links, a component that cannot be searched) is not known to be inside.
-  std::error_code error;
-  const fs::path real_folder = fs::weakly_canonical(folder, error);
-  if (error) return false;
-  const fs::path real_path = fs::weakly_canonical(path, error);
-  if (error) return false;
-  const fs::path inside = real_path.lexically_relative(real_folder);
+  const std::optional<fs::path> real_folder = files.resolved(folder);
+  if (!real_folder) return false;
+  const std::optional<fs::path> real_path = files.resolved(path);
+  if (!real_path) return false;
+  const fs::path inside = real_path->lexically_relative(*real_folder);
   return !inside.empty() && *inside.begin() != "..";
 }
 
@@ -33,7 +33,7 @@ fs::path confine_path(const fs::path& name, const FileConfinement& confinement, 
   std::error_code folder_error, joined_error;
   const fs::path absolute_folder = fs::absolute(folder, folder_error);
   const fs::path absolute_joined = fs::absolute(joined, joined_error);
-  if (folder_error || joined_error || !lies_inside(absolute_joined, absolute_folder)) {
+  if (folder_error || joined_error || !lies_inside(absolute_joined, absolute_folder, *confinement.files)) {
     const fs::path lexical = absolute_joined.lexically_normal().lexically_relative(absolute_folder.lexically_normal());
     const bool through_link = !lexical.empty() && *lexical.begin() != "..";
     throw InputError(file, pointer,

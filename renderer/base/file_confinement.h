@@ -7,17 +7,20 @@
 #include <filesystem>
 #include <string>
 
+#include "renderer/base/file_source.h"
+
 namespace glint {
 
 struct FileConfinement {
-  std::filesystem::path folder;  // relative paths start here; empty means the working folder
-  std::string folder_name;       // how messages call it: "the scene's folder", "the working folder"
-  bool allow_external = false;   // --allow-external: no confinement
-  std::string hint;              // the second line of a refusal: how to allow it
+  std::filesystem::path folder;             // relative paths start here; empty means the working folder
+  std::string folder_name;                  // how messages call it: "the scene's folder", "the working folder"
+  bool allow_external = false;              // --allow-external: no confinement
+  std::string hint;                         // the second line of a refusal: how to allow it
+  const FileSource* files = &disk_files();  // where the folder's files are, and what its links resolve to
 };
 
-// True when `path` (and what its symbolic links lead to) lies inside `folder`.
-bool lies_inside(const std::filesystem::path& path, const std::filesystem::path& folder);
+// True when `path` (and what its symbolic links lead to in `files`) lies inside `folder`.
+bool lies_inside(const std::filesystem::path& path, const std::filesystem::path& folder, const FileSource& files);
 
 // `name` (a path as the file wrote it, already decoded) joined to the folder and normalised. Unless
 // allow_external, an InputError at (file, pointer) when it lies outside the folder; `quoted` is how the message

@@ -1,11 +1,5 @@
 #include "renderer/base/strict_json.h"
 
-#include <array>
-#include <cerrno>
-#include <cstdio>
-#include <memory>
-#include <system_error>
-
 namespace glint {
 namespace strict_json {
 namespace {
@@ -206,21 +200,6 @@ nlohmann::json parse_json_strictly(std::string_view text, const std::string& dis
                                       /*strict=*/true, /*ignore_comments=*/false);
   GLINT_CHECK(parsed);
   return builder.take();
-}
-
-std::string read_text_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file.string(), "", "cannot read: it is a directory");
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> stream(std::fopen(file.c_str(), "rb"), &std::fclose);
-  if (!stream) throw InputError(file.string(), "", "cannot read: " + std::generic_category().message(errno));
-  std::string text;
-  std::array<char, 1 << 16> buffer{};
-  std::size_t count = 0;
-  while ((count = std::fread(buffer.data(), 1, buffer.size(), stream.get())) > 0) text.append(buffer.data(), count);
-  if (std::ferror(stream.get())) {
-    throw InputError(file.string(), "", "cannot read: " + std::generic_category().message(errno));
-  }
-  return text;
 }
 
 }  // namespace glint

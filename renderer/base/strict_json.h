@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <glm/glm.hpp>
 #include <initializer_list>
 #include <limits>
@@ -26,9 +25,6 @@ namespace glint {
 // Parses JSON text strictly: syntax errors are InputErrors with line and column, duplicate keys and numbers
 // out of double range are InputErrors at the pointer of the offending value.
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name);
-
-// The whole of a text file; InputError(file, "", "cannot read: ...") when it cannot be read.
-std::string read_text_file(const std::filesystem::path& file);
 
 namespace strict_json {
 

@@ -72,11 +72,12 @@ class NameIndex {
 class SceneParser {
  public:
   SceneParser(const std::string& display_name, const std::filesystem::path& base_dir, bool allow_external,
-              std::optional<int> sphere_segments)
+              std::optional<int> sphere_segments, const FileSource& files)
       : reader_(display_name),
         base_dir_(base_dir),
         allow_external_(allow_external),
-        sphere_segments_(sphere_segments) {}
+        sphere_segments_(sphere_segments),
+        files_(files) {}
 
   Scene parse(const json& doc) {
     reader_.check_keys(
@@ -201,6 +202,7 @@ class SceneParser {
         reader_.fail(file_pointer, "must name an image file (relative to the scene's folder) or builtin:crate");
       } else {
         texture.file = scene_file(file, file_pointer);
+        if (!files_.on_disk()) texture.encoded = kept_bytes(texture.file, file_pointer);
       }
       texture_names_.add(name, scene_.textures.size());
       scene_.textures.push_back(std::move(texture));
@@ -246,7 +248,8 @@ class SceneParser {
         const std::string file = reader_.string(*gltf, child(pointer, "gltf"));
         if (file.empty()) reader_.fail(child(pointer, "gltf"), "must name a .gltf or .glb file");
         // The model's meshes, materials and textures join the scene; its own URIs stay confined to its folder.
-        gltf_meshes_[name] = append_gltf_model(scene_, scene_file(file, child(pointer, "gltf")), allow_external_);
+        gltf_meshes_[name] =
+            append_gltf_model(scene_, scene_file(file, child(pointer, "gltf")), allow_external_, files_);
         continue;
       }
       reader_.check_keys(value, pointer, {"builtin", "segments"}, "a mesh");
@@ -393,7 +396,7 @@ class SceneParser {
   // --allow-external.
   std::filesystem::path scene_file(const std::string& name, const std::string& pointer) const {
     const FileConfinement confinement{base_dir_, "the scene's folder", allow_external_,
-                                      "pass --allow-external to let a scene read files outside its folder"};
+                                      "pass --allow-external to let a scene read files outside its folder", &files_};
     const std::string quoted = fmt::format("'{}'", name);
     if (name.find('\0') != std::string::npos) reader_.fail(pointer, "the file name contains a NUL byte");
     if (name.starts_with("file:")) {
@@ -405,6 +408,19 @@ class SceneParser {
       return std::filesystem::path(name.substr(7));
     }
     return confine_path(name, confinement, reader_.file(), pointer, quoted);
+  }
+
+  // The renderer reads a texture's file from disk; from elsewhere the scene keeps its bytes, read here, and a
+  // file that cannot be read gets the validator's words (scene_validate.cpp).
+  std::vector<unsigned char> kept_bytes(const std::filesystem::path& file, const std::string& pointer) const {
+    try {
+      return files_.read(file, file.string());
+    } catch (const InputError& error) {
+      constexpr std::string_view prefix = "cannot read: ";
+      std::string_view why = error.message();
+      if (why.starts_with(prefix)) why.remove_prefix(prefix.size());
+      reader_.fail(pointer, fmt::format("cannot open {}: {}", file.string(), why));
+    }
   }
 
   glm::dmat4 parse_matrix(const json& value, const std::string& pointer) const {
@@ -449,6 +465,7 @@ class SceneParser {
   std::filesystem::path base_dir_;
   bool allow_external_ = false;
   std::optional<int> sphere_segments_;  // --segments
+  const FileSource& files_;
   Scene scene_;
   NameIndex texture_names_, material_names_, mesh_names_;
   std::map<std::string, std::vector<GltfPart>> gltf_meshes_;  // JSON mesh name -> the glTF file's parts
@@ -562,7 +579,7 @@ void apply_set_override(nlohmann::json& doc, const std::string& assignment, cons
 
 Scene load_json_scene_text(std::string_view text, const std::string& display_name,
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides,
-                           bool allow_external, std::optional<int> sphere_segments) {
+                           bool allow_external, std::optional<int> sphere_segments, const FileSource& files) {
   json doc = parse_json_strictly(text, display_name);
   std::vector<std::pair<std::string, const std::string*>> overridden;  // pointer written, assignment
   for (const std::string& assignment : set_overrides) {
@@ -570,7 +587,7 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
     overridden.emplace_back(apply_override(doc, assignment, display_name), &assignment);
   }
   try {
-    Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments).parse(doc);
+    Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments, files).parse(doc);
     validate_scene(scene);
     return scene;
   } catch (const InputError& error) {
@@ -589,9 +606,11 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
 }
 
 Scene load_json_scene(const std::filesystem::path& file, const std::vector<std::string>& set_overrides,
-                      bool allow_external, std::optional<int> sphere_segments) {
-  const std::string text = read_text_file(file);
-  return load_json_scene_text(text, file.string(), file.parent_path(), set_overrides, allow_external, sphere_segments);
+                      bool allow_external, std::optional<int> sphere_segments, const FileSource& files) {
+  const std::vector<unsigned char> bytes = files.read(file, file.string());
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return load_json_scene_text(text, file.string(), file.parent_path(), set_overrides, allow_external, sphere_segments,
+                              files);
 }
 
 Scene builtin_crates_scene(const std::vector<std::string>& set_overrides) {

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "renderer/base/file_source.h"
 #include "renderer/scene/scene.h"
 
 namespace glint {
@@ -27,14 +28,17 @@ inline constexpr std::string_view builtin_crates_name = "builtin:crates";
 // folders (--allow-external). A
 // file that cannot be read is InputError(file, "", "cannot read: ...").
 // `sphere_segments` (--segments) replaces the tessellation of every built-in sphere, its file's `segments` included.
+// The scene and the files it names are read from `files`.
 Scene load_json_scene(const std::filesystem::path& file, const std::vector<std::string>& set_overrides = {},
-                      bool allow_external = false, std::optional<int> sphere_segments = {});
+                      bool allow_external = false, std::optional<int> sphere_segments = {},
+                      const FileSource& files = disk_files());
 
 // The same for text already in memory; `display_name` is what errors call it (Scene::file), `base_dir` the
 // folder relative texture paths are resolved against.
 Scene load_json_scene_text(std::string_view text, const std::string& display_name,
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides = {},
-                           bool allow_external = false, std::optional<int> sphere_segments = {});
+                           bool allow_external = false, std::optional<int> sphere_segments = {},
+                           const FileSource& files = disk_files());
 
 // The built-in default scene: scenes/crates.json as compiled in, named "builtin:crates".
 Scene builtin_crates_scene(const std::vector<std::string>& set_overrides = {});

@@ -28,6 +28,11 @@ SceneKind scene_kind(const std::optional<std::filesystem::path>& file) {
 }
 
 Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options) {
+  return load_scene(file, options, disk_files());
+}
+
+Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
+                 const FileSource& files) {
   Scene scene;
   switch (scene_kind(file)) {
     case SceneKind::builtin:
@@ -35,13 +40,13 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
       break;
     case SceneKind::json:
       // validated too
-      scene = load_json_scene(*file, options.set_overrides, options.allow_external, options.sphere_segments);
+      scene = load_json_scene(*file, options.set_overrides, options.allow_external, options.sphere_segments, files);
       break;
     case SceneKind::gltf:
       if (!options.set_overrides.empty()) {
         throw UsageError("--set applies to JSON scenes only", "for a glTF file use --look-from, --camera, --scene");
       }
-      scene = load_gltf_scene(*file, options);
+      scene = load_gltf_scene(*file, options, files);
       validate_scene(scene);
       break;
   }

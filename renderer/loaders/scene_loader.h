@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "renderer/base/file_source.h"
 #include "renderer/base/render_options.h"
 #include "renderer/base/settings.h"
 #include "renderer/scene/scene.h"
@@ -15,6 +16,8 @@ namespace glint {
 SceneKind scene_kind(const std::optional<std::filesystem::path>& file);
 
 Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options);
+// The same with every file read from `files` (an in-memory folder: the fuzz targets, tests).
+Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options, const FileSource& files);
 
 // The same with the options of one layer (the command line, a batch job): an option set there that does not
 // apply to this kind of scene is a UsageError, never ignored.

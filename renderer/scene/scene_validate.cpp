@@ -147,8 +147,9 @@ void validate_textures(const Scene& scene) {
       check.fail("file", "must name an image file or builtin:crate");
     }
     // Opened (not decoded: that waits until a draw samples it) so that a missing file is reported with the
-    // system's reason before any work, and with the --set that named it where one did.
-    if (!texture.builtin_crate && !texture.file.empty()) {
+    // system's reason before any work, and with the --set that named it where one did. A texture whose bytes the
+    // scene holds was read by the loader (from an in-memory folder: renderer/base/file_source.h).
+    if (!texture.builtin_crate && !texture.file.empty() && texture.encoded.empty()) {
       std::error_code status;
       if (std::filesystem::is_directory(texture.file, status))
         check.fail("file", fmt::format("cannot open {}: it is a directory", texture.file.string()));

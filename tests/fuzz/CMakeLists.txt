@@ -34,14 +34,14 @@ add_custom_command(OUTPUT ${fixtures}/index.json
 add_custom_target(glint_fuzz_seeds DEPENDS ${fixtures}/index.json)
 
 add_custom_target(glint_fuzzers)
-# glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY [DEFINE value] SEEDS folders...)
+# glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY [DEFINES values...] SEEDS folders...)
 function(glint_fuzzer name source libraries dictionary)
-  cmake_parse_arguments(PARSE_ARGV 4 arg "" "DEFINE" "SEEDS")
+  cmake_parse_arguments(PARSE_ARGV 4 arg "" "" "DEFINES;SEEDS")
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${libraries} glint_warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-  if(arg_DEFINE)
-    target_compile_definitions(${name} PRIVATE ${arg_DEFINE})
+  if(arg_DEFINES)
+    target_compile_definitions(${name} PRIVATE ${arg_DEFINES})
   endif()
   add_dependencies(${name} glint_fuzz_seeds)
   add_dependencies(glint_fuzzers ${name})
@@ -72,11 +72,13 @@ function(glint_fuzzer name source libraries dictionary)
 endfunction()
 
 set(source ${PROJECT_SOURCE_DIR})
-glint_fuzzer(json_scene_fuzzer scene_fuzzer.cpp glint_loaders json.dict DEFINE GLINT_FUZZ_EXTENSION=".json"
+# The scene targets load from an in-memory folder that holds the fixtures' buffers and images (scene_fuzzer.cpp).
+set(resources GLINT_FUZZ_RESOURCES="${fixtures}")
+glint_fuzzer(json_scene_fuzzer scene_fuzzer.cpp glint_loaders json.dict DEFINES GLINT_FUZZ_EXTENSION=".json" ${resources}
              SEEDS ${source}/scenes ${CMAKE_CURRENT_SOURCE_DIR}/seeds/json)
-glint_fuzzer(gltf_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINE GLINT_FUZZ_EXTENSION=".gltf"
+glint_fuzzer(gltf_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINES GLINT_FUZZ_EXTENSION=".gltf" ${resources}
              SEEDS ${fixtures} ${CMAKE_CURRENT_SOURCE_DIR}/seeds/gltf)
-glint_fuzzer(glb_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINE GLINT_FUZZ_EXTENSION=".glb"
+glint_fuzzer(glb_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINES GLINT_FUZZ_EXTENSION=".glb" ${resources}
              SEEDS ${fixtures})
 glint_fuzzer(texture_fuzzer texture_fuzzer.cpp glint_image "" SEEDS ${fixtures} ${source}/golden)
 glint_fuzzer(image_file_fuzzer image_file_fuzzer.cpp glint_image "" SEEDS ${source}/golden)

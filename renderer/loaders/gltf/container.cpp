@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <fstream>
-#include <system_error>
 
 #include "renderer/base/errors.h"
 #include "renderer/base/file_confinement.h"
@@ -161,7 +159,7 @@ std::string percent_decode(std::string_view text) {
 }
 
 std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesystem::path& base_dir, bool allow_external,
-                                       const std::string& file, const std::string& pointer) {
+                                       const std::string& file, const std::string& pointer, const FileSource& files) {
   namespace fs = std::filesystem;
   const std::string decoded = percent_decode(uri);
   const auto refuse = [&](const std::string& why) -> InputError {
@@ -186,7 +184,7 @@ std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesyst
   const fs::path lexical = relative.lexically_normal();
   if (!lexical.empty() && *lexical.begin() == "..") throw refuse("leaves the scene's folder");
   // A symbolic link inside the folder may still point outside it.
-  if (!lies_inside(joined, base)) throw refuse("resolves to a file outside the scene's folder");
+  if (!lies_inside(joined, base, files)) throw refuse("resolves to a file outside the scene's folder");
   return joined;
 }
 
@@ -370,25 +368,27 @@ std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, 
   return std::nullopt;
 }
 
-std::optional<ImageHeader> identify_image_file(const std::filesystem::path& file, std::string& problem) {
+std::optional<ImageHeader> identify_image_file(const std::filesystem::path& file, std::string& problem,
+                                               const FileSource& files) {
   constexpr std::size_t prefix = std::size_t{64} * 1024;
-  std::error_code error;
-  const std::uintmax_t size = std::filesystem::file_size(file, error);
-  std::ifstream in(file, std::ios::binary);
-  if (error || !in) {
+  const std::optional<std::uintmax_t> size = files.regular_file_size(file);
+  if (!size) {
     problem = "cannot read the image file";
     return std::nullopt;
   }
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(std::min<std::uintmax_t>(size, prefix)));
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  auto header = identify_image(bytes, problem, static_cast<std::size_t>(size));
-  if (!header && size > prefix) {
-    // Large segments (JPEG) or chunks (PNG) before the frame header or the image data: read it all.
-    bytes.resize(static_cast<std::size_t>(size));
-    in.read(reinterpret_cast<char*>(bytes.data() + prefix), static_cast<std::streamsize>(size - prefix));
-    header = identify_image(bytes, problem);
+  try {
+    std::vector<unsigned char> bytes = files.read(file, file.string(), prefix);
+    auto header = identify_image(bytes, problem, static_cast<std::size_t>(*size));
+    if (!header && *size > prefix) {
+      // Large segments (JPEG) or chunks (PNG) before the frame header or the image data: read it all.
+      bytes = files.read(file, file.string());
+      header = identify_image(bytes, problem);
+    }
+    return header;
+  } catch (const InputError&) {
+    problem = "cannot read the image file";
+    return std::nullopt;
   }
-  return header;
 }
 
 }  // namespace glint

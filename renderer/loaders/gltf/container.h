@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "renderer/base/file_source.h"
+
 namespace glint {
 
 struct GltfContainer {
@@ -25,9 +27,9 @@ GltfContainer read_gltf_container(std::span<const unsigned char> bytes, const st
 
 // Where a URI (not a data: URI) of the glTF in `base_dir` points. Percent-escapes are decoded first. Unless
 // `allow_external`, a URI may not leave the scene's folder: absolute paths, URLs with a scheme (file:, http:),
-// and paths that escape through ".." or a symbolic link are InputErrors at `pointer`.
+// and paths that escape through ".." or a symbolic link of `files` are InputErrors at `pointer`.
 std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesystem::path& base_dir, bool allow_external,
-                                       const std::string& file, const std::string& pointer);
+                                       const std::string& file, const std::string& pointer, const FileSource& files);
 
 std::string percent_decode(std::string_view text);
 
@@ -52,7 +54,8 @@ std::optional<ImageHeader> identify_image(std::span<const unsigned char> bytes, 
                                           std::size_t total_size = 0);
 
 // The same for an image file, reading only its first 64 KiB (all of it when the header or the start of the
-// image data lies further in). A file that cannot be read is a problem too.
-std::optional<ImageHeader> identify_image_file(const std::filesystem::path& file, std::string& problem);
+// image data lies further in), from `files`. A file that cannot be read is a problem too.
+std::optional<ImageHeader> identify_image_file(const std::filesystem::path& file, std::string& problem,
+                                               const FileSource& files);
 
 }  // namespace glint

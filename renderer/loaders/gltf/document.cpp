@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <set>
-#include <system_error>
 
 #include "renderer/base/errors.h"
 #include "renderer/loaders/gltf/container.h"
@@ -264,13 +263,12 @@ class DocumentChecker {
       return;
     }
     const std::filesystem::path path =
-        resolve_gltf_uri(uri, context_.base_dir, context_.allow_external, context_.file, at);
-    std::error_code error;
-    const auto size = std::filesystem::file_size(path, error);
-    if (error || !std::filesystem::is_regular_file(path))
-      fail(at, fmt::format("resource not found: {}", path.string()));
-    if (size < minimum_size) {
-      fail(at, fmt::format("{} has {} bytes, less than the declared byteLength {}", path.string(), size, minimum_size));
+        resolve_gltf_uri(uri, context_.base_dir, context_.allow_external, context_.file, at, *context_.files);
+    const std::optional<std::uintmax_t> size = context_.files->regular_file_size(path);
+    if (!size) fail(at, fmt::format("resource not found: {}", path.string()));
+    if (*size < minimum_size) {
+      fail(at,
+           fmt::format("{} has {} bytes, less than the declared byteLength {}", path.string(), *size, minimum_size));
     }
   }
 

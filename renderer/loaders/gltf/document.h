@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "renderer/base/file_source.h"
+
 namespace glint {
 
 // The extensions glint implements; any other in `extensionsRequired` is an error.
@@ -29,6 +31,7 @@ struct GltfDocumentContext {
   bool allow_external = false;
   bool binary = false;  // a GLB: buffer 0 may be its BIN chunk
   std::optional<std::size_t> binary_chunk_size;
+  const FileSource* files = &disk_files();  // where URIs are looked up
 };
 
 // A buffer that EXT_meshopt_compression marks as a fallback: its bytes, when it has any, are only the uncompressed

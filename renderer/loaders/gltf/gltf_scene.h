@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/base/file_source.h"
 #include "renderer/base/settings.h"
 #include "renderer/scene/phong_mapping.h"
 #include "renderer/scene/scene.h"
@@ -36,7 +37,8 @@ inline constexpr double gltf_light_core_radius = 1e-3;  // r0 above, in scene un
 // no camera the scene is framed automatically; with no light it gets a headlight. Not yet validated by
 // validate_scene (load_scene does that). `set_overrides` do not apply to glTF files and are ignored here
 // (load_scene refuses them).
-Scene load_gltf_scene(const std::filesystem::path& file, const LoadOptions& options);
+// Every file is read from `files`.
+Scene load_gltf_scene(const std::filesystem::path& file, const LoadOptions& options, const FileSource& files);
 
 // One placed primitive of a glTF file, for JSON scenes that use a glTF file as a mesh: the indices refer to
 // the Scene the part was appended to; `world` is the node's world transform in the glTF file.
@@ -48,7 +50,8 @@ struct GltfPart {
 
 // Appends the meshes, materials and textures of `file`'s default scene to `scene` (their source paths name
 // `display_file`), and returns the placed parts. Cameras and lights of the glTF file are ignored.
-std::vector<GltfPart> append_gltf_model(Scene& scene, const std::filesystem::path& file, bool allow_external);
+std::vector<GltfPart> append_gltf_model(Scene& scene, const std::filesystem::path& file, bool allow_external,
+                                        const FileSource& files);
 
 // The PBR -> Phong mapping (shininess_from_roughness, specular_from_pbr) is renderer/scene/phong_mapping.h's.
 

@@ -7,13 +7,11 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <fstream>
 #include <numeric>
-#include <system_error>
 #include <utility>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_confinement.h"
 #include "renderer/base/strict_json.h"
 #include "renderer/loaders/gltf/accessors.h"
 #include "renderer/loaders/gltf/cameras_lights.h"
@@ -33,39 +31,21 @@ namespace fs = std::filesystem;
 using gltf::LoadedGltf;
 using nlohmann::json;
 
-// The whole file in one read (istreambuf_iterator goes byte by byte: 10x slower on a 24 MB .glb).
-std::vector<unsigned char> read_file_bytes(const fs::path& path, const std::string& file) {
-  // The same words as a JSON scene's (read_text_file): the system's reason.
-  std::error_code status;
-  if (fs::is_directory(path, status)) throw InputError(file, "", "cannot read: it is a directory");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(file, "", "cannot read: " + std::generic_category().message(errno));
-  const std::streamoff size = in.tellg();
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)));
-  in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
-    throw InputError(file, "", "cannot read: " + std::generic_category().message(errno));
-  }
-  return bytes;
-}
-
 // ---------------------------------------------------------------------------------------------------------
 // tinygltf's file access: only the buffers the document checker has already approved are read, and only
-// from the scene's folder (tinygltf would otherwise also try the current directory and expand '~').
+// from the scene's folder (tinygltf would otherwise also try the current directory and expand '~'), and from
+// the FileSource the scene is loaded from.
 
 struct FileAccess {
   fs::path base_dir;
   bool allow_external = false;
+  const FileSource* files = nullptr;
 };
 
 bool file_exists(const std::string& path, void* user) {
   const auto* access = static_cast<const FileAccess*>(user);
-  std::error_code error;
-  if (!fs::is_regular_file(path, error)) return false;
-  if (access->allow_external) return true;
-  const fs::path inside =
-      fs::weakly_canonical(path, error).lexically_relative(fs::weakly_canonical(access->base_dir, error));
-  return !error && !inside.empty() && *inside.begin() != "..";
+  if (!access->files->regular_file_size(path)) return false;
+  return access->allow_external || lies_inside(path, access->base_dir, *access->files);
 }
 
 std::string expand_nothing(const std::string& path, void*) {
@@ -78,7 +58,7 @@ bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const st
     return false;
   }
   try {
-    *out = read_file_bytes(path, path);
+    *out = static_cast<const FileAccess*>(user)->files->read(path, path);
   } catch (const InputError& error) {
     if (err) *err += error.what();
     return false;
@@ -104,7 +84,8 @@ bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::st
 
 // With --allow-external, buffer URIs that are absolute paths or file: URLs become paths relative to the
 // scene's folder (percent-encoded, as tinygltf decodes them). Returns whether any changed.
-bool rewrite_external_buffer_uris(json& doc, const fs::path& base_dir, const std::string& file) {
+bool rewrite_external_buffer_uris(json& doc, const fs::path& base_dir, const std::string& file,
+                                  const FileSource& files) {
   bool changed = false;
   if (!doc.contains("buffers")) return false;
   for (std::size_t i = 0; i < doc["buffers"].size(); ++i) {
@@ -112,7 +93,7 @@ bool rewrite_external_buffer_uris(json& doc, const fs::path& base_dir, const std
     if (!buffer.contains("uri")) continue;
     const std::string uri = buffer["uri"].get<std::string>();
     if (is_data_uri(uri)) continue;
-    const fs::path resolved = resolve_gltf_uri(uri, base_dir, true, file, fmt::format("/buffers/{}/uri", i));
+    const fs::path resolved = resolve_gltf_uri(uri, base_dir, true, file, fmt::format("/buffers/{}/uri", i), files);
     const fs::path absolute_base = fs::absolute(base_dir);
     const std::string relative = fs::absolute(resolved).lexically_relative(absolute_base).generic_string();
     std::string encoded;
@@ -164,22 +145,22 @@ void use_webp_sources(LoadedGltf& loaded) {
   }
 }
 
-LoadedGltf load_checked(const fs::path& path, bool allow_external) {
+LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSource& files) {
   LoadedGltf loaded;
   loaded.file = path.string();
   loaded.base_dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  const std::vector<unsigned char> bytes = read_file_bytes(path, loaded.file);
+  const std::vector<unsigned char> bytes = files.read(path, loaded.file);
   if (bytes.empty()) throw InputError(loaded.file, "", "the file is empty");
   const GltfContainer container = read_gltf_container(bytes, loaded.file);
   loaded.doc = parse_json_strictly(container.json_text, loaded.file);
-  GltfDocumentContext context{loaded.file, loaded.base_dir, allow_external, container.binary, std::nullopt};
+  GltfDocumentContext context{loaded.file, loaded.base_dir, allow_external, container.binary, std::nullopt, &files};
   if (container.binary_chunk) context.binary_chunk_size = container.binary_chunk->size();
   check_gltf_document(loaded.doc, context);
   // tinygltf joins every URI to the base folder, so with --allow-external the external buffers it must read
   // are handed over as relative paths, and a GLB is rebuilt around the new JSON chunk.
   std::string json_text = container.json_text;
   std::vector<unsigned char> rebuilt;
-  const bool external = allow_external && rewrite_external_buffer_uris(loaded.doc, loaded.base_dir, loaded.file);
+  const bool external = allow_external && rewrite_external_buffer_uris(loaded.doc, loaded.base_dir, loaded.file, files);
   const std::optional<json> placeholders = gltf::tinygltf_compatible(loaded.doc);
   if (external || placeholders) {
     json_text = placeholders ? placeholders->dump() : loaded.doc.dump();
@@ -188,7 +169,7 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external) {
   const std::vector<unsigned char>& glb = rebuilt.empty() ? bytes : rebuilt;
 
   tinygltf::TinyGLTF parser;
-  FileAccess access{loaded.base_dir, allow_external};
+  FileAccess access{loaded.base_dir, allow_external, &files};
   parser.SetFsCallbacks({&file_exists, &expand_nothing, &read_whole_file, &write_nothing, &access});
   parser.SetImageLoader(&keep_encoded_image, nullptr);
   std::string error, warning;
@@ -211,9 +192,9 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external) {
     if (!image.image.empty()) {
       if (!identify_image(image.image, problem)) throw InputError(loaded.file, fmt::format("/images/{}", i), problem);
     } else if (!image.uri.empty()) {
-      const fs::path file =
-          resolve_gltf_uri(image.uri, loaded.base_dir, allow_external, loaded.file, fmt::format("/images/{}/uri", i));
-      if (!identify_image_file(file, problem)) {
+      const fs::path file = resolve_gltf_uri(image.uri, loaded.base_dir, allow_external, loaded.file,
+                                             fmt::format("/images/{}/uri", i), files);
+      if (!identify_image_file(file, problem, files)) {
         throw InputError(loaded.file, fmt::format("/images/{}", i), fmt::format("{}: {}", file.string(), problem));
       }
     }
@@ -331,8 +312,8 @@ FileContents file_contents(const LoadedGltf& loaded, const gltf::AccessorReader&
 
 }  // namespace
 
-Scene load_gltf_scene(const fs::path& file, const LoadOptions& options) {
-  const LoadedGltf loaded = load_checked(file, options.allow_external);
+Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const FileSource& files) {
+  const LoadedGltf loaded = load_checked(file, options.allow_external, files);
   const gltf::AccessorReader reader(loaded.model, loaded.file);
   gltf::check_gltf_data(loaded, reader);
 
@@ -350,7 +331,7 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options) {
   }
   gltf::NodeGraph graph(loaded.model, std::move(poses));
   gltf::MeshBuilder meshes(loaded.model, reader, graph, scene);
-  gltf::MaterialBuilder materials(loaded.model, loaded.doc, scene, loaded.base_dir, options.allow_external);
+  gltf::MaterialBuilder materials(loaded.model, loaded.doc, scene, loaded.base_dir, options.allow_external, files);
   const std::vector<std::size_t> nodes = graph.scene_nodes(gltf::chosen_scene(loaded, options.scene_index));
   for (const GltfPart& part : place_meshes(loaded.model, nodes, graph, meshes, materials, scene)) {
     Instance instance;
@@ -378,8 +359,9 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options) {
   return scene;
 }
 
-std::vector<GltfPart> append_gltf_model(Scene& scene, const fs::path& file, bool allow_external) {
-  const LoadedGltf loaded = load_checked(file, allow_external);
+std::vector<GltfPart> append_gltf_model(Scene& scene, const fs::path& file, bool allow_external,
+                                        const FileSource& files) {
+  const LoadedGltf loaded = load_checked(file, allow_external, files);
   const gltf::AccessorReader reader(loaded.model, loaded.file);
   gltf::check_gltf_data(loaded, reader);
   gltf::NodeGraph graph(loaded.model, gltf::node_poses(loaded.model));
@@ -387,7 +369,7 @@ std::vector<GltfPart> append_gltf_model(Scene& scene, const fs::path& file, bool
   const std::string scene_file = scene.file;
   scene.file = loaded.file;
   gltf::MeshBuilder meshes(loaded.model, reader, graph, scene);
-  gltf::MaterialBuilder materials(loaded.model, loaded.doc, scene, loaded.base_dir, allow_external);
+  gltf::MaterialBuilder materials(loaded.model, loaded.doc, scene, loaded.base_dir, allow_external, files);
   std::vector<GltfPart> parts = place_meshes(loaded.model, graph.scene_nodes(gltf::chosen_scene(loaded, std::nullopt)),
                                              graph, meshes, materials, scene);
   scene.file = scene_file;

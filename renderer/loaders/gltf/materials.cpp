@@ -141,7 +141,9 @@ std::size_t MaterialBuilder::texture_for(std::size_t index, bool srgb) {
       texture.mime_type = image.mimeType;
     } else {
       texture.file = resolve_gltf_uri(image.uri, base_dir_, allow_external_, scene_.file,
-                                      fmt::format("/images/{}/uri", image_index));
+                                      fmt::format("/images/{}/uri", image_index), files_);
+      // The renderer reads a texture's file from disk; from elsewhere the scene keeps its bytes.
+      if (!files_.on_disk()) texture.encoded = files_.read(texture.file, texture.file.string());
     }
     used_images_.insert(image_index);
   }

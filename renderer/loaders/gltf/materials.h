@@ -13,6 +13,7 @@
 #include <string>
 #include <tuple>
 
+#include "renderer/base/file_source.h"
 #include "renderer/loaders/gltf/loaded_gltf.h"
 #include "renderer/scene/scene.h"
 
@@ -22,8 +23,8 @@ namespace glint::gltf {
 class MaterialBuilder {
  public:
   MaterialBuilder(const tinygltf::Model& model, const nlohmann::json& doc, Scene& scene,
-                  const std::filesystem::path& base_dir, bool allow_external)
-      : model_(model), doc_(doc), scene_(scene), base_dir_(base_dir), allow_external_(allow_external) {}
+                  const std::filesystem::path& base_dir, bool allow_external, const FileSource& files)
+      : model_(model), doc_(doc), scene_(scene), base_dir_(base_dir), allow_external_(allow_external), files_(files) {}
 
   // The Scene material of glTF material `index` (-1: glTF's default material) as used on `mesh`, made once
   // per material and texture coordinate sets the mesh has.
@@ -49,6 +50,7 @@ class MaterialBuilder {
   Scene& scene_;
   std::filesystem::path base_dir_;
   bool allow_external_;
+  const FileSource& files_;
   std::map<std::tuple<int, bool, bool>, std::size_t> materials_;
   std::map<std::pair<std::size_t, bool>, std::size_t> textures_;  // (glTF texture, srgb) -> Scene texture
   std::set<std::size_t> used_images_;

@@ -247,7 +247,9 @@ class GltfCompressionTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(folder_); }
 
-  Scene load(Document document, const std::string& name) { return load_gltf_scene(document.write(folder_, name), {}); }
+  Scene load(Document document, const std::string& name) {
+    return load_gltf_scene(document.write(folder_, name), {}, disk_files());
+  }
 
   // The InputError a document gets, as "path: message".
   std::string error_of(Document document, const std::string& name) {

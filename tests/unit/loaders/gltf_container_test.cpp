@@ -118,9 +118,9 @@ class UriPolicyTest : public ::testing::Test {
 };
 
 TEST_F(UriPolicyTest, ResolvesRelativeAndPercentEncodedPathsInsideTheFolder) {
-  EXPECT_EQ(resolve_gltf_uri("textures/a%20b.png", scene(), false, "s.gltf", "/images/0/uri"),
+  EXPECT_EQ(resolve_gltf_uri("textures/a%20b.png", scene(), false, "s.gltf", "/images/0/uri", disk_files()),
             (scene() / "textures" / "a b.png").lexically_normal());
-  EXPECT_EQ(resolve_gltf_uri("textures/../textures/a b.png", scene(), false, "s.gltf", "/images/0/uri"),
+  EXPECT_EQ(resolve_gltf_uri("textures/../textures/a b.png", scene(), false, "s.gltf", "/images/0/uri", disk_files()),
             (scene() / "textures" / "a b.png").lexically_normal());
 }
 
@@ -130,13 +130,15 @@ TEST_F(UriPolicyTest, RefusesEveryWayOutOfTheFolderUnlessAllowed) {
   file_url += absolute;
   for (const std::string& uri : std::vector<std::string>{"../secret.bin", "textures/../../secret.bin",
                                                          "%2E%2E/secret.bin", absolute, file_url, "link.bin"}) {
-    const std::string message = error_of([&] { resolve_gltf_uri(uri, scene(), false, "s.gltf", "/buffers/0/uri"); });
+    const std::string message =
+        error_of([&] { resolve_gltf_uri(uri, scene(), false, "s.gltf", "/buffers/0/uri", disk_files()); });
     EXPECT_NE(message.find("s.gltf: /buffers/0/uri: URI"), std::string::npos) << uri << ": " << message;
   }
-  EXPECT_EQ(resolve_gltf_uri("../secret.bin", scene(), true, "s.gltf", "/buffers/0/uri"), root_ / "secret.bin");
-  EXPECT_EQ(resolve_gltf_uri(file_url, scene(), true, "s.gltf", "/buffers/0/uri"), root_ / "secret.bin");
+  EXPECT_EQ(resolve_gltf_uri("../secret.bin", scene(), true, "s.gltf", "/buffers/0/uri", disk_files()),
+            root_ / "secret.bin");
+  EXPECT_EQ(resolve_gltf_uri(file_url, scene(), true, "s.gltf", "/buffers/0/uri", disk_files()), root_ / "secret.bin");
   EXPECT_NE(error_of([&] {
-              resolve_gltf_uri("http://example.com/a.bin", scene(), true, "s.gltf", "/buffers/0/uri");
+              resolve_gltf_uri("http://example.com/a.bin", scene(), true, "s.gltf", "/buffers/0/uri", disk_files());
             }).find("not URLs"),
             std::string::npos);
 }
@@ -209,11 +211,11 @@ TEST(ImageIdentificationTest, FilesAreIdentifiedFromTheirStart) {
   std::ofstream(file, std::ios::binary)
       .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   std::string problem;
-  const auto header = identify_image_file(file, problem);
+  const auto header = identify_image_file(file, problem, disk_files());
   ASSERT_TRUE(header.has_value()) << problem;
   EXPECT_EQ(header->width, 3);
   std::filesystem::remove(file);
-  EXPECT_FALSE(identify_image_file(file, problem).has_value());
+  EXPECT_FALSE(identify_image_file(file, problem, disk_files()).has_value());
   EXPECT_NE(problem.find("cannot read"), std::string::npos);
 }
 

@@ -11,6 +11,8 @@
 #include <random>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_source.h"
+#include "renderer/loaders/gltf/container.h"
 
 namespace glint {
 namespace {
@@ -47,7 +49,7 @@ class GltfSceneTest : public ::testing::Test {
   Scene load(const json& doc, const LoadOptions& options = {}) {
     const fs::path file = folder_ / "t.gltf";
     std::ofstream(file) << doc.dump();
-    return load_gltf_scene(file, options);
+    return load_gltf_scene(file, options, disk_files());
   }
   fs::path folder_;
 };
@@ -233,6 +235,83 @@ TEST_F(GltfSceneTest, UsedExtensionsGlintLacksAreIgnoredWithOneWarning) {
   } catch (const InputError& error) {
     EXPECT_EQ(error.path(), "/extensionsRequired/0");
     EXPECT_NE(error.message().find("KHR_materials_clearcoat"), std::string::npos) << error.message();
+  }
+}
+
+// The loader reads every file through its FileSource: a scene in a folder that exists only in memory loads as it
+// would from disk, its buffers and images included, with the same confinement (what the fuzz targets rely on).
+TEST_F(GltfSceneTest, AFolderInMemoryLoadsAsTheSameFolderOnDisk) {
+  json doc = triangle_document();
+  const std::vector<unsigned char> buffer = decode_data_uri(quad_buffer)->bytes;
+  doc["buffers"][0]["uri"] = "mesh/tri.bin";
+  // TEXCOORD_0 from the positions' first two floats, so that the base colour texture is used.
+  doc["accessors"].push_back(
+      {{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}, {"byteOffset", 0}});
+  doc["bufferViews"][0]["byteStride"] = 12;
+  doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2;
+  doc["images"] = {{{"uri", "base%20colour.png"}}};
+  doc["textures"] = {{{"source", 0}}};
+  doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+  const std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0,   0,   0,   13, 'I', 'H', 'D',
+                                          'R',  0,   0,   0,   1,    0,    0,    0,    1,   8,   6,   0,  0,   0,   0,
+                                          0,    0,   0,   0,   0,    0,    0,    'I',  'D', 'A', 'T', 0,  0,   0,   0,
+                                          0,    0,   0,   0,   'I',  'E',  'N',  'D',  0,   0,   0,   0};
+  const std::string text = doc.dump();
+  const fs::path root = "/glint-test-folder-that-is-not-on-disk";
+  ASSERT_FALSE(fs::exists(root));
+  InMemoryFolder memory(root);
+  memory.add("scene/t.gltf", {text.begin(), text.end()});
+  memory.add("scene/mesh/tri.bin", buffer);
+  memory.add("scene/base colour.png", png);
+  const Scene from_memory = load_gltf_scene(root / "scene/t.gltf", {}, memory);
+
+  fs::create_directories(folder_ / "mesh");
+  std::ofstream(folder_ / "mesh/tri.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(buffer.data()), static_cast<std::streamsize>(buffer.size()));
+  std::ofstream(folder_ / "base colour.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  const Scene from_disk = load(doc);
+
+  ASSERT_EQ(from_memory.meshes.size(), 1u);
+  ASSERT_EQ(from_disk.meshes.size(), 1u);
+  ASSERT_EQ(from_memory.meshes[0].vertices.size(), from_disk.meshes[0].vertices.size());
+  for (std::size_t v = 0; v < from_disk.meshes[0].vertices.size(); ++v) {
+    EXPECT_EQ(from_memory.meshes[0].vertices[v].position, from_disk.meshes[0].vertices[v].position);
+    EXPECT_EQ(from_memory.meshes[0].vertices[v].uv, from_disk.meshes[0].vertices[v].uv);
+  }
+  EXPECT_EQ(from_memory.meshes[0].indices, from_disk.meshes[0].indices);
+  ASSERT_EQ(from_memory.textures.size(), 1u);
+  ASSERT_EQ(from_disk.textures.size(), 1u);
+  EXPECT_EQ(from_memory.textures[0].file, root / "scene/base colour.png");
+  // The renderer reads textures from disk, so a scene from memory keeps the image's bytes; one from disk does not.
+  EXPECT_EQ(from_memory.textures[0].encoded, png);
+  EXPECT_TRUE(from_disk.textures[0].encoded.empty());
+
+  // The same refusals as on disk: a URI out of the folder, a missing buffer, a missing scene file.
+  const auto message_of = [&](const json& changed) {
+    const std::string changed_text = changed.dump();
+    memory.add("scene/t.gltf", {changed_text.begin(), changed_text.end()});
+    try {
+      load_gltf_scene(root / "scene/t.gltf", {}, memory);
+    } catch (const InputError& error) {
+      return error.path() + ": " + error.message();
+    }
+    return std::string("loaded");
+  };
+  json outside = doc;
+  outside["buffers"][0]["uri"] = "../scene/mesh/tri.bin";
+  EXPECT_EQ(message_of(outside), "/buffers/0/uri: URI '../scene/mesh/tri.bin' leaves the scene's folder");
+  json missing = doc;
+  missing["buffers"][0]["uri"] = "mesh/other.bin";
+  EXPECT_EQ(message_of(missing), "/buffers/0/uri: resource not found: " + (root / "scene/mesh/other.bin").string());
+  json folder_as_image = doc;
+  folder_as_image["images"][0]["uri"] = "mesh";
+  EXPECT_EQ(message_of(folder_as_image), "/images/0/uri: resource not found: " + (root / "scene/mesh").string());
+  try {
+    load_gltf_scene(root / "scene/absent.gltf", {}, memory);
+    ADD_FAILURE() << "loaded a file the folder does not hold";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.message(), "cannot read: No such file or directory");
   }
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_source.h"
 
 namespace glint::embedded {
 extern const std::string_view crates_json;
@@ -79,7 +81,7 @@ void expect_usage_error(const std::function<void()>& run, const std::string& wor
 
 // A glTF file of two nodes (a parent translated by +2 x, and its child translated by +1 y) sharing one
 // triangle mesh with material "red", written as a data: URI into `folder`.
-std::filesystem::path write_two_node_gltf(const std::filesystem::path& folder) {
+std::string two_node_gltf() {
   // Three float VEC3 positions (0,0,0), (1,0,0), (0,1,0): 36 bytes, base64 below.
   const json model = json::parse(R"({
     "asset": {"version": "2.0"},
@@ -92,9 +94,13 @@ std::filesystem::path write_two_node_gltf(const std::filesystem::path& folder) {
     "nodes": [{"mesh": 0, "translation": [2, 0, 0], "children": [1]}, {"mesh": 0, "translation": [0, 1, 0]}],
     "scenes": [{"nodes": [0]}]
   })");
+  return model.dump();
+}
+
+std::filesystem::path write_two_node_gltf(const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder);
   std::filesystem::path file = folder / "two.gltf";
-  std::ofstream(file) << model.dump();
+  std::ofstream(file) << two_node_gltf();
   return file;
 }
 
@@ -403,6 +409,60 @@ TEST_F(JsonSceneFiles, PathsInsideTheFolderAreReadAndNamesAreNotPercentDecoded) 
   // A path, not a URI: "%2E%2E" is a folder of that name inside the scene's folder, which does not exist.
   expect_input_error([&] { load(with_texture("%2E%2E/secret.png")); }, "/textures/t/file", "No such file or directory");
   expect_input_error([&] { load(with_texture("file:secret.png"), true); }, "/textures/t/file", "not a file:// URL");
+}
+
+// Read from an in-memory folder (renderer/base/file_source.h), a scene finds its files there and nowhere else, with
+// the same confinement and the same errors as on disk; the texture's bytes are kept, since the renderer reads files
+// from disk.
+TEST(JsonSceneInMemory, TheSceneItsTexturesAndItsGltfMeshesComeFromTheFolder) {
+  const auto text = [](const std::string& value) { return std::vector<unsigned char>(value.begin(), value.end()); };
+  const std::filesystem::path root = "/glint-json-folder-that-is-not-on-disk";
+  ASSERT_FALSE(std::filesystem::exists(root));
+  InMemoryFolder memory(root);
+  json doc = crates_document();
+  doc["textures"]["wood"] = {{"file", "images/wood.png"}};
+  doc["meshes"]["model"] = {{"gltf", "two.gltf"}};
+  doc["instances"] = json::array({{{"mesh", "model"}}});
+  memory.add("scene/test.json", text(doc.dump()));
+  memory.add("scene/images/wood.png", text("kept, not decoded at load"));
+  memory.add("scene/two.gltf", text(two_node_gltf()));
+  memory.add("secret.png", text("outside"));
+  const std::filesystem::path file = root / "scene/test.json";
+  const Scene scene = load_json_scene(file, {}, false, {}, memory);
+  EXPECT_EQ(scene.file, file.string());
+  EXPECT_EQ(scene.instances.size(), 2u);  // the glTF file's two nodes
+  const auto wood = std::find_if(scene.textures.begin(), scene.textures.end(),
+                                 [](const Texture& texture) { return texture.name == "wood"; });
+  ASSERT_NE(wood, scene.textures.end());
+  EXPECT_EQ(wood->file, root / "scene/images/wood.png");
+  EXPECT_EQ(wood->encoded, text("kept, not decoded at load"));
+
+  const auto load_changed = [&](const std::string& texture_file) {
+    json changed = doc;
+    changed["textures"]["wood"]["file"] = texture_file;
+    memory.add("scene/test.json", text(changed.dump()));
+    load_json_scene(file, {}, false, {}, memory);
+  };
+  const auto error_of = [&](const std::function<void()>& load) {
+    try {
+      load();
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.file(), file.string());
+      return error.path() + ": " + error.message();
+    }
+    return std::string("loaded");
+  };
+  EXPECT_EQ(error_of([&] { load_changed("images/absent.png"); }), "/textures/wood/file: cannot open " +
+                                                                      (root / "scene/images/absent.png").string() +
+                                                                      ": No such file or directory");
+  EXPECT_EQ(error_of([&] { load_changed("../secret.png"); }),
+            "/textures/wood/file: '../secret.png' lies outside the scene's folder (" + (root / "scene").string() + ")");
+  try {
+    load_json_scene(root / "scene/absent.json", {}, false, {}, memory);
+    ADD_FAILURE() << "loaded a file the folder does not hold";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.message(), "cannot read: No such file or directory");
+  }
 }
 
 TEST(JsonScene, PointerTokensAreEscaped) {
