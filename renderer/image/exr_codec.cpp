@@ -99,10 +99,9 @@ void check_exr_header(const fs::path& file) {
     }
     const long long width = static_cast<long long>(window.max.x) - window.min.x + 1;
     const long long height = static_cast<long long>(window.max.y) - window.min.y + 1;
-    if (width > 0 && height > 0 && width * height > max_float_image_pixels) {
+    if (width > 0 && height > 0 && exceeds_pixel_budget(width, height, max_float_image_pixels)) {
       throw InputError(file.string(), "",
-                       fmt::format("the EXR data window {} x {} is more than the {} pixels glint decodes", width,
-                                   height, max_float_image_pixels));
+                       "the EXR data window " + more_pixels_than_budget(width, height, max_float_image_pixels));
     }
     if (chunk_bytes > exr_chunk_bytes_cap) {
       throw refuse(fmt::format("one chunk unpacks to {} bytes, more than the {} glint decodes", chunk_bytes,
@@ -125,11 +124,10 @@ Image read_exr_pixels(const fs::path& file, ImageFileInfo* info) {
   const long long window_width = static_cast<long long>(window.max.x) - window.min.x + 1;
   const long long window_height = static_cast<long long>(window.max.y) - window.min.y + 1;
   if (window_width <= 0 || window_height <= 0) throw InputError(file.string(), "", "the EXR data window is empty");
-  if (window_width > max_float_image_pixels || window_height > max_float_image_pixels ||
-      window_width * window_height > max_float_image_pixels) {
-    throw InputError(file.string(), "",
-                     fmt::format("the EXR data window {} x {} is more than the {} pixels glint decodes", window_width,
-                                 window_height, max_float_image_pixels));
+  if (exceeds_pixel_budget(window_width, window_height, max_float_image_pixels)) {
+    throw InputError(
+        file.string(), "",
+        "the EXR data window " + more_pixels_than_budget(window_width, window_height, max_float_image_pixels));
   }
   const auto width = static_cast<int>(window_width), height = static_cast<int>(window_height);
   Image image(width, height);

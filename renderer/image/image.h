@@ -2,6 +2,7 @@
 // The single internal image type (docs/architecture.md, "image"): linear float RGBA, top row first. Every frame the
 // renderer reads back becomes one; every encoder takes one.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "renderer/base/settings.h"
@@ -36,6 +37,16 @@ struct Image {
 // readers, 16 bytes a pixel): 2^25, 512 MiB, which holds an 8K UHD frame (7680 x 4320).
 inline constexpr long long max_texture_pixels = default_max_texture_pixels;
 inline constexpr long long max_float_image_pixels = 1LL << 25;
+
+// Whether a header's width x height (each at least 1) is beyond a budget, without overflow for any int sizes.
+inline bool exceeds_pixel_budget(long long width, long long height, long long max_pixels) {
+  return width > max_pixels || height > max_pixels || width * height > max_pixels;
+}
+// Every decoder's words for such a header: "9000 x 9000 is more than the 67108864 pixels glint decodes".
+inline std::string more_pixels_than_budget(long long width, long long height, long long max_pixels) {
+  return std::to_string(width) + " x " + std::to_string(height) + " is more than the " + std::to_string(max_pixels) +
+         " pixels glint decodes";
+}
 
 // 8-bit RGBA pixels as stored in a file (sRGB-encoded colour, straight alpha), top row first: what the
 // renderer uploads as an SRGB8_ALPHA8 texture so the GPU does the decoding.

@@ -53,10 +53,9 @@ bool decode(Decoder& decoder, std::span<const unsigned char> bytes, long long ma
   decoder.created = true;
   jpeg_mem_src(&decoder.info, bytes.data(), static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(&decoder.info, TRUE);
-  if (static_cast<long long>(decoder.info.image_width) * decoder.info.image_height > max_pixels) {
-    std::snprintf(decoder.error.message, sizeof decoder.error.message,
-                  "%u x %u is more than the %lld pixels glint decodes", decoder.info.image_width,
-                  decoder.info.image_height, max_pixels);
+  if (exceeds_pixel_budget(decoder.info.image_width, decoder.info.image_height, max_pixels)) {
+    std::snprintf(decoder.error.message, sizeof decoder.error.message, "%s",
+                  more_pixels_than_budget(decoder.info.image_width, decoder.info.image_height, max_pixels).c_str());
     return false;
   }
   if (decoder.info.jpeg_color_space == JCS_CMYK || decoder.info.jpeg_color_space == JCS_YCCK) {

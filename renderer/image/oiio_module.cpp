@@ -303,10 +303,8 @@ namespace {
 
 Rgba8Image texture_from(OpenedInput& opened, long long max_pixels, const std::string& name) {
   const ImageSpec& spec = opened.spec;
-  if (static_cast<long long>(spec.width) * spec.height > max_pixels) {
-    throw InputError(name, "",
-                     fmt::format("cannot decode image: {} x {} is more than the {} pixels glint decodes", spec.width,
-                                 spec.height, max_pixels));
+  if (exceeds_pixel_budget(spec.width, spec.height, max_pixels)) {
+    throw InputError(name, "", "cannot decode image: " + more_pixels_than_budget(spec.width, spec.height, max_pixels));
   }
   const ChannelMap map = map_channels(spec);
   const auto channels = static_cast<std::size_t>(spec.nchannels);

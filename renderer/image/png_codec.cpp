@@ -465,10 +465,8 @@ DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& nam
   if (!run_png_read_info(handle.png(), handle.info(), handle.file(), memory, &decoded.header))
     throw InputError(name, "", fmt::format("cannot read PNG: {}", state.message));
   const PngHeader& header = decoded.header;
-  if (static_cast<long long>(header.width) * header.height > max_pixels) {
-    throw InputError(name, "",
-                     fmt::format("cannot read PNG: {} x {} is more than the {} pixels glint decodes", header.width,
-                                 header.height, max_pixels));
+  if (exceeds_pixel_budget(header.width, header.height, max_pixels)) {
+    throw InputError(name, "", "cannot read PNG: " + more_pixels_than_budget(header.width, header.height, max_pixels));
   }
   if (header.channels != 4 || (header.bit_depth != 8 && header.bit_depth != 16))
     throw InputError(name, "", "cannot read PNG: unexpected layout after expansion");

@@ -38,9 +38,8 @@ Rgba8Image read_webp_texture(std::span<const unsigned char> bytes, const std::st
   const VP8StatusCode status = WebPGetFeatures(bytes.data(), bytes.size(), &features);
   if (status != VP8_STATUS_OK) fail(status_text(status));
   if (features.has_animation) fail(status_text(VP8_STATUS_UNSUPPORTED_FEATURE));
-  if (static_cast<long long>(features.width) * features.height > max_pixels) {
-    fail(fmt::format("{} x {} is more than the {} pixels glint decodes", features.width, features.height, max_pixels)
-             .c_str());
+  if (exceeds_pixel_budget(features.width, features.height, max_pixels)) {
+    fail(more_pixels_than_budget(features.width, features.height, max_pixels).c_str());
   }
   Rgba8Image texture;
   texture.width = features.width;

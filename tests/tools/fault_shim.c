@@ -66,7 +66,6 @@ static void before_read_open(const char* path) {
   }
 }
 
-typedef int (*open_function)(const char*, int, ...);
 typedef int (*openat_function)(int, const char*, int, ...);
 typedef FILE* (*fopen_function)(const char*, const char*);
 
@@ -86,43 +85,44 @@ static int injected_open(const char* path, int flags, const char** redirect) {
   return -2;
 }
 
-#define DEFINE_OPEN(name)                                                \
-  int name(const char* path, int flags, ...) {                           \
-    static open_function real = NULL;                                    \
-    if (!real) real = (open_function)dlsym(RTLD_NEXT, #name);            \
-    mode_t mode = 0;                                                     \
-    if (flags & (O_CREAT | O_TMPFILE)) {                                 \
-      va_list arguments;                                                 \
-      va_start(arguments, flags);                                        \
-      mode = (mode_t)va_arg(arguments, int);                             \
-      va_end(arguments);                                                 \
-    }                                                                    \
-    const char* redirect;                                                \
-    const int injected = injected_open(path, flags, &redirect);          \
-    if (injected == -1) return -1;                                       \
-    if (redirect) return real(redirect, O_WRONLY | (flags & O_CLOEXEC)); \
-    return real(path, flags, mode);                                      \
-  }
-DEFINE_OPEN(open)
-DEFINE_OPEN(open64)
+// The mode argument, which open and openat take only when they may create the file.
+#define MODE_ARGUMENT(flags, mode)             \
+  do {                                         \
+    (mode) = 0;                                \
+    if ((flags) & (O_CREAT | O_TMPFILE)) {     \
+      va_list arguments;                       \
+      va_start(arguments, flags);              \
+      (mode) = (mode_t)va_arg(arguments, int); \
+      va_end(arguments);                       \
+    }                                          \
+  } while (0)
 
-#define DEFINE_OPENAT(name)                                                        \
-  int name(int folder, const char* path, int flags, ...) {                         \
-    static openat_function real = NULL;                                            \
-    if (!real) real = (openat_function)dlsym(RTLD_NEXT, #name);                    \
-    mode_t mode = 0;                                                               \
-    if (flags & (O_CREAT | O_TMPFILE)) {                                           \
-      va_list arguments;                                                           \
-      va_start(arguments, flags);                                                  \
-      mode = (mode_t)va_arg(arguments, int);                                       \
-      va_end(arguments);                                                           \
-    }                                                                              \
-    const char* redirect;                                                          \
-    const int injected = injected_open(path, flags, &redirect);                    \
-    if (injected == -1) return -1;                                                 \
-    if (redirect) return real(AT_FDCWD, redirect, O_WRONLY | (flags & O_CLOEXEC)); \
-    return real(folder, path, flags, mode);                                        \
+// open(path, ...) is openat(AT_FDCWD, path, ...): both go through the real openat (or openat64) here.
+static int open_with_faults(openat_function real, int folder, const char* path, int flags, mode_t mode) {
+  const char* redirect;
+  if (injected_open(path, flags, &redirect) == -1) return -1;
+  if (redirect) return real(AT_FDCWD, redirect, O_WRONLY | (flags & O_CLOEXEC));
+  return real(folder, path, flags, mode);
+}
+
+#define DEFINE_OPEN(name, real_name)                                 \
+  int name(const char* path, int flags, ...) {                       \
+    static openat_function real = NULL;                              \
+    if (!real) real = (openat_function)dlsym(RTLD_NEXT, #real_name); \
+    mode_t mode;                                                     \
+    MODE_ARGUMENT(flags, mode);                                      \
+    return open_with_faults(real, AT_FDCWD, path, flags, mode);      \
   }
+#define DEFINE_OPENAT(name)                                     \
+  int name(int folder, const char* path, int flags, ...) {      \
+    static openat_function real = NULL;                         \
+    if (!real) real = (openat_function)dlsym(RTLD_NEXT, #name); \
+    mode_t mode;                                                \
+    MODE_ARGUMENT(flags, mode);                                 \
+    return open_with_faults(real, folder, path, flags, mode);   \
+  }
+DEFINE_OPEN(open, openat)
+DEFINE_OPEN(open64, openat64)
 DEFINE_OPENAT(openat)
 DEFINE_OPENAT(openat64)
 
