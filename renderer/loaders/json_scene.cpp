@@ -430,11 +430,7 @@ class SceneParser {
     for (int column = 0; column < 4; ++column) {
       for (int row = 0; row < 4; ++row) m[column][row] = elements[next++];
     }
-    if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1) {
-      reader_.fail(pointer,
-                   "must be an affine transform: elements 3, 7, 11 and 15 (the last row, column-major) must "
-                   "be 0, 0, 0, 1");
-    }
+    if (!is_affine(std::span<const double, 16>(elements.data(), 16))) reader_.fail(pointer, not_affine_problem);
     return m;
   }
 

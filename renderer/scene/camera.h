@@ -2,6 +2,7 @@
 // Camera and transform maths, all in double. Nothing here touches GL.
 #include <glm/glm.hpp>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "renderer/base/settings.h"
@@ -56,6 +57,15 @@ glm::dmat3 normal_matrix(const glm::dmat3& model_view);
 // double-sided back faces do; otherwise the half that wins a depth tie would decide whether the surface is lit
 // (docs/numerics.md, "Normal matrix").
 bool flattens(const glm::dmat4& world);
+
+// Whether a column-major 4x4 matrix (a JSON instance's or a glTF node's) is affine: its last row 0, 0, 0, 1. A
+// projective one would move vertices off the affine space the normal matrix assumes, so both loaders refuse it, at
+// the matrix's pointer, with `not_affine_problem` (README, "Bad and hostile files").
+inline bool is_affine(std::span<const double, 16> column_major) {
+  return column_major[3] == 0 && column_major[7] == 0 && column_major[11] == 0 && column_major[15] == 1;
+}
+inline constexpr const char* not_affine_problem =
+    "must be an affine transform: elements 3, 7, 11 and 15 (the last row, column-major) must be 0, 0, 0, 1";
 
 // The axis-aligned box around every instance's vertices in world space: what auto-framing, glTF's infinite far
 // plane and --orbit centre on. Empty when nothing is drawn.

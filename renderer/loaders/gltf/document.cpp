@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
 
 #include "renderer/base/errors.h"
 #include "renderer/loaders/gltf/container.h"
+#include "renderer/scene/camera.h"
 
 namespace glint {
 namespace {
@@ -755,14 +757,10 @@ class DocumentChecker {
     if (find(node, "matrix") && (find(node, "translation") || find(node, "rotation") || find(node, "scale"))) {
       fail(join(pointer, "matrix"), "a node cannot have both a matrix and translation/rotation/scale");
     }
-    // A projective matrix would move vertices off the affine space the normal matrix assumes; JSON scenes refuse
-    // it with the same words (README, "Bad and hostile files").
     if (const json* matrix = find(node, "matrix")) {
-      if ((*matrix)[3].get<double>() != 0 || (*matrix)[7].get<double>() != 0 || (*matrix)[11].get<double>() != 0 ||
-          (*matrix)[15].get<double>() != 1) {
-        fail(join(pointer, "matrix"),
-             "must be an affine transform: elements 3, 7, 11 and 15 (the last row, column-major) must be 0, 0, 0, 1");
-      }
+      std::array<double, 16> elements{};
+      for (std::size_t i = 0; i < elements.size(); ++i) elements[i] = (*matrix)[i].get<double>();
+      if (!is_affine(elements)) fail(join(pointer, "matrix"), not_affine_problem);
     }
     if (const json* rotation = find(node, "rotation")) {
       double length2 = 0;
