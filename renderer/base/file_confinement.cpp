@@ -46,4 +46,13 @@ fs::path confine_path(const fs::path& name, const FileConfinement& confinement, 
   return joined;
 }
 
+std::optional<fs::path> file_url_path(std::string_view url) {
+  constexpr std::string_view scheme = "file://";
+  if (!url.starts_with(scheme)) return std::nullopt;
+  std::string_view rest = url.substr(scheme.size());
+  if (rest.starts_with("localhost/")) rest.remove_prefix(std::string_view("localhost").size());
+  if (!rest.starts_with('/')) return std::nullopt;
+  return fs::path(rest);
+}
+
 }  // namespace glint

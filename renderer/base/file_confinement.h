@@ -5,7 +5,9 @@
 // link pointing out are all refused alike, and an absolute path that stays inside is not. glTF URIs have their
 // own rules on top (percent-decoding, schemes; loaders/gltf/container.h) and end in the same check.
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "renderer/base/file_source.h"
 
@@ -27,5 +29,9 @@ bool lies_inside(const std::filesystem::path& path, const std::filesystem::path&
 // names it ("'../x.png'", "URI '%2E%2E/x.bin'").
 std::filesystem::path confine_path(const std::filesystem::path& name, const FileConfinement& confinement,
                                    const std::string& file, const std::string& pointer, const std::string& quoted);
+
+// The local path a file: URL names (RFC 8089): "file:///p" and "file://localhost/p" are /p; nullopt for a URL that
+// names another host ("file://server/p") or is not of the form "file://HOST/PATH".
+std::optional<std::filesystem::path> file_url_path(std::string_view url);
 
 }  // namespace glint

@@ -404,8 +404,9 @@ class SceneParser {
         throw InputError(reader_.file(), pointer, quoted + " is a file: URL; a scene names files by path",
                          confinement.hint);
       }
-      if (!name.starts_with("file://")) reader_.fail(pointer, quoted + " is not a file:// URL");
-      return std::filesystem::path(name.substr(7));
+      const std::optional<std::filesystem::path> local = file_url_path(name);
+      if (!local) reader_.fail(pointer, quoted + " is not a file:// URL of this machine (file:///PATH)");
+      return *local;
     }
     return confine_path(name, confinement, reader_.file(), pointer, quoted);
   }

@@ -170,7 +170,12 @@ std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesyst
   if (decoded.find('\0') != std::string::npos) throw InputError(file, pointer, "URI contains a NUL byte");
   if (has_uri_scheme(decoded)) {
     if (!allow_external) throw refuse("has a scheme; only relative paths and data: URIs are read");
-    if (decoded.starts_with("file://")) return fs::path(decoded.substr(7));
+    if (decoded.starts_with("file:")) {
+      const std::optional<fs::path> local = file_url_path(decoded);
+      if (!local)
+        throw InputError(file, pointer, fmt::format("URI '{}' is not a file: URL of this machine (file:///PATH)", uri));
+      return *local;
+    }
     throw InputError(file, pointer, fmt::format("URI '{}': only files can be read, not URLs", uri));
   }
   fs::path relative(decoded);

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_confinement.h"
 #include "renderer/loaders/gltf/container.h"
 
 namespace glint {
@@ -141,6 +142,23 @@ TEST_F(UriPolicyTest, RefusesEveryWayOutOfTheFolderUnlessAllowed) {
               resolve_gltf_uri("http://example.com/a.bin", scene(), true, "s.gltf", "/buffers/0/uri", disk_files());
             }).find("not URLs"),
             std::string::npos);
+}
+
+TEST_F(UriPolicyTest, AFileUrlNamesThisMachineOnly) {
+  const std::string absolute = (root_ / "secret.bin").string();
+  EXPECT_EQ(resolve_gltf_uri("file://localhost" + absolute, scene(), true, "s.gltf", "/buffers/0/uri", disk_files()),
+            root_ / "secret.bin");
+  for (const std::string& url : {"file://server" + absolute, std::string("file:secret.bin"), std::string("file://")}) {
+    EXPECT_NE(error_of([&] {
+                resolve_gltf_uri(url, scene(), true, "s.gltf", "/buffers/0/uri", disk_files());
+              }).find("is not a file: URL of this machine"),
+              std::string::npos)
+        << url;
+  }
+  EXPECT_EQ(file_url_path("file:///a/b"), fs::path("/a/b"));
+  EXPECT_EQ(file_url_path("file://localhost/a/b"), fs::path("/a/b"));
+  EXPECT_EQ(file_url_path("file://localhostile/a"), std::nullopt);
+  EXPECT_EQ(file_url_path("file:/a"), std::nullopt);
 }
 
 std::vector<unsigned char> tiny_png() {

@@ -409,6 +409,10 @@ TEST_F(JsonSceneFiles, PathsInsideTheFolderAreReadAndNamesAreNotPercentDecoded) 
   // A path, not a URI: "%2E%2E" is a folder of that name inside the scene's folder, which does not exist.
   expect_input_error([&] { load(with_texture("%2E%2E/secret.png")); }, "/textures/t/file", "No such file or directory");
   expect_input_error([&] { load(with_texture("file:secret.png"), true); }, "/textures/t/file", "not a file:// URL");
+  const std::string secret = (root_ / "secret.png").string();
+  EXPECT_EQ(load(with_texture("file://localhost" + secret), true).textures[0].file, root_ / "secret.png");
+  expect_input_error([&] { load(with_texture("file://server" + secret), true); }, "/textures/t/file",
+                     "not a file:// URL of this machine");
 }
 
 // Read from an in-memory folder (renderer/base/file_source.h), a scene finds its files there and nowhere else, with
