@@ -19,7 +19,9 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cerrno>
 #include <nlohmann/json.hpp>
+#include <system_error>
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
@@ -230,6 +232,7 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
   if (jpeg && !(output->supports("ioproxy") && output->set_ioproxy(&memory)))
     throw OutputError(name, "cannot write: OpenImageIO's JPEG writer cannot encode into memory");
   bool written = false;
+  errno = 0;
   if (bit_depth == 16) {
     const std::vector<std::uint16_t> codes = quantize16(image, options, channels);
     written = output->open(file.string(), spec) && output->write_image(type, codes.data());
@@ -237,9 +240,17 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
     const std::vector<std::uint8_t> codes = quantize8(image, options, channels);
     written = output->open(file.string(), spec) && output->write_image(type, codes.data());
   }
+  const int write_errno = errno;
   written = output->close() && written;
   if (!written) {
-    throw OutputError(name, "cannot write: " + message_naming_output(output->geterror(), file));
+    std::string message = message_naming_output(output->geterror(), file);
+    // libtiff reports a header it could not write as a file it could not open; the system's reason is in errno. Only
+    // the errors of writing a file are named, so that a stale errno from elsewhere is not.
+    const bool write_error = write_errno == ENOSPC || write_errno == EDQUOT || write_errno == EFBIG ||
+                             write_errno == EIO || write_errno == EROFS || write_errno == EACCES;
+    const std::string reason = write_error ? std::generic_category().message(write_errno) : std::string();
+    if (!reason.empty() && message.find(reason) == std::string::npos) message += ": " + reason;
+    throw OutputError(name, "cannot write: " + message);
   }
   if (jpeg) write_whole_file(file, encoded);
 }

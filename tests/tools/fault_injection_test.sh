@@ -95,8 +95,8 @@ folder=$work/full && mkdir -p "$folder" && old "$folder" out.png out.exr out.tif
 for output in out.png out.exr out.tif out.jpg; do
   label_now="disk full, $output (shim)"
   run 5 "$label_now" GLINT_FAULT_DISK_FULL="$folder/.out.glint-" -- render "${small[@]}" -o "$folder/$output"
-  # libtiff says only that it could not open the file it failed to write its header to.
-  [[ $output == out.tif ]] || grep -q "No space left on device" <<<"$err" ||
+  # libtiff says only that it could not open the file it failed to write its header to; glint adds errno's reason.
+  grep -q "No space left on device" <<<"$err" ||
     fail "$label_now: the system's reason is not named: $err"
   keep "$folder" out.png out.exr out.tif out.jpg
 done
