@@ -97,8 +97,9 @@ case "$mode" in
     cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
     (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit|Webp')
-    # The libFuzzer targets (tests/fuzz), in a clang tree of their own: each runs its seeds once, and every input
-    # once kept in tests/fuzz/regressions is replayed (CTest label fuzz; -DGLINT_FUZZ_SECONDS=N fuzzes N seconds).
+    # The libFuzzer targets (tests/fuzz), in a clang tree of their own: each fuzzes a bounded number of executions
+    # from its seeds, and every input once kept in tests/fuzz/regressions is replayed (CTest label fuzz;
+    # -DGLINT_FUZZ_SECONDS=N fuzzes N seconds instead).
     fuzz=${FUZZ_BUILD_DIR:-$build-fuzz}
     seeds=()
     [[ -d $here/../shared/assets ]] && seeds=(-DGLINT_FUZZ_SEEDS="$here/../shared/assets")

@@ -1,18 +1,16 @@
 # libFuzzer targets, one per entry point a stranger's bytes reach (README, "Bad and hostile files"), built only in a
-# GLINT_FUZZ tree (clang, -fsanitize=fuzzer,address,undefined). CTest runs each on its seed
-# corpora (once, or for GLINT_FUZZ_SECONDS; label fuzz), and replays every input kept in regressions/TARGET/ (label fuzz too). A crash, a leak, a
-# timeout (-timeout=10 s an input), an input past -rss_limit_mb=2048 or one allocation past -malloc_limit_mb=1024
+# GLINT_FUZZ tree (clang, -fsanitize=fuzzer,address,undefined). CTest (label fuzz) fuzzes each target for a bounded
+# number of executions from its seed corpora, and replays every input kept in regressions/TARGET/. A crash, a leak,
+# a timeout (-timeout=10 s an input), an input past -rss_limit_mb=2048 or one allocation past -malloc_limit_mb=1024
 # (the largest a valid input needs is a 2^25-pixel float image, 512 MiB) fails the test; libFuzzer writes the input
 # to build-fuzz/fuzz-artifacts/.
-# 0 (the default, which the test command uses): each target runs every seed once, deterministic. N > 0: each
-# fuzzes for N seconds. A timed run in a fresh tree found a new out-of-memory input within seconds of its first CI
-# run (image_file_fuzzer, an EXR), and the same seed tries other inputs in another build, so timed runs are kept out
-# of the test command until the decoders' allocations are bounded (issue 15.2).
-set(GLINT_FUZZ_SECONDS 0 CACHE STRING "How long CTest runs each fuzz target (0: every seed once)")
-# With a fixed seed, a run from the seeds alone (a fresh tree) tries the same inputs in the same order on every
-# machine, so a CTest run tries a prefix of what a longer run with the same seed tried before it was committed:
-# CI does not fail on an input no one has seen. Runs with other seeds, which find new inputs, are run by hand
-# (README, "Bad and hostile files"); what they find is fixed and kept in regressions/.
+# The bound is a number of executions (each target's RUNS, 15-40 s on the project's 2-core VM), not a time, with a
+# fixed seed and an empty corpus folder made afresh for each run, so that a run goes as far on a fast machine as on a
+# slow one and starts where the runs before the commit started (a timed run on a faster machine went further and
+# found a new out-of-memory EXR in its first CI run). Runs are not bit-for-bit repeatable (two runs of one build
+# reached edge coverage 2814 and 2718 for json_scene_fuzzer): they are a short, seeded slice of what the long runs by
+# hand (README, "Bad and hostile files") tried for hours; what those find is fixed and kept in regressions/.
+set(GLINT_FUZZ_SECONDS 0 CACHE STRING "N > 0: CTest fuzzes each target for N seconds instead of its execution budget")
 set(GLINT_FUZZ_SEEDS "" CACHE STRING "Further seed folders for every target (;-separated), e.g. the shared assets")
 
 # The glTF fixture generator (it links nothing of glint) makes seeds for the glTF, GLB and texture targets.
@@ -34,9 +32,9 @@ add_custom_command(OUTPUT ${fixtures}/index.json
 add_custom_target(glint_fuzz_seeds DEPENDS ${fixtures}/index.json)
 
 add_custom_target(glint_fuzzers)
-# glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY [DEFINES values...] SEEDS folders...)
+# glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY RUNS executions [DEFINES values...] SEEDS folders...)
 function(glint_fuzzer name source libraries dictionary)
-  cmake_parse_arguments(PARSE_ARGV 4 arg "" "" "DEFINES;SEEDS")
+  cmake_parse_arguments(PARSE_ARGV 4 arg "" "RUNS" "DEFINES;SEEDS")
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${libraries} glint_warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
@@ -45,6 +43,7 @@ function(glint_fuzzer name source libraries dictionary)
   endif()
   add_dependencies(${name} glint_fuzz_seeds)
   add_dependencies(glint_fuzzers ${name})
+  # A corpus for runs by hand (README), which CTest does not touch.
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
   set(artifacts ${CMAKE_CURRENT_BINARY_DIR}/../../fuzz-artifacts)
   file(MAKE_DIRECTORY ${work} ${artifacts})
@@ -58,10 +57,13 @@ function(glint_fuzzer name source libraries dictionary)
       list(APPEND seeds ${folder})
     endif()
   endforeach()
+  # The corpus folder, where libFuzzer writes the inputs it finds, is made empty before each run (see above).
+  set(fresh ${CMAKE_CURRENT_BINARY_DIR}/ctest-corpus/${name})
   add_test(NAME fuzz.${name}
-           COMMAND ${name} -seed=1 $<IF:$<BOOL:${GLINT_FUZZ_SECONDS}>,-max_total_time=${GLINT_FUZZ_SECONDS},-runs=0>
-                   -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10
-                   -artifact_prefix=${artifacts}/${name}- ${dictionary_option} -print_final_stats=1 ${work} ${seeds})
+           COMMAND sh -c "rm -rf '${fresh}' && mkdir -p '${fresh}' && exec \"$0\" \"$@\"" $<TARGET_FILE:${name}> -seed=1
+                   $<IF:$<BOOL:${GLINT_FUZZ_SECONDS}>,-max_total_time=${GLINT_FUZZ_SECONDS},-runs=${arg_RUNS}>
+                   -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 -artifact_prefix=${artifacts}/${name}-
+                   ${dictionary_option} -print_final_stats=1 ${fresh} ${seeds})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
   # Every input that ever made a target fail, replayed once each.
   set(kept ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
@@ -74,12 +76,12 @@ endfunction()
 set(source ${PROJECT_SOURCE_DIR})
 # The scene targets load from an in-memory folder that holds the fixtures' buffers and images (scene_fuzzer.cpp).
 set(resources GLINT_FUZZ_RESOURCES="${fixtures}")
-glint_fuzzer(json_scene_fuzzer scene_fuzzer.cpp glint_loaders json.dict DEFINES GLINT_FUZZ_EXTENSION=".json" ${resources}
+glint_fuzzer(json_scene_fuzzer scene_fuzzer.cpp glint_loaders json.dict RUNS 60000 DEFINES GLINT_FUZZ_EXTENSION=".json" ${resources}
              SEEDS ${source}/scenes ${CMAKE_CURRENT_SOURCE_DIR}/seeds/json)
-glint_fuzzer(gltf_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINES GLINT_FUZZ_EXTENSION=".gltf" ${resources}
+glint_fuzzer(gltf_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict RUNS 15000 DEFINES GLINT_FUZZ_EXTENSION=".gltf" ${resources}
              SEEDS ${fixtures} ${CMAKE_CURRENT_SOURCE_DIR}/seeds/gltf)
-glint_fuzzer(glb_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict DEFINES GLINT_FUZZ_EXTENSION=".glb" ${resources}
+glint_fuzzer(glb_fuzzer scene_fuzzer.cpp glint_loaders gltf.dict RUNS 20000 DEFINES GLINT_FUZZ_EXTENSION=".glb" ${resources}
              SEEDS ${fixtures})
-glint_fuzzer(texture_fuzzer texture_fuzzer.cpp glint_image "" SEEDS ${fixtures} ${source}/golden)
-glint_fuzzer(image_file_fuzzer image_file_fuzzer.cpp glint_image "" SEEDS ${source}/golden)
-glint_fuzzer(manifest_fuzzer manifest_fuzzer.cpp glint_batch json.dict SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/manifest)
+glint_fuzzer(texture_fuzzer texture_fuzzer.cpp glint_image "" RUNS 40000 SEEDS ${fixtures} ${source}/golden)
+glint_fuzzer(image_file_fuzzer image_file_fuzzer.cpp glint_image "" RUNS 20000 SEEDS ${source}/golden)
+glint_fuzzer(manifest_fuzzer manifest_fuzzer.cpp glint_batch json.dict RUNS 120000 SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/manifest)
