@@ -61,7 +61,7 @@ const FileSource& disk_files() {
   return files;
 }
 
-InMemoryFolder::InMemoryFolder(fs::path root) : root_(std::move(root).lexically_normal()) {
+InMemoryFolder::InMemoryFolder(const fs::path& root) : root_(root.lexically_normal()) {
   GLINT_CHECK(root_.is_absolute());
 }
 

@@ -42,7 +42,7 @@ const FileSource& disk_files();
 // There are no symbolic links and no folders of their own: a folder exists where a file lies under it.
 class InMemoryFolder final : public FileSource {
  public:
-  explicit InMemoryFolder(std::filesystem::path root);
+  explicit InMemoryFolder(const std::filesystem::path& root);
 
   // Adds or replaces the file at `name` (relative to the root, or absolute inside it).
   void add(const std::filesystem::path& name, std::vector<unsigned char> bytes);
