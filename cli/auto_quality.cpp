@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/compare/quality_metrics.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/reference/reference_renderer.h"
@@ -110,7 +111,7 @@ QualityChoice choose_quality(Renderer& renderer, const Scene& scene, const Rende
   choice.settings.frame.auto_quality = text;  // named in the metadata's settings summary
   report["tried"] = tried;
   report["chosen"] = choice.chosen;
-  choice.report = report.dump();
+  choice.report = json_text(report);
   return choice;
 }
 

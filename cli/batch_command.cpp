@@ -37,6 +37,7 @@
 #include "renderer/base/errors.h"
 #include "renderer/base/file_confinement.h"
 #include "renderer/base/stopwatch.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/batch/manifest.h"
 #include "renderer/batch/output_template.h"
 #include "renderer/batch/shard.h"
@@ -305,7 +306,7 @@ int run_batch(const BatchArguments& arguments) {
     }
     ++done;
     if (json_lines) {
-      std::printf("%s\n", line.dump().c_str());
+      std::printf("%s\n", json_text(line).c_str());
       std::fflush(stdout);
     }
     if (progress) draw_progress(done, shard_jobs, failed, batch_ms() / 1000.0);
@@ -321,7 +322,7 @@ int run_batch(const BatchArguments& arguments) {
       if (progress) std::fprintf(stderr, "\r\033[K");
       std::fprintf(stderr, "glint: error: %s (job %zu): timed out after %g s; the batch restarts itself to go on\n",
                    job.location.c_str(), job.index, limit);
-      if (json_lines) std::printf("%s\n", line.dump().c_str());
+      if (json_lines) std::printf("%s\n", json_text(line).c_str());
       std::fflush(nullptr);
       for (const std::string& output : job.outputs) remove_temporaries_of(output);
       std::vector<std::string> words;

@@ -17,6 +17,7 @@
 #include "cli/commands.h"
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/compare/compare_report.h"
 #include "renderer/compare/image_compare.h"
 #include "renderer/compare/junit.h"
@@ -145,7 +146,7 @@ void write_unreadable_case(const CompareArguments& arguments, const InputError& 
                                    {"message", error.what()},
                                    {"actual", arguments.actual},
                                    {"expected", arguments.expected}};
-    write_text_atomically(arguments.report, report.dump(2) + "\n");
+    write_text_atomically(arguments.report, json_text(report, 2) + "\n");
   }
 }
 
@@ -206,9 +207,9 @@ int run_compare(const CompareArguments& arguments) {
     write_junit_case(arguments, started, result.verdict == Verdict::fail, std::string(to_string(result.reason)),
                      result.message, text);
   }
-  if (!arguments.report.empty()) write_text_atomically(arguments.report, report.dump(2) + "\n");
+  if (!arguments.report.empty()) write_text_atomically(arguments.report, json_text(report, 2) + "\n");
   if (arguments.json) {
-    std::printf("%s\n", report.dump(2).c_str());
+    std::printf("%s\n", json_text(report, 2).c_str());
     for (const std::string& warning : result.warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
   } else {
     std::fputs(text.c_str(), stdout);

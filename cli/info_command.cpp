@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/render/shader_key.h"
 
@@ -148,7 +149,7 @@ int run_info(const InfoArguments& arguments) {
     report["variants"].push_back(key.describe());
   }
   if (arguments.json) {
-    std::printf("%s\n", report.dump(2).c_str());
+    std::printf("%s\n", json_text(report, 2).c_str());
     return 0;
   }
   std::printf("file       %s\n", scene.file.c_str());

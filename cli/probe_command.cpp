@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/report.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/gl/probe.h"
 
 namespace glint::cli {
@@ -45,7 +46,7 @@ int run_probe(const ProbeArguments& arguments) {
                 info.max_texture_size, info.max_renderbuffer_size, info.max_samples, info.max_anisotropy,
                 info.clip_control ? "yes" : "no");
   }
-  if (arguments.json) std::printf("%s\n", report.dump(2).c_str());
+  if (arguments.json) std::printf("%s\n", json_text(report, 2).c_str());
   return any ? 0 : static_cast<int>(ExitCode::no_backend);
 }
 

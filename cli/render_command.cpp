@@ -15,6 +15,7 @@
 #include "cli/render_job.h"
 #include "cli/report.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/scene/camera.h"
 
@@ -142,7 +143,7 @@ int run_render(const RenderArguments& arguments) {
       }
     }
   }
-  if (arguments.json) std::printf("%s\n", (reports.size() == 1 ? reports.front() : reports).dump(2).c_str());
+  if (arguments.json) std::printf("%s\n", json_text(reports.size() == 1 ? reports.front() : reports, 2).c_str());
   if (failed) std::fprintf(stderr, "glint: %d of %zu views failed\n", failed, views.size());
   // Every output is renamed into place and reported: the GL context, llvmpipe's threads and LLVM's static state
   // are left to the kernel, which frees them at exit ~30 ms sooner than their destructors do (README, "Speed").

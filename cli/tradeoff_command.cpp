@@ -23,6 +23,7 @@
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/base/stopwatch.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/compare/quality_metrics.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/reference/reference_renderer.h"
@@ -332,7 +333,7 @@ int run_tradeoff(const TradeoffArguments& arguments) {
                            {"limited", row.limited}});
     }
     report["rows"] = list_json;
-    write_text_file(arguments.json, report.dump(2) + "\n");
+    write_text_file(arguments.json, json_text(report, 2) + "\n");
   }
   if (!arguments.plot.empty()) {
     write_plot(arguments.plot, csv, fmt::format("{} at {}x{}, {}", scene.file, width, height, gl_renderer));

@@ -124,6 +124,11 @@ glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
 add_test(NAME cli.atomic_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/atomic)
 set_tests_properties(cli.atomic_outputs PROPERTIES LABELS cli)
+# File names that are not UTF-8 in every JSON report, JSON line and metadata block (README, "Bad and hostile files").
+add_test(NAME cli.non_utf8_names
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/non_utf8_names_test.sh $<TARGET_FILE:glint>
+                 ${PROJECT_SOURCE_DIR}/scenes ${GLINT_CLI_WORK}/non-utf8)
+set_tests_properties(cli.non_utf8_names PROPERTIES LABELS cli)
 # Faults on every write and read path (README, "Bad and hostile files"): real ones where the machine allows (a tmpfs
 # in a private mount namespace), and always the same through the LD_PRELOAD library tools/fault_shim.c.
 add_library(glint_fault_shim MODULE tools/fault_shim.c)

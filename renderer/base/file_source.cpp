@@ -47,8 +47,12 @@ class DiskFiles final : public FileSource {
   }
 
   std::optional<fs::path> resolved(const fs::path& path) const override {
+    // Absolute first: weakly_canonical leaves a relative path that does not exist relative, and a relative path
+    // cannot be compared with the resolved folder it should lie in.
     std::error_code error;
-    fs::path real = fs::weakly_canonical(path, error);
+    const fs::path absolute = fs::absolute(path, error);
+    if (error) return std::nullopt;
+    fs::path real = fs::weakly_canonical(absolute, error);
     if (error) return std::nullopt;
     return real;
   }

@@ -50,7 +50,7 @@ std::string describe(const json& value) {
     case json::value_t::array:
       return "an array";
     case json::value_t::string:
-      return fmt::format("the string {}", value.dump());
+      return fmt::format("the string {}", json_text(value));
     case json::value_t::boolean:
       return value.get<bool>() ? "true" : "false";
     case json::value_t::null:
@@ -192,6 +192,10 @@ class StrictDocumentBuilder {
 };
 
 }  // namespace
+
+std::string json_text(const nlohmann::json& value, int indent) {
+  return value.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name) {
   StrictDocumentBuilder builder(text, display_name);

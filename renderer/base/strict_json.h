@@ -26,6 +26,11 @@ namespace glint {
 // out of double range are InputErrors at the pointer of the offending value.
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name);
 
+// The JSON text of `value` for glint's reports, messages and metadata. A string that is not UTF-8 (a file name in
+// Latin-1, a --set value) comes from the system, not from a parsed document, so its bad bytes are written as U+FFFD
+// rather than refused (nlohmann::json's dump() would throw).
+std::string json_text(const nlohmann::json& value, int indent = -1);
+
 namespace strict_json {
 
 using nlohmann::json;
@@ -137,8 +142,8 @@ class Reader {
     if (!value.is_number()) fail(pointer, fmt::format("expected an integer, got {}", describe(value)));
     const double x = value.get<double>();
     if (!std::isfinite(x) || std::floor(x) != x)
-      fail(pointer, fmt::format("expected an integer, got {}", value.dump()));
-    if (x < min || x > max) fail(pointer, fmt::format("must be between {} and {}, got {}", min, max, value.dump()));
+      fail(pointer, fmt::format("expected an integer, got {}", json_text(value)));
+    if (x < min || x > max) fail(pointer, fmt::format("must be between {} and {}, got {}", min, max, json_text(value)));
     return static_cast<int>(x);
   }
 

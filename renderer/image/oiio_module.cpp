@@ -25,6 +25,7 @@
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/strict_json.h"
 #include "renderer/image/color.h"
 #include "renderer/image/oiio_codec.h"
 #include "renderer/image/quantize.h"
@@ -218,7 +219,7 @@ void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& o
       description[key] = value;
     }
   }
-  if (!description.empty()) spec.attribute("ImageDescription", description.dump());
+  if (!description.empty()) spec.attribute("ImageDescription", json_text(description));
 
   // Declared before the writer, which may still write into it as it is destroyed.
   std::vector<unsigned char> encoded;

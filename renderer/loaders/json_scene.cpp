@@ -107,8 +107,8 @@ class SceneParser {
       reader_.fail("/glint", fmt::format("expected the format version {}, got {}", format_version, describe(value)));
     }
     if (value.get<long long>() != format_version) {
-      reader_.fail("/glint", fmt::format("unsupported format version {} (this glint reads version {})", value.dump(),
-                                         format_version));
+      reader_.fail("/glint", fmt::format("unsupported format version {} (this glint reads version {})",
+                                         json_text(value), format_version));
     }
   }
 

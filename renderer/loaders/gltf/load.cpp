@@ -96,10 +96,13 @@ bool rewrite_external_buffer_uris(json& doc, const fs::path& base_dir, const std
     const fs::path resolved = resolve_gltf_uri(uri, base_dir, true, file, fmt::format("/buffers/{}/uri", i), files);
     const fs::path absolute_base = fs::absolute(base_dir);
     const std::string relative = fs::absolute(resolved).lexically_relative(absolute_base).generic_string();
+    // '%' and every byte beyond ASCII are percent-encoded: the document is written out as JSON, which must be UTF-8,
+    // and a file name need not be.
     std::string encoded;
     for (char c : relative) {
-      if (c == '%') {
-        encoded += "%25";
+      const auto byte = static_cast<unsigned char>(c);
+      if (c == '%' || byte >= 0x80) {
+        encoded += fmt::format("%{:02X}", byte);
       } else {
         encoded += c;
       }

@@ -86,6 +86,15 @@ TEST_F(FileSourceTest, DiskReadsFollowSymbolicLinksAndConfinementSeesWhereTheyLe
   EXPECT_FALSE(lies_inside(memory_root_ / "sub/../a.txt", memory_root_ / "sub", memory_));
 }
 
+// A relative path that does not exist still lies in its folder: resolved() makes it absolute first (a relative scene
+// path with a missing buffer was once refused as "outside the scene's folder" instead of "not found").
+TEST_F(FileSourceTest, AMissingRelativePathResolvesInsideTheWorkingFolder) {
+  EXPECT_EQ(disk_files().resolved("glint-no-such-file.bin"), fs::current_path() / "glint-no-such-file.bin");
+  EXPECT_TRUE(lies_inside("glint-no-such-file.bin", ".", disk_files()));
+  EXPECT_TRUE(lies_inside("sub/../glint-no-such-file.bin", ".", disk_files()));
+  EXPECT_FALSE(lies_inside("../glint-no-such-file.bin", ".", disk_files()));
+}
+
 TEST_F(FileSourceTest, ConfinementAsksItsOwnSource) {
   const FileConfinement confinement{memory_root_ / "sub", "the scene's folder", false, "hint", &memory_};
   EXPECT_EQ(confine_path("a.txt", confinement, "scene.json", "/textures/t/file", "'a.txt'"),

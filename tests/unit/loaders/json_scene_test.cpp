@@ -14,6 +14,7 @@
 
 #include "renderer/base/errors.h"
 #include "renderer/base/file_source.h"
+#include "renderer/base/strict_json.h"
 
 namespace glint::embedded {
 extern const std::string_view crates_json;
@@ -837,6 +838,24 @@ TEST(JsonSceneOverrides, PathsThatDoNotFitTheDocumentAreUsageErrors) {
   expect_usage_error(set("camera.position.x=1"), "/camera/position in scene.json is an array, not an object");
   expect_usage_error(set("cameras[0].near=1"), "missing, not an array");
   EXPECT_EQ(doc, crates_document()) << "a failed assignment leaves the document as it was";
+}
+
+// A --set value that is not JSON is taken as a string, and need not be UTF-8: the error quotes it with U+FFFD for the
+// bad byte (json_text) instead of throwing nlohmann::json's type_error (a json_scene_fuzzer finding, kept in
+// tests/fuzz/regressions/json_scene_fuzzer/).
+TEST(JsonSceneOverrides, AValueThatIsNotUtf8IsQuotedInTheError) {
+  try {
+    load_json_scene(scenes_dir / "crates.json", {"lights[0].attenuation=0.\xf4"
+                                                 "5"});
+    FAIL() << "a string attenuation was accepted";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), "/lights/0/attenuation");
+    EXPECT_EQ(error.message(),
+              "expected a number, got the string \"0.\xef\xbf\xbd"
+              "5\"");
+  }
+  EXPECT_EQ(json_text(json("a\xff")), "\"a\xef\xbf\xbd\"");
+  EXPECT_EQ(json_text(json::object({{"k", 1}}), 2), "{\n  \"k\": 1\n}");
 }
 
 TEST(JsonSceneOverrides, TyposInOverridesAreCaughtByTheStrictParser) {
