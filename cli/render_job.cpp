@@ -237,7 +237,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
         result.auto_quality = nlohmann::json::parse(choice.report);
         std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
       }
-      if (settings.frame.engine == Engine::gl) image = renderer_->render(*prepared, settings, &frame);
+      if (settings.frame.engine == Engine::gl) image = render_encoding_png(*prepared, settings, outputs, job);
     } catch (const ContextLostError&) {
       renderer_.reset();  // its GL objects are gone: the next job starts a new context
       throw;
@@ -260,9 +260,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   }
 
   EncodeOptions& encode = job.encode;
-  encode = EncodeOptions(settings.output);
-  const glm::dvec4 background = settings.frame.background.value_or(scene.image.background);
-  encode.write_alpha = settings.frame.transparent || background.w < 1.0;
+  encode = encode_options(settings, scene);
   encode.metadata = {{"Software", fmt::format("glint {}", GLINT_VERSION)},
                      {"glint:scene", scene.file},
                      {"glint:settings", settings_summary(settings, frame)},
@@ -274,10 +272,39 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   return job;
 }
 
+EncodeOptions JobRenderer::encode_options(const RenderSettings& settings, const Scene& scene) {
+  EncodeOptions encode(settings.output);
+  const glm::dvec4 background = settings.frame.background.value_or(scene.image.background);
+  encode.write_alpha = settings.frame.transparent || background.w < 1.0;
+  return encode;
+}
+
+// A PNG output's image data is made while the frame is drawn, band by band (docs/architecture.md, "Encoding while
+// drawing"); the pixels and the file are the same as when it is made after.
+Image JobRenderer::render_encoding_png(const PreparedScene& prepared, const RenderSettings& settings,
+                                       const JobOutputs& outputs, RenderedJob& job) {
+  FrameStats& frame = job.result.frame;
+  const EncodeOptions encode = encode_options(settings, *prepared.scene);
+  const bool png_wanted =
+      std::any_of(outputs.begin(), outputs.end(), [](const auto& output) { return output.second == ImageFormat::png; });
+  if (!png_wanted || !StreamedPngData::can_serve(encode)) return renderer_->render(prepared, settings, &frame);
+  std::unique_ptr<StreamedPngData>& made = job.png_made_while_drawn;
+  return renderer_->render(prepared, settings, &frame, [&](const Image& partial, int final_rows) {
+    if (final_rows == Renderer::frame_abandoned) {
+      if (made) made->abandon();
+      return;
+    }
+    if (!made) made = std::make_unique<StreamedPngData>(partial, encode);
+    made->rows_final(final_rows);
+  });
+}
+
 void JobRenderer::write_outputs(RenderedJob& job) {
   const auto encode_start = Clock::now();
-  for (std::size_t i = 0; i < job.outputs.size(); ++i)
-    write_image(job.image, job.temporaries[i], job.outputs[i].second, job.encode);
+  for (std::size_t i = 0; i < job.outputs.size(); ++i) {
+    write_image(job.image, job.temporaries[i], job.outputs[i].second, job.encode, job.png_made_while_drawn.get());
+  }
+  job.png_made_while_drawn.reset();
   job.files->commit();
   job.result.timings.encode_ms = elapsed_ms(encode_start);
   for (const auto& output : job.outputs) job.result.written.push_back(output.first);

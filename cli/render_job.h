@@ -70,6 +70,9 @@ struct RenderedJob {
   JobOutputs outputs;
   std::vector<std::filesystem::path> temporaries;
   std::unique_ptr<AtomicOutputs> files;  // owns the temporaries: removed unless committed
+  // The PNG image data made while the frame was drawn (docs/architecture.md, "Encoding while drawing"); after
+  // `image`, so that its threads stop before the frame's buffer goes.
+  std::unique_ptr<StreamedPngData> png_made_while_drawn;
 };
 
 class JobRenderer {
@@ -99,6 +102,11 @@ class JobRenderer {
   const Renderer* renderer() const { return renderer_ ? &*renderer_ : nullptr; }
 
  private:
+  // The encoding of this job's outputs, less their metadata.
+  static EncodeOptions encode_options(const RenderSettings& settings, const Scene& scene);
+  Image render_encoding_png(const PreparedScene& prepared, const RenderSettings& settings, const JobOutputs& outputs,
+                            RenderedJob& job);
+
   struct LoadedScene {
     std::optional<std::filesystem::path> file;
     RenderOptions before_load;  // the options that chose what the file yields

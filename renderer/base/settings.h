@@ -124,6 +124,10 @@ struct FrameSettings {
   // Leave out the mip levels finer than any pixel samples (docs/architecture.md, "Texture footprint"); the image is
   // the same either way. A library setting, no render option: off, every level is uploaded.
   bool skip_unsampled_texture_levels = true;
+  // Draw and resolve the multisample bands only over the pixels the geometry's bounding boxes reach
+  // (docs/architecture.md, "MSAA only where the geometry is"); the image is the same either way, up to the rare
+  // edge sample that a shifted viewport moves. A library setting, no render option: off, over the whole frame.
+  bool multisample_only_where_drawn = true;
   std::optional<glm::dvec4> background;  // unset: the scene's
   bool transparent = false;
 };

@@ -81,6 +81,7 @@ namespace glint::gl {
   X(UniformBlockBinding, PFNGLUNIFORMBLOCKBINDINGPROC)                       \
   X(GetUniformLocation, PFNGLGETUNIFORMLOCATIONPROC)                         \
   X(Uniform1i, PFNGLUNIFORM1IPROC)                                           \
+  X(Uniform2i, PFNGLUNIFORM2IPROC)                                           \
   X(DrawArrays, PFNGLDRAWARRAYSPROC)                                         \
   X(DrawElements, PFNGLDRAWELEMENTSPROC)                                     \
   X(GenQueries, PFNGLGENQUERIESPROC)                                         \

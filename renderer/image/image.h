@@ -29,6 +29,23 @@ struct Image {
   bool empty() const { return width == 0 || height == 0; }
 };
 
+// An Image's pixels looked at through its buffer, not the Image object: a vector keeps its buffer when the Image is
+// moved, so an encoder working on rows while the frame is drawn (docs/architecture.md, "Encoding while drawing")
+// can hold one across the move that returns the frame.
+struct ImageView {
+  int width = 0;
+  int height = 0;
+  const float* rgba = nullptr;
+
+  ImageView() = default;
+  ImageView(const Image& image)  // NOLINT(google-explicit-constructor): every encoder takes an Image as a view
+      : width(image.width), height(image.height), rgba(image.rgba.data()) {}
+
+  const float* pixel(int x, int y) const {
+    return rgba + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
+  }
+};
+
 // The most pixels glint decodes from one image file. A header declaring more is refused before anything is
 // allocated, so that a small hostile file cannot make glint allocate gigabytes (README, "Bad and hostile files").
 // Textures (8-bit RGBA, PNG, JPEG, WebP): by default 8192 x 8192, 256 MiB decoded, and --max-texture-pixels

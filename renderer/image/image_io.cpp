@@ -99,6 +99,11 @@ ImageFormat output_format(const std::filesystem::path& path) {
 
 void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
                  const EncodeOptions& options) {
+  write_image(image, file, format, options, nullptr);
+}
+
+void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
+                 const EncodeOptions& options, StreamedPngData* made_while_drawn) {
   GLINT_CHECK(image.width >= 0 && image.height >= 0);
   GLINT_CHECK(image.rgba.size() == static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4);
   if (image.empty()) throw OutputError(output_display_name(file), "the image is empty");
@@ -127,7 +132,9 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
   image_io_detail::check_finite(encoded, channels, file);
   switch (format) {
     case ImageFormat::png:
-      image_io_detail::write_png(encoded, file, options);
+      image_io_detail::write_png(
+          encoded, file, options, 0,
+          made_while_drawn && made_while_drawn->serves(encoded, options) ? &made_while_drawn->image_data() : nullptr);
       return;
     case ImageFormat::exr:
       image_io_detail::write_exr(encoded, file, options);

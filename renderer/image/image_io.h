@@ -11,6 +11,7 @@
 
 #include "renderer/image/image.h"
 #include "renderer/image/image_file.h"
+#include "renderer/image/streamed_png.h"
 
 namespace glint {
 
@@ -23,6 +24,10 @@ ImageFormat output_format(const std::filesystem::path& path);
 // format cannot honour (bit depth other than 8/16, alpha in a JPEG).
 void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
                  const EncodeOptions& options);
+
+// write_image, taking a PNG's image data from `made_while_drawn` where it serves the image and the options.
+void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
+                 const EncodeOptions& options, StreamedPngData* made_while_drawn);
 
 // Reads any image into linear float RGBA: PNG/JPEG colour is decoded from sRGB (16-bit PNG too), EXR is
 // taken as linear; a missing alpha channel reads as 1. Throws InputError naming the file. The format is

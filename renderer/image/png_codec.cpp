@@ -9,9 +9,11 @@
 
 #include <fmt/format.h>
 #include <png.h>
+#include <sched.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <csetjmp>
@@ -19,6 +21,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <system_error>
 #include <thread>
@@ -78,6 +82,13 @@ struct PngSegment {
   bool failed = false;       // zlib refused (out of memory)
 };
 
+// An encoder thread working while the frame is drawn runs only on a core the draw leaves idle (SCHED_IDLE): the
+// draw is on the critical path, and llvmpipe's threads wait for one another at the end of each band.
+void yield_to_drawing() {
+  sched_param none{};
+  sched_setscheduler(0, SCHED_IDLE, &none);  // this thread only (Linux); if refused, it simply competes
+}
+
 // The Paeth predictor of PNG 1.2 section 6.6: the neighbour (left a, above b, upper left c) nearest a + b - c.
 unsigned char paeth_predictor(int a, int b, int c) {
   const int p = a + b - c;
@@ -100,8 +111,12 @@ void paeth_filter_row(const unsigned char* row, const unsigned char* above, std:
 
 class PngDataWriter {
  public:
-  PngDataWriter(const Image& image, const EncodeOptions& options, int channels, int segments)
+  // With `final_rows`, each block of rows is worked on once it is final (StreamedPngData); a cancelled wait leaves
+  // the stream empty.
+  PngDataWriter(ImageView image, const EncodeOptions& options, int channels, int segments,
+                const FinalRows* final_rows = nullptr)
       : image_(image),
+        final_rows_(final_rows),
         channels_(channels),
         sixteen_bit_(options.bit_depth == 16),
         level_(options.png_level),
@@ -109,6 +124,10 @@ class PngDataWriter {
         row_bytes_(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels) * (sixteen_bit_ ? 2 : 1)),
         segment_count_(std::clamp(segments > 0 ? segments : segments_for(image.height), 1, std::max(1, image.height))) {
   }
+
+  // The segments of an image of `height` rows by default: a fixed number, not one per thread, so that a PNG has the
+  // same bytes on every machine and whether it was made while drawing or after.
+  static int segments_for(int height) { return std::clamp(height / rows_per_segment_at_least, 1, segments_at_most); }
 
   // The zlib stream of the whole image (header, deflate data, Adler-32), or empty if zlib failed.
   std::vector<unsigned char> deflate_image() {
@@ -119,13 +138,18 @@ class PngDataWriter {
       segments[static_cast<std::size_t>(i)].last_row = image_.height * (i + 1) / segment_count;
     }
     {
+      // Each worker takes the next segment, in order, so that while drawing the work follows the final rows.
+      std::atomic<std::size_t> next{0};
+      const auto work = [this, &segments, &next] {
+        if (final_rows_) yield_to_drawing();
+        for (std::size_t i; (i = next.fetch_add(1)) < segments.size();)
+          deflate_segment(segments[i], i + 1 == segments.size());
+      };
+      const auto threads = std::min<std::size_t>(segments.size(), std::max(1u, std::thread::hardware_concurrency()));
       std::vector<std::jthread> workers;  // joined at the end of this block
-      workers.reserve(segments.size() - 1);
-      for (std::size_t i = 1; i < segments.size(); ++i) {
-        workers.emplace_back(
-            [this, &segment = segments[i], final = i + 1 == segments.size()] { deflate_segment(segment, final); });
-      }
-      deflate_segment(segments.front(), segments.size() == 1);
+      workers.reserve(threads - 1);
+      for (std::size_t i = 1; i < threads; ++i) workers.emplace_back(work);
+      work();
     }
 
     std::size_t total = 6;
@@ -155,11 +179,6 @@ class PngDataWriter {
   static constexpr int rows_per_segment_at_least = 64;
   static constexpr int segments_at_most = 8;
   static constexpr int block_rows = 16;  // quantised at a time
-
-  static int segments_for(int height) {
-    const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    return std::clamp(std::min(threads, height / rows_per_segment_at_least), 1, segments_at_most);
-  }
 
   // Rows [first, last) as file bytes: 8-bit codes, or 16-bit ones big-endian.
   void quantize_rows(int first, int last, std::vector<std::uint16_t>& scratch16, unsigned char* out) const {
@@ -191,10 +210,14 @@ class PngDataWriter {
     std::vector<unsigned char> codes(row_bytes_ * (block_rows + 1), 0);
     std::vector<unsigned char> filtered(row_bytes_ + 1);
     std::vector<std::uint16_t> scratch16;
-    if (segment.first_row > 0) quantize_rows(segment.first_row - 1, segment.first_row, scratch16, codes.data());
-    bool ok = true;
+    bool ok = rows_are_final(std::min(segment.last_row, segment.first_row + block_rows));
+    if (ok && segment.first_row > 0) quantize_rows(segment.first_row - 1, segment.first_row, scratch16, codes.data());
     for (int first = segment.first_row; first < segment.last_row && ok; first += block_rows) {
       const int last = std::min(segment.last_row, first + block_rows);
+      if (!rows_are_final(last)) {
+        ok = false;
+        break;
+      }
       quantize_rows(first, last, scratch16, codes.data() + row_bytes_);
       for (int y = first; y < last && ok; ++y) {
         const unsigned char* row = codes.data() + row_bytes_ * static_cast<std::size_t>(y - first + 1);
@@ -217,7 +240,11 @@ class PngDataWriter {
 
   int pixel_bytes() const { return channels_ * (sixteen_bit_ ? 2 : 1); }
 
-  const Image& image_;
+  // Waits until rows [0, rows) are final; false when the frame was abandoned.
+  bool rows_are_final(int rows) const { return !final_rows_ || final_rows_->wait_for(rows); }
+
+  ImageView image_;
+  const FinalRows* final_rows_;
   int channels_;
   bool sixteen_bit_;
   int level_;
@@ -504,6 +531,11 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
 }
 
 void write_png(const Image& image, const fs::path& file, const EncodeOptions& options, int segments) {
+  write_png(image, file, options, segments, static_cast<const std::vector<unsigned char>*>(nullptr));
+}
+
+void write_png(const Image& image, const fs::path& file, const EncodeOptions& options, int segments,
+               const std::vector<unsigned char>* image_data) {
   const std::string name = output_display_name(file);
   if (options.bit_depth != 8 && options.bit_depth != 16)
     throw UsageError(fmt::format("PNG cannot be written with bit depth {} (use 8 or 16)", options.bit_depth));
@@ -527,8 +559,10 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   PngErrorState state{};
   PngWriteHandle handle(stream, &state);
   if (!handle.valid()) throw OutputError(name, "cannot write PNG: out of memory");
-  const std::vector<unsigned char> image_data = PngDataWriter(image, options, channels, segments).deflate_image();
-  if (image_data.empty()) throw OutputError(name, "cannot write PNG: zlib could not compress the image");
+  std::vector<unsigned char> made_here;
+  if (!image_data) made_here = PngDataWriter(image, options, channels, segments).deflate_image();
+  const std::vector<unsigned char>& data = image_data ? *image_data : made_here;
+  if (data.empty()) throw OutputError(name, "cannot write PNG: zlib could not compress the image");
 
   PngWriteJob job{};
   job.png = handle.png();
@@ -542,10 +576,37 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   job.file_gamma = 1.0 / options.gamma;
   job.texts = texts.data();
   job.text_count = static_cast<int>(texts.size());
-  job.image_data = image_data.data();
-  job.image_data_size = image_data.size();
+  job.image_data = data.data();
+  job.image_data_size = data.size();
   if (!run_png_write(job)) throw OutputError(name, fmt::format("cannot write PNG: {}", state.message));
   if (!handle.close()) throw OutputError(name, "cannot write: " + errno_message(errno));
+}
+
+std::vector<unsigned char> png_image_data(ImageView image, const EncodeOptions& options, int channels, int segments,
+                                          const FinalRows* final_rows) {
+  return PngDataWriter(image, options, channels, segments, final_rows).deflate_image();
+}
+
+bool FinalRows::wait_for(int rows) const {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return abandoned_ || final_ >= rows; });
+  return !abandoned_;
+}
+
+void FinalRows::publish(int rows) {
+  {
+    const std::lock_guard lock(mutex_);
+    final_ = std::max(final_, rows);
+  }
+  changed_.notify_all();
+}
+
+void FinalRows::abandon() {
+  {
+    const std::lock_guard lock(mutex_);
+    abandoned_ = true;
+  }
+  changed_.notify_all();
 }
 
 Image read_png(const fs::path& file, ImageFileInfo* info) {

@@ -140,7 +140,7 @@ std::uint16_t ColorQuantizer::alpha_to16(float alpha) {
   return static_cast<std::uint16_t>(std::floor(static_cast<double>(clamp_unit(alpha)) * 65535.0 + 0.5));
 }
 
-void quantize8_rows(const ColorQuantizer& quantizer, const Image& image, int channels, int first_row, int last_row,
+void quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                     std::uint8_t* out) {
   for (int y = first_row; y < last_row; ++y) {
     for (int x = 0; x < image.width; ++x) {
@@ -151,7 +151,7 @@ void quantize8_rows(const ColorQuantizer& quantizer, const Image& image, int cha
   }
 }
 
-void quantize16_rows(const ColorQuantizer& quantizer, const Image& image, int channels, int first_row, int last_row,
+void quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                      std::uint16_t* out) {
   for (int y = first_row; y < last_row; ++y) {
     for (int x = 0; x < image.width; ++x) {

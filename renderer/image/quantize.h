@@ -47,9 +47,9 @@ std::vector<std::uint16_t> quantize16(const Image& image, const EncodeOptions& o
 
 // The same for rows [first_row, last_row) only, into `out`, which holds those rows' codes: for an encoder that
 // compresses the first rows while later ones are quantised (png_codec.cpp). The codes are those quantize8/16 give.
-void quantize8_rows(const ColorQuantizer& quantizer, const Image& image, int channels, int first_row, int last_row,
+void quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                     std::uint8_t* out);
-void quantize16_rows(const ColorQuantizer& quantizer, const Image& image, int channels, int first_row, int last_row,
+void quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                      std::uint16_t* out);
 
 // Code -> linear float for every code of a `bits`-bit channel (8 or 16) under the given curve.

@@ -23,6 +23,7 @@
 #include "renderer/gl/uniform_blocks.h"
 #include "renderer/image/color.h"
 #include "renderer/image/resample.h"
+#include "renderer/render/covered_pixels.h"
 #include "renderer/render/shader_key.h"
 #include "renderer/render/texture_footprint.h"
 #include "renderer/render/texture_levels.h"
@@ -41,7 +42,9 @@ struct GpuMesh {
   GLsizei count = 0;
   bool indexed = false;
   GLenum mode = GL_TRIANGLES;
-  glm::dvec3 box_centre{0.0};  // of the vertices' bounding box: the blend pass sorts by its view-space depth
+  glm::dvec3 box_low{0.0}, box_high{0.0};  // the vertices' bounding box
+  bool empty = true;                       // no vertices
+  glm::dvec3 box_centre() const { return 0.5 * (box_low + box_high); }
 };
 
 struct GpuTexture {
@@ -87,6 +90,7 @@ struct Draw {
   bool mirrored = false;  // negative determinant: its front faces wind clockwise on screen
   bool blended = false;
   double view_depth = 0.0;  // z of the mesh's box centre in view space; the camera looks down -z
+  PixelRect reached;        // the pixels its samples can cover (covered_pixels.h)
 };
 
 // The off-screen framebuffer of one size, precision and sample count. With MSAA, `multisampled` is drawn
@@ -97,8 +101,8 @@ struct RenderTarget {
   int requested_samples = 1;  // the cache key
   int samples = 1;            // what the GL allocated (GL_TEXTURE_SAMPLES)
   int band_rows = 0;          // rows of the multisample storage: the frame is drawn in bands of this height
+  int storage_width = 0;      // columns of the multisample storage: those of the pixels the geometry reaches
   Precision precision = Precision::rgba32f;
-  int bands() const { return (height + band_rows - 1) / band_rows; }
   gl::Framebuffer multisampled, resolved;
   gl::Texture multisampled_color;  // a texture, so that glint's own resolve program reads its samples
   gl::Renderbuffer multisampled_depth, resolved_color, resolved_depth;
@@ -143,7 +147,8 @@ std::size_t cheapest_band_bytes(std::size_t frame_bytes, std::size_t triangles) 
   return static_cast<std::size_t>(band_mib * (1 << 20));
 }
 
-// Equal bands of at most band_bytes each (0: the cheapest size), or the whole height.
+// Equal bands of at most band_bytes each (0: the cheapest size), or the whole height, over `height` rows of
+// `width` columns.
 int band_rows_for(int width, int height, int samples, Precision precision, std::size_t triangles,
                   std::size_t band_bytes) {
   if (samples <= 1 || triangles > banding_triangle_limit) return height;
@@ -156,6 +161,15 @@ int band_rows_for(int width, int height, int samples, Precision precision, std::
   const int bands = (height + rows_that_fit - 1) / rows_that_fit;
   return (height + bands - 1) / bands;
 }
+
+// Where a frame's multisample bands go (docs/architecture.md, "MSAA only where the geometry is"): over `area`
+// only, the pixels the geometry can reach, in `bands` bands of `band_rows` rows from its bottom row up; every
+// other pixel is the background. Without MSAA, one band over the whole frame.
+struct BandLayout {
+  PixelRect area;
+  int band_rows = 0;
+  int bands = 0;
+};
 
 GLenum color_format(Precision precision) {
   switch (precision) {
@@ -197,14 +211,16 @@ glm::vec4 to_vec4(const glm::dvec3& v, double w = 0.0) {
   return {to_gpu_float(v.x), to_gpu_float(v.y), to_gpu_float(v.z), to_gpu_float(w)};
 }
 
-glm::dvec3 box_centre(const Mesh& mesh) {
-  if (mesh.vertices.empty()) return glm::dvec3(0.0);
+void bound_box(const Mesh& mesh, GpuMesh& gpu) {
+  gpu.empty = mesh.vertices.empty();
+  if (gpu.empty) return;
   glm::dvec3 low(mesh.vertices.front().position), high = low;
   for (const Vertex& vertex : mesh.vertices) {
     low = glm::min(low, glm::dvec3(vertex.position));
     high = glm::max(high, glm::dvec3(vertex.position));
   }
-  return 0.5 * (low + high);
+  gpu.box_low = low;
+  gpu.box_high = high;
 }
 
 GLenum gl_wrap(Wrap wrap) {
@@ -316,13 +332,17 @@ struct Renderer::Impl {
     glm::dmat4 view{1.0}, projection{1.0};
   };
 
-  Image render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats);
+  Image render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats,
+               const RowsFinal* rows_final);
 
   FrameView frame_view(const Scene& scene, const RenderSettings& settings) const;
   std::vector<Draw> prepare_draws(const PreparedScene& prepared, const FrameView& view, FrameStats& stats);
   void upload_frame_blocks(const Scene& scene, const FrameView& view);
+  static BandLayout band_layout(const std::vector<Draw>& draws, const FrameView& view, const FrameSettings& frame,
+                                std::size_t triangles);
   bool draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
-                  const FrameView& view, const RenderTarget& render_target, Image& image, double& readback_ms);
+                  const FrameView& view, const RenderTarget& render_target, const BandLayout& layout, Image& image,
+                  double& readback_ms, const RowsFinal* rows_final);
 
   const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
   const GpuMesh& mesh_for(const Mesh& mesh, std::uint64_t key, FrameStats& stats);
@@ -337,12 +357,12 @@ struct Renderer::Impl {
   gl::Sampler make_sampler(const Sampler& sampler);
   Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view,
                     const FrameView& view, const std::vector<double>& least_lods, FrameStats& stats);
-  RenderTarget& target_for(int width, int height, Precision precision, int samples, int band_rows);
+  RenderTarget& target_for(int width, int height, Precision precision, int samples, int band_rows, int storage_width);
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
   void execute(const Draw& draw);
   void read_rows(const RenderTarget& target, int first_row, int rows, Image& image);
-  void resolve(const RenderTarget& target, int rows);
+  void resolve(const RenderTarget& target, int rows, int first_column, int columns);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
@@ -422,7 +442,7 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, std::uint64_t key, Fra
   state.bind_vertex_array(0);
   gpu.count = static_cast<GLsizei>(gpu.indexed ? mesh.indices.size() : mesh.vertices.size());
   gpu.mode = gl_mode(mesh.mode);
-  gpu.box_centre = box_centre(mesh);
+  bound_box(mesh, gpu);
   stats.upload_ms += elapsed_ms(start);
   ++stats.meshes_uploaded;
   return meshes.emplace(key, std::move(gpu)).first->second;
@@ -528,16 +548,23 @@ gl::Sampler Renderer::Impl::make_sampler(const Sampler& sampler) {
   return gpu;
 }
 
-RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precision, int samples, int band_rows) {
+RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precision, int samples, int band_rows,
+                                         int storage_width) {
+  if (samples <= 1) {
+    band_rows = height;
+    storage_width = width;
+  }
   if (target && target->width == width && target->height == height && target->precision == precision &&
-      target->requested_samples == samples && target->band_rows == band_rows) {
+      target->requested_samples == samples && target->band_rows == band_rows &&
+      target->storage_width == storage_width) {
     return *target;
   }
   target.reset();  // frees the old storage before allocating the new
   auto made = std::make_unique<RenderTarget>();
   made->width = width;
   made->height = height;
-  made->band_rows = samples > 1 ? band_rows : height;
+  made->band_rows = band_rows;
+  made->storage_width = storage_width;
   made->precision = precision;
   const GLenum format = color_format(precision);
   const auto storage = [this](gl::Renderbuffer& buffer, GLenum internal_format, int sample_count, int w, int h) {
@@ -566,11 +593,11 @@ RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precis
   if (samples > 1) {
     made->multisampled_color = gl::Texture(api);
     state.bind_texture_2d_multisample(gl::texture_unit_base, made->multisampled_color.id());
-    api.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, width, made->band_rows, GL_TRUE);
+    api.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, storage_width, made->band_rows, GL_TRUE);
     GLint allocated = samples;
     api.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
     made->samples = std::max(1, static_cast<int>(allocated));
-    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, width, made->band_rows);
+    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
     made->multisampled = gl::Framebuffer(api);
     state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->multisampled.id());
     api.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE,
@@ -614,7 +641,7 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
 // Every pixel the mean of its samples, drawn by glint's own program into the single-sample target
 // (docs/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
 // was too; Mesa's disk cache makes it a lookup after the first run.
-void Renderer::Impl::resolve(const RenderTarget& render_target, int rows) {
+void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int first_column, int columns) {
   auto found = resolve_programs.find(render_target.samples);
   if (found == resolve_programs.end()) {
     found = resolve_programs
@@ -625,26 +652,29 @@ void Renderer::Impl::resolve(const RenderTarget& render_target, int rows) {
   }
   if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
   state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
-  state.viewport(0, 0, render_target.width, rows);
+  // Columns [first_column, first_column + columns) of the band, from the storage's columns [0, columns).
+  state.viewport(first_column, 0, columns, rows);
   reset_draw_state();  // blending off
   state.enable(GL_DEPTH_TEST, false);
   state.use_program(found->second.id());
+  api.Uniform2i(api.GetUniformLocation(found->second.id(), "storage_origin"), first_column, 0);
   state.bind_texture_2d_multisample(gl::texture_unit_base, render_target.multisampled_color.id());
   state.bind_sampler(gl::texture_unit_base, 0);
   state.bind_vertex_array(resolve_vertex_array.id());
   api.DrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-// GL rows [0, rows) of `resolved` into rows [first_row, first_row + rows) of `image`, counted from the bottom as the
-// GL does: Renderer::Impl::render flips the whole image once at the end. Straight into the image: a second
-// frame-sized buffer would cost its page faults.
+// GL rows [0, rows) of `resolved` into GL rows [first_row, first_row + rows) of `image`, counted from the bottom as
+// the GL does, which are the image's rows from height - first_row - rows down: read into them, then turned the
+// right way up. Straight into the image: a second frame-sized buffer would cost its page faults.
 void Renderer::Impl::read_rows(const RenderTarget& render_target, int first_row, int rows, Image& image) {
   const int width = render_target.width;
   state.bind_framebuffer(GL_READ_FRAMEBUFFER, render_target.resolved.id());
   api.ReadBuffer(GL_COLOR_ATTACHMENT0);
   api.PixelStorei(GL_PACK_ALIGNMENT, 1);
   const std::size_t row_floats = static_cast<std::size_t>(width) * 4;
-  float* destination = image.rgba.data() + row_floats * static_cast<std::size_t>(first_row);
+  const int top_row = image.height - first_row - rows;  // of the band, in the image
+  float* destination = image.rgba.data() + row_floats * static_cast<std::size_t>(top_row);
   if (render_target.precision == Precision::rgba8) {
     std::vector<unsigned char> bytes(row_floats * static_cast<std::size_t>(rows));
     api.ReadPixels(0, 0, width, rows, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
@@ -654,6 +684,11 @@ void Renderer::Impl::read_rows(const RenderTarget& render_target, int first_row,
     }
   } else {
     api.ReadPixels(0, 0, width, rows, GL_RGBA, GL_FLOAT, destination);
+  }
+  for (int top = 0, bottom = rows - 1; top < bottom; ++top, --bottom) {
+    std::swap_ranges(destination + row_floats * static_cast<std::size_t>(top),
+                     destination + row_floats * static_cast<std::size_t>(top + 1),
+                     destination + row_floats * static_cast<std::size_t>(bottom));
   }
   const GLenum error = api.GetError();
   if (error == GL_CONTEXT_LOST) {
@@ -701,7 +736,11 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   draw.cull_back_faces = !material.double_sided;
   draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
   draw.blended = material.alpha_mode == AlphaMode::blend;
-  draw.view_depth = (model_view * glm::dvec4(draw.mesh->box_centre, 1.0)).z;
+  draw.view_depth = (model_view * glm::dvec4(draw.mesh->box_centre(), 1.0)).z;
+  if (!draw.mesh->empty) {
+    draw.reached =
+        pixels_reached(draw.mesh->box_low, draw.mesh->box_high, view.projection * model_view, view.width, view.height);
+  }
   return draw;
 }
 
@@ -866,13 +905,16 @@ void Renderer::Impl::upload_frame_blocks(const Scene& scene, const FrameView& vi
 }
 
 // Band by band (one band without MSAA or below the band size): each band's rows are drawn into the multisample
-// storage through a viewport shifted down by the band's first row, which moves every sample by whole pixels and
-// so leaves the rasterisation as it is, resolved into the band-sized single-sample target and read back into
-// its rows of `image` (docs/architecture.md, "MSAA in bands"). readback_ms gets the reading's time, the finish
-// before it counted as drawing.
+// storage through a viewport shifted down by the band's first row and left by the area's first column, which moves
+// every sample by whole pixels and so leaves the rasterisation as it is, resolved into its columns of the
+// band-sized single-sample target and read back into its rows of `image` (docs/architecture.md, "MSAA in bands",
+// "MSAA only where the geometry is"). The pixels outside the area are the background, cleared once. The bands go
+// from the top of the image down and each is turned the right way up as it is read, so that its rows are final at
+// once and `rows_final` hears of them (docs/architecture.md, "Encoding while drawing"). readback_ms gets the
+// reading's time, the finish before it counted as drawing.
 bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
-                                const FrameView& view, const RenderTarget& render_target, Image& image,
-                                double& readback_ms) {
+                                const FrameView& view, const RenderTarget& render_target, const BandLayout& layout,
+                                Image& image, double& readback_ms, const RowsFinal* rows_final) {
   // The framebuffer holds premultiplied colour (docs/architecture.md, "Alpha"): a fragment's straight colour is
   // multiplied by its alpha and composited "over" what is there, colour and alpha alike, which is what the MSAA
   // resolve's average and OpenEXR expect. The clear colour is the straight background premultiplied.
@@ -885,15 +927,38 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
   const GLfloat clear_color[4] = {static_cast<float>(background.x), static_cast<float>(background.y),
                                   static_cast<float>(background.z), static_cast<float>(background_alpha)};
   const GLfloat clear_depth = view.depth == DepthConvention::reversed_zero_to_one ? 0.0f : 1.0f;
-  const int bands = render_target.bands();
-  while (drawn_queries.size() < static_cast<std::size_t>(bands)) drawn_queries.emplace_back(api);
+  const PixelRect& area = layout.area;
+  const bool multisampled = render_target.samples > 1;
+  while (drawn_queries.size() < static_cast<std::size_t>(layout.bands)) drawn_queries.emplace_back(api);
   // rgba8: the GPU encodes linear fragment values to sRGB on write (and decodes for the MSAA resolve).
   state.enable(GL_FRAMEBUFFER_SRGB, settings.frame.precision == Precision::rgba8);
-  for (int band = 0; band < bands; ++band) {
-    const int first_row = band * render_target.band_rows;  // GL's rows, from the bottom
+
+  const bool whole_frame = area.x0 == 0 && area.y0 == 0 && area.x1 == view.width && area.y1 == view.height;
+  if (multisampled && !whole_frame) {
+    // The resolve writes the area's columns only: the rest of the single-sample band stays this background, as
+    // the rows outside the area are in the image, in the GL's own rounding of the clear colour (read back).
+    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
+    api.ClearBufferfv(GL_COLOR, 0, clear_color);
+    if (area.height() < view.height) {
+      // One row outside the area, read as any band is, copied to every other row outside it.
+      const int outside_row = area.y1 < view.height ? area.y1 : area.y0 - 1;  // GL's
+      read_rows(render_target, outside_row, 1, image);
+      const int cleared_row = view.height - outside_row - 1;  // the image's
+      const auto fill = [&](int first_image_row, int last_image_row) {
+        for (int y = first_image_row; y < last_image_row; ++y) {
+          if (y != cleared_row) std::copy_n(image.pixel(0, cleared_row), view.width * 4, image.pixel(0, y));
+        }
+      };
+      fill(0, view.height - area.y1);            // above the area
+      fill(view.height - area.y0, view.height);  // below it
+      if (rows_final) (*rows_final)(image, view.height - area.y1);
+    }
+  }
+  for (int band = layout.bands - 1; band >= 0; --band) {
+    const int first_row = area.y0 + band * layout.band_rows;  // GL's rows, from the bottom
     state.bind_framebuffer(GL_DRAW_FRAMEBUFFER,
-                           render_target.samples > 1 ? render_target.multisampled.id() : render_target.resolved.id());
-    state.viewport(0, -first_row, view.width, view.height);
+                           multisampled ? render_target.multisampled.id() : render_target.resolved.id());
+    state.viewport(-area.x0, -first_row, view.width, view.height);
     state.enable(GL_DEPTH_TEST, true);
     state.depth_func(view.depth == DepthConvention::reversed_zero_to_one ? GL_GREATER : GL_LESS);
     reset_draw_state();
@@ -909,16 +974,18 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     for (const Draw& draw : draws) execute(draw);
     api.EndQuery(GL_ANY_SAMPLES_PASSED);
     reset_draw_state();
-    const int rows = std::min(render_target.band_rows, view.height - first_row);
-    if (render_target.samples > 1) resolve(render_target, rows);
+    const int rows = std::min(layout.band_rows, area.y1 - first_row);
+    if (multisampled) resolve(render_target, rows, area.x0, area.width());
     api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
     const auto readback_start = Clock::now();
     // Without MSAA the one band is the whole frame.
     read_rows(render_target, first_row, rows, image);
     readback_ms += elapsed_ms(readback_start);
+    if (rows_final) (*rows_final)(image, view.height - first_row);
   }
+  if (rows_final && area.y0 > 0) (*rows_final)(image, view.height);
   bool anything_drawn = false;
-  for (int band = 0; band < bands; ++band) {
+  for (int band = 0; band < layout.bands; ++band) {
     GLuint any_sample_drawn = GL_FALSE;
     api.GetQueryObjectuiv(drawn_queries[static_cast<std::size_t>(band)].id(), GL_QUERY_RESULT, &any_sample_drawn);
     anything_drawn = anything_drawn || any_sample_drawn != GL_FALSE;
@@ -926,7 +993,33 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
   return anything_drawn;
 }
 
-Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats) {
+// Without MSAA one band over the whole frame. With it, the bands cover only the pixels the draws can reach
+// (FrameSettings::multisample_only_where_drawn), or the whole frame.
+BandLayout Renderer::Impl::band_layout(const std::vector<Draw>& draws, const FrameView& view,
+                                       const FrameSettings& frame, std::size_t triangles) {
+  BandLayout layout;
+  layout.area = PixelRect{0, 0, view.width, view.height};
+  if (view.samples <= 1) {
+    layout.band_rows = view.height;
+    layout.bands = 1;
+    return layout;
+  }
+  if (frame.multisample_only_where_drawn) {
+    layout.area = PixelRect{};
+    for (const Draw& draw : draws) layout.area = united(layout.area, draw.reached);
+  }
+  if (layout.area.empty()) {
+    layout.band_rows = 1;  // storage of one row; nothing is drawn
+    return layout;
+  }
+  layout.band_rows = band_rows_for(layout.area.width(), layout.area.height(), view.samples, frame.precision, triangles,
+                                   frame.multisample_band_bytes);
+  layout.bands = (layout.area.height() + layout.band_rows - 1) / layout.band_rows;
+  return layout;
+}
+
+Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats,
+                             const RowsFinal* rows_final) {
   const Scene& scene = *prepared.scene;
   context->make_current();
   state.invalidate();
@@ -940,30 +1033,32 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   upload_frame_blocks(scene, view);
   std::size_t triangles = 0;
   for (const Draw& draw : draws) triangles += static_cast<std::size_t>(draw.mesh->count) / 3;
-  RenderTarget& render_target =
-      target_for(view.width, view.height, settings.frame.precision, view.samples,
-                 band_rows_for(view.width, view.height, view.samples, settings.frame.precision, triangles,
-                               settings.frame.multisample_band_bytes));
+  const BandLayout layout = band_layout(draws, view, settings.frame, triangles);
+  RenderTarget& render_target = target_for(view.width, view.height, settings.frame.precision, view.samples,
+                                           layout.band_rows, std::max(1, layout.area.width()));
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;
 
   const auto draw_start = Clock::now();
   Image image(view.width, view.height);
   double readback_ms = 0.0;
-  stats.anything_drawn = draw_frame(draws, scene, settings, view, render_target, image, readback_ms);
+  // Supersampled rows are final only once filtered down: no one hears of them before.
+  const RowsFinal* told = view.ssaa > 1 ? nullptr : rows_final;
+  try {
+    stats.anything_drawn = draw_frame(draws, scene, settings, view, render_target, layout, image, readback_ms, told);
+  } catch (...) {
+    if (told) (*told)(image, frame_abandoned);
+    throw;
+  }
   stats.draw_ms += elapsed_ms(draw_start) - readback_ms;
 
-  const auto flip_start = Clock::now();
-  const std::size_t row_floats = static_cast<std::size_t>(view.width) * 4;
-  for (int top = 0, bottom = view.height - 1; top < bottom; ++top, --bottom) {
-    std::swap_ranges(image.pixel(0, top), image.pixel(0, top) + row_floats, image.pixel(0, bottom));
-  }
+  const auto filter_start = Clock::now();
   if (view.ssaa > 1) image = box_filter_down(image, view.ssaa);
-  stats.readback_ms += readback_ms + elapsed_ms(flip_start);
+  stats.readback_ms += readback_ms + elapsed_ms(filter_start);
   stats.width = image.width;
   stats.height = image.height;
   stats.ssaa = view.ssaa;
   stats.samples = render_target.samples;
-  stats.bands = render_target.bands();
+  stats.bands = layout.bands;
   stats.precision = settings.frame.precision;
   return image;
 }
@@ -976,7 +1071,13 @@ const GlInfo& Renderer::gl_info() const {
 
 Image Renderer::render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats* stats) {
   FrameStats local;
-  return impl_->render(prepared, settings, stats ? *stats : local);
+  return impl_->render(prepared, settings, stats ? *stats : local, nullptr);
+}
+
+Image Renderer::render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats* stats,
+                       const RowsFinal& rows_final) {
+  FrameStats local;
+  return impl_->render(prepared, settings, stats ? *stats : local, rows_final ? &rows_final : nullptr);
 }
 
 Image Renderer::render(const Scene& scene, const RenderSettings& settings, FrameStats* stats) {

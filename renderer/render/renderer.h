@@ -2,6 +2,7 @@
 // The Renderer: one GL context that renders any number of frames, keeping compiled programs, uploaded
 // meshes and textures in caches keyed by content (batch rendering and turntables build on this).
 // Data flow: validated Scene + RenderSettings -> GPU resources -> frame -> linear float Image.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,16 @@ class Renderer {
   // Image holds the exact decoding of those 8-bit values. Throws BackendError for sizes beyond the GL limits
   // and InputError for textures that cannot be decoded.
   Image render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats* stats = nullptr);
+  // The same, telling `rows_final` each time more of the frame's rows are final, top row first, so that an encoder
+  // can work on them while later rows are drawn (docs/architecture.md, "Encoding while drawing"). It is called on
+  // this thread with the frame being drawn, whose buffer (frame.rgba.data()) the returned Image keeps, and the
+  // number of its rows from the top that will not change again; the last call has them all. Not called with
+  // supersampling, whose rows are final only once the whole frame is filtered down. When the render throws, it is
+  // called with frame_abandoned before the frame's buffer is freed: stop reading it before returning.
+  using RowsFinal = std::function<void(const Image& frame, int final_rows)>;
+  static constexpr int frame_abandoned = -1;
+  Image render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats* stats,
+               const RowsFinal& rows_final);
   // The same for a scene rendered once: prepares it first.
   Image render(const Scene& scene, const RenderSettings& settings, FrameStats* stats = nullptr);
 

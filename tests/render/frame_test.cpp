@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "renderer/base/errors.h"
 #include "renderer/image/color.h"
@@ -132,6 +133,7 @@ TEST(Frame, NoMsaaMeansOneSample) {
 TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
   RenderSettings settings;
   settings.frame.msaa = 4;
+  settings.frame.multisample_only_where_drawn = false;  // bands of whole rows
   const Scene scene = small_crates(160, 120);
   FrameStats whole_stats, banded_stats;
   settings.frame.multisample_band_bytes = std::size_t{1} << 40;
@@ -152,9 +154,113 @@ TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
   EXPECT_LE(differing, 40) << "of " << whole.rgba.size() << " channel values; largest " << largest;
 
   RenderSettings full_size;
+  full_size.frame.multisample_only_where_drawn = false;
   FrameStats default_stats;
   shared_renderer().render(small_crates(800, 600), full_size, &default_stats);
   EXPECT_GT(default_stats.bands, 7);  // 6 MiB bands would be 7
+}
+
+// MSAA only where the geometry is (docs/architecture.md): the bands cover only the pixels the meshes' boxes reach,
+// and the frame equals the one drawn over every pixel, up to the rare edge sample the shifted viewport moves, in
+// every precision and with a transparent background; every pixel outside is exactly the background. A camera
+// inside the geometry (a box corner behind the eye) gets the whole frame, and a view of nothing gets no band.
+TEST(Frame, MsaaOnlyWhereTheGeometryIsMatchesTheWholeFrame) {
+  const auto compare = [](const Scene& scene, RenderSettings settings, const std::string& what) {
+    settings.frame.msaa = 4;
+    FrameStats whole_stats, narrow_stats;
+    settings.frame.multisample_only_where_drawn = false;
+    const Image whole = shared_renderer().render(scene, settings, &whole_stats);
+    settings.frame.multisample_only_where_drawn = true;
+    const Image narrow = shared_renderer().render(scene, settings, &narrow_stats);
+    EXPECT_EQ(whole_stats.anything_drawn, narrow_stats.anything_drawn) << what;
+    // The viewport shifted left as well as down moves the rasterisation's float rounding: a few edge samples and
+    // texture lookups by a hair (81 dB PSNR between the two crates frames here).
+    int differing = 0;
+    double largest = 0;
+    for (std::size_t i = 0; i < whole.rgba.size(); ++i) {
+      const double difference = std::abs(srgb_encode(whole.rgba[i]) - srgb_encode(narrow.rgba[i])) * 255.0;
+      largest = std::max(largest, difference);
+      if (difference > 1.5) ++differing;
+    }
+    EXPECT_LE(differing, static_cast<int>(whole.rgba.size() / 1000)) << what << ": of " << whole.rgba.size();
+    EXPECT_LE(largest, 8.0) << what;
+    return std::pair{whole_stats.bands, narrow_stats.bands};
+  };
+  const Scene crates = small_crates(200, 150);
+  for (const Precision precision : {Precision::rgba32f, Precision::rgba16f, Precision::rgba8}) {
+    RenderSettings settings;
+    settings.frame.precision = precision;
+    const auto [whole_bands, narrow_bands] =
+        compare(crates, settings, "precision " + std::to_string(static_cast<int>(precision)));
+    EXPECT_GE(whole_bands, 1);
+    EXPECT_GE(narrow_bands, 1);
+  }
+  RenderSettings transparent;
+  transparent.frame.transparent = true;
+  compare(crates, transparent, "transparent");
+
+  // The background outside the area is exact: the crates' corners (no crate reaches them) hold the clear colour.
+  RenderSettings settings;
+  settings.frame.msaa = 4;
+  settings.frame.background = glm::dvec4(0.25, 0.5, 0.75, 1.0);
+  const Image narrow = shared_renderer().render(crates, settings);
+  for (const auto& [x, y] : {std::pair{0, 0}, std::pair{199, 0}, std::pair{0, 149}, std::pair{199, 149}}) {
+    EXPECT_EQ(narrow.pixel(x, y)[0], 0.25f) << x << "," << y;
+    EXPECT_EQ(narrow.pixel(x, y)[1], 0.5f) << x << "," << y;
+    EXPECT_EQ(narrow.pixel(x, y)[2], 0.75f) << x << "," << y;
+  }
+
+  RenderSettings inside;  // the camera in the middle of a crate: a box corner behind the eye
+  inside.camera.look_from = glm::dvec3(0.0, 0.0, 0.0);
+  inside.camera.look_at = glm::dvec3(0.0, 0.0, -1.0);
+  const auto [inside_whole, inside_narrow] = compare(crates, inside, "camera inside");
+  EXPECT_EQ(inside_narrow, inside_whole) << "the whole frame, in as many bands";
+
+  RenderSettings away;  // looking away from every crate
+  away.camera.look_from = glm::dvec3(0.0, 0.0, 40.0);
+  away.camera.look_at = glm::dvec3(0.0, 0.0, 80.0);
+  const auto [away_whole, away_narrow] = compare(crates, away, "looking away");
+  EXPECT_GE(away_whole, 1);
+  EXPECT_EQ(away_narrow, 0);
+}
+
+// Encoding while drawing (docs/architecture.md): the renderer says, band by band from the top, how many rows are
+// final, and those rows are already what the returned frame holds; the frame is the same as without being told,
+// in the same buffer; and a supersampled frame, final only once filtered down, says nothing.
+TEST(Frame, RowsAreFinalFromTheTopBandByBand) {
+  RenderSettings settings;
+  settings.frame.msaa = 4;
+  settings.frame.multisample_only_where_drawn = false;                    // bands of whole rows
+  settings.frame.multisample_band_bytes = std::size_t{160} * 4 * 20 * 7;  // 7 rows a band: 18, the last of 1 row
+  const Scene scene = small_crates(160, 120);
+  const PreparedScene prepared = prepare_scene(scene);
+  std::vector<int> counts;
+  std::vector<std::vector<float>> seen;  // the final rows as they were when told
+  const float* buffer = nullptr;
+  FrameStats stats;
+  const Image told = shared_renderer().render(prepared, settings, &stats, [&](const Image& frame, int final_rows) {
+    counts.push_back(final_rows);
+    buffer = frame.rgba.data();
+    seen.emplace_back(frame.rgba.begin(), frame.rgba.begin() + static_cast<std::ptrdiff_t>(final_rows) * 160 * 4);
+  });
+  ASSERT_GE(stats.samples, 2);
+  ASSERT_EQ(stats.bands, 18);
+  ASSERT_EQ(counts.size(), 18u);
+  EXPECT_EQ(counts.front(), 1);  // the top band is the short one
+  for (std::size_t i = 1; i < counts.size(); ++i) EXPECT_EQ(counts[i], counts[i - 1] + 7) << "call " << i;
+  EXPECT_EQ(counts.back(), 120);
+  EXPECT_EQ(told.rgba.data(), buffer) << "the frame returned is the buffer that was drawn";
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_TRUE(std::equal(seen[i].begin(), seen[i].end(), told.rgba.begin())) << "rows told final at call " << i;
+  }
+  const Image untold = shared_renderer().render(prepared, settings);
+  EXPECT_EQ(untold.rgba, told.rgba);
+
+  settings.frame.ssaa = 2;
+  int supersampled_calls = 0;
+  shared_renderer().render(prepare_scene(small_crates(40, 30)), settings, nullptr,
+                           [&](const Image&, int) { ++supersampled_calls; });
+  EXPECT_EQ(supersampled_calls, 0);
 }
 
 // --ssaa K renders K times larger and box-filters down: the same as rendering the larger frame and averaging its

@@ -6,6 +6,8 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -14,6 +16,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "renderer/base/atomic_file.h"
@@ -382,6 +385,78 @@ TEST_F(ImageIoTest, PngSegmentsDeflatedApartMakeOneValidStream) {
       }
     }
   }
+}
+
+// Encoding while drawing (docs/architecture.md): the image data made as the rows become final is the data
+// write_image makes from the finished frame, byte for byte, for 8 and 16 bits, dithered or not. Rows that are not
+// final yet hold NaN, so any read of them too early would change the file (or be refused).
+TEST_F(ImageIoTest, PngDataMadeWhileDrawingIsTheSameFile) {
+  const Image finished = quantisation_probe(53, 9 * 64 + 11);  // 9 segments, the last longer
+  for (const int bits : {8, 16}) {
+    for (const bool dither : {true, false}) {
+      EncodeOptions options;
+      options.bit_depth = bits;
+      options.dither = dither;
+      options.metadata = {{"Software", "glint test"}};
+      const std::string what = fmt::format("{}-bit, dither {}", bits, dither);
+      Image frame(finished.width, finished.height);
+      std::fill(frame.rgba.begin(), frame.rgba.end(), std::numeric_limits<float>::quiet_NaN());
+      StreamedPngData made(frame, options);
+      // Bands of 25 rows from the top, each told final once it is written, while the encoder's threads wait; the
+      // pause gives them the time to read what they should not.
+      const std::size_t row_floats = std::size_t{53} * 4;
+      for (int first = 0; first < frame.height; first += 25) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        const int last = std::min(frame.height, first + 25);
+        std::copy(finished.rgba.begin() + static_cast<std::ptrdiff_t>(row_floats * first),
+                  finished.rgba.begin() + static_cast<std::ptrdiff_t>(row_floats * last),
+                  frame.rgba.begin() + static_cast<std::ptrdiff_t>(row_floats * first));
+        made.rows_final(last);
+      }
+      ASSERT_TRUE(made.serves(frame, options)) << what;
+      write_image(frame, file("streamed.png"), ImageFormat::png, options, &made);
+      write_image(finished, file("after.png"), ImageFormat::png, options);
+      EXPECT_EQ(read_bytes(file("streamed.png")), read_bytes(file("after.png"))) << what;
+    }
+  }
+}
+
+// It serves only the buffer and the options it was made for, and nothing once abandoned: write_image then makes
+// the data itself, and the file is still right.
+TEST_F(ImageIoTest, PngDataMadeWhileDrawingServesOnlyItsFrameAndOptions) {
+  const Image frame = quantisation_probe(40, 130);
+  EncodeOptions options;
+  write_image(frame, file("plain.png"), ImageFormat::png, options);
+  {
+    StreamedPngData made(frame, options);
+    made.rows_final(frame.height);
+    EncodeOptions other = options;
+    other.png_level = 6;
+    EXPECT_FALSE(made.serves(frame, other));
+    other = options;
+    other.dither = !options.dither;
+    EXPECT_FALSE(made.serves(frame, other));
+    const Image copy = frame;
+    EXPECT_FALSE(made.serves(copy, options)) << "another buffer with the same pixels";
+    EXPECT_TRUE(made.serves(frame, options));
+    write_image(frame, file("served.png"), ImageFormat::png, options, &made);
+    EXPECT_EQ(read_bytes(file("served.png")), read_bytes(file("plain.png")));
+  }
+  {
+    StreamedPngData abandoned(frame, options);
+    abandoned.rows_final(64);
+    abandoned.abandon();  // returns: its threads do not wait for rows that will never come
+    EXPECT_FALSE(abandoned.serves(frame, options));
+    write_image(frame, file("after-abandon.png"), ImageFormat::png, options, &abandoned);
+    EXPECT_EQ(read_bytes(file("after-abandon.png")), read_bytes(file("plain.png")));
+  }
+  { StreamedPngData never_finished(frame, options); }  // the destructor abandons it: no hang
+  EncodeOptions exposed = options;
+  exposed.exposure = 1.0;
+  EXPECT_FALSE(StreamedPngData::can_serve(exposed));
+  EncodeOptions with_alpha = options;
+  with_alpha.write_alpha = true;
+  EXPECT_FALSE(StreamedPngData::can_serve(with_alpha));
 }
 
 TEST_F(ImageIoTest, MetadataIsStoredAsPngText) {
