@@ -100,8 +100,10 @@ def main():
         os.makedirs(folder)
         env = dict(os.environ, LP_NUM_THREADS=str(threads))
         start = time.perf_counter()
-        commands = [[glint, "batch", manifest] + (["--shard", f"{i}/{processes}"] if processes > 1 else [])
-                    for i in range(processes)]
+        # The manifest names a scene outside the job's output folder: --allow-external (README, "Bad and hostile
+        # files").
+        commands = [[glint, "batch", "--allow-external", manifest] +
+                    (["--shard", f"{i}/{processes}"] if processes > 1 else []) for i in range(processes)]
         running = [subprocess.Popen(c, env=env, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
                    for c in commands]
         outputs = [p.communicate() for p in running]

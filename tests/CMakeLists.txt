@@ -129,4 +129,7 @@ add_test(NAME bench.speed_smoke
 add_test(NAME bench.aa_quality_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/aa_quality.py $<TARGET_FILE:glint> builtin@40x30 --scale 2
                  --candidate "--msaa 4" --csv ${CMAKE_CURRENT_BINARY_DIR}/bench/aa_quality.csv)
-set_tests_properties(bench.speed_smoke bench.aa_quality_smoke PROPERTIES LABELS bench)
+add_test(NAME bench.alternate_smoke
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/alternate.py --rounds 1 --cwd ${CMAKE_CURRENT_BINARY_DIR}
+                 "glint=$<TARGET_FILE:glint> render -W 40 -H 30 -o alternate_smoke.png")
+set_tests_properties(bench.speed_smoke bench.aa_quality_smoke bench.alternate_smoke PROPERTIES LABELS bench)
