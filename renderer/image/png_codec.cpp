@@ -120,7 +120,7 @@ class PngDataWriter {
         channels_(channels),
         sixteen_bit_(options.bit_depth == 16),
         level_(options.png_level),
-        quantizer_(options.transfer, options.gamma, options.dither && !sixteen_bit_),
+        quantizer_(ColorQuantizer::shared(options.transfer, options.gamma, options.dither && !sixteen_bit_)),
         row_bytes_(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels) * (sixteen_bit_ ? 2 : 1)),
         segment_count_(std::clamp(segments > 0 ? segments : segments_for(image.height), 1, std::max(1, image.height))) {
   }
@@ -183,11 +183,11 @@ class PngDataWriter {
   // Rows [first, last) as file bytes: 8-bit codes, or 16-bit ones big-endian.
   void quantize_rows(int first, int last, std::vector<std::uint16_t>& scratch16, unsigned char* out) const {
     if (!sixteen_bit_) {
-      quantize8_rows(quantizer_, image_, channels_, first, last, out);
+      quantize8_rows(*quantizer_, image_, channels_, first, last, out);
       return;
     }
     scratch16.resize(row_bytes_ / 2 * static_cast<std::size_t>(last - first));
-    quantize16_rows(quantizer_, image_, channels_, first, last, scratch16.data());
+    quantize16_rows(*quantizer_, image_, channels_, first, last, scratch16.data());
     for (const std::uint16_t code : scratch16) {
       *out++ = static_cast<unsigned char>(code >> 8);
       *out++ = static_cast<unsigned char>(code & 0xff);
@@ -248,7 +248,7 @@ class PngDataWriter {
   int channels_;
   bool sixteen_bit_;
   int level_;
-  ColorQuantizer quantizer_;
+  std::shared_ptr<const ColorQuantizer> quantizer_;
   std::size_t row_bytes_;
   int segment_count_;
 };

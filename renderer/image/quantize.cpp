@@ -8,6 +8,10 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <vector>
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
@@ -102,6 +106,23 @@ ColorQuantizer::ColorQuantizer(Transfer transfer, double gamma, bool dither)
   }
 }
 
+std::shared_ptr<const ColorQuantizer> ColorQuantizer::shared(Transfer transfer, double gamma, bool dither) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const ColorQuantizer>> kept;  // the most recent last
+  constexpr std::size_t kept_at_most = 4;
+  const std::lock_guard lock(mutex);
+  for (auto it = kept.begin(); it != kept.end(); ++it) {
+    const ColorQuantizer& candidate = **it;
+    if (candidate.transfer_ == transfer && candidate.gamma_ == gamma && candidate.dither_ == dither) {
+      std::rotate(it, it + 1, kept.end());
+      return kept.back();
+    }
+  }
+  if (kept.size() == kept_at_most) kept.erase(kept.begin());
+  kept.push_back(std::make_shared<const ColorQuantizer>(transfer, gamma, dither));
+  return kept.back();
+}
+
 double ColorQuantizer::encode(double linear) const {
   return transfer_ == Transfer::srgb ? srgb_encode(linear) : gamma_encode(linear, gamma_);
 }
@@ -191,6 +212,11 @@ std::vector<float> decode_table(int bits, Transfer transfer, double gamma) {
 }
 
 void check_finite(const Image& image, int channels, const std::filesystem::path& file) {
+  // First one branch-free pass over every value, which the compiler vectorises; only an image that holds a
+  // non-finite value somewhere (perhaps in an alpha channel that is not written) is searched for the first.
+  bool all_finite = true;
+  for (const float value : image.rgba) all_finite &= std::abs(value) <= std::numeric_limits<float>::max();
+  if (all_finite) return;
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const float* p = image.pixel(x, y);

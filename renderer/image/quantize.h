@@ -3,6 +3,7 @@
 // same pixels.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "renderer/image/image.h"
@@ -15,6 +16,9 @@ namespace glint::image_io_detail {
 class ColorQuantizer {
  public:
   ColorQuantizer(Transfer transfer, double gamma, bool dither);
+  // The same tables, built once per process for each of the last few curves asked for: building them takes ~0.5 ms
+  // (thousands of pow calls), which a batch would pay for every image.
+  static std::shared_ptr<const ColorQuantizer> shared(Transfer transfer, double gamma, bool dither);
 
   // Round to nearest of the exact curve (or, with dither, the seeded dither of docs/numerics.md, "Dither") at
   // pixel (x, y).

@@ -23,6 +23,7 @@
 #include "renderer/base/errors.h"
 #include "renderer/image/color.h"
 #include "renderer/image/png_codec.h"
+#include "renderer/image/quantize.h"
 
 namespace glint {
 namespace {
@@ -457,6 +458,26 @@ TEST_F(ImageIoTest, PngDataMadeWhileDrawingServesOnlyItsFrameAndOptions) {
   EncodeOptions with_alpha = options;
   with_alpha.write_alpha = true;
   EXPECT_FALSE(StreamedPngData::can_serve(with_alpha));
+}
+
+// The tables are built once per curve and shared (a batch pays for them once): the same curve gives the same
+// object, another curve another, and the shared one quantises exactly as one built afresh.
+TEST_F(ImageIoTest, QuantizerTablesAreSharedPerCurve) {
+  const auto srgb = image_io_detail::ColorQuantizer::shared(Transfer::srgb, 2.2, true);
+  EXPECT_EQ(srgb.get(), image_io_detail::ColorQuantizer::shared(Transfer::srgb, 2.2, true).get());
+  EXPECT_NE(srgb.get(), image_io_detail::ColorQuantizer::shared(Transfer::srgb, 2.2, false).get());
+  const auto gamma = image_io_detail::ColorQuantizer::shared(Transfer::gamma, 1.8, true);
+  EXPECT_NE(gamma.get(), srgb.get());
+  for (const double g : {1.0, 1.5, 2.0, 2.4, 2.6}) image_io_detail::ColorQuantizer::shared(Transfer::gamma, g, true);
+  // Five other curves since: the first has gone, and still quantises as before where it is held.
+  EXPECT_NE(image_io_detail::ColorQuantizer::shared(Transfer::srgb, 2.2, true).get(), srgb.get());
+  const image_io_detail::ColorQuantizer fresh_gamma(Transfer::gamma, 1.8, true);
+  const image_io_detail::ColorQuantizer fresh_srgb(Transfer::srgb, 2.2, true);
+  for (int i = 0; i <= 4096; ++i) {
+    const float value = static_cast<float>(i) / 4096.0f;
+    ASSERT_EQ(gamma->to8(value, i % 61, i / 61, i % 3), fresh_gamma.to8(value, i % 61, i / 61, i % 3)) << value;
+    ASSERT_EQ(srgb->to8(value, i, 7, 1), fresh_srgb.to8(value, i, 7, 1)) << value;
+  }
 }
 
 TEST_F(ImageIoTest, MetadataIsStoredAsPngText) {
