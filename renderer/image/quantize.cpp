@@ -184,18 +184,18 @@ void quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int chann
 }
 
 std::vector<std::uint8_t> quantize8(const Image& image, const EncodeOptions& options, int channels) {
-  const ColorQuantizer quantizer(options.transfer, options.gamma, options.dither);
+  const auto quantizer = ColorQuantizer::shared(options.transfer, options.gamma, options.dither);
   std::vector<std::uint8_t> codes(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
                                   static_cast<std::size_t>(channels));
-  quantize8_rows(quantizer, image, channels, 0, image.height, codes.data());
+  quantize8_rows(*quantizer, image, channels, 0, image.height, codes.data());
   return codes;
 }
 
 std::vector<std::uint16_t> quantize16(const Image& image, const EncodeOptions& options, int channels) {
-  const ColorQuantizer quantizer(options.transfer, options.gamma, false);
+  const auto quantizer = ColorQuantizer::shared(options.transfer, options.gamma, false);
   std::vector<std::uint16_t> codes(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
                                    static_cast<std::size_t>(channels));
-  quantize16_rows(quantizer, image, channels, 0, image.height, codes.data());
+  quantize16_rows(*quantizer, image, channels, 0, image.height, codes.data());
   return codes;
 }
 
