@@ -1,6 +1,7 @@
 // The 8-bit PNG encode of one frame, piece by piece (issue 11.1; docs/architecture.md, "Encoding"): the built-in
 // crates scene at 800x600 with glint's defaults, rendered once, then
-//   BM_Quantize8:  linear float -> dithered sRGB codes, one thread
+//   BM_Quantize8:  linear float -> dithered sRGB codes, one thread (AVX2 where the CPU has it)
+//   BM_Quantize8Portable: the same one value at a time (to8_row_portable), what a CPU without AVX2 runs
 //   BM_WritePng:   write_image to a temporary file, as `glint render` writes it (the whole encode phase)
 // Measurements only, never a pass/fail test. Run: build/bench/glint_png_encode_benchmark [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
@@ -37,6 +38,21 @@ void BM_Quantize8(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Quantize8)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Quantize8Portable(benchmark::State& state) {
+  const Image& image = frame();
+  const auto quantizer = image_io_detail::ColorQuantizer::shared(Transfer::srgb, 2.2, true);
+  std::vector<std::uint8_t> codes(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
+  for (auto _ : state) {
+    for (int y = 0; y < image.height; ++y) {
+      quantizer->to8_row_portable(
+          image.pixel(0, y), image.width, y, 3,
+          codes.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) * 3);
+    }
+    benchmark::DoNotOptimize(codes.data());
+  }
+}
+BENCHMARK(BM_Quantize8Portable)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_WritePng(benchmark::State& state) {
   const Image& image = frame();

@@ -8,6 +8,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -16,6 +17,10 @@
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/image/color.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace glint::image_io_detail {
 namespace {
@@ -89,21 +94,49 @@ std::vector<std::uint8_t> bucket_starts(const float* first, const float* last) {
   return starts;
 }
 
+#if defined(__x86_64__)
+// uniform_offset for eight lanes: column_term holds x * A per lane (wrapping as to8's uint32 products do), the
+// lanes' channels are 0, 1, 2, 3, 0, 1, 2, 3.
+__attribute__((target("avx2"))) inline __m256 uniform_offsets_avx2(__m256i column_term, int y, std::uint32_t draw) {
+  const __m256i row_term = _mm256_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(y) * 0xd8163841u));
+  const auto channel = [](std::uint32_t c) { return static_cast<int>(c * 0xcb1ab31fu); };
+  const __m256i channel_term =
+      _mm256_setr_epi32(channel(0), channel(1), channel(2), channel(3), channel(0), channel(1), channel(2), channel(3));
+  const __m256i draw_term = _mm256_set1_epi32(static_cast<int>(dither_seed + draw * 0x632be5abu));
+  __m256i h = _mm256_xor_si256(_mm256_xor_si256(column_term, row_term), _mm256_xor_si256(channel_term, draw_term));
+  h = _mm256_xor_si256(h, _mm256_srli_epi32(h, 16));
+  h = _mm256_mullo_epi32(h, _mm256_set1_epi32(0x7feb352d));
+  h = _mm256_xor_si256(h, _mm256_srli_epi32(h, 15));
+  h = _mm256_mullo_epi32(h, _mm256_set1_epi32(static_cast<int>(0x846ca68bu)));
+  h = _mm256_xor_si256(h, _mm256_srli_epi32(h, 16));
+  return _mm256_sub_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(h, 8)), _mm256_set1_ps(1.0f / 16777216.0f)),
+                       _mm256_set1_ps(0.5f));
+}
+#endif
+
 }  // namespace
 
 ColorQuantizer::ColorQuantizer(Transfer transfer, double gamma, bool dither)
     : transfer_(transfer), gamma_(gamma), dither_(dither) {
   const auto rounded = [this](float v) { return static_cast<int>(std::floor(encode(v) * 255.0 + 0.5)); };
   const auto floored = [this](float v) { return static_cast<int>(std::floor(encode(v) * 255.0)); };
+  std::vector<std::uint8_t>* starts = nullptr;
   if (!dither_) {
-    round_thresholds_.reserve(255);
+    round_thresholds_.reserve(256);
     for (int code = 1; code <= 255; ++code) round_thresholds_.push_back(smallest_float_reaching(code, rounded));
     round_start_ = bucket_starts(round_thresholds_.data(), round_thresholds_.data() + round_thresholds_.size());
+    round_thresholds_.push_back(std::numeric_limits<float>::infinity());
+    starts = &round_start_;
   } else {
-    floor_levels_.reserve(256);
+    floor_levels_.reserve(258);
     for (int code = 0; code <= 255; ++code) floor_levels_.push_back(smallest_float_reaching(code, floored));
     floor_start_ = bucket_starts(floor_levels_.data() + 1, floor_levels_.data() + floor_levels_.size());
+    floor_levels_.insert(floor_levels_.end(), 2, std::numeric_limits<float>::infinity());
+    starts = &floor_start_;
   }
+  for (std::size_t bucket = 0; bucket + 1 < bucket_count; ++bucket)
+    most_steps_ = std::max(most_steps_, (*starts)[bucket + 1] - (*starts)[bucket]);
+  starts->resize(bucket_count + 3, 0);
 }
 
 std::shared_ptr<const ColorQuantizer> ColorQuantizer::shared(Transfer transfer, double gamma, bool dither) {
@@ -161,15 +194,177 @@ std::uint16_t ColorQuantizer::alpha_to16(float alpha) {
   return static_cast<std::uint16_t>(std::floor(static_cast<double>(clamp_unit(alpha)) * 65535.0 + 0.5));
 }
 
-void quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
-                    std::uint8_t* out) {
-  for (int y = first_row; y < last_row; ++y) {
-    for (int x = 0; x < image.width; ++x) {
-      const float* p = image.pixel(x, y);
-      for (int c = 0; c < 3; ++c) *out++ = quantizer.to8(p[c], x, y, c);
-      if (channels == 4) *out++ = ColorQuantizer::alpha_to8(p[3]);
+void ColorQuantizer::to8_row_portable(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  for (int x = 0; x < width; ++x, rgba += 4) {
+    for (int c = 0; c < 3; ++c) *out++ = to8(rgba[c], x, y, c);
+    if (channels == 4) *out++ = alpha_to8(rgba[3]);
+  }
+}
+
+#if defined(__x86_64__)
+bool ColorQuantizer::vector_path_available() {
+  static const bool available = __builtin_cpu_supports("avx2");
+  return available;
+}
+
+// For each colour value of `pixels` clamped RGBA pixels, its level (the code, without dither) and, with dither,
+// the level's bounds: to8's lookup, one value at a time (AVX2's gathers are slower here than scalar loads) and
+// without a branch. `thresholds` ends in +infinity past code 255, so a step stops there as to8's `index < 255` does.
+template <bool dither, bool one_step>
+void look_up_levels(const float* values, int pixels, const std::uint8_t* starts, const float* thresholds,
+                    int most_steps, std::int32_t* indices, float* lows, float* highs) {
+  for (int i = 0; i < pixels * 4; ++i) {
+    if (i % 4 == 3) {
+      // The alpha lane: any level will do, it is dropped.
+      indices[i] = 0;
+      lows[i] = 0.0f;
+      highs[i] = 1.0f;
+      continue;
+    }
+    const float v = values[i];
+    const int start = starts[bucket_of(v)];
+    if constexpr (one_step) {
+      // The usual case: at most one threshold inside a bucket, so one comparison. In the dither's table the
+      // threshold past level k is level k + 1, so the level's bounds are its neighbours.
+      const int index = start + (v >= thresholds[start] ? 1 : 0);
+      indices[i] = index;
+      if constexpr (dither) {
+        // Indexed, not chosen: a choice compiles to a branch, which the texture's values mispredict.
+        lows[i] = thresholds[index - 1];
+        highs[i] = thresholds[index];
+      }
+    } else {
+      int index = start;
+      for (int step = 0; step < most_steps; ++step) index += v >= thresholds[index] ? 1 : 0;
+      indices[i] = index;
+      if constexpr (dither) {
+        lows[i] = thresholds[index - 1];
+        highs[i] = thresholds[index];
+      }
     }
   }
+}
+
+// In chunks of pixels, three passes (docs/architecture.md, "Quantising eight values at a time"): the values clamped,
+// eight lanes at a time; each colour value's level looked up (look_up_levels); then the fraction, the dither hash
+// and the choice of code eight lanes (two RGBA pixels) at a time again, the alpha lanes worked as colour and
+// dropped, eight pixels packed to bytes together. Every step is to8's, in the same float operations and order, so
+// the codes are the same bit for bit. Not `fma`: a fused multiply-add would round differently from to8.
+__attribute__((target("avx2"))) void ColorQuantizer::to8_row_avx2(const float* rgba, int width, int y, int channels,
+                                                                  std::uint8_t* out) const {
+  constexpr int group_pixels = 8;  // packed to bytes together
+  constexpr int chunk_pixels = 64;
+  alignas(32) float values[chunk_pixels * 4];
+  alignas(32) std::int32_t indices[chunk_pixels * 4];
+  alignas(32) float lows[chunk_pixels * 4];
+  alignas(32) float highs[chunk_pixels * 4];
+  alignas(32) std::uint8_t packed[32];
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256i code_255 = _mm256_set1_epi32(255);
+  const std::uint8_t* starts = dither_ ? floor_start_.data() : round_start_.data();
+  const float* thresholds = dither_ ? floor_levels_.data() + 1 : round_thresholds_.data();
+  const std::uint32_t column_step = 0x8da6b343u;
+  const std::size_t pixel_bytes = static_cast<std::size_t>(channels);
+  // packus leaves the pixels of a group in the order 0 2 4 6 | 1 3 5 7, four bytes each.
+  const __m256i in_order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  const __m256i drop_alpha = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0, 1, 2, 4, 5, 6,
+                                              8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  const auto look_up = dither_ ? (most_steps_ == 1 ? look_up_levels<true, true> : look_up_levels<true, false>)
+                               : (most_steps_ == 1 ? look_up_levels<false, true> : look_up_levels<false, false>);
+
+  for (int x0 = 0; x0 < width; x0 += chunk_pixels) {
+    const int pixels = std::min(chunk_pixels, width - x0);
+    const int worked = (pixels + group_pixels - 1) / group_pixels * group_pixels;
+    // Clamped as clamp_unit does: max_ps gives its second operand for NaN and for -0, so both become +0 as there.
+    std::ptrdiff_t pixel = 0;
+    for (; pixel + 2 <= pixels; pixel += 2) {
+      const __m256 v = _mm256_min_ps(_mm256_max_ps(_mm256_loadu_ps(rgba + pixel * 4), zero), one);
+      _mm256_store_ps(values + pixel * 4, v);
+    }
+    for (auto i = pixel * 4; i < std::ptrdiff_t{pixels} * 4; ++i) values[i] = clamp_unit(rgba[i]);
+    // Pixels past the row's end, up to the group's: worked, never written out.
+    for (int i = pixels * 4; i < worked * 4; ++i) values[i] = 0.0f;
+    look_up(values, worked, starts, thresholds, most_steps_, indices, lows, highs);
+
+    for (int group = 0; group < worked; group += group_pixels) {
+      __m256i codes[4];
+      for (int pair = 0; pair < 4; ++pair) {
+        const int lane = (group + pair * 2) * 4;
+        const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(indices + lane));
+        codes[pair] = index;
+        if (!dither_) continue;
+        const __m256 v = _mm256_load_ps(values + lane);
+        const __m256 low = _mm256_load_ps(lows + lane);
+        const __m256 high = _mm256_load_ps(highs + lane);
+        const __m256 fraction = _mm256_div_ps(_mm256_sub_ps(v, low), _mm256_sub_ps(high, low));
+        const std::uint32_t left = static_cast<std::uint32_t>(x0 + group + pair * 2) * column_step;
+        const auto right = left + column_step;
+        const __m256i column_term = _mm256_setr_epi32(
+            static_cast<int>(left), static_cast<int>(left), static_cast<int>(left), static_cast<int>(left),
+            static_cast<int>(right), static_cast<int>(right), static_cast<int>(right), static_cast<int>(right));
+        const __m256 offset =
+            _mm256_add_ps(uniform_offsets_avx2(column_term, y, 0), uniform_offsets_avx2(column_term, y, 1));
+        const __m256 stepped = _mm256_floor_ps(_mm256_add_ps(_mm256_add_ps(fraction, _mm256_set1_ps(0.5f)), offset));
+        __m256i dithered = _mm256_add_epi32(index, _mm256_cvttps_epi32(stepped));
+        dithered = _mm256_min_epi32(_mm256_max_epi32(dithered, _mm256_setzero_si256()), code_255);
+        const __m256 below = _mm256_cmp_ps(fraction, _mm256_set1_ps(on_code), _CMP_LT_OQ);
+        const __m256 above = _mm256_cmp_ps(fraction, _mm256_set1_ps(1.0f - on_code), _CMP_GT_OQ);
+        __m256i chosen =
+            _mm256_blendv_epi8(dithered, _mm256_add_epi32(index, _mm256_set1_epi32(1)), _mm256_castps_si256(above));
+        chosen = _mm256_blendv_epi8(chosen, index, _mm256_castps_si256(below));
+        codes[pair] = _mm256_blendv_epi8(chosen, code_255, _mm256_cmpgt_epi32(index, _mm256_set1_epi32(254)));
+      }
+      const __m256i bytes = _mm256_permutevar8x32_epi32(
+          _mm256_packus_epi16(_mm256_packus_epi32(codes[0], codes[1]), _mm256_packus_epi32(codes[2], codes[3])),
+          in_order);
+      const int group_size = std::min(group_pixels, pixels - group);
+      if (channels == 4) {
+        _mm256_store_si256(reinterpret_cast<__m256i*>(packed), bytes);
+        for (int p = 0; p < group_size; ++p) packed[p * 4 + 3] = alpha_to8(rgba[(group + p) * 4 + 3]);
+        std::memcpy(out, packed, static_cast<std::size_t>(group_size) * 4);
+      } else {
+        // Twelve bytes of R, G, B from each half.
+        _mm256_store_si256(reinterpret_cast<__m256i*>(packed), _mm256_shuffle_epi8(bytes, drop_alpha));
+        if (group_size == group_pixels) {
+          std::memcpy(out, packed, 12);
+          std::memcpy(out + 12, packed + 16, 12);
+        } else {
+          for (std::ptrdiff_t p = 0; p < group_size; ++p) std::memcpy(out + p * 3, packed + p / 4 * 16 + p % 4 * 3, 3);
+        }
+      }
+      out += static_cast<std::size_t>(group_size) * pixel_bytes;
+    }
+    rgba += static_cast<std::size_t>(pixels) * 4;
+  }
+}
+
+void ColorQuantizer::to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  if (vector_path_available()) {
+    to8_row_avx2(rgba, width, y, channels, out);
+  } else {
+    to8_row_portable(rgba, width, y, channels, out);
+  }
+}
+#else
+bool ColorQuantizer::vector_path_available() {
+  return false;
+}
+
+void ColorQuantizer::to8_row_avx2(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  to8_row_portable(rgba, width, y, channels, out);
+}
+
+void ColorQuantizer::to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  to8_row_portable(rgba, width, y, channels, out);
+}
+#endif
+
+void quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
+                    std::uint8_t* out) {
+  const std::size_t row_codes = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels);
+  for (int y = first_row; y < last_row; ++y, out += row_codes)
+    quantizer.to8_row(image.pixel(0, y), image.width, y, channels, out);
 }
 
 void quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,

@@ -23,12 +23,21 @@ class ColorQuantizer {
   // Round to nearest of the exact curve (or, with dither, the seeded dither of docs/numerics.md, "Dither") at
   // pixel (x, y).
   std::uint8_t to8(float linear, int x, int y, int channel) const;
+  // One row's codes: `width` RGBA pixels of row `y` into `channels` (3 or 4) codes a pixel, exactly what to8 and
+  // alpha_to8 give value by value. Eight values at a time where the CPU has AVX2 (docs/architecture.md,
+  // "Quantising eight values at a time"), else to8_row_portable.
+  void to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
+  // The same, one value at a time through to8: the reference the vector path is tested against.
+  void to8_row_portable(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
+  // Whether to8_row takes the AVX2 path on this CPU.
+  static bool vector_path_available();
   std::uint16_t to16(float linear) const;
   static std::uint8_t alpha_to8(float alpha);
   static std::uint16_t alpha_to16(float alpha);
 
  private:
   double encode(double linear) const;
+  void to8_row_avx2(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
 
   Transfer transfer_;
   double gamma_;
@@ -42,7 +51,11 @@ class ColorQuantizer {
   std::vector<float> floor_levels_;
   // The code (or level) at the start of each run of 2^15 consecutive float bit patterns: a value then needs
   // one or two comparisons with the thresholds instead of a binary search (3x faster on a frame).
+  // The bucket tables are 3 bytes longer than the buckets, and the threshold tables end in +infinity (past code
+  // 255), so that the vector path can gather from them with no bounds test.
   std::vector<std::uint8_t> round_start_, floor_start_;
+  // The most thresholds strictly inside one bucket: how many steps past its start a value can need.
+  int most_steps_ = 0;
 };
 
 // Interleaved codes, top row first, `channels` (3 or 4) per pixel.
