@@ -127,14 +127,15 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
   }
   if (to_straight) unpremultiply_alpha(adjusted);
   const Image& encoded = adjusted.empty() ? image : adjusted;
+  // PNG data made while drawing has seen every value already as it quantised them: the pass of check_finite is
+  // needed only when it found one that is not finite, to name it.
+  const bool streamed = format == ImageFormat::png && made_while_drawn && made_while_drawn->serves(encoded, options);
   // Before the file is opened, so that a refused image leaves nothing behind (libpng would write NaN as 0,
   // OpenEXR would keep it: both are silent).
-  image_io_detail::check_finite(encoded, channels, file);
+  if (!streamed || !made_while_drawn->all_finite()) image_io_detail::check_finite(encoded, channels, file);
   switch (format) {
     case ImageFormat::png:
-      image_io_detail::write_png(
-          encoded, file, options, 0,
-          made_while_drawn && made_while_drawn->serves(encoded, options) ? &made_while_drawn->image_data() : nullptr);
+      image_io_detail::write_png(encoded, file, options, 0, streamed ? &made_while_drawn->image_data() : nullptr);
       return;
     case ImageFormat::exr:
       image_io_detail::write_exr(encoded, file, options);

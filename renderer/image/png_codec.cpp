@@ -80,6 +80,7 @@ struct PngSegment {
   uLong adler = 1;           // Adler-32 of the filtered rows, zlib's initial value
   uLong filtered_bytes = 0;  // how many
   bool failed = false;       // zlib refused (out of memory)
+  bool all_finite = true;    // every value quantised was finite
 };
 
 // An encoder thread working while the frame is drawn runs only on a core the draw leaves idle (SCHED_IDLE): the
@@ -89,23 +90,27 @@ void yield_to_drawing() {
   sched_setscheduler(0, SCHED_IDLE, &none);  // this thread only (Linux); if refused, it simply competes
 }
 
-// The Paeth predictor of PNG 1.2 section 6.6: the neighbour (left a, above b, upper left c) nearest a + b - c.
-unsigned char paeth_predictor(int a, int b, int c) {
-  const int p = a + b - c;
-  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
-  if (pa <= pb && pa <= pc) return static_cast<unsigned char>(a);
-  return static_cast<unsigned char>(pb <= pc ? b : c);
+// The Paeth predictor of PNG 1.2 section 6.6: the neighbour (left a, above b, upper left c) nearest a + b - c,
+// ties to a, then b. Written as selects, not branches, so that the compiler vectorises the row loop below.
+inline int paeth_predictor(int a, int b, int c) {
+  const int pa = std::abs(b - c);          // |p - a| with p = a + b - c
+  const int pb = std::abs(a - c);          // |p - b|
+  const int pc = std::abs(a + b - 2 * c);  // |p - c|
+  const int b_or_c = pb <= pc ? b : c;
+  return pa <= pb && pa <= pc ? a : b_or_c;
 }
 
-// A row's filter byte (4: Paeth) and its filtered bytes; `above` is all zeros for the image's first row.
+// A row's filter byte (4: Paeth) and its filtered bytes; `above` is all zeros for the image's first row. The
+// first pixel has no left neighbour (a = c = 0, so the predictor is `above`); every other byte depends only on
+// the unfiltered rows, so the loop has no carried dependency.
 void paeth_filter_row(const unsigned char* row, const unsigned char* above, std::size_t row_bytes, int pixel_bytes,
                       unsigned char* out) {
   out[0] = 4;
-  const auto bpp = static_cast<std::size_t>(pixel_bytes);
-  for (std::size_t i = 0; i < row_bytes; ++i) {
-    const int a = i >= bpp ? row[i - bpp] : 0;
-    const int c = i >= bpp ? above[i - bpp] : 0;
-    out[i + 1] = static_cast<unsigned char>(row[i] - paeth_predictor(a, above[i], c));
+  const auto bpp = std::min(static_cast<std::size_t>(pixel_bytes), row_bytes);
+  for (std::size_t i = 0; i < bpp; ++i) out[i + 1] = static_cast<unsigned char>(row[i] - above[i]);
+  unsigned char* filtered = out + 1;
+  for (std::size_t i = bpp; i < row_bytes; ++i) {
+    filtered[i] = static_cast<unsigned char>(row[i] - paeth_predictor(row[i - bpp], above[i], above[i - bpp]));
   }
 }
 
@@ -129,8 +134,10 @@ class PngDataWriter {
   // same bytes on every machine and whether it was made while drawing or after.
   static int segments_for(int height) { return std::clamp(height / rows_per_segment_at_least, 1, segments_at_most); }
 
-  // The zlib stream of the whole image (header, deflate data, Adler-32), or empty if zlib failed.
-  std::vector<unsigned char> deflate_image() {
+  // The zlib stream of the whole image (header, deflate data, Adler-32), or empty if zlib failed. `all_finite`,
+  // when given, tells whether every value quantised was finite.
+  std::vector<unsigned char> deflate_image(bool* all_finite = nullptr) {
+    if (all_finite) *all_finite = false;
     const int segment_count = segment_count_;
     std::vector<PngSegment> segments(static_cast<std::size_t>(segment_count));
     for (int i = 0; i < segment_count; ++i) {
@@ -153,10 +160,13 @@ class PngDataWriter {
     }
 
     std::size_t total = 6;
+    bool every_value_finite = true;
     for (const PngSegment& segment : segments) {
       if (segment.failed) return {};
       total += segment.deflated.size();
+      every_value_finite = every_value_finite && segment.all_finite;
     }
+    if (all_finite) *all_finite = every_value_finite;
     std::vector<unsigned char> stream;
     stream.reserve(total);
     // CMF: deflate with a 32 KiB window; FLG: zlib's level hint, then the check bits that make the pair a
@@ -181,17 +191,16 @@ class PngDataWriter {
   static constexpr int block_rows = 16;  // quantised at a time
 
   // Rows [first, last) as file bytes: 8-bit codes, or 16-bit ones big-endian.
-  void quantize_rows(int first, int last, std::vector<std::uint16_t>& scratch16, unsigned char* out) const {
-    if (!sixteen_bit_) {
-      quantize8_rows(*quantizer_, image_, channels_, first, last, out);
-      return;
-    }
+  // Returns whether every value was finite.
+  bool quantize_rows(int first, int last, std::vector<std::uint16_t>& scratch16, unsigned char* out) const {
+    if (!sixteen_bit_) return quantize8_rows(*quantizer_, image_, channels_, first, last, out);
     scratch16.resize(row_bytes_ / 2 * static_cast<std::size_t>(last - first));
-    quantize16_rows(*quantizer_, image_, channels_, first, last, scratch16.data());
+    const bool all_finite = quantize16_rows(*quantizer_, image_, channels_, first, last, scratch16.data());
     for (const std::uint16_t code : scratch16) {
       *out++ = static_cast<unsigned char>(code >> 8);
       *out++ = static_cast<unsigned char>(code & 0xff);
     }
+    return all_finite;
   }
 
   void deflate_segment(PngSegment& segment, bool final) const {
@@ -211,6 +220,7 @@ class PngDataWriter {
     std::vector<unsigned char> filtered(row_bytes_ + 1);
     std::vector<std::uint16_t> scratch16;
     bool ok = rows_are_final(std::min(segment.last_row, segment.first_row + block_rows));
+    // The row above the segment is another segment's: its values are that segment's to check.
     if (ok && segment.first_row > 0) quantize_rows(segment.first_row - 1, segment.first_row, scratch16, codes.data());
     for (int first = segment.first_row; first < segment.last_row && ok; first += block_rows) {
       const int last = std::min(segment.last_row, first + block_rows);
@@ -218,7 +228,7 @@ class PngDataWriter {
         ok = false;
         break;
       }
-      quantize_rows(first, last, scratch16, codes.data() + row_bytes_);
+      segment.all_finite &= quantize_rows(first, last, scratch16, codes.data() + row_bytes_);
       for (int y = first; y < last && ok; ++y) {
         const unsigned char* row = codes.data() + row_bytes_ * static_cast<std::size_t>(y - first + 1);
         paeth_filter_row(row, row - row_bytes_, row_bytes_, pixel_bytes(), filtered.data());
@@ -583,8 +593,8 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
 }
 
 std::vector<unsigned char> png_image_data(ImageView image, const EncodeOptions& options, int channels, int segments,
-                                          const FinalRows* final_rows) {
-  return PngDataWriter(image, options, channels, segments, final_rows).deflate_image();
+                                          const FinalRows* final_rows, bool* all_finite) {
+  return PngDataWriter(image, options, channels, segments, final_rows).deflate_image(all_finite);
 }
 
 bool FinalRows::wait_for(int rows) const {

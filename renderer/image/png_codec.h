@@ -42,9 +42,10 @@ class FinalRows {
 
 // A PNG's image data: the zlib stream of its quantised, Paeth-filtered rows, in `segments` pieces (0: the default
 // count), `channels` 3 or 4. With `final_rows`, each block of rows is worked on once it is final; empty when zlib
-// fails or the frame is abandoned.
+// fails or the frame is abandoned. `all_finite`, when given, tells whether every value quantised (the first
+// `channels` of each pixel) was finite: whether check_finite would pass, found without a pass of its own.
 std::vector<unsigned char> png_image_data(ImageView image, const EncodeOptions& options, int channels, int segments,
-                                          const FinalRows* final_rows = nullptr);
+                                          const FinalRows* final_rows = nullptr, bool* all_finite = nullptr);
 Image read_png(const std::filesystem::path& file, ImageFileInfo* info);
 std::map<std::string, std::string> read_png_metadata(const std::filesystem::path& file);
 // A texture: the file's 8-bit codes as RGBA (gray spread, palettes and tRNS expanded, 16-bit rounded to 8), the

@@ -31,6 +31,11 @@ float clamp_unit(float x) {
   return x < 1.0f ? x : 1.0f;
 }
 
+// Finite, without a branch: NaN fails the comparison, infinities exceed it.
+bool is_finite(float x) {
+  return std::abs(x) <= std::numeric_limits<float>::max();
+}
+
 // The smallest float in [0, 1] at which the monotone `code` reaches `level`. Non-negative floats order like
 // their bit patterns, so this is a bisection over at most 2^30 patterns: 30 evaluations.
 template <typename Code>
@@ -194,11 +199,14 @@ std::uint16_t ColorQuantizer::alpha_to16(float alpha) {
   return static_cast<std::uint16_t>(std::floor(static_cast<double>(clamp_unit(alpha)) * 65535.0 + 0.5));
 }
 
-void ColorQuantizer::to8_row_portable(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+bool ColorQuantizer::to8_row_portable(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  bool all_finite = true;
   for (int x = 0; x < width; ++x, rgba += 4) {
+    for (int c = 0; c < channels; ++c) all_finite &= is_finite(rgba[c]);
     for (int c = 0; c < 3; ++c) *out++ = to8(rgba[c], x, y, c);
     if (channels == 4) *out++ = alpha_to8(rgba[3]);
   }
+  return all_finite;
 }
 
 #if defined(__x86_64__)
@@ -213,33 +221,49 @@ bool ColorQuantizer::vector_path_available() {
 template <bool dither, bool one_step>
 void look_up_levels(const float* values, int pixels, const std::uint8_t* starts, const float* thresholds,
                     int most_steps, std::int32_t* indices, float* lows, float* highs) {
-  for (int i = 0; i < pixels * 4; ++i) {
-    if (i % 4 == 3) {
-      // The alpha lane: any level will do, it is dropped.
-      indices[i] = 0;
-      lows[i] = 0.0f;
-      highs[i] = 1.0f;
+  constexpr int pair_lanes = 8;
+  constexpr std::size_t pair_bytes = pair_lanes * sizeof(float);
+  for (int pair = 0; pair < pixels * 4; pair += pair_lanes) {
+    // Two pixels the same as the two before (the background, a flat colour): the same levels. The dither, which
+    // differs pixel by pixel, comes after. The bits are compared, on purpose: the values are clamped (no NaN, no
+    // -0), and equal bits give equal levels.
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
+    if (pair > 0 && std::memcmp(values + pair, values + pair - pair_lanes, pair_bytes) == 0) {
+      std::memcpy(indices + pair, indices + pair - pair_lanes, pair_bytes);
+      if constexpr (dither) {
+        std::memcpy(lows + pair, lows + pair - pair_lanes, pair_bytes);
+        std::memcpy(highs + pair, highs + pair - pair_lanes, pair_bytes);
+      }
       continue;
     }
-    const float v = values[i];
-    const int start = starts[bucket_of(v)];
-    if constexpr (one_step) {
-      // The usual case: at most one threshold inside a bucket, so one comparison. In the dither's table the
-      // threshold past level k is level k + 1, so the level's bounds are its neighbours.
-      const int index = start + (v >= thresholds[start] ? 1 : 0);
-      indices[i] = index;
-      if constexpr (dither) {
-        // Indexed, not chosen: a choice compiles to a branch, which the texture's values mispredict.
-        lows[i] = thresholds[index - 1];
-        highs[i] = thresholds[index];
+    for (int i = pair; i < pair + pair_lanes; ++i) {
+      if (i % 4 == 3) {
+        // The alpha lane: any level will do, it is dropped.
+        indices[i] = 0;
+        lows[i] = 0.0f;
+        highs[i] = 1.0f;
+        continue;
       }
-    } else {
-      int index = start;
-      for (int step = 0; step < most_steps; ++step) index += v >= thresholds[index] ? 1 : 0;
-      indices[i] = index;
-      if constexpr (dither) {
-        lows[i] = thresholds[index - 1];
-        highs[i] = thresholds[index];
+      const float v = values[i];
+      const int start = starts[bucket_of(v)];
+      if constexpr (one_step) {
+        // The usual case: at most one threshold inside a bucket, so one comparison. In the dither's table the
+        // threshold past level k is level k + 1, so the level's bounds are its neighbours.
+        const int index = start + (v >= thresholds[start] ? 1 : 0);
+        indices[i] = index;
+        if constexpr (dither) {
+          // Indexed, not chosen: a choice compiles to a branch, which the texture's values mispredict.
+          lows[i] = thresholds[index - 1];
+          highs[i] = thresholds[index];
+        }
+      } else {
+        int index = start;
+        for (int step = 0; step < most_steps; ++step) index += v >= thresholds[index] ? 1 : 0;
+        indices[i] = index;
+        if constexpr (dither) {
+          lows[i] = thresholds[index - 1];
+          highs[i] = thresholds[index];
+        }
       }
     }
   }
@@ -250,7 +274,7 @@ void look_up_levels(const float* values, int pixels, const std::uint8_t* starts,
 // and the choice of code eight lanes (two RGBA pixels) at a time again, the alpha lanes worked as colour and
 // dropped, eight pixels packed to bytes together. Every step is to8's, in the same float operations and order, so
 // the codes are the same bit for bit. Not `fma`: a fused multiply-add would round differently from to8.
-__attribute__((target("avx2"))) void ColorQuantizer::to8_row_avx2(const float* rgba, int width, int y, int channels,
+__attribute__((target("avx2"))) bool ColorQuantizer::to8_row_avx2(const float* rgba, int width, int y, int channels,
                                                                   std::uint8_t* out) const {
   constexpr int group_pixels = 8;  // packed to bytes together
   constexpr int chunk_pixels = 64;
@@ -270,6 +294,13 @@ __attribute__((target("avx2"))) void ColorQuantizer::to8_row_avx2(const float* r
   const __m256i in_order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
   const __m256i drop_alpha = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0, 1, 2, 4, 5, 6,
                                               8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  // Lanes that are not finite, among those written: |v| above the largest float, or unordered (NaN).
+  const __m256 largest = _mm256_set1_ps(std::numeric_limits<float>::max());
+  const __m256 magnitude_bits = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 written_lanes =
+      _mm256_castsi256_ps(channels == 4 ? _mm256_set1_epi32(-1) : _mm256_setr_epi32(-1, -1, -1, 0, -1, -1, -1, 0));
+  __m256 not_finite = _mm256_setzero_ps();
+  bool tail_finite = true;
   const auto look_up = dither_ ? (most_steps_ == 1 ? look_up_levels<true, true> : look_up_levels<true, false>)
                                : (most_steps_ == 1 ? look_up_levels<false, true> : look_up_levels<false, false>);
 
@@ -279,10 +310,14 @@ __attribute__((target("avx2"))) void ColorQuantizer::to8_row_avx2(const float* r
     // Clamped as clamp_unit does: max_ps gives its second operand for NaN and for -0, so both become +0 as there.
     std::ptrdiff_t pixel = 0;
     for (; pixel + 2 <= pixels; pixel += 2) {
-      const __m256 v = _mm256_min_ps(_mm256_max_ps(_mm256_loadu_ps(rgba + pixel * 4), zero), one);
-      _mm256_store_ps(values + pixel * 4, v);
+      const __m256 raw = _mm256_loadu_ps(rgba + pixel * 4);
+      not_finite = _mm256_or_ps(not_finite, _mm256_cmp_ps(_mm256_and_ps(raw, magnitude_bits), largest, _CMP_NLE_UQ));
+      _mm256_store_ps(values + pixel * 4, _mm256_min_ps(_mm256_max_ps(raw, zero), one));
     }
-    for (auto i = pixel * 4; i < std::ptrdiff_t{pixels} * 4; ++i) values[i] = clamp_unit(rgba[i]);
+    for (auto i = pixel * 4; i < std::ptrdiff_t{pixels} * 4; ++i) {
+      if (i % 4 < channels) tail_finite &= is_finite(rgba[i]);
+      values[i] = clamp_unit(rgba[i]);
+    }
     // Pixels past the row's end, up to the group's: worked, never written out.
     for (int i = pixels * 4; i < worked * 4; ++i) values[i] = 0.0f;
     look_up(values, worked, starts, thresholds, most_steps_, indices, lows, highs);
@@ -337,45 +372,48 @@ __attribute__((target("avx2"))) void ColorQuantizer::to8_row_avx2(const float* r
     }
     rgba += static_cast<std::size_t>(pixels) * 4;
   }
+  return tail_finite && _mm256_movemask_ps(_mm256_and_ps(not_finite, written_lanes)) == 0;
 }
 
-void ColorQuantizer::to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
-  if (vector_path_available()) {
-    to8_row_avx2(rgba, width, y, channels, out);
-  } else {
-    to8_row_portable(rgba, width, y, channels, out);
-  }
+bool ColorQuantizer::to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  return vector_path_available() ? to8_row_avx2(rgba, width, y, channels, out)
+                                 : to8_row_portable(rgba, width, y, channels, out);
 }
 #else
 bool ColorQuantizer::vector_path_available() {
   return false;
 }
 
-void ColorQuantizer::to8_row_avx2(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
-  to8_row_portable(rgba, width, y, channels, out);
+bool ColorQuantizer::to8_row_avx2(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  return to8_row_portable(rgba, width, y, channels, out);
 }
 
-void ColorQuantizer::to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
-  to8_row_portable(rgba, width, y, channels, out);
+bool ColorQuantizer::to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const {
+  return to8_row_portable(rgba, width, y, channels, out);
 }
 #endif
 
-void quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
+bool quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                     std::uint8_t* out) {
   const std::size_t row_codes = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels);
+  bool all_finite = true;
   for (int y = first_row; y < last_row; ++y, out += row_codes)
-    quantizer.to8_row(image.pixel(0, y), image.width, y, channels, out);
+    all_finite &= quantizer.to8_row(image.pixel(0, y), image.width, y, channels, out);
+  return all_finite;
 }
 
-void quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
+bool quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                      std::uint16_t* out) {
+  bool all_finite = true;
   for (int y = first_row; y < last_row; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const float* p = image.pixel(x, y);
+      for (int c = 0; c < channels; ++c) all_finite &= is_finite(p[c]);
       for (int c = 0; c < 3; ++c) *out++ = quantizer.to16(p[c]);
       if (channels == 4) *out++ = ColorQuantizer::alpha_to16(p[3]);
     }
   }
+  return all_finite;
 }
 
 std::vector<std::uint8_t> quantize8(const Image& image, const EncodeOptions& options, int channels) {

@@ -25,10 +25,11 @@ class ColorQuantizer {
   std::uint8_t to8(float linear, int x, int y, int channel) const;
   // One row's codes: `width` RGBA pixels of row `y` into `channels` (3 or 4) codes a pixel, exactly what to8 and
   // alpha_to8 give value by value. Eight values at a time where the CPU has AVX2 (docs/architecture.md,
-  // "Quantising eight values at a time"), else to8_row_portable.
-  void to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
+  // "Quantising eight values at a time"), else to8_row_portable. Returns whether every value it quantised (the
+  // first `channels` of each pixel) was finite, so that an encoder need not make a pass of its own for check_finite.
+  bool to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
   // The same, one value at a time through to8: the reference the vector path is tested against.
-  void to8_row_portable(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
+  bool to8_row_portable(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
   // Whether to8_row takes the AVX2 path on this CPU.
   static bool vector_path_available();
   std::uint16_t to16(float linear) const;
@@ -37,7 +38,7 @@ class ColorQuantizer {
 
  private:
   double encode(double linear) const;
-  void to8_row_avx2(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
+  bool to8_row_avx2(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;
 
   Transfer transfer_;
   double gamma_;
@@ -64,9 +65,10 @@ std::vector<std::uint16_t> quantize16(const Image& image, const EncodeOptions& o
 
 // The same for rows [first_row, last_row) only, into `out`, which holds those rows' codes: for an encoder that
 // compresses the first rows while later ones are quantised (png_codec.cpp). The codes are those quantize8/16 give.
-void quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
+// Both return whether every value quantised was finite (check_finite would pass those rows).
+bool quantize8_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                     std::uint8_t* out);
-void quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
+bool quantize16_rows(const ColorQuantizer& quantizer, ImageView image, int channels, int first_row, int last_row,
                      std::uint16_t* out);
 
 // Code -> linear float for every code of a `bits`-bit channel (8 or 16) under the given curve.

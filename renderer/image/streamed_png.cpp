@@ -13,6 +13,7 @@ struct StreamedPngData::Impl {
   EncodeOptions options;
   image_io_detail::FinalRows final_rows;
   std::vector<unsigned char> image_data;
+  bool all_finite = false;
   std::thread maker;
   bool abandoned = false;
 };
@@ -27,7 +28,8 @@ StreamedPngData::StreamedPngData(ImageView frame, const EncodeOptions& options) 
   impl_->frame = frame;
   impl_->options = options;
   impl_->maker = std::thread([impl = impl_.get()] {
-    impl->image_data = image_io_detail::png_image_data(impl->frame, impl->options, 3, 0, &impl->final_rows);
+    impl->image_data =
+        image_io_detail::png_image_data(impl->frame, impl->options, 3, 0, &impl->final_rows, &impl->all_finite);
   });
 }
 
@@ -44,6 +46,7 @@ void StreamedPngData::abandon() {
   impl_->final_rows.abandon();
   impl_->maker.join();
   impl_->image_data.clear();
+  impl_->all_finite = false;
   impl_->abandoned = true;
 }
 
@@ -61,6 +64,11 @@ const std::vector<unsigned char>& StreamedPngData::image_data() {
     impl_->maker.join();
   }
   return impl_->image_data;
+}
+
+bool StreamedPngData::all_finite() {
+  image_data();
+  return !impl_->abandoned && impl_->all_finite;
 }
 
 }  // namespace glint

@@ -29,6 +29,9 @@ class StreamedPngData {
   bool serves(const Image& image, const EncodeOptions& options) const;
   // The zlib stream, empty if zlib failed; once the whole frame is final (it waits for the threads).
   const std::vector<unsigned char>& image_data();
+  // Whether every colour value of the frame was finite (what check_finite would find), seen as it was quantised;
+  // once the whole frame is final, as image_data. False when abandoned.
+  bool all_finite();
 
  private:
   struct Impl;

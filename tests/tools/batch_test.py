@@ -239,17 +239,18 @@ def test_sigterm_finishes_the_write_in_flight():
 
 def test_job_timeout_fails_the_job_and_goes_on():
     folder = fresh("timeout")
-    # The middle job takes minutes: the reference engine at 64x64 samples a pixel on a large image.
+    # The middle job takes minutes: the reference engine at 64x64 samples a pixel on a large image. The limit is
+    # 4 s, not less: the first job makes the GL context and compiles, which under a loaded CTest can take long.
     manifest = write_manifest(folder, [
         small([f"{folder}/a.png"]),
         {"outputs": [f"{folder}/slow.png"], "width": 1600, "height": 1200, "engine": "reference",
          "reference_samples": 64},
         small([f"{folder}/c.png"], msaa=1),
     ])
-    result, lines = batch(manifest, "--job-timeout", "1.5")
+    result, lines = batch(manifest, "--job-timeout", "4")
     check(result.returncode == 1, f"a timed-out job makes exit code 1, got {result.returncode}: {result.stderr}")
     check([line["status"] for line in lines] == ["ok", "failed", "ok"], f"statuses: {lines}")
-    check(len(lines) == 3 and lines[1].get("error") == "timed out after 1.5 s", f"the timeout is the error: {lines}")
+    check(len(lines) == 3 and lines[1].get("error") == "timed out after 4 s", f"the timeout is the error: {lines}")
     check(os.path.exists(f"{folder}/c.png") and not os.path.exists(f"{folder}/slow.png"),
           "the next job is written, the timed-out one is not")
     check(not [name for name in os.listdir(folder) if ".glint-" in name], "the timed-out job's temporary is removed")

@@ -675,6 +675,49 @@ TEST_F(ImageIoTest, NanIsRefusedWithThePixelAndNoFileIsWritten) {
   }
 }
 
+// PNG data made while drawing has seen every value as it was quantised, and write_image skips its own pass when
+// they were all finite (docs/architecture.md, "Encoding"): a NaN or an Inf anywhere in the colour, in any
+// segment, must still be refused with the same message, for 8 and 16 bits; a NaN in the alpha that is not
+// written is still no error.
+TEST_F(ImageIoTest, NanIsRefusedThroughPngDataMadeWhileDrawing) {
+  struct Bad {
+    int x, y, channel;
+    float value;
+    const char* words;
+  };
+  for (const int bits : {8, 16}) {
+    for (const Bad bad :
+         {Bad{5, 3, 1, std::numeric_limits<float>::quiet_NaN(), "(x 5, y 3) channel G is NaN"},
+          Bad{52, 600, 0, std::numeric_limits<float>::infinity(), "(x 52, y 600) channel R is +Inf"},
+          Bad{51, 599, 2, -std::numeric_limits<float>::infinity(), "(x 51, y 599) channel B is -Inf"}}) {
+      Image frame = quantisation_probe(53, 601);
+      frame.pixel(bad.x, bad.y)[bad.channel] = bad.value;
+      EncodeOptions options;
+      options.bit_depth = bits;
+      StreamedPngData made(frame, options);
+      made.rows_final(frame.height);
+      ASSERT_TRUE(made.serves(frame, options));
+      EXPECT_FALSE(made.all_finite()) << bad.words;
+      const fs::path target = file("streamed-bad.png");
+      try {
+        write_image(frame, target, ImageFormat::png, options, &made);
+        FAIL() << bad.words << " written at " << bits << " bits";
+      } catch (const OutputError& error) {
+        EXPECT_NE(error.message().find(bad.words), std::string::npos) << error.what();
+      }
+      EXPECT_FALSE(fs::exists(target));
+    }
+    Image frame = quantisation_probe(53, 601);
+    frame.pixel(7, 300)[3] = std::numeric_limits<float>::quiet_NaN();
+    EncodeOptions options;
+    options.bit_depth = bits;
+    StreamedPngData made(frame, options);
+    made.rows_final(frame.height);
+    EXPECT_TRUE(made.all_finite()) << "the alpha is not written";
+    EXPECT_NO_THROW(write_image(frame, file("streamed-alpha-nan.png"), ImageFormat::png, options, &made));
+  }
+}
+
 TEST_F(ImageIoTest, InfinityIsRefusedEvenInAnExr) {
   Image image = ramp(8, 6, 1.0f);
   image.pixel(0, 5)[2] = -std::numeric_limits<float>::infinity();

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "renderer/image/color.h"
@@ -66,6 +67,22 @@ std::vector<float> as_pixels(const std::vector<float>& values, int width, int& h
   return pixels;
 }
 
+// The same values in runs of equal pixels, 1 to 11 long, as flat colours and backgrounds are: the vector path
+// reuses the levels of a pair of pixels equal to the pair before.
+std::vector<float> as_runs(const std::vector<float>& values, int width, int& height) {
+  std::vector<float> pixels;
+  for (std::size_t i = 0; i + 3 < values.size() && pixels.size() < 4000000; i += 4) {
+    const int run = 1 + static_cast<int>(i / 4 % 11);
+    for (int k = 0; k < run; ++k)
+      pixels.insert(pixels.end(), values.begin() + static_cast<std::ptrdiff_t>(i),
+                    values.begin() + static_cast<std::ptrdiff_t>(i + 4));
+  }
+  const std::size_t per_row = static_cast<std::size_t>(width) * 4;
+  height = static_cast<int>(pixels.size() / per_row);
+  pixels.resize(per_row * static_cast<std::size_t>(height));
+  return pixels;
+}
+
 // docs/architecture.md, "Quantising eight values at a time": the AVX2 path must give to8's codes bit for bit, for
 // every curve, with and without dither, 3 and 4 channels, odd widths (the last pixel done alone), rows far down
 // and columns far right (the dither hash's products wrap).
@@ -81,32 +98,70 @@ TEST(ColorQuantizer, VectorRowsGiveExactlyTheCodesOfOneValueAtATime) {
     for (const bool dither : {true, false}) {
       const ColorQuantizer quantizer(curve.transfer, curve.gamma, dither);
       for (const int width : {1, 2, 7, 800, 70001}) {
-        int height = 0;
-        const std::vector<float> pixels = as_pixels(values, width, height);
-        for (const int channels : {3, 4}) {
-          const std::size_t row_codes = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
-          std::vector<std::uint8_t> vector_codes(row_codes), portable_codes(row_codes);
-          const int rows = width < 7 ? std::min(height, 4000) : height;
-          for (int row = 0; row < rows; ++row) {
-            // Rows numbered far apart too, as a tall frame's are.
-            const int y = row * 7919 + (row % 2) * 1000003;
-            const float* rgba = pixels.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(width) * 4;
-            quantizer.to8_row(rgba, width, y, channels, vector_codes.data());
-            quantizer.to8_row_portable(rgba, width, y, channels, portable_codes.data());
-            if (vector_codes != portable_codes) {
-              std::size_t at = 0;
-              while (vector_codes[at] == portable_codes[at]) ++at;
-              const std::size_t pixel = at / static_cast<std::size_t>(channels);
-              FAIL() << fmt::format(
-                  "gamma {} ({}), dither {}, width {}, {} channels, row {}: code {} of the row is {}, to8 gives {} for "
-                  "{:a}",
-                  curve.gamma, curve.transfer == Transfer::srgb ? "sRGB" : "power", dither, width, channels, y, at,
-                  vector_codes[at], portable_codes[at], rgba[pixel * 4 + at % static_cast<std::size_t>(channels)]);
+        for (const bool runs : {false, true}) {
+          int height = 0;
+          const std::vector<float> pixels = runs ? as_runs(values, width, height) : as_pixels(values, width, height);
+          for (const int channels : {3, 4}) {
+            const std::size_t row_codes = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
+            std::vector<std::uint8_t> vector_codes(row_codes), portable_codes(row_codes);
+            const int rows = width < 7 ? std::min(height, 4000) : height;
+            for (int row = 0; row < rows; ++row) {
+              // Rows numbered far apart too, as a tall frame's are.
+              const int y = row * 7919 + (row % 2) * 1000003;
+              const float* rgba = pixels.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(width) * 4;
+              quantizer.to8_row(rgba, width, y, channels, vector_codes.data());
+              quantizer.to8_row_portable(rgba, width, y, channels, portable_codes.data());
+              if (vector_codes != portable_codes) {
+                std::size_t at = 0;
+                while (vector_codes[at] == portable_codes[at]) ++at;
+                const std::size_t pixel = at / static_cast<std::size_t>(channels);
+                FAIL() << fmt::format(
+                    "gamma {} ({}), dither {}, width {}, {} channels, {}, row {}: code {} of the row is {}, to8 gives "
+                    "{} for {:a}",
+                    curve.gamma, curve.transfer == Transfer::srgb ? "sRGB" : "power", dither, width, channels,
+                    runs ? "in runs" : "one by one", y, at, vector_codes[at], portable_codes[at],
+                    rgba[pixel * 4 + at % static_cast<std::size_t>(channels)]);
+              }
             }
           }
         }
       }
     }
+  }
+}
+
+// to8_row tells whether every value it quantised was finite, so that the PNG writer can skip check_finite's pass:
+// a NaN or an infinity in any colour lane (in the eight-lane body or the last odd pixel) makes it false, in the
+// alpha lane only when alpha is written.
+TEST(ColorQuantizer, RowsTellWhetherEveryValueWasFinite) {
+  const ColorQuantizer quantizer(Transfer::srgb, 2.2, true);
+  const int width = 37;  // 32 in groups of eight, then a pair and an odd pixel
+  std::vector<std::uint8_t> codes(static_cast<std::size_t>(width) * 4);
+  for (const bool portable : {false, true}) {
+    const auto row_is_finite = [&](const std::vector<float>& rgba, int channels) {
+      return portable ? quantizer.to8_row_portable(rgba.data(), width, 3, channels, codes.data())
+                      : quantizer.to8_row(rgba.data(), width, 3, channels, codes.data());
+    };
+    const std::vector<float> fine(static_cast<std::size_t>(width) * 4, 0.5f);
+    EXPECT_TRUE(row_is_finite(fine, 3));
+    EXPECT_TRUE(row_is_finite(fine, 4));
+    for (const int pixel : {0, 13, 31, 34, 36}) {
+      for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity()}) {
+        for (int channel = 0; channel < 4; ++channel) {
+          std::vector<float> rgba = fine;
+          rgba[static_cast<std::size_t>(pixel) * 4 + static_cast<std::size_t>(channel)] = bad;
+          const std::string what =
+              fmt::format("{} at pixel {} channel {}{}", bad, pixel, channel, portable ? ", portable" : "");
+          EXPECT_FALSE(row_is_finite(rgba, 4)) << what;
+          EXPECT_EQ(row_is_finite(rgba, 3), channel == 3) << what;
+        }
+      }
+    }
+    std::vector<float> largest = fine;
+    largest[5] = std::numeric_limits<float>::max();
+    largest[6] = -std::numeric_limits<float>::max();
+    EXPECT_TRUE(row_is_finite(largest, 3)) << "the largest floats are finite";
   }
 }
 
