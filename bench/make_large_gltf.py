@@ -10,6 +10,9 @@ import sys
 
 
 def main():
+    if len(sys.argv) < 2 or sys.argv[1].startswith("-"):
+        # Not an output name: `--help` once wrote a 24 MB file called --help.
+        sys.exit(__doc__)
     out = sys.argv[1]
     n = int(sys.argv[2]) if len(sys.argv) > 2 else 708
     verts = n + 1

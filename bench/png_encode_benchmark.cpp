@@ -2,7 +2,8 @@
 // crates scene at 800x600 with glint's defaults, rendered once, then
 //   BM_Quantize8:  linear float -> dithered sRGB codes, one thread (AVX2 where the CPU has it)
 //   BM_Quantize8Portable: the same one value at a time (to8_row_portable), what a CPU without AVX2 runs
-//   BM_WritePng:   write_image to a temporary file, as `glint render` writes it (the whole encode phase)
+//   BM_WritePng/L: write_image to a temporary file, as `glint render` writes it (the whole encode phase), at
+//                  --png-level L (1, the default, is glint's run-length deflate; the others zlib's levels)
 // Measurements only, never a pass/fail test. Run: build/bench/glint_png_encode_benchmark [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
@@ -56,7 +57,9 @@ BENCHMARK(BM_Quantize8Portable)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_WritePng(benchmark::State& state) {
   const Image& image = frame();
-  const EncodeOptions options{OutputSettings{}};
+  OutputSettings output;
+  output.png_level = static_cast<int>(state.range(0));
+  const EncodeOptions options{output};
   const std::filesystem::path file = std::filesystem::temp_directory_path() / "glint-png-encode-benchmark.png";
   for (auto _ : state) {
     AtomicOutputs files;
@@ -65,7 +68,7 @@ void BM_WritePng(benchmark::State& state) {
   }
   state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(file));
 }
-BENCHMARK(BM_WritePng)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WritePng)->Arg(1)->Arg(0)->Arg(2)->Arg(3)->Arg(6)->Arg(9)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

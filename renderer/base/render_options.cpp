@@ -589,7 +589,8 @@ const std::vector<OptionRow>& table() {
           {.name = "bit_depth", .help = "PNG bits per channel: 8 or 16", .reported = true, .summarised = true}),
       row<&O::png_level, &S::output, &OutputSettings::png_level, Integer, zlib_level>(
           {.name = "png_level",
-           .help = "PNG zlib compression level, 0 (stored) to 9 (smallest, slowest)",
+           .help = "PNG compression, 0 (stored) to 9: 1 glint's run-length deflate (fastest; smallest on dithered "
+                   "renders), 2-9 zlib's levels",
            .reported = true}),
       row<&O::dither, &S::output, &OutputSettings::dither, OnOff>(
           {.name = "dither",

@@ -137,8 +137,9 @@ struct OutputSettings {
   Transfer transfer = Transfer::srgb;
   double gamma = 2.2;
   int bit_depth = 8;
-  // zlib level of PNG output, 0 (stored) to 9; 1 by measurement (README, --png-level): the built-in scene's 800x600
-  // PNG is 153 KB in ~29 ms at 1, 124 KB in ~62 ms at 6 and 121 KB in ~185 ms at 9 (encode phase).
+  // PNG compression, 0 (stored) to 9: 1 is glint's run-length deflate, 2-9 zlib's levels; 1 by measurement (README,
+  // --png-level): the built-in scene's 800x600 PNG is 118 KB in ~7 ms at 1, 133 KB in ~26 ms at 6 and 130 KB in
+  // ~86 ms at 9 (the whole encode).
   int png_level = 1;
   bool dither = true;  // 8-bit outputs: seeded dither before quantisation, deterministic (docs/numerics.md, "Dither")
   ExrType exr_type = ExrType::half;

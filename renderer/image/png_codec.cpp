@@ -32,6 +32,7 @@
 #include "renderer/base/errors.h"
 #include "renderer/image/color.h"
 #include "renderer/image/quantize.h"
+#include "renderer/image/run_length_deflate.h"
 
 namespace glint::image_io_detail {
 namespace {
@@ -204,20 +205,28 @@ class PngDataWriter {
   }
 
   void deflate_segment(PngSegment& segment, bool final) const {
+    // Level 1 is glint's own run-length deflate, over the segment's filtered rows once they are all made
+    // (docs/architecture.md, "Run-length deflate"); other levels are zlib's, fed row by row.
+    const bool run_length = level_ == 1;
     z_stream z{};
-    // Z_FILTERED and the default memory level and window, as libpng compresses filtered image data.
-    if (deflateInit2(&z, level_, Z_DEFLATED, -15, 8, Z_FILTERED) != Z_OK) {
-      segment.failed = true;
-      return;
-    }
     const auto rows = static_cast<std::size_t>(segment.last_row - segment.first_row);
-    segment.deflated.resize(deflateBound(&z, static_cast<uLong>((row_bytes_ + 1) * rows)) + 16);
-    z.next_out = segment.deflated.data();
-    z.avail_out = static_cast<uInt>(segment.deflated.size());
+    std::vector<unsigned char> filtered_rows;  // run_length: the whole segment's
+    if (run_length) {
+      filtered_rows.resize((row_bytes_ + 1) * rows);
+    } else {
+      // Z_FILTERED and the default memory level and window, as libpng compresses filtered image data.
+      if (deflateInit2(&z, level_, Z_DEFLATED, -15, 8, Z_FILTERED) != Z_OK) {
+        segment.failed = true;
+        return;
+      }
+      segment.deflated.resize(deflateBound(&z, static_cast<uLong>((row_bytes_ + 1) * rows)) + 16);
+      z.next_out = segment.deflated.data();
+      z.avail_out = static_cast<uInt>(segment.deflated.size());
+    }
 
     // One block of quantised rows at a time, with the row above the block kept for the filter.
     std::vector<unsigned char> codes(row_bytes_ * (block_rows + 1), 0);
-    std::vector<unsigned char> filtered(row_bytes_ + 1);
+    std::vector<unsigned char> one_row(run_length ? 0 : row_bytes_ + 1);
     std::vector<std::uint16_t> scratch16;
     bool ok = rows_are_final(std::min(segment.last_row, segment.first_row + block_rows));
     // The row above the segment is another segment's: its values are that segment's to check.
@@ -231,15 +240,24 @@ class PngDataWriter {
       segment.all_finite &= quantize_rows(first, last, scratch16, codes.data() + row_bytes_);
       for (int y = first; y < last && ok; ++y) {
         const unsigned char* row = codes.data() + row_bytes_ * static_cast<std::size_t>(y - first + 1);
-        paeth_filter_row(row, row - row_bytes_, row_bytes_, pixel_bytes(), filtered.data());
-        segment.adler = adler32(segment.adler, filtered.data(), static_cast<uInt>(filtered.size()));
-        segment.filtered_bytes += filtered.size();
-        z.next_in = filtered.data();
-        z.avail_in = static_cast<uInt>(filtered.size());
+        unsigned char* filtered =
+            run_length ? filtered_rows.data() + (row_bytes_ + 1) * static_cast<std::size_t>(y - segment.first_row)
+                       : one_row.data();
+        paeth_filter_row(row, row - row_bytes_, row_bytes_, pixel_bytes(), filtered);
+        segment.adler = adler32(segment.adler, filtered, static_cast<uInt>(row_bytes_ + 1));
+        segment.filtered_bytes += row_bytes_ + 1;
+        if (run_length) continue;
+        z.next_in = filtered;
+        z.avail_in = static_cast<uInt>(row_bytes_ + 1);
         ok = deflate(&z, Z_NO_FLUSH) == Z_OK && z.avail_in == 0;
       }
       // The block's last row is the next block's row above.
       std::memcpy(codes.data(), codes.data() + row_bytes_ * static_cast<std::size_t>(last - first), row_bytes_);
+    }
+    if (run_length) {
+      if (ok) run_length_deflate(filtered_rows.data(), filtered_rows.size(), final, segment.deflated);
+      segment.failed = !ok;
+      return;
     }
     // The bound holds the whole segment, so one call finishes it.
     ok = ok && deflate(&z, final ? Z_FINISH : Z_SYNC_FLUSH) == (final ? Z_STREAM_END : Z_OK) && z.avail_in == 0;
