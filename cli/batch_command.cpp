@@ -374,6 +374,7 @@ int run_batch(const BatchArguments& arguments) {
       for (const auto& output : flight->job.outputs) written.erase(file_key(output.first));
       report(flight->line, flight->location, &error);
     }
+    renderer.recycle(std::move(flight->job));  // the next job draws into its frame
     flight.reset();
   };
 

@@ -299,6 +299,11 @@ Image JobRenderer::render_encoding_png(const PreparedScene& prepared, const Rend
   });
 }
 
+void JobRenderer::recycle(RenderedJob&& job) {
+  job.png_made_while_drawn.reset();  // its threads read the frame's buffer
+  if (renderer_ && !job.image.empty()) renderer_->recycle(std::move(job.image));
+}
+
 void JobRenderer::write_outputs(RenderedJob& job) {
   const auto encode_start = Clock::now();
   for (std::size_t i = 0; i < job.outputs.size(); ++i) {

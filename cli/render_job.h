@@ -90,6 +90,9 @@ class JobRenderer {
   // neither the context nor the cache). write_outputs throws OutputError, and leaves nothing behind when it does.
   RenderedJob render(const JobRequest& request);
   static void write_outputs(RenderedJob& job);
+  // Gives a job's frame back once its outputs are written or have failed (Renderer::recycle): the next job of the
+  // same size draws into it. Waits for the encoder working on it, if any.
+  void recycle(RenderedJob&& job);
 
   // The scene `request` renders, loaded into the cache (or found there). Throws as run does.
   const Scene& scene(const JobRequest& request);

@@ -12,6 +12,10 @@
 #include <sched.h>
 #include <zlib.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -101,16 +105,49 @@ inline int paeth_predictor(int a, int b, int c) {
   return pa <= pb && pa <= pc ? a : b_or_c;
 }
 
+#if defined(__SSE2__)
+// paeth_predictor on eight 16-bit lanes: the same selects, ties to a, then b.
+inline __m128i paeth_predictor_x8(__m128i a, __m128i b, __m128i c) {
+  const auto magnitude = [](__m128i v) { return _mm_max_epi16(v, _mm_sub_epi16(_mm_setzero_si128(), v)); };
+  const __m128i pa = magnitude(_mm_sub_epi16(b, c));
+  const __m128i pb = magnitude(_mm_sub_epi16(a, c));
+  const __m128i pc = magnitude(_mm_sub_epi16(_mm_add_epi16(a, b), _mm_add_epi16(c, c)));
+  const __m128i c_wins = _mm_cmpgt_epi16(pb, pc);  // pb <= pc ? b : c
+  const __m128i b_or_c = _mm_or_si128(_mm_and_si128(c_wins, c), _mm_andnot_si128(c_wins, b));
+  const __m128i not_a = _mm_or_si128(_mm_cmpgt_epi16(pa, pb), _mm_cmpgt_epi16(pa, pc));
+  return _mm_or_si128(_mm_and_si128(not_a, b_or_c), _mm_andnot_si128(not_a, a));
+}
+#endif
+
 // A row's filter byte (4: Paeth) and its filtered bytes; `above` is all zeros for the image's first row. The
 // first pixel has no left neighbour (a = c = 0, so the predictor is `above`); every other byte depends only on
-// the unfiltered rows, so the loop has no carried dependency.
+// the unfiltered rows, so sixteen bytes are filtered at a time in 16-bit lanes (SSE2, in every x86-64), and the
+// rest one by one with the same predictor.
 void paeth_filter_row(const unsigned char* row, const unsigned char* above, std::size_t row_bytes, int pixel_bytes,
                       unsigned char* out) {
   out[0] = 4;
   const auto bpp = std::min(static_cast<std::size_t>(pixel_bytes), row_bytes);
   for (std::size_t i = 0; i < bpp; ++i) out[i + 1] = static_cast<unsigned char>(row[i] - above[i]);
   unsigned char* filtered = out + 1;
-  for (std::size_t i = bpp; i < row_bytes; ++i) {
+  std::size_t i = bpp;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i low_byte = _mm_set1_epi16(0xff);
+  const auto load = [](const unsigned char* at) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(at)); };
+  for (; i + 16 <= row_bytes; i += 16) {
+    const __m128i x = load(row + i), a = load(row + i - bpp), b = load(above + i), c = load(above + i - bpp);
+    const __m128i low = _mm_sub_epi16(
+        _mm_unpacklo_epi8(x, zero),
+        paeth_predictor_x8(_mm_unpacklo_epi8(a, zero), _mm_unpacklo_epi8(b, zero), _mm_unpacklo_epi8(c, zero)));
+    const __m128i high = _mm_sub_epi16(
+        _mm_unpackhi_epi8(x, zero),
+        paeth_predictor_x8(_mm_unpackhi_epi8(a, zero), _mm_unpackhi_epi8(b, zero), _mm_unpackhi_epi8(c, zero)));
+    // The differences modulo 256, as the scalar cast to unsigned char gives them.
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(filtered + i),
+                     _mm_packus_epi16(_mm_and_si128(low, low_byte), _mm_and_si128(high, low_byte)));
+  }
+#endif
+  for (; i < row_bytes; ++i) {
     filtered[i] = static_cast<unsigned char>(row[i] - paeth_predictor(row[i - bpp], above[i], above[i - bpp]));
   }
 }
@@ -210,9 +247,10 @@ class PngDataWriter {
     const bool run_length = level_ == 1;
     z_stream z{};
     const auto rows = static_cast<std::size_t>(segment.last_row - segment.first_row);
-    std::vector<unsigned char> filtered_rows;  // run_length: the whole segment's
+    // run_length: the whole segment's filtered rows, every byte written by the filter (so not zeroed first).
+    std::unique_ptr<unsigned char[]> filtered_rows;
     if (run_length) {
-      filtered_rows.resize((row_bytes_ + 1) * rows);
+      filtered_rows = std::make_unique_for_overwrite<unsigned char[]>((row_bytes_ + 1) * rows);
     } else {
       // Z_FILTERED and the default memory level and window, as libpng compresses filtered image data.
       if (deflateInit2(&z, level_, Z_DEFLATED, -15, 8, Z_FILTERED) != Z_OK) {
@@ -241,7 +279,7 @@ class PngDataWriter {
       for (int y = first; y < last && ok; ++y) {
         const unsigned char* row = codes.data() + row_bytes_ * static_cast<std::size_t>(y - first + 1);
         unsigned char* filtered =
-            run_length ? filtered_rows.data() + (row_bytes_ + 1) * static_cast<std::size_t>(y - segment.first_row)
+            run_length ? filtered_rows.get() + (row_bytes_ + 1) * static_cast<std::size_t>(y - segment.first_row)
                        : one_row.data();
         paeth_filter_row(row, row - row_bytes_, row_bytes_, pixel_bytes(), filtered);
         segment.adler = adler32(segment.adler, filtered, static_cast<uInt>(row_bytes_ + 1));
@@ -255,7 +293,7 @@ class PngDataWriter {
       std::memcpy(codes.data(), codes.data() + row_bytes_ * static_cast<std::size_t>(last - first), row_bytes_);
     }
     if (run_length) {
-      if (ok) run_length_deflate(filtered_rows.data(), filtered_rows.size(), final, segment.deflated);
+      if (ok) run_length_deflate(filtered_rows.get(), (row_bytes_ + 1) * rows, final, segment.deflated);
       segment.failed = !ok;
       return;
     }

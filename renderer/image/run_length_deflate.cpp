@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 namespace glint::image_io_detail {
@@ -309,10 +310,10 @@ void write_block(const unsigned char* data, std::size_t first, std::size_t last,
 void run_length_deflate(const unsigned char* data, std::size_t size, bool final, std::vector<unsigned char>& out) {
   const std::size_t blocks = std::max<std::size_t>(1, (size + block_bytes - 1) / block_bytes);
   // A literal's code is at most 15 bits and a block's codes a few hundred bytes: twice the input and 1 KiB a
-  // block more than suffices.
-  const std::size_t start = out.size();
-  out.resize(start + 2 * size + 1024 * (blocks + 1));
-  BitWriter writer(out.data() + start);
+  // block more than suffices. Not zeroed (make_unique_for_overwrite): only what is written is copied out.
+  const std::size_t bound = 2 * size + 1024 * (blocks + 1);
+  const auto buffer = std::make_unique_for_overwrite<unsigned char[]>(bound);
+  BitWriter writer(buffer.get());
   std::vector<std::uint32_t> tokens;
   tokens.reserve(std::min(size, block_bytes));
   for (std::size_t block = 0; block < blocks; ++block) {
@@ -329,7 +330,7 @@ void run_length_deflate(const unsigned char* data, std::size_t size, bool final,
   } else {
     writer.align();
   }
-  out.resize(static_cast<std::size_t>(writer.end() - out.data()));
+  out.insert(out.end(), buffer.get(), writer.end());
 }
 
 }  // namespace glint::image_io_detail

@@ -378,6 +378,7 @@ struct Renderer::Impl {
   std::unique_ptr<RenderTarget> target;
   gl::Buffer frame_buffer, object_buffer, light_buffer;
   std::vector<gl::Query> drawn_queries;  // per band, GL_ANY_SAMPLES_PASSED over its draws: was anything drawn
+  std::vector<float> spare_pixels;       // a finished frame's buffer, given back by recycle()
   // The MSAA resolve (shaders/resolve.*): one program per sample count, and the empty vertex array its
   // attribute-less triangle needs in a core profile.
   std::unordered_map<int, gl::Program> resolve_programs;
@@ -1039,7 +1040,19 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;
 
   const auto draw_start = Clock::now();
-  Image image(view.width, view.height);
+  Image image;
+  const std::size_t floats = static_cast<std::size_t>(view.width) * static_cast<std::size_t>(view.height) * 4;
+  if (spare_pixels.size() == floats) {
+    // draw_frame writes every pixel (each band's rows whole, every other row the background), so a frame given
+    // back is drawn over as it is: no allocation, no zeroing (docs/architecture.md, "Frame loop").
+    image.width = view.width;
+    image.height = view.height;
+    image.rgba = std::move(spare_pixels);
+    spare_pixels = {};
+  } else {
+    spare_pixels = {};
+    image = Image(view.width, view.height);
+  }
   double readback_ms = 0.0;
   // Supersampled rows are final only once filtered down: no one hears of them before.
   const RowsFinal* told = view.ssaa > 1 ? nullptr : rows_final;
@@ -1078,6 +1091,11 @@ Image Renderer::render(const PreparedScene& prepared, const RenderSettings& sett
                        const RowsFinal& rows_final) {
   FrameStats local;
   return impl_->render(prepared, settings, stats ? *stats : local, rows_final ? &rows_final : nullptr);
+}
+
+void Renderer::recycle(Image&& finished) {
+  impl_->spare_pixels = std::move(finished.rgba);
+  finished = Image();
 }
 
 Image Renderer::render(const Scene& scene, const RenderSettings& settings, FrameStats* stats) {

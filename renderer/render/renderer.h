@@ -62,6 +62,11 @@ class Renderer {
   // The same for a scene rendered once: prepares it first.
   Image render(const Scene& scene, const RenderSettings& settings, FrameStats* stats = nullptr);
 
+  // Gives back a frame the caller is done with (nothing may read its buffer any more): the next render of the same
+  // size draws into that buffer instead of allocating and zeroing a new one, ~8 MB at 800x600 (a batch's frame
+  // loop; docs/architecture.md, "Frame loop"). One is kept. Not thread-safe, as render is not.
+  void recycle(Image&& finished);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

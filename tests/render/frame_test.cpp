@@ -224,6 +224,46 @@ TEST(Frame, MsaaOnlyWhereTheGeometryIsMatchesTheWholeFrame) {
   EXPECT_EQ(away_narrow, 0);
 }
 
+// A frame given back (Renderer::recycle) is drawn over as it is, not zeroed: every pixel of the next frame must be
+// written, whatever the area, band count, precision or MSAA. Each render draws into the buffer given back (the
+// same data pointer) and equals, value for value, the same frame drawn into a fresh buffer.
+TEST(Frame, RecycledFramesAreDrawnOverWhole) {
+  const Scene crates = small_crates(200, 150);
+  const auto settings_for = [](glm::dvec3 from, glm::dvec3 at, int msaa, Precision precision, bool transparent) {
+    RenderSettings settings;
+    settings.camera.look_from = from;
+    settings.camera.look_at = at;
+    settings.frame.msaa = msaa;
+    settings.frame.precision = precision;
+    settings.frame.transparent = transparent;
+    return settings;
+  };
+  const glm::dvec3 front(-4.0, 0.0, 17.0), ahead(0.0, 0.0, 0.0);
+  const std::vector<std::pair<std::string, RenderSettings>> frames = {
+      {"the crates", settings_for(front, ahead, 4, Precision::rgba32f, false)},
+      {"looking away (no band)", settings_for({0.0, 0.0, 40.0}, {0.0, 0.0, 80.0}, 4, Precision::rgba32f, false)},
+      {"close up (another area)", settings_for({1.0, 0.5, 4.0}, ahead, 4, Precision::rgba32f, false)},
+      {"no MSAA", settings_for(front, ahead, 1, Precision::rgba32f, false)},
+      {"rgba8, transparent", settings_for(front, ahead, 4, Precision::rgba8, true)},
+      {"the camera inside a crate", settings_for({0.0, 0.0, 0.0}, {0.0, 0.0, -1.0}, 4, Precision::rgba16f, false)},
+  };
+  Renderer& renderer = shared_renderer();
+  Image previous = renderer.render(crates, frames.back().second);
+  for (const auto& [what, settings] : frames) {
+    const Image fresh = renderer.render(crates, settings);  // nothing given back: a new, zeroed buffer
+    const float* given_back = previous.rgba.data();
+    renderer.recycle(std::move(previous));
+    Image drawn_over = renderer.render(crates, settings);
+    EXPECT_EQ(drawn_over.rgba.data(), given_back) << what << ": drawn into the buffer given back";
+    EXPECT_TRUE(drawn_over.rgba == fresh.rgba) << what;
+    previous = std::move(drawn_over);
+  }
+  // A frame of another size is not used: the render allocates its own.
+  renderer.recycle(std::move(previous));
+  const Image other = renderer.render(small_crates(64, 48), frames.front().second);
+  EXPECT_EQ(other.rgba.size(), std::size_t{64} * 48 * 4);
+}
+
 // Encoding while drawing (docs/architecture.md): the renderer says, band by band from the top, how many rows are
 // final, and those rows are already what the returned frame holds; the frame is the same as without being told,
 // in the same buffer; and a supersampled frame, final only once filtered down, says nothing.
