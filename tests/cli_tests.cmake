@@ -319,3 +319,8 @@ set_tests_properties(cli.render_views PROPERTIES LABELS cli TIMEOUT 120)
 add_test(NAME cli.install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR}
                                   ${GLINT_CLI_WORK}/install)
 set_tests_properties(cli.install PROPERTIES LABELS cli TIMEOUT 300)
+# Issue 13.5: the Dockerfile's image runs the Kubernetes Indexed Job's command and makes the host batch's images.
+# Opt-in (GLINT_DOCKER_TEST=1 and a Docker daemon; it builds the image), else it skips and says why.
+add_test(NAME cli.docker_image COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/docker_test.sh $<TARGET_FILE:glint>
+                                       ${PROJECT_SOURCE_DIR} ${GLINT_CLI_WORK}/docker)
+set_tests_properties(cli.docker_image PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 3600 RUN_SERIAL TRUE)
