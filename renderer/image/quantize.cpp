@@ -133,15 +133,14 @@ ColorQuantizer::ColorQuantizer(Transfer transfer, double gamma, bool dither)
     round_thresholds_.push_back(std::numeric_limits<float>::infinity());
     starts = &round_start_;
   } else {
-    floor_levels_.reserve(258);
+    floor_levels_.reserve(257);
     for (int code = 0; code <= 255; ++code) floor_levels_.push_back(smallest_float_reaching(code, floored));
     floor_start_ = bucket_starts(floor_levels_.data() + 1, floor_levels_.data() + floor_levels_.size());
-    floor_levels_.insert(floor_levels_.end(), 2, std::numeric_limits<float>::infinity());
+    floor_levels_.push_back(std::numeric_limits<float>::infinity());
     starts = &floor_start_;
   }
   for (std::size_t bucket = 0; bucket + 1 < bucket_count; ++bucket)
     most_steps_ = std::max(most_steps_, (*starts)[bucket + 1] - (*starts)[bucket]);
-  starts->resize(bucket_count + 3, 0);
 }
 
 std::shared_ptr<const ColorQuantizer> ColorQuantizer::shared(Transfer transfer, double gamma, bool dither) {
@@ -448,7 +447,7 @@ void check_finite(const Image& image, int channels, const std::filesystem::path&
   // First one branch-free pass over every value, which the compiler vectorises; only an image that holds a
   // non-finite value somewhere (perhaps in an alpha channel that is not written) is searched for the first.
   bool all_finite = true;
-  for (const float value : image.rgba) all_finite &= std::abs(value) <= std::numeric_limits<float>::max();
+  for (const float value : image.rgba) all_finite &= is_finite(value);
   if (all_finite) return;
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {

@@ -52,8 +52,8 @@ class ColorQuantizer {
   std::vector<float> floor_levels_;
   // The code (or level) at the start of each run of 2^15 consecutive float bit patterns: a value then needs
   // one or two comparisons with the thresholds instead of a binary search (3x faster on a frame).
-  // The bucket tables are 3 bytes longer than the buckets, and the threshold tables end in +infinity (past code
-  // 255), so that the vector path can gather from them with no bounds test.
+  // The threshold tables end in +infinity (past code 255), so that the vector path's branch-free step stops there
+  // with no bounds test.
   std::vector<std::uint8_t> round_start_, floor_start_;
   // The most thresholds strictly inside one bucket: how many steps past its start a value can need.
   int most_steps_ = 0;

@@ -13,6 +13,7 @@
 #include <limits>
 #include <optional>
 #include <unordered_map>
+#include <utility>
 
 #include "renderer/base/errors.h"
 #include "renderer/base/stopwatch.h"
@@ -1047,8 +1048,7 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
     // back is drawn over as it is: no allocation, no zeroing (docs/architecture.md, "Frame loop").
     image.width = view.width;
     image.height = view.height;
-    image.rgba = std::move(spare_pixels);
-    spare_pixels = {};
+    image.rgba = std::exchange(spare_pixels, {});
   } else {
     spare_pixels = {};
     image = Image(view.width, view.height);
