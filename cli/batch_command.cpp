@@ -199,7 +199,7 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
     if (job.options.allow_external.value_or(false))
       throw InputError(location, "/allow_external", "a manifest cannot widen what its own files may reach",
                        "give --allow-external on the glint batch command line");
-    if (job.scene) confine_path(*job.scene, confinement, location, "/scene", fmt::format("'{}'", job.scene->string()));
+    if (job.scene) confine_path(*job.scene, confinement, location, "/scene", quoted_for_message(job.scene->string()));
     const TemplateValues values = file_template_values(job.scene, job.index);
     for (std::size_t i = 0; i < job.outputs.size(); ++i) {
       const std::string pointer = fmt::format("/outputs/{}", i);
@@ -213,7 +213,7 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       // and run_batch checks the real names (a folder of that name may be a symbolic link pointing out).
       const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_')};
       const std::string written = expand_output_template(job.outputs[i], stand_in);
-      confine_path(written, confinement, location, pointer, fmt::format("'{}'", written));
+      confine_path(written, confinement, location, pointer, quoted_for_message(written));
       if (fields.scene || fields.camera) continue;
       const std::string file = expand_output_template(job.outputs[i], values);
       const auto [at, first] = writers.emplace(file_key(file), job.line);
@@ -301,8 +301,7 @@ int run_batch(const BatchArguments& arguments) {
       line["error"] = error->what();
       line["exit_code"] = static_cast<int>(error->code());
       if (progress) std::fprintf(stderr, "\r\033[K");
-      std::fprintf(stderr, "glint: error: %s (job %zu): %s\n", location.c_str(), line["job"].get<std::size_t>(),
-                   error->what());
+      print_message("error", fmt::format("{} (job {}): {}", location, line["job"].get<std::size_t>(), error->what()));
     }
     ++done;
     if (json_lines) {
@@ -320,8 +319,8 @@ int run_batch(const BatchArguments& arguments) {
       line["error"] = fmt::format("timed out after {} s", limit);
       line["exit_code"] = static_cast<int>(ExitCode::no_backend);
       if (progress) std::fprintf(stderr, "\r\033[K");
-      std::fprintf(stderr, "glint: error: %s (job %zu): timed out after %g s; the batch restarts itself to go on\n",
-                   job.location.c_str(), job.index, limit);
+      print_message("error", fmt::format("{} (job {}): timed out after {} s; the batch restarts itself to go on",
+                                         job.location, job.index, limit));
       if (json_lines) std::printf("%s\n", json_text(line).c_str());
       std::fflush(nullptr);
       for (const std::string& output : job.outputs) remove_temporaries_of(output);
@@ -402,7 +401,7 @@ int run_batch(const BatchArguments& arguments) {
       line["outputs"] = outputs;
       for (std::size_t i = 0; i < outputs.size(); ++i) {
         confine_path(outputs[i], manifest_confinement(defaults.allow_external.value_or(false)), location,
-                     fmt::format("/outputs/{}", i), fmt::format("'{}'", outputs[i]));
+                     fmt::format("/outputs/{}", i), quoted_for_message(outputs[i]));
       }
       skip = arguments.skip_existing && all_exist(outputs);
       if (!skip) {

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "cli/commands.h"
+#include "cli/report.h"
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/base/strict_json.h"
@@ -210,7 +211,7 @@ int run_compare(const CompareArguments& arguments) {
   if (!arguments.report.empty()) write_text_atomically(arguments.report, json_text(report, 2) + "\n");
   if (arguments.json) {
     std::printf("%s\n", json_text(report, 2).c_str());
-    for (const std::string& warning : result.warnings) std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
+    for (const std::string& warning : result.warnings) print_message("warning", warning);
   } else {
     std::fputs(text.c_str(), stdout);
     if (!skipped.empty()) std::printf("  --diff/--mask not written: %s\n", skipped.c_str());

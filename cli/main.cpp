@@ -13,13 +13,14 @@
 
 #include "cli/commands.h"
 #include "cli/memory.h"
+#include "cli/report.h"
 #include "renderer/base/errors.h"
 
 namespace {
 
 void print_error(const std::string& message, const std::string& hint) {
-  std::fprintf(stderr, "glint: error: %s\n", message.c_str());
-  if (!hint.empty()) std::fprintf(stderr, "glint: hint: %s\n", hint.c_str());
+  glint::cli::print_message("error", message);
+  if (!hint.empty()) glint::cli::print_message("hint", hint);
 }
 
 }  // namespace

@@ -138,8 +138,8 @@ int run_render(const RenderArguments& arguments) {
         print_view(arguments, jobs.run(view), startup_ms, reports);
       } catch (const Error& error) {
         ++failed;
-        std::fprintf(stderr, "glint: error: %s\n", error.what());
-        if (!error.hint().empty()) std::fprintf(stderr, "glint: hint: %s\n", error.hint().c_str());
+        print_message("error", error.what());
+        if (!error.hint().empty()) print_message("hint", error.hint());
       }
     }
   }

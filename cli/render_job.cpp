@@ -82,7 +82,7 @@ Image render_with_reference_engine(const Scene& scene, const RenderSettings& set
 }
 
 void warn(std::vector<std::string>& warnings, std::string warning) {
-  std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
+  print_message("warning", warning);
   warnings.push_back(std::move(warning));
 }
 
@@ -158,8 +158,7 @@ JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, doub
   loaded.file = request.scene;
   loaded.before_load = before;
   loaded.scene = std::make_shared<const Scene>(load_scene(request.scene, request.options));
-  for (const std::string& warning : loaded.scene->warnings)
-    std::fprintf(stderr, "glint: warning: %s\n", warning.c_str());
+  for (const std::string& warning : loaded.scene->warnings) print_message("warning", warning);
   scenes_.push_front(std::move(loaded));
   while (scenes_.size() > scenes_kept_) scenes_.pop_back();
   load_ms += elapsed_ms(start);

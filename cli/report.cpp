@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/memory.h"
+#include "renderer/base/errors.h"
 #include "renderer/image/image_io.h"
 
 namespace glint::cli {
@@ -16,6 +17,10 @@ std::string settings_summary(const RenderSettings& settings, const FrameStats& f
   RenderSettings allocated = settings;
   allocated.frame.msaa = frame.samples;  // what the GL gave, which may be fewer than asked for
   return fmt::format("{}x{} {}", frame.width, frame.height, glint::settings_summary(allocated));
+}
+
+void print_message(const char* kind, const std::string& text) {
+  std::fprintf(stderr, "glint: %s: %s\n", kind, valid_utf8_for_message(text).c_str());
 }
 
 double ms_since_process_start() {

@@ -21,6 +21,10 @@ struct Timings {
   double startup_ms, context_ms, load_ms, compile_ms, upload_ms, draw_ms, readback_ms, encode_ms, teardown_ms;
 };
 
+// One line "glint: KIND: TEXT" on stderr, its bytes made valid UTF-8 (renderer/base/errors.h, valid_utf8_for_message):
+// every error, hint and warning line goes through here.
+void print_message(const char* kind, const std::string& text);
+
 // Milliseconds from this process's exec to now, or a negative value where /proc does not say.
 double ms_since_process_start();
 

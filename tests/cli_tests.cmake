@@ -129,6 +129,11 @@ add_test(NAME cli.non_utf8_names
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/non_utf8_names_test.sh $<TARGET_FILE:glint>
                  ${PROJECT_SOURCE_DIR}/scenes ${GLINT_CLI_WORK}/non-utf8)
 set_tests_properties(cli.non_utf8_names PROPERTIES LABELS cli)
+# Hostile inputs (README, "Bad and hostile files"; issue 28): a NUL in a manifest's paths, FIFOs, read errors, bytes
+# after a JSON document, node chains of 10^5 and 10^6, megabyte strings in messages, non-UTF-8 bytes on stderr.
+add_test(NAME cli.hostile_inputs COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/hostile_inputs_test.py
+                                         $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/hostile)
+set_tests_properties(cli.hostile_inputs PROPERTIES LABELS cli TIMEOUT 300)
 # Faults on every write and read path (README, "Bad and hostile files"): real ones where the machine allows (a tmpfs
 # in a private mount namespace), and always the same through the LD_PRELOAD library tools/fault_shim.c.
 add_library(glint_fault_shim MODULE tools/fault_shim.c)
@@ -244,7 +249,7 @@ glint_cli_test(compare_sizes 1 "FAILURE: sizes differ: ACTUAL is 160x120, EXPECT
                compare ${GLINT_GOLDEN}/scene_crates.png ${GLINT_GOLDEN}/crates.png)
 # A warning is printed and still exits 0.
 glint_cli_test(compare_loose 0 "WARNING: within tolerance, with warnings" compare ${GLINT_GOLDEN}/crates_no_msaa.png ${GLINT_GOLDEN}/crates.png --failpercent 100)
-glint_cli_test(compare_missing 3 "glint: error: [^ ]*no-such.png: cannot open"
+glint_cli_test(compare_missing 3 "glint: error: [^ ]*no-such.png: cannot read: No such file or directory"
                compare ${GLINT_GOLDEN}/crates.png ${GLINT_CLI_WORK}/no-such.png)
 glint_cli_test(compare_not_an_image 3 "glint: error: [^ ]*crates.json: "
                compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.json)

@@ -42,6 +42,10 @@ AtomicOutputs::~AtomicOutputs() {
 }
 
 fs::path AtomicOutputs::reserve(const fs::path& final_path) {
+  // The last line of defence: every path from a file is refused with its JSON pointer before it gets here
+  // (refuse_nul, renderer/base/file_confinement.h); a NUL would make the open below write another file.
+  if (final_path.native().find('\0') != std::string::npos)
+    throw OutputError(final_path.string(), "cannot write: the name holds a NUL byte");
   std::error_code status_error;
   if (fs::is_directory(final_path, status_error)) throw OutputError(final_path.string(), "cannot write: is a folder");
 

@@ -5,6 +5,7 @@
 // Programming errors (broken invariants) use GLINT_CHECK, which aborts: they are bugs, not user errors.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace glint {
 
@@ -31,7 +32,8 @@ class Error : public std::runtime_error {
   std::string file_, path_, message_, hint_;
 };
 
-// what() is "FILE: PATH: message", leaving out empty parts; main prefixes "glint: error: ".
+// what() is "FILE: PATH: message", leaving out empty parts; main prefixes "glint: error: ". Each part longer than
+// 4096 bytes is shortened (shortened_for_message), whatever put it there: no error line repeats a whole file.
 struct UsageError : Error {
   explicit UsageError(std::string message, std::string hint = {})
       : Error(ExitCode::usage, {}, {}, std::move(message), std::move(hint)) {}
@@ -53,6 +55,18 @@ struct OutputError : Error {
   OutputError(std::string file, std::string message)
       : Error(ExitCode::output_failed, std::move(file), {}, std::move(message)) {}
 };
+
+// `text` as a message shows it (README, "Bad and hostile files"): whole when it has at most `max_bytes` bytes, else
+// its first and last bytes around "…[N bytes]…", cut between UTF-8 characters. A value quoted from a file can be
+// 200 MB long; the line that names it stays readable, and so does the memory that holds it.
+std::string shortened_for_message(std::string_view text, std::size_t max_bytes = 160);
+
+// `value` in single quotes, shortened as above: how a message quotes a name or a value taken from a file.
+std::string quoted_for_message(std::string_view value);
+
+// `text` with every byte that is not part of valid UTF-8 written as U+FFFD, for stderr: a file name is bytes, and
+// a terminal or a log reader expects text (batch JSON lines do the same, strict_json.h json_text).
+std::string valid_utf8_for_message(std::string_view text);
 
 // "FILE: message" (the message alone when the error names no file): for an error about one file that is reported
 // at another's path, as a texture's decoding failure is at the scene's /textures/NAME/file.

@@ -24,8 +24,17 @@ bool lies_inside(const fs::path& path, const fs::path& folder, const FileSource&
   return !inside.empty() && *inside.begin() != "..";
 }
 
+void refuse_nul(std::string_view name, const std::string& file, const std::string& pointer) {
+  const std::size_t at = name.find('\0');
+  if (at == std::string_view::npos) return;
+  // The system's calls end a name at its first NUL: checked as written, it would be opened as something else.
+  throw InputError(file, pointer,
+                   fmt::format("the path holds a NUL byte (\\u0000, at byte {}); no file name can hold one", at));
+}
+
 fs::path confine_path(const fs::path& name, const FileConfinement& confinement, const std::string& file,
                       const std::string& pointer, const std::string& quoted) {
+  refuse_nul(name.native(), file, pointer);
   const fs::path folder = confinement.folder.empty() ? fs::path(".") : confinement.folder;
   fs::path joined = (folder / name).lexically_normal();
   if (confinement.allow_external) return joined;

@@ -24,9 +24,13 @@ struct FileConfinement {
 // True when `path` (and what its symbolic links lead to in `files`) lies inside `folder`.
 bool lies_inside(const std::filesystem::path& path, const std::filesystem::path& folder, const FileSource& files);
 
-// `name` (a path as the file wrote it, already decoded) joined to the folder and normalised. Unless
-// allow_external, an InputError at (file, pointer) when it lies outside the folder; `quoted` is how the message
-// names it ("'../x.png'", "URI '%2E%2E/x.bin'").
+// An InputError at (file, pointer) when `name` holds a NUL byte, which would end it early for the system's calls
+// (README, "Bad and hostile files"). Every path glint takes from a file passes here, --allow-external or not.
+void refuse_nul(std::string_view name, const std::string& file, const std::string& pointer);
+
+// `name` (a path as the file wrote it, already decoded; refuse_nul first, --allow-external or not) joined to the folder
+// and normalised. Unless allow_external, an InputError at (file, pointer) when it lies outside the folder; `quoted` is
+// how the message names it ("'../x.png'", "URI '%2E%2E/x.bin'").
 std::filesystem::path confine_path(const std::filesystem::path& name, const FileConfinement& confinement,
                                    const std::string& file, const std::string& pointer, const std::string& quoted);
 

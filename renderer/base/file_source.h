@@ -38,6 +38,18 @@ class FileSource {
 // The filesystem, as the process sees it.
 const FileSource& disk_files();
 
+// Why the file at `path` cannot be read as a regular file, or nullopt when it can (README, "Bad and hostile
+// files"): it is opened once without blocking, so a FIFO with no writer cannot hang glint, and the descriptor itself
+// is checked with fstat, so what was checked is what would be read. The reason is "it is a directory", "it is not a
+// regular file (a FIFO)" or the system's ("No such file or directory").
+std::optional<std::string> not_a_readable_regular_file(const std::filesystem::path& path);
+
+// The first `limit` bytes of the regular file at `path` (all of it by default), opened and checked as
+// not_a_readable_regular_file does, read with every error named: InputError(display_name, "", "cannot read: WHY").
+// Never trusts the size fstat reports (files under /proc say 0), and a read error ("Input/output error") is named.
+std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, const std::string& display_name,
+                                             std::size_t limit = std::numeric_limits<std::size_t>::max());
+
 // Files held in memory under an absolute root, as if that folder held them; a relative path starts at the root.
 // There are no symbolic links and no folders of their own: a folder exists where a file lies under it.
 class InMemoryFolder final : public FileSource {

@@ -22,7 +22,8 @@ std::string escape_token(std::string_view token) {
 }  // namespace
 
 std::string child(const std::string& pointer, std::string_view key) {
-  return pointer + "/" + escape_token(key);
+  // A key of megabytes would make every message about its value that long (errors.h, shortened_for_message).
+  return pointer + "/" + escape_token(shortened_for_message(key));
 }
 std::string child(const std::string& pointer, std::size_t index) {
   return pointer + "/" + std::to_string(index);
@@ -50,7 +51,7 @@ std::string describe(const json& value) {
     case json::value_t::array:
       return "an array";
     case json::value_t::string:
-      return fmt::format("the string {}", json_text(value));
+      return fmt::format("the string {}", json_text(shortened_for_message(value.get_ref<const std::string&>())));
     case json::value_t::boolean:
       return value.get<bool>() ? "true" : "false";
     case json::value_t::null:
@@ -198,6 +199,15 @@ std::string json_text(const nlohmann::json& value, int indent) {
 }
 
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name) {
+  // nlohmann's reader ends the input at a NUL byte, so "{}\0garbage" would pass as "{}". JSON text holds no NUL
+  // anywhere (in a string it must be written \u0000).
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    const auto [line, column] = line_and_column(text, nul);
+    throw InputError(display_name, "",
+                     fmt::format("invalid JSON at line {}, column {}: a NUL byte (JSON text cannot hold one; "
+                                 "in a string it is written \\u0000)",
+                                 line, column));
+  }
   StrictDocumentBuilder builder(text, display_name);
   // The builder throws on every error, so a parse that returns has succeeded.
   const bool parsed = json::sax_parse(text.begin(), text.end(), &builder, json::input_format_t::json,

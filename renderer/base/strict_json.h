@@ -22,8 +22,9 @@
 
 namespace glint {
 
-// Parses JSON text strictly: syntax errors are InputErrors with line and column, duplicate keys and numbers
-// out of double range are InputErrors at the pointer of the offending value.
+// Parses JSON text strictly: syntax errors (a NUL byte anywhere, anything but whitespace after the document) are
+// InputErrors with line and column, duplicate keys and numbers out of double range are InputErrors at the pointer
+// of the offending value.
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name);
 
 // The JSON text of `value` for glint's reports, messages and metadata. A string that is not UTF-8 (a file name in
@@ -35,7 +36,8 @@ namespace strict_json {
 
 using nlohmann::json;
 
-// The pointer of a member or an element of the value at `pointer` ('~' and '/' escaped as RFC 6901 says).
+// The pointer of a member or an element of the value at `pointer` ('~' and '/' escaped as RFC 6901 says; a key of
+// more than 160 bytes shortened as messages show it).
 std::string child(const std::string& pointer, std::string_view key);
 std::string child(const std::string& pointer, std::size_t index);
 
@@ -195,9 +197,10 @@ class Reader {
       if (names[i] == text) return i;
     }
     if (auto suggestion = nearest_name(text, names)) {
-      fail(pointer, fmt::format("unknown value \"{}\" (did you mean \"{}\"?)", text, *suggestion));
+      fail(pointer,
+           fmt::format("unknown value \"{}\" (did you mean \"{}\"?)", shortened_for_message(text), *suggestion));
     }
-    fail(pointer, fmt::format("unknown value \"{}\" (expected one of: {})", text, join(names)));
+    fail(pointer, fmt::format("unknown value \"{}\" (expected one of: {})", shortened_for_message(text), join(names)));
   }
 
   template <typename Enum>
@@ -210,9 +213,10 @@ class Reader {
       names.push_back(name);
     }
     if (auto suggestion = nearest_name(text, names)) {
-      fail(pointer, fmt::format("unknown value \"{}\" (did you mean \"{}\"?)", text, *suggestion));
+      fail(pointer,
+           fmt::format("unknown value \"{}\" (did you mean \"{}\"?)", shortened_for_message(text), *suggestion));
     }
-    fail(pointer, fmt::format("unknown value \"{}\" (expected one of: {})", text, join(names)));
+    fail(pointer, fmt::format("unknown value \"{}\" (expected one of: {})", shortened_for_message(text), join(names)));
   }
 
  private:

@@ -20,7 +20,7 @@ struct Piece {
 };
 
 [[noreturn]] void bad_template(std::string_view pattern, const std::string& why) {
-  throw UsageError(fmt::format("output template '{}': {}", pattern, why),
+  throw UsageError(fmt::format("output template {}: {}", quoted_for_message(pattern), why),
                    "fields are {index}, {index:04}, {stem}, {scene} and {camera}; {{ and }} are braces");
 }
 

@@ -17,6 +17,7 @@
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/file_source.h"
 #include "renderer/image/color.h"
 #include "renderer/image/exr_codec.h"
 #include "renderer/image/jpeg_codec.h"
@@ -61,24 +62,20 @@ enum class FileKind { png, exr, other };
 
 // By content, not by name: a golden named .png that is really an EXR is still read correctly, and a missing or
 // unreadable file is reported the same way for every format.
-FileKind sniff(const std::filesystem::path& file) {
-  std::error_code status_error;
-  if (std::filesystem::is_directory(file, status_error))
-    throw InputError(file.string(), "", "cannot read: is a folder");
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) {
-    const int error = errno;
-    throw InputError(file.string(), "", "cannot open: " + std::error_code(error, std::generic_category()).message());
-  }
-  std::array<unsigned char, 8> head{};
-  stream.read(reinterpret_cast<char*>(head.data()), head.size());
-  const auto got = static_cast<std::size_t>(stream.gcount());
+FileKind kind_of_bytes(std::span<const unsigned char> head) {
   static constexpr std::array<unsigned char, 8> png_signature = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
   static constexpr std::array<unsigned char, 4> exr_magic = {0x76, 0x2f, 0x31, 0x01};
-  if (got >= png_signature.size() && std::equal(png_signature.begin(), png_signature.end(), head.begin()))
+  if (head.size() >= png_signature.size() && std::equal(png_signature.begin(), png_signature.end(), head.begin()))
     return FileKind::png;
-  if (got >= exr_magic.size() && std::equal(exr_magic.begin(), exr_magic.end(), head.begin())) return FileKind::exr;
+  if (head.size() >= exr_magic.size() && std::equal(exr_magic.begin(), exr_magic.end(), head.begin()))
+    return FileKind::exr;
   return FileKind::other;
+}
+
+// Opened as a regular file without blocking (renderer/base/file_source.h): a FIFO or a device named as an image
+// is refused, not waited on.
+FileKind sniff(const std::filesystem::path& file) {
+  return kind_of_bytes(read_regular_file(file, file.string(), 8));
 }
 
 }  // namespace
@@ -176,27 +173,22 @@ std::map<std::string, std::string> read_image_metadata(const std::filesystem::pa
 }
 
 std::string read_image_file_bytes(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) throw InputError(file.string(), "", "no such file");
-  // It may still vanish before it is opened, or fail while it is read (tests/tools/fault_injection_test.sh).
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot read: " + std::generic_category().message(errno));
-  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw InputError(file.string(), "", "cannot read: " + std::generic_category().message(errno));
-  return bytes;
+  const std::vector<unsigned char> bytes = read_regular_file(file, file.string());
+  return {bytes.begin(), bytes.end()};
 }
 
 // PNG, JPEG and WebP textures are decoded by libpng, libjpeg and libwebp directly, the libraries OpenImageIO itself
 // uses for them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load (docs/architecture.md,
 // "image"); every other format goes to OpenImageIO.
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file, long long max_pixels) {
-  const image_io_detail::FileKind kind = image_io_detail::sniff(file);  // the same "cannot open" as every reader
+  // Read once: what is sniffed is what is decoded.
+  const std::vector<unsigned char> bytes = read_regular_file(file, file.string());
+  const image_io_detail::FileKind kind = image_io_detail::kind_of_bytes(bytes);
   if (kind == image_io_detail::FileKind::png || kind == image_io_detail::FileKind::other) {
-    const std::string bytes = read_image_file_bytes(file);
-    const std::span<const unsigned char> data(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
-    const std::string_view extension = image_io_detail::memory_image_extension(data, "");
-    if (extension == "png") return image_io_detail::read_png_texture(data, file.string(), max_pixels);
-    if (extension == "jpg") return image_io_detail::read_jpeg_texture(data, file.string(), max_pixels);
-    if (extension == "webp") return image_io_detail::read_webp_texture(data, file.string(), max_pixels);
+    const std::string_view extension = image_io_detail::memory_image_extension(bytes, "");
+    if (extension == "png") return image_io_detail::read_png_texture(bytes, file.string(), max_pixels);
+    if (extension == "jpg") return image_io_detail::read_jpeg_texture(bytes, file.string(), max_pixels);
+    if (extension == "webp") return image_io_detail::read_webp_texture(bytes, file.string(), max_pixels);
   }
   if (kind == image_io_detail::FileKind::exr) image_io_detail::check_exr_header(file);  // before OpenImageIO reads it
   return image_io_detail::read_texture_oiio(file, max_pixels);

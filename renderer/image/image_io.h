@@ -41,7 +41,8 @@ Image read_image(const std::filesystem::path& file, ImageFileInfo* info);
 // for `glint info` and the golden manifest. Throws InputError naming the file.
 std::map<std::string, std::string> read_image_metadata(const std::filesystem::path& file);
 
-// The bytes of an image file, for content keys. InputError naming the file: "no such file", "cannot read: REASON".
+// The bytes of an image file, for content keys. InputError naming the file: "cannot read: REASON" (a missing file,
+// a folder, a FIFO or a device, a read error).
 std::string read_image_file_bytes(const std::filesystem::path& file);
 
 // Reads a texture file (PNG, JPEG, WebP, anything OpenImageIO reads) as 8-bit sRGB-encoded RGBA with straight

@@ -397,7 +397,7 @@ class SceneParser {
   std::filesystem::path scene_file(const std::string& name, const std::string& pointer) const {
     const FileConfinement confinement{base_dir_, "the scene's folder", allow_external_,
                                       "pass --allow-external to let a scene read files outside its folder", &files_};
-    const std::string quoted = fmt::format("'{}'", name);
+    const std::string quoted = quoted_for_message(name);
     if (name.find('\0') != std::string::npos) reader_.fail(pointer, "the file name contains a NUL byte");
     if (name.starts_with("file:")) {
       if (!allow_external_) {

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_source.h"
 #include "renderer/base/render_options.h"
 
 namespace glint {
@@ -150,14 +151,8 @@ void validate_textures(const Scene& scene) {
     // system's reason before any work, and with the --set that named it where one did. A texture whose bytes the
     // scene holds was read by the loader (from an in-memory folder: renderer/base/file_source.h).
     if (!texture.builtin_crate && !texture.file.empty() && texture.encoded.empty()) {
-      std::error_code status;
-      if (std::filesystem::is_directory(texture.file, status))
-        check.fail("file", fmt::format("cannot open {}: it is a directory", texture.file.string()));
-      std::ifstream probe(texture.file, std::ios::binary);
-      if (!probe) {
-        check.fail("file",
-                   fmt::format("cannot open {}: {}", texture.file.string(), std::generic_category().message(errno)));
-      }
+      if (const std::optional<std::string> why = not_a_readable_regular_file(texture.file))
+        check.fail("file", fmt::format("cannot open {}: {}", shortened_for_message(texture.file.string()), *why));
     }
   }
 }

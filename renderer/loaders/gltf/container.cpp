@@ -63,6 +63,10 @@ GltfContainer split_glb(std::span<const unsigned char> bytes, const std::string&
     if (chunk == 0) {
       if (type != glb_json_chunk) throw fail("GLB: the first chunk must be the JSON chunk");
       container.json_text.assign(data.begin(), data.end());
+      // The specification pads the chunk to four bytes with spaces; some writers pad with NULs, which JSON text
+      // may not hold (strict_json.h), so up to three of them at the chunk's end are taken for that padding.
+      for (int pad = 0; pad < 3 && !container.json_text.empty() && container.json_text.back() == '\0'; ++pad)
+        container.json_text.pop_back();
     } else if (chunk == 1 && type == glb_bin_chunk) {
       container.binary_chunk = data;
     } else if (type == glb_json_chunk || type == glb_bin_chunk) {
@@ -163,7 +167,7 @@ std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesyst
   namespace fs = std::filesystem;
   const std::string decoded = percent_decode(uri);
   const auto refuse = [&](const std::string& why) -> InputError {
-    return InputError(file, pointer, fmt::format("URI '{}' {}", uri, why),
+    return InputError(file, pointer, fmt::format("URI {} {}", quoted_for_message(uri), why),
                       "pass --allow-external to let a scene read files outside its folder");
   };
   if (decoded.empty()) throw InputError(file, pointer, "empty URI");
@@ -173,10 +177,12 @@ std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesyst
     if (decoded.starts_with("file:")) {
       const std::optional<fs::path> local = file_url_path(decoded);
       if (!local)
-        throw InputError(file, pointer, fmt::format("URI '{}' is not a file: URL of this machine (file:///PATH)", uri));
+        throw InputError(
+            file, pointer,
+            fmt::format("URI {} is not a file: URL of this machine (file:///PATH)", quoted_for_message(uri)));
       return *local;
     }
-    throw InputError(file, pointer, fmt::format("URI '{}': only files can be read, not URLs", uri));
+    throw InputError(file, pointer, fmt::format("URI {}: only files can be read, not URLs", quoted_for_message(uri)));
   }
   fs::path relative(decoded);
   if (relative.is_absolute() || decoded.starts_with('/') || decoded.starts_with('\\')) {

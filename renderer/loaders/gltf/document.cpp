@@ -184,7 +184,7 @@ class DocumentChecker {
     if (std::find(allowed.begin(), allowed.end(), *value) == allowed.end()) {
       std::string list;
       for (std::string_view a : allowed) list += fmt::format("{}'{}'", list.empty() ? "" : ", ", a);
-      fail(join(pointer, key), fmt::format("invalid value '{}'; valid values are {}", *value, list));
+      fail(join(pointer, key), fmt::format("invalid value {}; valid values are {}", quoted_for_message(*value), list));
     }
   }
 
@@ -225,7 +225,8 @@ class DocumentChecker {
     if (!asset) fail("/", "property 'asset' must be defined");
     if (!asset->is_object()) fail("/asset", "must be an object");
     const auto version = string(*asset, "/asset", "version", true);
-    if (!version->starts_with("2.")) fail("/asset/version", fmt::format("unsupported glTF version '{}'", *version));
+    if (!version->starts_with("2."))
+      fail("/asset/version", fmt::format("unsupported glTF version {}", quoted_for_message(*version)));
   }
 
   void check_extensions() {
@@ -245,10 +246,12 @@ class DocumentChecker {
       for (std::size_t i = 0; i < list->size(); ++i) {
         const std::string name = (*list)[i].get<std::string>();
         const std::string at = fmt::format("/extensionsRequired/{}", i);
-        if (!used.contains(name)) fail(at, fmt::format("extension '{}' is required but not in extensionsUsed", name));
+        if (!used.contains(name))
+          fail(at, fmt::format("extension {} is required but not in extensionsUsed", quoted_for_message(name)));
         const auto& supported = supported_gltf_extensions();
         if (std::find(supported.begin(), supported.end(), name) == supported.end()) {
-          fail(at, fmt::format("the file requires extension '{}', which glint does not support", name));
+          fail(at,
+               fmt::format("the file requires extension {}, which glint does not support", quoted_for_message(name)));
         }
       }
     }
@@ -804,11 +807,22 @@ class DocumentChecker {
         parent[child] = i;
       }
     }
+    // Each node has one parent at most, so following parents from any node ends at a root or runs into a loop.
+    // Every node is walked once: a walk stops at a node an earlier walk settled (linear in the node count, where
+    // walking every node's whole chain was quadratic: 8.8 s for a chain of 100,000).
+    enum class Walk : unsigned char { unvisited, on_this_walk, settled };
+    std::vector<Walk> state(count, Walk::unvisited);
+    std::vector<std::size_t> walk;
     for (std::size_t i = 0; i < count; ++i) {
-      std::size_t steps = 0;
-      for (std::optional<std::size_t> at = parent[i]; at; at = parent[*at]) {
-        if (*at == i || ++steps > count) fail(fmt::format("/nodes/{}", i), "the node is part of a node loop");
+      walk.clear();
+      std::optional<std::size_t> at = i;
+      for (; at && state[*at] == Walk::unvisited; at = parent[*at]) {
+        state[*at] = Walk::on_this_walk;
+        walk.push_back(*at);
       }
+      // The walk ran into itself: i lies on a loop or leads into one, and no earlier node did.
+      if (at && state[*at] == Walk::on_this_walk) fail(fmt::format("/nodes/{}", i), "the node is part of a node loop");
+      for (std::size_t settled : walk) state[settled] = Walk::settled;
     }
     parents_ = std::move(parent);
   }

@@ -248,7 +248,8 @@ void MaterialBuilder::apply_phong_override(const json& source, const std::string
       material.specular_color = glm::dvec3(value[0].get<double>(), value[1].get<double>(), value[2].get<double>());
     } else {
       throw InputError(scene_.file, key_at,
-                       fmt::format("unknown key '{}' (expected shininess, specular_color, ambient_coefficient)", key));
+                       fmt::format("unknown key {} (expected shininess, specular_color, ambient_coefficient)",
+                                   quoted_for_message(key)));
     }
   }
 }

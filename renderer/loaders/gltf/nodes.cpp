@@ -160,10 +160,15 @@ NodeGraph::NodeGraph(const tinygltf::Model& model, std::vector<NodePose> poses)
 }
 
 const glm::dmat4& NodeGraph::world(std::size_t node) {
-  if (!world_known_[node]) {
-    const std::optional<std::size_t> parent = parents_[node];
-    world_[node] = (parent ? world(*parent) : glm::dmat4(1.0)) * local_matrix(poses_[node]);
-    world_known_[node] = true;
+  // Up to the nearest node whose world is known (or past the root), then down again: no recursion, so a chain of a
+  // million nodes costs a million steps and no stack (README, "Bad and hostile files").
+  std::vector<std::size_t>& path = unknown_ancestors_;
+  path.clear();
+  for (std::optional<std::size_t> at = node; at && !world_known_[*at]; at = parents_[*at]) path.push_back(*at);
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const std::optional<std::size_t> parent = parents_[*it];
+    world_[*it] = (parent ? world_[*parent] : glm::dmat4(1.0)) * local_matrix(poses_[*it]);
+    world_known_[*it] = true;
   }
   return world_[node];
 }

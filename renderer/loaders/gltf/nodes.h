@@ -56,6 +56,7 @@ class NodeGraph {
   std::vector<NodePose> poses_;
   std::vector<glm::dmat4> world_;
   std::vector<bool> world_known_;
+  std::vector<std::size_t> unknown_ancestors_;  // world()'s path up, kept to spare an allocation a call
   std::vector<std::optional<std::size_t>> parents_;
 };
 

@@ -3,6 +3,7 @@
 #include "renderer/base/file_source.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <random>
@@ -104,6 +105,56 @@ TEST_F(FileSourceTest, ConfinementAsksItsOwnSource) {
     ADD_FAILURE() << "left the folder";
   } catch (const InputError& error) {
     EXPECT_EQ(error.message(), "'../a.txt' lies outside the scene's folder (/glint-memory-root/sub)");
+  }
+}
+
+// A FIFO with no writer would block an open for reading until one came: it is refused at once, as every kind of file
+// that is not a regular file is, by the descriptor's own fstat (README, "Bad and hostile files").
+TEST_F(FileSourceTest, OnlyRegularFilesAreReadAndAFifoNeverBlocks) {
+  const fs::path fifo = disk_ / "pipe.png";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(read_error(disk_files(), fifo), "shown.name: cannot read: it is not a regular file (a FIFO)");
+  EXPECT_EQ(not_a_readable_regular_file(fifo), "it is not a regular file (a FIFO)");
+  EXPECT_EQ(disk_files().regular_file_size(fifo), std::nullopt);
+  EXPECT_EQ(not_a_readable_regular_file("/dev/null"), "it is not a regular file (a character device)");
+  EXPECT_EQ(not_a_readable_regular_file(disk_ / "sub"), "it is a directory");
+  EXPECT_EQ(not_a_readable_regular_file(disk_ / "sub/none"), "No such file or directory");
+  EXPECT_EQ(not_a_readable_regular_file(disk_ / "sub/a.txt"), std::nullopt);
+}
+
+// fstat's size is where reading starts, not where it ends: /proc's files say 0 and hold more; and a file that
+// opens but cannot be read (/proc/self/mem at offset 0) is a read error with the system's words, not a crash.
+TEST_F(FileSourceTest, ReadsGoToTheEndWhateverTheSizeSaidAndNameReadErrors) {
+  const std::vector<unsigned char> status = read_regular_file("/proc/self/status", "status");
+  const std::string text(status.begin(), status.end());
+  EXPECT_NE(text.find("Name:"), std::string::npos);
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(read_regular_file("/proc/self/status", "status", 5).size(), 5u);
+  EXPECT_EQ(read_error(disk_files(), "/proc/self/mem"), "shown.name: cannot read: Input/output error");
+  // Larger than one step past what fstat says, and exactly as long as the limit.
+  std::string big(200'000, 'x');
+  big[123'456] = 'y';
+  std::ofstream(disk_ / "big.bin", std::ios::binary) << big;
+  const std::vector<unsigned char> read = read_regular_file(disk_ / "big.bin", "big");
+  EXPECT_EQ(std::string(read.begin(), read.end()), big);
+  EXPECT_EQ(read_regular_file(disk_ / "big.bin", "big", big.size()).size(), big.size());
+  EXPECT_EQ(read_regular_file(disk_ / "big.bin", "big", 0).size(), 0u);
+}
+
+// A NUL ends a name for the system's calls, so a path that holds one is refused as written, whatever else would have
+// allowed it (--allow-external).
+TEST_F(FileSourceTest, APathWithANulIsRefusedBeforeAnythingElse) {
+  const std::string name("../escaped.png\0/../sub/a.txt", 28);
+  for (const bool allow_external : {false, true}) {
+    const FileConfinement confinement{disk_ / "sub", "the scene's folder", allow_external, "hint", &disk_files()};
+    try {
+      confine_path(name, confinement, "jobs.jsonl:3", "/outputs/0", "'x'");
+      ADD_FAILURE() << "a NUL passed";
+    } catch (const InputError& error) {
+      EXPECT_STREQ(error.what(),
+                   "jobs.jsonl:3: /outputs/0: the path holds a NUL byte (\\u0000, at byte 14); no file name can hold "
+                   "one");
+    }
   }
 }
 

@@ -85,6 +85,31 @@ TEST(GltfDocumentTest, RejectsLoopsAndNodesWithTwoParents) {
   EXPECT_EQ(path_of(doc), "/scenes/0/nodes/1");  // node 1 is not a root
 }
 
+// Chains far deeper than a stack, each walked once (the old check walked every node's whole chain: quadratic): a loop
+// at the far end of 300,000 nodes, a loop that a long chain leads into, and a chain of 10^6 nodes that is fine.
+TEST(GltfDocumentTest, LoopsAreFoundInChainsOfAnyLength) {
+  const auto chain = [](std::size_t length) {
+    json nodes = json::array();
+    for (std::size_t i = 0; i + 1 < length; ++i) nodes.push_back({{"children", {i + 1}}});
+    nodes.push_back({{"mesh", 0}});
+    json doc = triangle();
+    doc["nodes"] = std::move(nodes);
+    return doc;
+  };
+  json doc = chain(1'000'000);
+  EXPECT_EQ(problem(doc), "ok");
+  doc = chain(300'000);
+  doc["nodes"][299'999]["children"] = {200'000};
+  doc["nodes"][199'999].erase("children");  // node 200000 keeps one parent: the loop 200000 -> ... -> 299999
+  doc["scenes"][0]["nodes"] = {0};
+  EXPECT_EQ(problem(doc), "/nodes/200000: the node is part of a node loop");
+  // A node whose parent lies on a loop leads into it, and is named as before: the first node, in index order, whose
+  // ancestors never end.
+  doc = triangle();
+  doc["nodes"] = json::parse(R"([{"mesh": 0}, {"children": [2, 0]}, {"children": [1]}])");
+  EXPECT_EQ(path_of(doc), "/nodes/0");
+}
+
 TEST(GltfDocumentTest, RequiredExtensionsMustBeUsedAndSupported) {
   json doc = triangle();
   doc["extensionsRequired"] = {"KHR_texture_basisu"};

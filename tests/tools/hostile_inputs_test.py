@@ -1,0 +1,258 @@
+#!/usr/bin/env python3
+"""Hostile files through the real binary (README, "Bad and hostile files"; issue 28): each case is an input an
+attacker would hand glint, and the exit code and message it must get. Every case here failed on fc9935d: a NUL that
+escaped the working folder, a FIFO that hung, a read error called an internal error, a JSON document followed by
+garbage that was accepted, a node chain that crashed, an error line that repeated a 10 MB string, raw bytes on
+stderr.
+
+Usage: hostile_inputs_test.py GLINT WORK [CHECK...]. Each check is a function below; none judges a time (the
+subprocess timeouts only turn a hang into a failure instead of a stuck test).
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+glint, work = sys.argv[1], sys.argv[2]
+only = sys.argv[3:]
+failures = []
+HANG = 60  # seconds after which a command counts as hung
+
+
+def check(condition, message):
+    if not condition:
+        failures.append(message)
+        print("FAIL:", message)
+
+
+def fresh(name):
+    folder = os.path.join(work, name)
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    return folder
+
+
+def run(args, cwd=None, stdin=None):
+    try:
+        return subprocess.run([glint, *args], capture_output=True, cwd=cwd, input=stdin, timeout=HANG)
+    except subprocess.TimeoutExpired:
+        return None
+
+
+def text(data):
+    return data.decode("utf-8", "replace")
+
+
+def scene_with_texture(folder, texture_file, name="scene.json"):
+    scene = {
+        "glint": 1,
+        "image": {"width": 32, "height": 24},
+        "camera": {"position": [0, 0, 5]},
+        "textures": {"wood": {"file": texture_file}},
+        "materials": {"m": {"texture": "wood"}},
+        "meshes": {"cube": {"builtin": "cube"}},
+        "instances": [{"mesh": "cube", "material": "m"}],
+    }
+    path = os.path.join(folder, name)
+    with open(path, "w", encoding="utf-8") as out:
+        json.dump(scene, out)
+    return path
+
+
+def plain_scene(folder, name="scene.json"):
+    path = os.path.join(folder, name)
+    with open(path, "w", encoding="utf-8") as out:
+        json.dump({"glint": 1, "image": {"width": 16, "height": 12}, "camera": {"position": [0, 0, 5]}, "meshes": {"cube": {"builtin": "cube"}},
+                   "materials": {"m": {}}, "instances": [{"mesh": "cube", "material": "m"}]}, out)
+    return path
+
+
+def nul_in_manifest_paths():
+    """A NUL inside a manifest's path: checked as written, it would be opened cut at the NUL (outside the folder)."""
+    top = fresh("nul")
+    inside = os.path.join(top, "work")
+    os.makedirs(inside)
+    plain_scene(inside)
+    plain_scene(top, "outside_scene.json")
+    os.symlink(top, os.path.join(inside, "linkout"))
+    cases = [
+        ({"scene": "scene.json", "outputs": ["../escaped_nul.png\u0000/../work/z.png"]}, "/outputs/0"),
+        ({"scene": "scene.json", "outputs": ["linkout/escaped_link.png\u0000/../../z3.png"]}, "/outputs/0"),
+        ({"scene": "../outside_scene.json\u0000/../work/scene.json", "outputs": ["x.png"]}, "/scene"),
+        ({"scene": "scene.json", "outputs": ["ok{index}.png\u0000"]}, "/outputs/0"),
+    ]
+    for job, pointer in cases:
+        for extra in ([], ["--allow-external"]):
+            with open(os.path.join(inside, "jobs.jsonl"), "w", encoding="utf-8") as out:
+                out.write(json.dumps(job) + "\n")
+            result = run(["batch", "jobs.jsonl", *extra], cwd=inside)
+            err = text(result.stderr) if result else "hung"
+            check(result is not None and result.returncode == 3, f"NUL {job} {extra}: exit {result and result.returncode}: {err}")
+            check(f"jobs.jsonl:1: {pointer}: the path holds a NUL byte" in err, f"NUL {job} {extra}: message: {err}")
+    left = sorted(set(os.listdir(top)) - {"work", "outside_scene.json", "scene.json"})
+    check(left == [], f"NUL: files written outside the working folder: {left}")
+    check(sorted(os.listdir(inside)) == ["jobs.jsonl", "linkout", "scene.json"],
+          f"NUL: files written inside: {os.listdir(inside)}")
+
+
+def fifo_is_refused():
+    """A FIFO with no writer, named by a JSON scene, a glTF file and a manifest: refused at once, never waited on."""
+    folder = fresh("fifo")
+    os.mkfifo(os.path.join(folder, "pipe.png"))
+    os.mkfifo(os.path.join(folder, "pipe.json"))
+    scene = scene_with_texture(folder, "pipe.png")
+    for command in (["render", scene, "-o", os.path.join(folder, "out.png")], ["info", scene]):
+        result = run(command)
+        err = text(result.stderr) if result else "hung"
+        check(result is not None and result.returncode == 3, f"FIFO texture, {command[0]}: {err}")
+        check("/textures/wood/file: cannot open" in err and "it is not a regular file (a FIFO)" in err,
+              f"FIFO texture, {command[0]}: message: {err}")
+    gltf = os.path.join(folder, "pipe.gltf")
+    with open(gltf, "w", encoding="utf-8") as out:
+        json.dump({"asset": {"version": "2.0"}, "buffers": [{"uri": "pipe.json", "byteLength": 4}]}, out)
+    result = run(["info", gltf])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3, f"FIFO glTF buffer: {err}")
+    with open(os.path.join(folder, "jobs.jsonl"), "w", encoding="utf-8") as out:
+        out.write(json.dumps({"scene": "pipe.json", "outputs": ["a.png"]}) + "\n")
+    result = run(["batch", "jobs.jsonl"], cwd=folder)
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 1 and "pipe.json: cannot read: it is not a regular file (a FIFO)" in err,
+          f"FIFO manifest scene: {result and result.returncode}: {err}")
+    check(not os.path.exists(os.path.join(folder, "out.png")), "FIFO: an output was written")
+
+
+def read_error_is_invalid_input():
+    """/proc/self/mem opens as a regular file and fails to read: exit 3 naming the file, not an internal error."""
+    folder = fresh("proc")
+    scene = scene_with_texture(folder, "/proc/self/mem")
+    result = run(["render", scene, "--allow-external", "-o", os.path.join(folder, "out.png")])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3, f"/proc/self/mem: exit {result and result.returncode}: {err}")
+    check("/proc/self/mem" in err and "Input/output error" in err and "internal error" not in err,
+          f"/proc/self/mem: message: {err}")
+
+
+def trailing_bytes_are_refused():
+    """A JSON document followed by a NUL and garbage, or by more JSON: exit 3 with the place, in scenes, glTF files
+    and manifests."""
+    folder = fresh("trailing")
+    scene = plain_scene(folder)
+    with open(scene, "rb") as handle:
+        document = handle.read()
+    for suffix, words in ((b"\x00garbage", "a NUL byte"), (b" {}", "invalid JSON")):
+        with open(scene, "wb") as out:
+            out.write(document + suffix)
+        result = run(["info", scene])
+        err = text(result.stderr) if result else "hung"
+        check(result is not None and result.returncode == 3 and words in err, f"trailing {suffix!r}: {err}")
+    gltf = os.path.join(folder, "a.gltf")
+    with open(gltf, "wb") as out:
+        out.write(b'{"asset": {"version": "2.0"}}\x00{"x": 1}')
+    result = run(["info", gltf])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3 and "a NUL byte" in err, f"trailing NUL in glTF: {err}")
+    with open(os.path.join(folder, "jobs.jsonl"), "wb") as out:
+        out.write(b'{"outputs": ["a.png"]}\x00{"outputs": ["/tmp/b.png"]}\n')
+    result = run(["batch", "jobs.jsonl"], cwd=folder)
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3 and "a NUL byte" in err, f"trailing NUL in a manifest: {err}")
+    check(not os.path.exists(os.path.join(folder, "a.png")), "trailing NUL in a manifest: a job ran")
+
+
+def node_chain(depth, mesh_at_end=True):
+    nodes = [{"children": [i + 1]} for i in range(depth - 1)] + [{}]
+    doc = {"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "scene": 0, "nodes": nodes}
+    if mesh_at_end:
+        # One triangle at the end of the chain, each node moving it a little.
+        import base64
+        import struct
+        data = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+        doc["buffers"] = [{"byteLength": len(data),
+                           "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}]
+        doc["bufferViews"] = [{"buffer": 0, "byteLength": len(data)}]
+        doc["accessors"] = [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                             "min": [0, 0, 0], "max": [1, 1, 0]}]
+        doc["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0}}]}]
+        nodes[-1]["mesh"] = 0
+        for node in nodes[:-1]:
+            node["translation"] = [1e-6, 0, 0]
+    return doc
+
+
+def deep_node_chains():
+    """Node chains far deeper than any stack: 100,000 crashed (SIGSEGV) in render and info, and the loop check was
+    quadratic (10^6 nodes: hours). Both walks are iterative and linear now; the subprocess timeout is the bound."""
+    folder = fresh("chain")
+    deep = os.path.join(folder, "deep.gltf")
+    with open(deep, "w", encoding="utf-8") as out:
+        json.dump(node_chain(100_000), out)
+    for command in (["info", deep], ["render", deep, "-W", "32", "-H", "24", "-o", os.path.join(folder, "deep.png")]):
+        result = run(command)
+        err = text(result.stderr) if result else "hung"
+        check(result is not None and result.returncode == 0, f"chain of 100,000, {command[0]}: "
+              f"exit {result and result.returncode}: {err[-400:]}")
+    huge = os.path.join(folder, "huge.gltf")
+    with open(huge, "w", encoding="utf-8") as out:
+        json.dump(node_chain(1_000_000, mesh_at_end=False), out)
+    result = run(["info", huge])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 0, f"chain of 10^6: exit {result and result.returncode}: {err[-400:]}")
+    # A loop at the end of a long chain is still found, and named.
+    looped = node_chain(200_000, mesh_at_end=False)
+    looped["nodes"][-1]["children"] = [150_000]
+    looped["nodes"][149_999]["children"] = []
+    with open(huge, "w", encoding="utf-8") as out:
+        json.dump(looped, out)
+    result = run(["info", huge])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3 and "/nodes/150000: the node is part of a node loop" in err,
+          f"a loop deep in a chain: {err[-400:]}")
+
+
+def long_values_are_cut():
+    """A 10 MB string in a scene: the error line quotes its ends and its length, not all of it."""
+    folder = fresh("long")
+    long_name = "a" * 5_000_000 + "é" + "b" * 5_000_000
+    texture_scene = scene_with_texture(folder, long_name, "texture.json")
+    key_scene = plain_scene(folder, "key.json")
+    with open(key_scene, encoding="utf-8") as handle:
+        doc = json.load(handle)
+    doc["materials"]["m"][long_name] = 1  # an unknown key: the pointer that names it is cut
+    with open(key_scene, "w", encoding="utf-8") as out:
+        json.dump(doc, out)
+    for scene in (texture_scene, key_scene):
+        result = run(["render", scene, "-o", os.path.join(folder, "out.png")])
+        err = text(result.stderr) if result else "hung"
+        name = os.path.basename(scene)
+        check(result is not None and result.returncode == 3, f"long value in {name}: exit {result and result.returncode}")
+        check(len(err) < 20_000, f"long value in {name}: an error of {len(err)} bytes")
+        check("[10000002 bytes]" in err, f"long value in {name}: the length is not named: {err[:600]}")
+        check(err.count("\n") <= 2, f"long value in {name}: more than two lines: {err[:600]}")
+
+
+def messages_are_utf8():
+    """A file name's bytes that are not UTF-8 are written as U+FFFD on stderr, as batch JSON lines write them."""
+    folder = fresh("utf8").encode()
+    missing = os.path.join(folder, b"bad\xff\xfename.json")
+    result = subprocess.run([glint.encode(), b"render", missing, b"-o", os.path.join(folder, b"o.png")],
+                            capture_output=True, timeout=HANG)
+    check(result.returncode == 3, f"non-UTF-8 name: exit {result.returncode}")
+    check(b"\xff" not in result.stderr and "bad\ufffd\ufffdname.json".encode() in result.stderr,
+          f"non-UTF-8 name: stderr {result.stderr!r}")
+    result.stderr.decode("utf-8")  # raises when any byte is not UTF-8
+
+
+checks = [nul_in_manifest_paths, fifo_is_refused, read_error_is_invalid_input, trailing_bytes_are_refused,
+          deep_node_chains, long_values_are_cut, messages_are_utf8]
+for function in checks:
+    if only and function.__name__ not in only:
+        continue
+    print("--", function.__name__)
+    function()
+
+if failures:
+    print(f"{len(failures)} failure(s)")
+    sys.exit(1)
+print("all hostile input checks passed")
