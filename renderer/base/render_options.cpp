@@ -259,6 +259,11 @@ Problem texture_pixel_budget(const int& pixels, const RenderOptions&) {
   return std::nullopt;
 }
 
+Problem vertex_budget(const int& vertices, const RenderOptions&) {
+  if (vertices < 1) return fmt::format("must be between 1 and {}, got {}", largest_max_vertices, vertices);
+  return std::nullopt;
+}
+
 Problem quality_target(const std::string& text, const RenderOptions&) {
   if (!parse_quality_target(text)) {
     return fmt::format("expected psnr:DB (above 0) or levels:N (0 or more), got '{}'", text);
@@ -485,6 +490,12 @@ const std::vector<OptionRow>& table() {
           {.name = "max_texture_pixels",
            .help = "refuse (exit 3), undecoded, any texture of more pixels than this; 1 to 1073741824",
            .default_text = "67108864 (8192 x 8192)",
+           .before_load = true}),
+      row<&O::max_vertices, &S::load, &LoadOptions::max_vertices, Integer, vertex_budget>(
+          {.name = "max_vertices",
+           .help = "refuse (exit 3), before allocating, any glTF accessor of more elements and any scene of more "
+                   "instances than this; 1 to 2147483647",
+           .default_text = "16777216 (2^24)",
            .before_load = true}),
       // The frame and the camera.
       row<&O::width, &S::frame, &FrameSettings::width, Integer, image_size>(

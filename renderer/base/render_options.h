@@ -32,6 +32,7 @@ struct RenderOptions {
   std::optional<std::string> animation;
   std::optional<int> segments;
   std::optional<int> max_texture_pixels;
+  std::optional<int> max_vertices;
   // The camera, the frame, the outputs, the back-end.
   std::optional<int> width, height;
   std::optional<Quality> quality;

@@ -6,6 +6,7 @@
 // the --help texts are derived from them.
 #include <cstddef>
 #include <glm/glm.hpp>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -76,6 +77,13 @@ std::vector<std::string_view> spellings(Quality);
 inline constexpr int default_max_texture_pixels = 8192 * 8192;
 inline constexpr int largest_max_texture_pixels = 1 << 30;
 
+// The most elements one glTF accessor may have, and the most instances a scene may place, before the file is refused
+// (README, "Bad and hostile files"): an accessor without a bufferView costs memory its file never paid for (a 1 KB
+// file declaring 2^26 elements took 6 GB), so its count is checked before anything is allocated. 2^24: 16.7 million
+// vertices, 400 MB as three floats each.
+inline constexpr int default_max_vertices = 1 << 24;
+inline constexpr int largest_max_vertices = std::numeric_limits<int>::max();
+
 // What a scene file yields: given to the loaders before the scene (and so its render block) exists.
 struct LoadOptions {
   std::vector<std::string> set_overrides;               // --set PATH=VALUE (JSON scenes and the built-in scene)
@@ -87,6 +95,7 @@ struct LoadOptions {
   std::optional<std::string> animation;                 // --animation NAME|INDEX: only that one (default: all)
   std::optional<int> sphere_segments;                   // --segments N: every built-in sphere's (JSON scenes)
   int max_texture_pixels = default_max_texture_pixels;  // --max-texture-pixels N: larger textures are refused
+  int max_vertices = default_max_vertices;              // --max-vertices N: larger accessors and instance lists too
 };
 
 // Overrides of the scene's camera; unset members keep the scene's.

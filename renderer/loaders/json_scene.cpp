@@ -72,11 +72,12 @@ class NameIndex {
 class SceneParser {
  public:
   SceneParser(const std::string& display_name, const std::filesystem::path& base_dir, bool allow_external,
-              std::optional<int> sphere_segments, const FileSource& files)
+              std::optional<int> sphere_segments, const FileSource& files, int max_vertices)
       : reader_(display_name),
         base_dir_(base_dir),
         allow_external_(allow_external),
         sphere_segments_(sphere_segments),
+        max_vertices_(max_vertices),
         files_(files) {}
 
   Scene parse(const json& doc) {
@@ -249,7 +250,7 @@ class SceneParser {
         if (file.empty()) reader_.fail(child(pointer, "gltf"), "must name a .gltf or .glb file");
         // The model's meshes, materials and textures join the scene; its own URIs stay confined to its folder.
         gltf_meshes_[name] =
-            append_gltf_model(scene_, scene_file(file, child(pointer, "gltf")), allow_external_, files_);
+            append_gltf_model(scene_, scene_file(file, child(pointer, "gltf")), allow_external_, files_, max_vertices_);
         continue;
       }
       reader_.check_keys(value, pointer, {"builtin", "segments"}, "a mesh");
@@ -343,6 +344,12 @@ class SceneParser {
 
   void parse_instances(const json& section) {
     reader_.array(section, "/instances", 0, std::numeric_limits<std::size_t>::max(), "instances");
+    if (section.size() > static_cast<std::size_t>(max_vertices_)) {
+      reader_.fail(
+          "/instances",
+          fmt::format("{} instances, more than the budget of {} (--max-vertices)", section.size(), max_vertices_),
+          "pass --max-vertices N to allow more, if the file is trusted and the machine has the memory");
+    }
     for (std::size_t i = 0; i < section.size(); ++i) {
       const std::string pointer = child("/instances", i);
       const json& value = section[i];
@@ -461,7 +468,8 @@ class SceneParser {
   Reader reader_;
   std::filesystem::path base_dir_;
   bool allow_external_ = false;
-  std::optional<int> sphere_segments_;  // --segments
+  std::optional<int> sphere_segments_;       // --segments
+  int max_vertices_ = default_max_vertices;  // --max-vertices
   const FileSource& files_;
   Scene scene_;
   NameIndex texture_names_, material_names_, mesh_names_;
@@ -576,7 +584,8 @@ void apply_set_override(nlohmann::json& doc, const std::string& assignment, cons
 
 Scene load_json_scene_text(std::string_view text, const std::string& display_name,
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides,
-                           bool allow_external, std::optional<int> sphere_segments, const FileSource& files) {
+                           bool allow_external, std::optional<int> sphere_segments, const FileSource& files,
+                           int max_vertices) {
   json doc = parse_json_strictly(text, display_name);
   std::vector<std::pair<std::string, const std::string*>> overridden;  // pointer written, assignment
   for (const std::string& assignment : set_overrides) {
@@ -584,7 +593,7 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
     overridden.emplace_back(apply_override(doc, assignment, display_name), &assignment);
   }
   try {
-    Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments, files).parse(doc);
+    Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments, files, max_vertices).parse(doc);
     validate_scene(scene);
     return scene;
   } catch (const InputError& error) {
@@ -603,15 +612,17 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
 }
 
 Scene load_json_scene(const std::filesystem::path& file, const std::vector<std::string>& set_overrides,
-                      bool allow_external, std::optional<int> sphere_segments, const FileSource& files) {
+                      bool allow_external, std::optional<int> sphere_segments, const FileSource& files,
+                      int max_vertices) {
   const std::vector<unsigned char> bytes = files.read(file, file.string());
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   return load_json_scene_text(text, file.string(), file.parent_path(), set_overrides, allow_external, sphere_segments,
-                              files);
+                              files, max_vertices);
 }
 
-Scene builtin_crates_scene(const std::vector<std::string>& set_overrides) {
-  return load_json_scene_text(embedded::crates_json, std::string(builtin_crates_name), {}, set_overrides);
+Scene builtin_crates_scene(const std::vector<std::string>& set_overrides, int max_vertices) {
+  return load_json_scene_text(embedded::crates_json, std::string(builtin_crates_name), {}, set_overrides, false, {},
+                              disk_files(), max_vertices);
 }
 
 }  // namespace glint

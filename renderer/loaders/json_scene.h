@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "renderer/base/file_source.h"
+#include "renderer/base/settings.h"
 #include "renderer/scene/scene.h"
 
 namespace glint {
@@ -29,19 +30,20 @@ inline constexpr std::string_view builtin_crates_name = "builtin:crates";
 // file that cannot be read is InputError(file, "", "cannot read: ...").
 // `sphere_segments` (--segments) replaces the tessellation of every built-in sphere, its file's `segments` included.
 // The scene and the files it names are read from `files`.
+// `max_vertices` (--max-vertices) bounds the instances and every accessor of its glTF meshes.
 Scene load_json_scene(const std::filesystem::path& file, const std::vector<std::string>& set_overrides = {},
                       bool allow_external = false, std::optional<int> sphere_segments = {},
-                      const FileSource& files = disk_files());
+                      const FileSource& files = disk_files(), int max_vertices = default_max_vertices);
 
 // The same for text already in memory; `display_name` is what errors call it (Scene::file), `base_dir` the
 // folder relative texture paths are resolved against.
 Scene load_json_scene_text(std::string_view text, const std::string& display_name,
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides = {},
                            bool allow_external = false, std::optional<int> sphere_segments = {},
-                           const FileSource& files = disk_files());
+                           const FileSource& files = disk_files(), int max_vertices = default_max_vertices);
 
 // The built-in default scene: scenes/crates.json as compiled in, named "builtin:crates".
-Scene builtin_crates_scene(const std::vector<std::string>& set_overrides = {});
+Scene builtin_crates_scene(const std::vector<std::string>& set_overrides = {}, int max_vertices = default_max_vertices);
 
 // Applies one `--set PATH=VALUE` to a parsed scene document. PATH is a chain of keys separated by '.' with
 // [index] for array elements (`lights[0].attenuation`, `materials.crate.color`); VALUE is parsed as JSON and

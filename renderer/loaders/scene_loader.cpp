@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -27,20 +28,41 @@ SceneKind scene_kind(const std::optional<std::filesystem::path>& file) {
   throw InputError(file->string(), "", "unknown scene format '" + extension + "' (expected .json, .gltf or .glb)");
 }
 
+namespace {
+Scene load_scene_unguarded(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
+                           const FileSource& files);
+}  // namespace
+
 Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options) {
   return load_scene(file, options, disk_files());
 }
 
 Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
                  const FileSource& files) {
+  // A real allocation failure, not a budget (those are checked before allocating, and named): the scene is what
+  // asked for the memory, so it is bad input for this machine, exit 3, and says so.
+  try {
+    return load_scene_unguarded(file, options, files);
+  } catch (const std::bad_alloc&) {
+    throw InputError(file ? file->string() : std::string(builtin_crates_name), "",
+                     "out of memory while loading the scene (its meshes, textures and buffers need more than this "
+                     "machine gives)",
+                     "--max-vertices and --max-texture-pixels bound what one file may ask for");
+  }
+}
+
+namespace {
+Scene load_scene_unguarded(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
+                           const FileSource& files) {
   Scene scene;
   switch (scene_kind(file)) {
     case SceneKind::builtin:
-      scene = builtin_crates_scene(options.set_overrides);  // validated by the JSON loader
+      scene = builtin_crates_scene(options.set_overrides, options.max_vertices);  // validated by the JSON loader
       break;
     case SceneKind::json:
       // validated too
-      scene = load_json_scene(*file, options.set_overrides, options.allow_external, options.sphere_segments, files);
+      scene = load_json_scene(*file, options.set_overrides, options.allow_external, options.sphere_segments, files,
+                              options.max_vertices);
       break;
     case SceneKind::gltf:
       if (!options.set_overrides.empty()) {
@@ -54,6 +76,7 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
   scene.max_texture_pixels = options.max_texture_pixels;
   return scene;
 }
+}  // namespace
 
 Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderOptions& options) {
   check_options_apply(options, scene_kind(file), file ? file->string() : std::string(builtin_crates_name));

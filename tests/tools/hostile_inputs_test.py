@@ -232,6 +232,54 @@ def long_values_are_cut():
         check(err.count("\n") <= 2, f"long value in {name}: more than two lines: {err[:600]}")
 
 
+def unpaid_elements_are_budgeted():
+    """A 600-byte glTF whose sparse accessor has no bufferView declares 2^24 + 1 elements: refused by --max-vertices
+    before anything is allocated; at the budget it loads (its substitutions kept, not the whole accessor as
+    doubles). The budget bounds JSON instances too, and is the user's to raise."""
+    import base64
+    import struct
+    folder = fresh("budget")
+
+    def sparse(count):
+        data = struct.pack("<I3f", 0, 1, 2, 3)
+        return {"asset": {"version": "2.0"},
+                "buffers": [{"byteLength": len(data),
+                             "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
+                "bufferViews": [{"buffer": 0, "byteLength": 4}, {"buffer": 0, "byteOffset": 4, "byteLength": 12}],
+                "accessors": [{"componentType": 5126, "count": count, "type": "VEC3", "min": [0, 0, 0],
+                               "max": [1, 2, 3],
+                               "sparse": {"count": 1, "indices": {"bufferView": 0, "componentType": 5125},
+                                          "values": {"bufferView": 1}}}],
+                "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}],
+                "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0}
+
+    over = os.path.join(folder, "over.gltf")
+    with open(over, "w", encoding="utf-8") as out:
+        json.dump(sparse((1 << 24) + 1), out)
+    result = run(["info", over])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3 and
+          "over.gltf: /accessors/0/count: the accessor has 16777217 elements, more than the budget of 16777216 "
+          "(--max-vertices)" in err, f"sparse accessor over the budget: {err}")
+    small = os.path.join(folder, "small.gltf")
+    with open(small, "w", encoding="utf-8") as out:
+        json.dump(sparse(1000), out)
+    result = run(["render", small, "--max-vertices", "999", "-W", "16", "-H", "12", "-o",
+                  os.path.join(folder, "small.png")])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3 and "the budget of 999 (--max-vertices)" in err,
+          f"--max-vertices 999: {err}")
+    result = run(["render", small, "--max-vertices", "1000", "-W", "16", "-H", "12", "-o",
+                  os.path.join(folder, "small.png")])
+    check(result is not None and result.returncode == 0, f"--max-vertices 1000: {result and text(result.stderr)}")
+    result = run(["render", "--max-vertices", "4", "-W", "16", "-H", "12", "-o", os.path.join(folder, "crates.png")])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3 and
+          "/instances: 5 instances, more than the budget of 4 (--max-vertices)" in err, f"instances: {err}")
+    result = run(["render", "--max-vertices", "0", "-o", os.path.join(folder, "crates.png")])
+    check(result is not None and result.returncode == 2, f"--max-vertices 0: {result and text(result.stderr)}")
+
+
 def messages_are_utf8():
     """A file name's bytes that are not UTF-8 are written as U+FFFD on stderr, as batch JSON lines write them."""
     folder = fresh("utf8").encode()
@@ -245,7 +293,7 @@ def messages_are_utf8():
 
 
 checks = [nul_in_manifest_paths, fifo_is_refused, read_error_is_invalid_input, trailing_bytes_are_refused,
-          deep_node_chains, long_values_are_cut, messages_are_utf8]
+          deep_node_chains, long_values_are_cut, unpaid_elements_are_budgeted, messages_are_utf8]
 for function in checks:
     if only and function.__name__ not in only:
         continue

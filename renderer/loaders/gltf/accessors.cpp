@@ -246,8 +246,14 @@ class DataChecker {
 
 void AccessorElements::get(std::size_t e, double* out) const {
   if (sparse_) {
-    std::copy_n(materialised_.begin() + static_cast<std::ptrdiff_t>(e * components), components, out);
-  } else if (bytes_) {
+    const auto found = std::lower_bound(sparse_indices_.begin(), sparse_indices_.end(), e);
+    if (found != sparse_indices_.end() && *found == e) {
+      const auto at = static_cast<std::size_t>(found - sparse_indices_.begin());
+      std::copy_n(sparse_values_.begin() + static_cast<std::ptrdiff_t>(at * components), components, out);
+      return;
+    }
+  }
+  if (bytes_) {
     read_element(bytes_ + e * stride_, layout_, normalized_, out);
   } else {
     std::fill_n(out, components, 0.0);
@@ -259,7 +265,9 @@ AccessorElements AccessorReader::elements(std::size_t index, bool raw) const {
   if (!accessor.sparse.isSparse) return dense_elements(index, raw);
   AccessorElements elements = dense_elements(index, raw);
   elements.sparse_ = true;
-  elements.materialised_ = read(index, raw).values;
+  read_sparse(accessor, fmt::format("/accessors/{}", index), accessor.normalized && !raw,
+              gltf_element_size(accessor.componentType, type_name(accessor.type)), elements.count, elements.components,
+              elements.sparse_indices_, elements.sparse_values_);
   return elements;
 }
 
@@ -289,17 +297,12 @@ AccessorElements AccessorReader::dense_elements(std::size_t index, bool raw) con
 }
 
 AccessorData AccessorReader::read(std::size_t index, bool raw) const {
-  const tinygltf::Accessor& accessor = model_.accessors.at(index);
-  const AccessorElements dense = dense_elements(index, raw);  // zeros without a bufferView
+  const AccessorElements source = elements(index, raw);  // zeros without a bufferView
   AccessorData data;
-  data.count = dense.count;
-  data.components = dense.components;
+  data.count = source.count;
+  data.components = source.components;
   data.values.resize(data.count * data.components);
-  for (std::size_t e = 0; e < data.count; ++e) dense.get(e, &data.values[e * data.components]);
-  if (accessor.sparse.isSparse) {
-    const std::size_t element_size = gltf_element_size(accessor.componentType, type_name(accessor.type));
-    apply_sparse(accessor, fmt::format("/accessors/{}", index), accessor.normalized && !raw, element_size, data);
-  }
+  for (std::size_t e = 0; e < data.count; ++e) source.get(e, &data.values[e * data.components]);
   return data;
 }
 
@@ -314,8 +317,9 @@ std::span<const unsigned char> AccessorReader::view_bytes(const tinygltf::Buffer
   return std::span<const unsigned char>(buffer.data).subspan(view.byteOffset, view.byteLength);
 }
 
-void AccessorReader::apply_sparse(const tinygltf::Accessor& accessor, const std::string& path, bool normalized,
-                                  std::size_t element_size, AccessorData& data) const {
+void AccessorReader::read_sparse(const tinygltf::Accessor& accessor, const std::string& path, bool normalized,
+                                 std::size_t element_size, std::size_t element_count, std::size_t components,
+                                 std::vector<std::size_t>& indices, std::vector<double>& values) const {
   const auto& sparse = accessor.sparse;
   const auto count = static_cast<std::size_t>(sparse.count);
   const auto& index_view = model_.bufferViews.at(static_cast<std::size_t>(sparse.indices.bufferView));
@@ -335,6 +339,8 @@ void AccessorReader::apply_sparse(const tinygltf::Accessor& accessor, const std:
   index_layout.component_size = index_size;
   const ElementLayout value_layout = layout_of(accessor);
   std::int64_t previous = -1;
+  indices.resize(count);
+  values.resize(count * components);
   for (std::size_t i = 0; i < count; ++i) {
     double index = 0.0;
     read_element(index_bytes.data() + index_offset + i * index_size, index_layout, false, &index);
@@ -343,13 +349,14 @@ void AccessorReader::apply_sparse(const tinygltf::Accessor& accessor, const std:
       throw InputError(file_, path + "/sparse/indices",
                        fmt::format("index {} at position {} does not increase strictly", target, i));
     }
-    if (static_cast<std::size_t>(target) >= data.count) {
+    if (static_cast<std::size_t>(target) >= element_count) {
       throw InputError(file_, path + "/sparse/indices",
-                       fmt::format("index {} at position {} is out of range (count {})", target, i, data.count));
+                       fmt::format("index {} at position {} is out of range (count {})", target, i, element_count));
     }
     previous = target;
+    indices[i] = static_cast<std::size_t>(target);
     read_element(value_bytes.data() + value_offset + i * element_size, value_layout, normalized,
-                 &data.values[static_cast<std::size_t>(target) * data.components]);
+                 &values[i * components]);
   }
 }
 

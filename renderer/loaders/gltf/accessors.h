@@ -27,8 +27,9 @@ struct ElementLayout {
 };
 
 // One accessor's elements where they are, in the buffer tinygltf holds: reading element e converts its
-// components without copying the accessor. A sparse accessor is the exception: its substituted elements are
-// materialised once (sparse accessors are morph targets and small corrections, not bulk geometry).
+// components without copying the accessor. A sparse accessor keeps only its substitutions beside that (a sorted
+// index list and their values), so an accessor of 2^24 elements with no bufferView costs what its file holds, not
+// 2^24 elements of doubles (README, "Bad and hostile files").
 class AccessorElements {
  public:
   std::size_t count = 0;
@@ -44,7 +45,8 @@ class AccessorElements {
   std::size_t stride_ = 0;
   ElementLayout layout_;
   bool normalized_ = false;
-  std::vector<double> materialised_;  // sparse accessors only
+  std::vector<std::size_t> sparse_indices_;  // sparse accessors only: the substituted elements, increasing
+  std::vector<double> sparse_values_;        // and their components, sparse_indices_.size() x components
 };
 
 class AccessorReader {
@@ -62,8 +64,11 @@ class AccessorReader {
 
  private:
   AccessorElements dense_elements(std::size_t index, bool raw) const;
-  void apply_sparse(const tinygltf::Accessor& accessor, const std::string& path, bool normalized,
-                    std::size_t element_size, AccessorData& data) const;
+  // The sparse substitutions of `accessor` (of `count` elements of `components`), checked: indices increasing
+  // and in range, data inside its bufferViews.
+  void read_sparse(const tinygltf::Accessor& accessor, const std::string& path, bool normalized,
+                   std::size_t element_size, std::size_t count, std::size_t components,
+                   std::vector<std::size_t>& indices, std::vector<double>& values) const;
 
   const tinygltf::Model& model_;
   const std::string& file_;

@@ -337,6 +337,7 @@ class DocumentChecker {
     const auto compressed = *integer(meshopt, at, "byteLength", 1, std::numeric_limits<std::int64_t>::max(), true);
     const auto stride = *integer(meshopt, at, "byteStride", 1, 256, true);
     const auto count = *integer(meshopt, at, "count", 1, std::numeric_limits<std::int64_t>::max(), true);
+    check_vertex_budget(count, join(at, "count"), "compressed bufferView");
     one_of(meshopt, at, "mode", {"ATTRIBUTES", "TRIANGLES", "INDICES"}, true);
     one_of(meshopt, at, "filter", {"NONE", "OCTAHEDRAL", "QUATERNION", "EXPONENTIAL"});
     const std::string mode = meshopt["mode"].get<std::string>();
@@ -391,6 +392,7 @@ class DocumentChecker {
     integer_in(accessor, pointer, "componentType", {5120, 5121, 5122, 5123, 5125, 5126}, true);
     one_of(accessor, pointer, "type", {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"}, true);
     const auto count = *integer(accessor, pointer, "count", 1, std::numeric_limits<std::int64_t>::max(), true);
+    check_vertex_budget(count, join(pointer, "count"), "accessor");
     const int component_type = accessor["componentType"].get<int>();
     const std::string type = accessor["type"].get<std::string>();
     if (const json* normalized = find(accessor, "normalized")) {
@@ -789,6 +791,16 @@ class DocumentChecker {
         }
       }
     }
+  }
+
+  // Checked before anything is allocated for them: an accessor without a bufferView (or a compressed one) declares
+  // elements its file never paid for.
+  void check_vertex_budget(std::int64_t count, const std::string& pointer, std::string_view what) const {
+    if (count <= context_.max_vertices) return;
+    throw InputError(context_.file, pointer,
+                     fmt::format("the {} has {} elements, more than the budget of {} (--max-vertices)", what, count,
+                                 context_.max_vertices),
+                     "pass --max-vertices N to allow more, if the file is trusted and the machine has the memory");
   }
 
   // Every node has at most one parent and no node is its own ancestor.

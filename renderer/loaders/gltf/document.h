@@ -2,6 +2,7 @@
 // Checks of a glTF document that need only its JSON (and the sizes of the files it names): types,
 // ranges, references, byte ranges of buffer views and accessors, the node graph, required extensions,
 // URIs. Private to the glTF loader; split out so that each check can be unit-tested on a small document.
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "renderer/base/file_source.h"
+#include "renderer/base/settings.h"
 
 namespace glint {
 
@@ -31,7 +33,8 @@ struct GltfDocumentContext {
   bool allow_external = false;
   bool binary = false;  // a GLB: buffer 0 may be its BIN chunk
   std::optional<std::size_t> binary_chunk_size;
-  const FileSource* files = &disk_files();  // where URIs are looked up
+  const FileSource* files = &disk_files();           // where URIs are looked up
+  std::int64_t max_vertices = default_max_vertices;  // --max-vertices: the most elements an accessor may have
 };
 
 // A buffer that EXT_meshopt_compression marks as a fallback: its bytes, when it has any, are only the uncompressed

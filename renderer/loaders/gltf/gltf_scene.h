@@ -50,8 +50,9 @@ struct GltfPart {
 
 // Appends the meshes, materials and textures of `file`'s default scene to `scene` (their source paths name
 // `display_file`), and returns the placed parts. Cameras and lights of the glTF file are ignored.
+// `max_vertices` is --max-vertices (renderer/base/settings.h).
 std::vector<GltfPart> append_gltf_model(Scene& scene, const std::filesystem::path& file, bool allow_external,
-                                        const FileSource& files);
+                                        const FileSource& files, int max_vertices = default_max_vertices);
 
 // The PBR -> Phong mapping (shininess_from_roughness, specular_from_pbr) is renderer/scene/phong_mapping.h's.
 

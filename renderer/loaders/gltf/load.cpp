@@ -148,7 +148,7 @@ void use_webp_sources(LoadedGltf& loaded) {
   }
 }
 
-LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSource& files) {
+LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSource& files, int max_vertices) {
   LoadedGltf loaded;
   loaded.file = path.string();
   loaded.base_dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
@@ -158,6 +158,7 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSou
   loaded.doc = parse_json_strictly(container.json_text, loaded.file);
   GltfDocumentContext context{loaded.file, loaded.base_dir, allow_external, container.binary, std::nullopt, &files};
   if (container.binary_chunk) context.binary_chunk_size = container.binary_chunk->size();
+  context.max_vertices = max_vertices;
   check_gltf_document(loaded.doc, context);
   // tinygltf joins every URI to the base folder, so with --allow-external the external buffers it must read
   // are handed over as relative paths, and a GLB is rebuilt around the new JSON chunk.
@@ -316,7 +317,7 @@ FileContents file_contents(const LoadedGltf& loaded, const gltf::AccessorReader&
 }  // namespace
 
 Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const FileSource& files) {
-  const LoadedGltf loaded = load_checked(file, options.allow_external, files);
+  const LoadedGltf loaded = load_checked(file, options.allow_external, files, options.max_vertices);
   const gltf::AccessorReader reader(loaded.model, loaded.file);
   gltf::check_gltf_data(loaded, reader);
 
@@ -363,8 +364,8 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const Fi
 }
 
 std::vector<GltfPart> append_gltf_model(Scene& scene, const fs::path& file, bool allow_external,
-                                        const FileSource& files) {
-  const LoadedGltf loaded = load_checked(file, allow_external, files);
+                                        const FileSource& files, int max_vertices) {
+  const LoadedGltf loaded = load_checked(file, allow_external, files, max_vertices);
   const gltf::AccessorReader reader(loaded.model, loaded.file);
   gltf::check_gltf_data(loaded, reader);
   gltf::NodeGraph graph(loaded.model, gltf::node_poses(loaded.model));

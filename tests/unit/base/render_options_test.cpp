@@ -25,6 +25,7 @@ json every_option() {
           {"animation", "walk"},
           {"segments", 128},
           {"max_texture_pixels", 4096},
+          {"max_vertices", 1000},
           {"width", 64},
           {"height", 48},
           {"quality", "draft"},

@@ -1,6 +1,9 @@
 // The JSON-level checks of a glTF document: every message names the glTF path the validator names.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <limits>
+
 #include "renderer/base/errors.h"
 #include "renderer/loaders/gltf/document.h"
 
@@ -24,9 +27,11 @@ json triangle() {
 }
 
 // The path of the first problem, or "ok".
-std::string problem(const json& doc) {
+std::string problem(const json& doc, std::int64_t max_vertices = default_max_vertices) {
   try {
-    check_gltf_document(doc, GltfDocumentContext{"t.gltf", ".", false, false, std::nullopt});
+    GltfDocumentContext context{"t.gltf", ".", false, false, std::nullopt};
+    context.max_vertices = max_vertices;
+    check_gltf_document(doc, context);
   } catch (const InputError& error) {
     return error.path() + ": " + error.message();
   }
@@ -61,8 +66,10 @@ TEST(GltfDocumentTest, RejectsAccessorsBeyondTheirBufferViewEvenWhenTheArithmeti
   json doc = triangle();
   doc["accessors"][0]["count"] = 4;
   EXPECT_EQ(path_of(doc), "/accessors/0");
-  doc["accessors"][0]["count"] = 9223372036854775807LL;  // count * 12 overflows 64 bits
-  EXPECT_EQ(path_of(doc), "/accessors/0");
+  doc["accessors"][0]["count"] = 9223372036854775807LL;                               // count * 12 overflows 64 bits
+  EXPECT_EQ(path_of(doc), "/accessors/0/count");                                      // over --max-vertices first
+  const std::string beyond = problem(doc, std::numeric_limits<std::int64_t>::max());  // no budget at all
+  EXPECT_EQ(beyond.substr(0, beyond.find(':')), "/accessors/0");
   doc = triangle();
   doc["accessors"][0]["byteOffset"] = 2;
   EXPECT_EQ(path_of(doc), "/accessors/0/byteOffset");  // not a multiple of 4
@@ -108,6 +115,28 @@ TEST(GltfDocumentTest, LoopsAreFoundInChainsOfAnyLength) {
   doc = triangle();
   doc["nodes"] = json::parse(R"([{"mesh": 0}, {"children": [2, 0]}, {"children": [1]}])");
   EXPECT_EQ(path_of(doc), "/nodes/0");
+}
+
+// --max-vertices: an accessor's count is checked against the budget before anything is allocated for it, whether or
+// not a bufferView pays for its elements.
+TEST(GltfDocumentTest, AccessorsBeyondTheVertexBudgetAreRefusedByTheirCount) {
+  json doc = triangle();
+  GltfDocumentContext context{"t.gltf", ".", false, false, std::nullopt};
+  context.max_vertices = 3;
+  EXPECT_NO_THROW(check_gltf_document(doc, context));
+  context.max_vertices = 2;
+  try {
+    check_gltf_document(doc, context);
+    ADD_FAILURE() << "over the budget";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), "/accessors/0/count");
+    EXPECT_EQ(error.message(), "the accessor has 3 elements, more than the budget of 2 (--max-vertices)");
+  }
+  // No bufferView at all: 2^24 + 1 zeros declared in a few bytes.
+  doc["accessors"].push_back({{"componentType", 5126}, {"count", (1 << 24) + 1}, {"type", "VEC3"}});
+  EXPECT_EQ(problem(doc),
+            "/accessors/1/count: the accessor has 16777217 elements, more than the budget of 16777216 "
+            "(--max-vertices)");
 }
 
 TEST(GltfDocumentTest, RequiredExtensionsMustBeUsedAndSupported) {

@@ -148,6 +148,20 @@ TEST(JsonSceneErrors, AnInstanceOfABuiltinMeshStillNeedsAMaterial) {
                          "missing required key \"material\"");
 }
 
+// --max-vertices bounds a scene's instances too, checked on the array before any instance is built.
+TEST(JsonSceneErrors, InstancesBeyondTheVertexBudgetAreRefused) {
+  const std::string text = crates_document().dump();
+  EXPECT_EQ(load_json_scene_text(text, "test.json", "/scenes/here", {}, false, {}, disk_files(), 5).instances.size(),
+            5u);
+  try {
+    load_json_scene_text(text, "test.json", "/scenes/here", {}, false, {}, disk_files(), 4);
+    ADD_FAILURE() << "over the budget";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), "/instances");
+    EXPECT_EQ(error.message(), "5 instances, more than the budget of 4 (--max-vertices)");
+  }
+}
+
 // --- the tutorial scene --------------------------------------------------------------------------------
 
 TEST(JsonScene, CratesSceneHasTheTutorialsValues) {
