@@ -56,12 +56,18 @@ std::string compose(const std::string& file, const std::string& path, const std:
 }  // namespace
 
 Error::Error(ExitCode code, std::string file, std::string path, std::string message, std::string hint)
-    : std::runtime_error(compose(shortened_part(file), shortened_part(path), shortened_part(message))),
+    : Error(Shortened{}, code, shortened_part(std::move(file)), shortened_part(std::move(path)),
+            shortened_part(std::move(message)), shortened_part(std::move(hint))) {}
+
+// The base is built first, from the parameters, before they are moved into the members.
+Error::Error(Shortened /*parts*/, ExitCode code, std::string file, std::string path, std::string message,
+             std::string hint)
+    : std::runtime_error(compose(file, path, message)),
       code_(code),
-      file_(shortened_part(std::move(file))),
-      path_(shortened_part(std::move(path))),
-      message_(shortened_part(std::move(message))),
-      hint_(shortened_part(std::move(hint))) {}
+      file_(std::move(file)),
+      path_(std::move(path)),
+      message_(std::move(message)),
+      hint_(std::move(hint)) {}
 
 std::string shortened_for_message(std::string_view text, std::size_t max_bytes) {
   if (text.size() <= max_bytes) return std::string(text);

@@ -28,6 +28,9 @@ class Error : public std::runtime_error {
   const std::string& hint() const noexcept { return hint_; }
 
  private:
+  struct Shortened {};  // the parts are already shortened (errors.cpp, shortened_part)
+  Error(Shortened, ExitCode code, std::string file, std::string path, std::string message, std::string hint);
+
   ExitCode code_;
   std::string file_, path_, message_, hint_;
 };

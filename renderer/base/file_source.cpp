@@ -116,8 +116,8 @@ std::vector<unsigned char> read_regular_file(const fs::path& path, const std::st
   const OpenedFile opened = open_regular_file(path);
   if (!opened.why.empty()) throw cannot_read(opened.why);
   // The size fstat gave is where the reading starts, not a promise: a file under /proc says 0 and has more, a file
-  // being truncated has less. Reading goes on to the end (or `limit`), in chunks no larger than the file said it
-  // was, plus what it grew by.
+  // being truncated has less. Reading goes on until read() says the end (or `limit` is reached), 64 KiB at a time
+  // past what fstat said.
   constexpr std::size_t step = std::size_t{64} << 10;
   const auto expected = static_cast<std::size_t>(std::min<std::uintmax_t>(opened.size, limit));
   std::vector<unsigned char> bytes;
@@ -127,7 +127,6 @@ std::vector<unsigned char> read_regular_file(const fs::path& path, const std::st
   for (;;) {
     if (filled == bytes.size()) {
       if (filled == limit) break;
-      // One more read tells the end from more bytes; 64 KiB at a time after what fstat said.
       bytes.resize(limit - filled < step ? limit : filled + step);
     }
     const ssize_t got = ::read(opened.descriptor, bytes.data() + filled, bytes.size() - filled);

@@ -405,7 +405,7 @@ class SceneParser {
     const FileConfinement confinement{base_dir_, "the scene's folder", allow_external_,
                                       "pass --allow-external to let a scene read files outside its folder", &files_};
     const std::string quoted = quoted_for_message(name);
-    if (name.find('\0') != std::string::npos) reader_.fail(pointer, "the file name contains a NUL byte");
+    refuse_nul(name, reader_.file(), pointer);  // before the file: URL branch, which does not confine
     if (name.starts_with("file:")) {
       if (!allow_external_) {
         throw InputError(reader_.file(), pointer, quoted + " is a file: URL; a scene names files by path",

@@ -30,29 +30,6 @@ SceneKind scene_kind(const std::optional<std::filesystem::path>& file) {
 
 namespace {
 Scene load_scene_unguarded(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
-                           const FileSource& files);
-}  // namespace
-
-Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options) {
-  return load_scene(file, options, disk_files());
-}
-
-Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
-                 const FileSource& files) {
-  // A real allocation failure, not a budget (those are checked before allocating, and named): the scene is what
-  // asked for the memory, so it is bad input for this machine, exit 3, and says so.
-  try {
-    return load_scene_unguarded(file, options, files);
-  } catch (const std::bad_alloc&) {
-    throw InputError(file ? file->string() : std::string(builtin_crates_name), "",
-                     "out of memory while loading the scene (its meshes, textures and buffers need more than this "
-                     "machine gives)",
-                     "--max-vertices and --max-texture-pixels bound what one file may ask for");
-  }
-}
-
-namespace {
-Scene load_scene_unguarded(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
                            const FileSource& files) {
   Scene scene;
   switch (scene_kind(file)) {
@@ -77,6 +54,24 @@ Scene load_scene_unguarded(const std::optional<std::filesystem::path>& file, con
   return scene;
 }
 }  // namespace
+
+Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options) {
+  return load_scene(file, options, disk_files());
+}
+
+Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOptions& options,
+                 const FileSource& files) {
+  // A real allocation failure, not a budget (those are checked before allocating, and named): the scene is what
+  // asked for the memory, so it is bad input for this machine, exit 3, and says so.
+  try {
+    return load_scene_unguarded(file, options, files);
+  } catch (const std::bad_alloc&) {
+    throw InputError(file ? file->string() : std::string(builtin_crates_name), "",
+                     "out of memory while loading the scene (its meshes, textures and buffers need more than this "
+                     "machine gives)",
+                     "--max-vertices and --max-texture-pixels bound what one file may ask for");
+  }
+}
 
 Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderOptions& options) {
   check_options_apply(options, scene_kind(file), file ? file->string() : std::string(builtin_crates_name));

@@ -7,7 +7,6 @@ Usage: batch_test.py GLINT WORK [CHECK...]. Each check is a function below; none
 """
 import json
 import os
-import shutil
 import signal
 import struct
 import subprocess
@@ -15,22 +14,14 @@ import sys
 import time
 import zlib
 
+from script_checks import check, failures, fresh_folder
+
 glint, work = sys.argv[1], sys.argv[2]
 only = sys.argv[3:]
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
 
 
 def fresh(name):
-    folder = os.path.join(work, name)
-    shutil.rmtree(folder, ignore_errors=True)
-    os.makedirs(folder)
-    return folder
+    return fresh_folder(work, name)
 
 
 def write_manifest(folder, jobs, name="jobs.jsonl"):

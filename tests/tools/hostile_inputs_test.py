@@ -10,27 +10,18 @@ subprocess timeouts only turn a hang into a failure instead of a stuck test).
 """
 import json
 import os
-import shutil
 import subprocess
 import sys
 
+from script_checks import check, failures, fresh_folder
+
 glint, work = sys.argv[1], sys.argv[2]
 only = sys.argv[3:]
-failures = []
 HANG = 60  # seconds after which a command counts as hung
 
 
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
-
-
 def fresh(name):
-    folder = os.path.join(work, name)
-    shutil.rmtree(folder, ignore_errors=True)
-    os.makedirs(folder)
-    return folder
+    return fresh_folder(work, name)
 
 
 def run(args, cwd=None, stdin=None):
@@ -90,6 +81,23 @@ def nul_in_manifest_paths():
             err = text(result.stderr) if result else "hung"
             check(result is not None and result.returncode == 3, f"NUL {job} {extra}: exit {result and result.returncode}: {err}")
             check(f"jobs.jsonl:1: {pointer}: the path holds a NUL byte" in err, f"NUL {job} {extra}: message: {err}")
+    # The scene loaders refuse one the same way: a JSON scene's file (also as a file: URL, which is not confined) and a
+    # glTF URI once percent-decoded.
+    for texture in ("wood.png\u0000/../../x.png", "file:///tmp/x.png\u0000"):
+        scene = scene_with_texture(inside, texture, "nul_texture.json")
+        result = run(["info", scene, "--allow-external"])
+        err = text(result.stderr) if result else "hung"
+        check(result is not None and result.returncode == 3 and
+              "nul_texture.json: /textures/wood/file: the path holds a NUL byte" in err, f"NUL texture {texture!r}: {err}")
+    gltf = os.path.join(inside, "nul.gltf")
+    with open(gltf, "w", encoding="utf-8") as out:
+        json.dump({"asset": {"version": "2.0"}, "buffers": [{"uri": "a.bin%00/../b.bin", "byteLength": 4}]}, out)
+    result = run(["info", gltf])
+    err = text(result.stderr) if result else "hung"
+    check(result is not None and result.returncode == 3 and
+          "nul.gltf: /buffers/0/uri: the path holds a NUL byte (\\u0000, at byte 5)" in err, f"NUL glTF URI: {err}")
+    for made in ("nul_texture.json", "nul.gltf"):
+        os.remove(os.path.join(inside, made))
     left = sorted(set(os.listdir(top)) - {"work", "outside_scene.json", "scene.json"})
     check(left == [], f"NUL: files written outside the working folder: {left}")
     check(sorted(os.listdir(inside)) == ["jobs.jsonl", "linkout", "scene.json"],

@@ -11,18 +11,13 @@ import shutil
 import subprocess
 import sys
 
+from script_checks import check, failures
+
 glint, work = sys.argv[1], sys.argv[2]
 assets = sys.argv[3] if len(sys.argv) > 3 else ""
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
-failures = []
 scenes = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scenes")
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
 
 
 def render(*args):

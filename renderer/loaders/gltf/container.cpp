@@ -171,7 +171,7 @@ std::filesystem::path resolve_gltf_uri(std::string_view uri, const std::filesyst
                       "pass --allow-external to let a scene read files outside its folder");
   };
   if (decoded.empty()) throw InputError(file, pointer, "empty URI");
-  if (decoded.find('\0') != std::string::npos) throw InputError(file, pointer, "URI contains a NUL byte");
+  refuse_nul(decoded, file, pointer);  // before the scheme checks, which do not confine
   if (has_uri_scheme(decoded)) {
     if (!allow_external) throw refuse("has a scheme; only relative paths and data: URIs are read");
     if (decoded.starts_with("file:")) {
