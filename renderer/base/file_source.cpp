@@ -1,7 +1,9 @@
 #include "renderer/base/file_source.h"
 
 #include <fcntl.h>
+#include <linux/openat2.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -27,7 +29,15 @@ struct OpenedFile {
   OpenedFile& operator=(const OpenedFile&) = delete;
   OpenedFile(OpenedFile&& other) noexcept
       : descriptor(std::exchange(other.descriptor, -1)), size(other.size), why(std::move(other.why)) {}
-  OpenedFile& operator=(OpenedFile&&) = delete;
+  OpenedFile& operator=(OpenedFile&& other) noexcept {
+    if (this != &other) {
+      if (descriptor >= 0) ::close(descriptor);
+      descriptor = std::exchange(other.descriptor, -1);
+      size = other.size;
+      why = std::move(other.why);
+    }
+    return *this;
+  }
   ~OpenedFile() {
     if (descriptor >= 0) ::close(descriptor);
   }
@@ -46,11 +56,11 @@ const char* kind_of(mode_t mode) {
   return "it is not a regular file";
 }
 
-// O_NONBLOCK: opening a FIFO for reading blocks until a writer comes, and a FIFO is refused anyway; on a regular
-// file the flag changes nothing. O_NOCTTY: a terminal named as a texture must not become glint's.
-OpenedFile open_regular_file(const fs::path& path) {
+// Checks a descriptor just opened (or -1, with errno saying why) as a regular file, with fstat on the descriptor
+// itself, so that what was checked is what will be read.
+OpenedFile checked(int descriptor) {
   OpenedFile opened;
-  opened.descriptor = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  opened.descriptor = descriptor;
   if (opened.descriptor < 0) {
     // EISDIR only where O_RDONLY opens of folders fail; everywhere else a folder opens and fstat names it.
     opened.why = errno == EISDIR ? "it is a directory" : system_reason(errno);
@@ -69,6 +79,41 @@ OpenedFile open_regular_file(const fs::path& path) {
     opened.descriptor = -1;
   }
   return opened;
+}
+
+// O_NONBLOCK: opening a FIFO for reading blocks until a writer comes, and a FIFO is refused anyway; on a regular
+// file the flag changes nothing. O_NOCTTY: a terminal named as a texture must not become glint's.
+constexpr int read_flags = O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC;
+
+OpenedFile open_regular_file(const fs::path& path) {
+  return checked(::open(path.c_str(), read_flags));
+}
+
+// The first `limit` bytes of an opened regular file. The size fstat gave is where the reading starts, not a
+// promise: a file under /proc says 0 and has more, a file being truncated has less. Reading goes on until read()
+// says the end (or `limit` is reached), 64 KiB at a time past what fstat said.
+std::vector<unsigned char> read_opened(const OpenedFile& opened, std::size_t limit, const std::string& display_name) {
+  constexpr std::size_t step = std::size_t{64} << 10;
+  const auto expected = static_cast<std::size_t>(std::min<std::uintmax_t>(opened.size, limit));
+  std::vector<unsigned char> bytes;
+  bytes.reserve(limit - expected < step ? limit : expected + step);  // the end-of-file read moves nothing
+  bytes.resize(expected);
+  std::size_t filled = 0;
+  for (;;) {
+    if (filled == bytes.size()) {
+      if (filled == limit) break;
+      bytes.resize(limit - filled < step ? limit : filled + step);
+    }
+    const ssize_t got = ::read(opened.descriptor, bytes.data() + filled, bytes.size() - filled);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(display_name, "", "cannot read: " + system_reason(errno));
+    }
+    if (got == 0) break;
+    filled += static_cast<std::size_t>(got);
+  }
+  bytes.resize(filled);
+  return bytes;
 }
 
 class DiskFiles final : public FileSource {
@@ -112,33 +157,189 @@ std::optional<std::string> not_a_readable_regular_file(const fs::path& path) {
 }
 
 std::vector<unsigned char> read_regular_file(const fs::path& path, const std::string& display_name, std::size_t limit) {
-  const auto cannot_read = [&](const std::string& why) { return InputError(display_name, "", "cannot read: " + why); };
   const OpenedFile opened = open_regular_file(path);
-  if (!opened.why.empty()) throw cannot_read(opened.why);
-  // The size fstat gave is where the reading starts, not a promise: a file under /proc says 0 and has more, a file
-  // being truncated has less. Reading goes on until read() says the end (or `limit` is reached), 64 KiB at a time
-  // past what fstat said.
-  constexpr std::size_t step = std::size_t{64} << 10;
-  const auto expected = static_cast<std::size_t>(std::min<std::uintmax_t>(opened.size, limit));
-  std::vector<unsigned char> bytes;
-  bytes.reserve(limit - expected < step ? limit : expected + step);  // the end-of-file read moves nothing
-  bytes.resize(expected);
-  std::size_t filled = 0;
-  for (;;) {
-    if (filled == bytes.size()) {
-      if (filled == limit) break;
-      bytes.resize(limit - filled < step ? limit : filled + step);
-    }
-    const ssize_t got = ::read(opened.descriptor, bytes.data() + filled, bytes.size() - filled);
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      throw cannot_read(system_reason(errno));
-    }
-    if (got == 0) break;
-    filled += static_cast<std::size_t>(got);
+  if (!opened.why.empty()) throw InputError(display_name, "", "cannot read: " + opened.why);
+  return read_opened(opened, limit, display_name);
+}
+
+namespace file_source_detail {
+
+int open_beneath(int folder_descriptor, const fs::path& relative, int& error, bool walk) {
+  if (!walk) {
+    open_how how{};
+    how.flags = static_cast<std::uint64_t>(read_flags);
+    how.resolve = RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS;
+    const auto descriptor =
+        static_cast<int>(::syscall(SYS_openat2, folder_descriptor, relative.c_str(), &how, sizeof how));
+    if (descriptor >= 0) return descriptor;
+    error = errno;
+    // ENOSYS: no openat2 (Linux before 5.6); EPERM: a seccomp filter that refuses calls it does not know.
+    if (error != ENOSYS && error != EPERM) return -1;
   }
-  bytes.resize(filled);
-  return bytes;
+  // Component by component from the held folder, refusing every symbolic link: without openat2 there is no way
+  // to follow one and know, atomically, that it stayed inside.
+  std::vector<fs::path> parts;
+  for (const fs::path& part : relative) {
+    if (part.empty() || part == ".") continue;
+    if (part == "..") {
+      error = EXDEV;
+      return -1;
+    }
+    parts.push_back(part);
+  }
+  if (parts.empty()) {
+    error = EISDIR;
+    return -1;
+  }
+  int at = folder_descriptor;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const bool last = i + 1 == parts.size();
+    const int flags = last ? read_flags | O_NOFOLLOW : O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC;
+    const int next = ::openat(at, parts[i].c_str(), flags);
+    error = errno;
+    // O_NOFOLLOW on a link: ELOOP for the file, ENOTDIR for a folder on the way (O_PATH opens the link itself).
+    struct stat status {};
+    if (next < 0 && (error == ELOOP || error == ENOTDIR) &&
+        ::fstatat(at, parts[i].c_str(), &status, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(status.st_mode)) {
+      error = ENOLINK;  // glint's own meaning: a link the walk will not follow
+    }
+    if (at != folder_descriptor) ::close(at);
+    if (next < 0) return -1;
+    at = next;
+  }
+  return at;
+}
+
+std::string why_not_beneath(int error) {
+  if (error == EXDEV) return "a symbolic link on its path leads out of the folder";
+  if (error == ENOLINK)
+    return "it goes through a symbolic link, which this kernel (no openat2) cannot follow without leaving the folder";
+  return system_reason(error);
+}
+
+}  // namespace file_source_detail
+
+namespace {
+// A glTF model named by a JSON scene is confined to its own folder, not the scene's: its ConfinedFiles reads from
+// what the scene's reads from.
+const FileSource& underneath(const FileSource& files) {
+  const auto* confined = dynamic_cast<const ConfinedFiles*>(&files);
+  return confined ? confined->source() : files;
+}
+}  // namespace
+
+ConfinedFiles::ConfinedFiles(const FileSource& files, const fs::path& folder, bool allow_external,
+                             std::string folder_name)
+    : files_(underneath(files)),
+      folder_(folder.empty() ? fs::path(".") : folder.lexically_normal()),
+      allow_external_(allow_external),
+      folder_name_(std::move(folder_name)) {
+  if (!files_.on_disk() || allow_external_) return;
+  folder_descriptor_ = ::open(folder_.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+  if (folder_descriptor_ < 0) folder_why_ = "cannot open " + folder_name_ + ": " + system_reason(errno);
+}
+
+ConfinedFiles::~ConfinedFiles() {
+  if (folder_descriptor_ >= 0) ::close(folder_descriptor_);
+}
+
+ConfinedFiles::Kept ConfinedFiles::open_and_read(const fs::path& path) const {
+  Kept kept;
+  const auto why_of = [](const InputError& error) {
+    constexpr std::string_view prefix = "cannot read: ";
+    const std::string_view message = error.message();
+    return std::string(message.substr(message.starts_with(prefix) ? prefix.size() : 0));
+  };
+  if (!files_.on_disk()) {
+    try {
+      kept.bytes = files_.read(path, path.string());
+    } catch (const InputError& error) {
+      kept.why = why_of(error);
+    }
+    kept.size = kept.bytes.size();
+    return kept;
+  }
+  // Where the path lies in the folder: lexically, else (an absolute path through a link to the folder) as both
+  // resolve now. Either way the open below is what decides, beneath the held descriptor.
+  const auto inside = [](const fs::path& relative) {
+    return !relative.empty() && *relative.begin() != ".." && !relative.is_absolute();
+  };
+  fs::path relative = path.lexically_normal().lexically_relative(folder_);
+  if (!allow_external_ && !inside(relative)) {
+    const std::optional<fs::path> real = files_.resolved(path), real_folder = files_.resolved(folder_);
+    if (real && real_folder) relative = real->lexically_relative(*real_folder);
+  }
+  OpenedFile opened;
+  if (allow_external_) {
+    opened = open_regular_file(path);  // no confinement: by its name, links followed wherever they lead
+  } else if (!inside(relative)) {
+    kept.why = "it lies outside " + folder_name_;
+    return kept;
+  } else if (folder_descriptor_ < 0) {
+    kept.why = folder_why_;
+    return kept;
+  } else {
+    int error = 0;
+    int descriptor = file_source_detail::open_beneath(folder_descriptor_, relative, error);
+    if (descriptor < 0 && error == EXDEV) {
+      // RESOLVE_BENEATH refuses every absolute link, even one that names a file inside: where the path resolves
+      // inside now, it is opened again by that resolved path, still beneath the folder (a link changed in between is
+      // refused the same way).
+      const std::optional<fs::path> real = files_.resolved(path), real_folder = files_.resolved(folder_);
+      if (real && real_folder) {
+        const fs::path resolved_relative = real->lexically_relative(*real_folder);
+        if (inside(resolved_relative) && resolved_relative != relative)
+          descriptor = file_source_detail::open_beneath(folder_descriptor_, resolved_relative, error);
+      }
+    }
+    if (descriptor < 0) {
+      kept.why = file_source_detail::why_not_beneath(error);
+      return kept;
+    }
+    opened = checked(descriptor);
+  }
+  if (!opened.why.empty()) {
+    kept.why = opened.why;
+    return kept;
+  }
+  try {
+    kept.bytes = read_opened(opened, std::numeric_limits<std::size_t>::max(), path.string());
+  } catch (const InputError& error) {
+    kept.why = why_of(error);
+  }
+  kept.size = kept.bytes.size();
+  return kept;
+}
+
+ConfinedFiles::Kept& ConfinedFiles::kept(const fs::path& path, bool bytes_needed) const {
+  const fs::path key = path.lexically_normal();
+  auto found = kept_.find(key);
+  if (found == kept_.end()) return kept_.emplace(key, open_and_read(key)).first->second;
+  if (bytes_needed && found->second.taken) found->second = open_and_read(key);
+  return found->second;
+}
+
+std::optional<std::uintmax_t> ConfinedFiles::regular_file_size(const fs::path& path) const {
+  const std::lock_guard lock(mutex_);
+  const Kept& file = kept(path, false);
+  if (!file.why.empty()) return std::nullopt;
+  return file.size;
+}
+
+std::vector<unsigned char> ConfinedFiles::read(const fs::path& path, const std::string& display_name,
+                                               std::size_t limit) const {
+  const std::lock_guard lock(mutex_);
+  Kept& file = kept(path, true);
+  if (!file.why.empty()) throw InputError(display_name, "", "cannot read: " + file.why);
+  if (limit == std::numeric_limits<std::size_t>::max()) {
+    file.taken = true;
+    return std::move(file.bytes);
+  }
+  return {file.bytes.begin(), file.bytes.begin() + static_cast<std::ptrdiff_t>(std::min(limit, file.bytes.size()))};
+}
+
+std::optional<fs::path> ConfinedFiles::resolved(const fs::path& path) const {
+  return files_.resolved(path);
 }
 
 InMemoryFolder::InMemoryFolder(const fs::path& root) : root_(root.lexically_normal()) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,64 @@ std::optional<std::string> not_a_readable_regular_file(const std::filesystem::pa
 // Never trusts the size fstat reports (files under /proc say 0), and a read error ("Input/output error") is named.
 std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, const std::string& display_name,
                                              std::size_t limit = std::numeric_limits<std::size_t>::max());
+
+// The files one scene (or one glTF model) names, read beneath the folder they are confined to (README, "Bad and
+// hostile files"). The folder is opened once, when this is made, and held; each file is opened relative to that
+// descriptor with openat2(RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS), so no symbolic link, however it changes while
+// glint runs, leads out of it (a link that stays inside is followed). Where the kernel has no openat2 (before Linux
+// 5.6, or a seccomp filter that hides it) the path is walked a component at a time with O_NOFOLLOW, and then no link
+// is followed at all. A file is opened once for its checks and its first whole read: its size, a prefix and then
+// the whole of it come from the same open, and its bytes, not its name, go on to the decoders (on_disk() is false,
+// so loaders keep them in the Scene). With --allow-external, files outside the folder are opened by their names.
+// Over a source that is not on disk (an InMemoryFolder) it only keeps that source's answers.
+class ConfinedFiles final : public FileSource {
+ public:
+  // `folder_name` is how messages call the folder ("the scene's folder").
+  ConfinedFiles(const FileSource& files, const std::filesystem::path& folder, bool allow_external,
+                std::string folder_name = "the scene's folder");
+  ConfinedFiles(const ConfinedFiles&) = delete;
+  ConfinedFiles& operator=(const ConfinedFiles&) = delete;
+  ~ConfinedFiles() override;
+
+  const FileSource& source() const { return files_; }  // where the files are read from
+
+  bool on_disk() const override { return false; }
+  std::optional<std::uintmax_t> regular_file_size(const std::filesystem::path& path) const override;
+  // A whole read hands over the bytes kept since the file was opened; a second whole read of the same path opens
+  // it again, beneath the folder as the first time.
+  std::vector<unsigned char> read(const std::filesystem::path& path, const std::string& display_name,
+                                  std::size_t limit = std::numeric_limits<std::size_t>::max()) const override;
+  std::optional<std::filesystem::path> resolved(const std::filesystem::path& path) const override;
+
+ private:
+  struct Kept {
+    std::vector<unsigned char> bytes;
+    std::uintmax_t size = 0;
+    std::string why;     // why it cannot be read; empty when it can
+    bool taken = false;  // the bytes went to a whole read
+  };
+  Kept& kept(const std::filesystem::path& path, bool bytes_needed) const;  // under mutex_
+  Kept open_and_read(const std::filesystem::path& path) const;
+
+  const FileSource& files_;
+  std::filesystem::path folder_;
+  bool allow_external_;
+  std::string folder_name_;
+  int folder_descriptor_ = -1;
+  std::string folder_why_;  // why the folder could not be opened
+  mutable std::mutex mutex_;
+  mutable std::map<std::filesystem::path, Kept> kept_;
+};
+
+namespace file_source_detail {
+// A descriptor of `relative` beneath the folder `folder_descriptor`, opened for reading without blocking, with no
+// symbolic link followed out of the folder; -1 with `error` set when it cannot be (EXDEV: a link or ".." leads out;
+// ENOLINK: the walk met a link, which it never follows). `walk` forces the O_NOFOLLOW walk that stands in for openat2
+// where the kernel lacks it (tests use it).
+int open_beneath(int folder_descriptor, const std::filesystem::path& relative, int& error, bool walk = false);
+// The reason a message gives for open_beneath's `error`.
+std::string why_not_beneath(int error);
+}  // namespace file_source_detail
 
 // Files held in memory under an absolute root, as if that folder held them; a relative path starts at the root.
 // There are no symbolic links and no folders of their own: a folder exists where a file lies under it.

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -66,7 +67,29 @@ struct CoreContext {
 
 }  // namespace
 
-void check_exr_header(const fs::path& file) {
+namespace {
+
+// OpenEXRCore reading from bytes in memory (a texture read once, beneath its folder) instead of a file.
+struct MemoryStream {
+  std::span<const unsigned char> bytes;
+};
+
+std::int64_t read_memory(exr_const_context_t, void* user, void* buffer, std::uint64_t size, std::uint64_t offset,
+                         exr_stream_error_func_ptr_t) {
+  const std::span<const unsigned char> bytes = static_cast<const MemoryStream*>(user)->bytes;
+  if (offset >= bytes.size()) return 0;
+  const std::uint64_t count = std::min<std::uint64_t>(size, bytes.size() - offset);
+  std::memcpy(buffer, bytes.data() + offset, count);
+  return static_cast<std::int64_t>(count);
+}
+
+std::int64_t memory_size(exr_const_context_t, void* user) {
+  return static_cast<std::int64_t>(static_cast<const MemoryStream*>(user)->bytes.size());
+}
+
+// The check, on the file `name` or, when `memory` is given, on those bytes (`name` then only names them).
+void check_exr_header_of(const fs::path& name, const MemoryStream* memory) {
+  const fs::path& file = name;
   thread_local std::string core_message;
   core_message.clear();
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
@@ -77,6 +100,11 @@ void check_exr_header(const fs::path& file) {
   init.free_fn = std::free;
   init.max_image_width = init.max_image_height = static_cast<int>(max_float_image_pixels);
   init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
+  if (memory) {
+    init.user_data = const_cast<MemoryStream*>(memory);  // only read from: read_memory and memory_size take it so
+    init.read_fn = read_memory;
+    init.size_fn = memory_size;
+  }
   const auto refuse = [&file](const std::string& why) {
     return InputError(file.string(), "", "cannot read EXR: " + why);
   };
@@ -85,7 +113,7 @@ void check_exr_header(const fs::path& file) {
   if (result != EXR_ERR_SUCCESS)
     throw refuse(core_message.empty() ? std::string(exr_get_default_error_message(result)) : core_message);
   std::error_code size_error;
-  const auto file_size = static_cast<std::uint64_t>(fs::file_size(file, size_error));
+  const auto file_size = memory ? memory->bytes.size() : static_cast<std::uint64_t>(fs::file_size(file, size_error));
   int parts = 0;
   if (exr_get_count(core.context, &parts) != EXR_ERR_SUCCESS) throw refuse("no parts");
   for (int part = 0; part < parts; ++part) {
@@ -112,6 +140,17 @@ void check_exr_header(const fs::path& file) {
                                part, chunks, file_size));
     }
   }
+}
+
+}  // namespace
+
+void check_exr_header(const fs::path& file) {
+  check_exr_header_of(file, nullptr);
+}
+
+void check_exr_header(std::span<const unsigned char> bytes, const fs::path& named_as) {
+  const MemoryStream memory{bytes};
+  check_exr_header_of(named_as, &memory);
 }
 
 namespace {

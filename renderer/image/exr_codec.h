@@ -2,6 +2,7 @@
 // OpenEXR through the OpenEXR library (exr_codec.cpp): linear half or float output.
 #include <filesystem>
 #include <map>
+#include <span>
 #include <string>
 
 #include "renderer/image/image.h"
@@ -16,5 +17,7 @@ Image read_exr(const std::filesystem::path& file, ImageFileInfo* info);
 // OpenEXRCore's strict header check and glint's bounds on the window and chunks (exr_codec.cpp): an InputError for a
 // file OpenEXR's C++ reader (glint's, or OpenImageIO's for an EXR texture) should never be given.
 void check_exr_header(const std::filesystem::path& file);
+// The same on a file's bytes, read already; `named_as` names them in messages.
+void check_exr_header(std::span<const unsigned char> bytes, const std::filesystem::path& named_as);
 std::map<std::string, std::string> read_exr_metadata(const std::filesystem::path& file);
 }  // namespace glint::image_io_detail

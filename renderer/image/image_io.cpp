@@ -181,17 +181,35 @@ std::string read_image_file_bytes(const std::filesystem::path& file) {
 // uses for them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load (docs/architecture.md,
 // "image"); every other format goes to OpenImageIO.
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file, long long max_pixels) {
-  // Read once: what is sniffed is what is decoded.
-  const std::vector<unsigned char> bytes = read_regular_file(file, file.string());
+  return read_texture_rgba8(read_regular_file(file, file.string()), file, max_pixels);
+}
+
+Rgba8Image read_texture_rgba8(std::span<const unsigned char> bytes, const std::filesystem::path& named_as,
+                              long long max_pixels) {
+  const std::string name = named_as.string();
   const image_io_detail::FileKind kind = image_io_detail::kind_of_bytes(bytes);
   if (kind == image_io_detail::FileKind::png || kind == image_io_detail::FileKind::other) {
     const std::string_view extension = image_io_detail::memory_image_extension(bytes, "");
-    if (extension == "png") return image_io_detail::read_png_texture(bytes, file.string(), max_pixels);
-    if (extension == "jpg") return image_io_detail::read_jpeg_texture(bytes, file.string(), max_pixels);
-    if (extension == "webp") return image_io_detail::read_webp_texture(bytes, file.string(), max_pixels);
+    if (extension == "png") return image_io_detail::read_png_texture(bytes, name, max_pixels);
+    if (extension == "jpg") return image_io_detail::read_jpeg_texture(bytes, name, max_pixels);
+    if (extension == "webp") return image_io_detail::read_webp_texture(bytes, name, max_pixels);
   }
-  if (kind == image_io_detail::FileKind::exr) image_io_detail::check_exr_header(file);  // before OpenImageIO reads it
-  return image_io_detail::read_texture_oiio(file, max_pixels);
+  // OpenImageIO reads the bytes through a memory proxy and picks its reader by the extension it is given: the
+  // format the bytes say for EXR, else the file's own extension.
+  std::string extension = "exr";
+  if (kind == image_io_detail::FileKind::exr) {
+    image_io_detail::check_exr_header(bytes, named_as);  // before OpenImageIO reads it
+  } else {
+    extension = image_io_detail::lowercase_extension(named_as);
+    if (!extension.empty()) extension.erase(0, 1);
+    if (extension.empty())
+      throw InputError(name, "", "cannot read image: not PNG, JPEG, WebP or EXR data, and no extension to read it by");
+  }
+  try {
+    return image_io_detail::read_texture_oiio_memory(bytes, extension, max_pixels);
+  } catch (const InputError& failure) {
+    throw InputError(name, "", std::string(failure.message()));
+  }
 }
 
 Rgba8Image read_texture_rgba8_from_memory(std::span<const unsigned char> bytes, std::string_view mime_type,

@@ -50,6 +50,10 @@ std::string read_image_file_bytes(const std::filesystem::path& file);
 // A texture of more than `max_pixels` pixels is refused from its header, before any pixel memory is allocated
 // (--max-texture-pixels).
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file, long long max_pixels = max_texture_pixels);
+// The same for the bytes of a file read already (a scene's texture, read once beneath its folder); `named_as` is the
+// file they came from, for messages and, for formats OpenImageIO reads, the extension that picks its reader.
+Rgba8Image read_texture_rgba8(std::span<const unsigned char> bytes, const std::filesystem::path& named_as,
+                              long long max_pixels = max_texture_pixels);
 
 // The same for an encoded image held in memory (a glTF data: URI or bufferView image). `mime_type` is
 // "image/png", "image/jpeg" or "image/webp"; an empty one is told from the first bytes. Throws InputError with an empty

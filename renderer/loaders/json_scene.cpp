@@ -203,7 +203,7 @@ class SceneParser {
         reader_.fail(file_pointer, "must name an image file (relative to the scene's folder) or builtin:crate");
       } else {
         texture.file = scene_file(file, file_pointer);
-        if (!files_.on_disk()) texture.encoded = kept_bytes(texture.file, file_pointer);
+        texture.encoded = kept_bytes(texture.file, file_pointer);
       }
       texture_names_.add(name, scene_.textures.size());
       scene_.textures.push_back(std::move(texture));
@@ -418,17 +418,21 @@ class SceneParser {
     return confine_path(name, confinement, reader_.file(), pointer, quoted);
   }
 
-  // The renderer reads a texture's file from disk; from elsewhere the scene keeps its bytes, read here, and a
-  // file that cannot be read gets the validator's words (scene_validate.cpp).
+  // A texture's bytes, read here, once, beneath the scene's folder: the renderer decodes these, never the file by
+  // its name again. A file that cannot be read gets the validator's words (scene_validate.cpp).
   std::vector<unsigned char> kept_bytes(const std::filesystem::path& file, const std::string& pointer) const {
+    std::vector<unsigned char> bytes;
     try {
-      return files_.read(file, file.string());
+      bytes = files_.read(file, file.string());
     } catch (const InputError& error) {
       constexpr std::string_view prefix = "cannot read: ";
       std::string_view why = error.message();
       if (why.starts_with(prefix)) why.remove_prefix(prefix.size());
-      reader_.fail(pointer, fmt::format("cannot open {}: {}", file.string(), why));
+      reader_.fail(pointer, fmt::format("cannot open {}: {}", shortened_for_message(file.string()), why));
     }
+    if (bytes.empty())
+      reader_.fail(pointer, fmt::format("{} is empty (0 bytes)", shortened_for_message(file.string())));
+    return bytes;
   }
 
   glm::dmat4 parse_matrix(const json& value, const std::string& pointer) const {
@@ -593,7 +597,10 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
     overridden.emplace_back(apply_override(doc, assignment, display_name), &assignment);
   }
   try {
-    Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments, files, max_vertices).parse(doc);
+    // Every file the scene names is opened once, beneath its folder (README, "Bad and hostile files").
+    const ConfinedFiles beneath(files, base_dir, allow_external);
+    Scene scene =
+        SceneParser(display_name, base_dir, allow_external, sphere_segments, beneath, max_vertices).parse(doc);
     validate_scene(scene);
     return scene;
   } catch (const InputError& error) {

@@ -67,8 +67,10 @@ struct Texture {
   std::string source_path;     // "/textures/crate", "/images/2"
   bool builtin_crate = false;  // "builtin:crate": the procedural wooden crate
   std::filesystem::path file;  // resolved against the scene's folder when not built in or embedded
-  // Encoded image bytes held in memory (a glTF data: URI or bufferView image); `file` is then empty and
-  // `mime_type` names the format. Decoded only when a rendered material uses the texture.
+  // Encoded image bytes held in memory: a glTF data: URI or bufferView image (`file` is then empty and `mime_type`
+  // names the format), or the bytes of `file` as the loader read them, once, beneath the scene's folder (README,
+  // "Bad and hostile files"; the renderer never opens `file` again). Decoded only when a rendered material uses the
+  // texture.
   std::vector<unsigned char> encoded;
   std::string mime_type;
   Sampler sampler;

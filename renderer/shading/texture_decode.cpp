@@ -12,6 +12,14 @@ namespace {
 
 Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
   if (texture.builtin_crate) return make_crate_texture();
+  if (!texture.encoded.empty() && !texture.file.empty()) {
+    // A file's bytes, read by the loader beneath the scene's folder: decoded as the file would be.
+    try {
+      return read_texture_rgba8(texture.encoded, texture.file, scene.max_texture_pixels);
+    } catch (const InputError& failure) {
+      throw InputError(scene.file, texture.source_path + "/file", message_with_file(failure));
+    }
+  }
   if (!texture.encoded.empty()) {
     try {
       return read_texture_rgba8_from_memory(texture.encoded, texture.mime_type, scene.max_texture_pixels);

@@ -133,7 +133,9 @@ label_now="second of two outputs fails (shim)"
 run 5 "$label_now" GLINT_FAULT_DISK_FULL="$folder/.b.glint-" -- render "${small[@]}" -o "$folder/a.png" -o "$folder/b.exr"
 keep "$folder" a.png b.exr
 
-# --- A texture that vanishes or is truncated between identification and decoding; a corrupted one -----------------
+# --- A texture that vanishes or is truncated after glint read it; a corrupted one -----------------------------------
+# The loader opens a texture once, beneath the scene's folder, and the renderer decodes those bytes (README, "Bad and
+# hostile files"): a second open, which the shim would make find the file gone or cut in half, never comes.
 folder=$work/texture && mkdir -p "$folder/out"
 "$glint" render -W 64 -H 64 -o "$folder/wood.png" >/dev/null
 cat >"$folder/scene.json" <<'JSON'
@@ -146,15 +148,11 @@ JSON
 "$glint" render "$folder/scene.json" -o "$folder/out/good.png" >/dev/null || fail "the textured scene does not render"
 for fault in VANISH TRUNCATE; do
   "$glint" render -W 64 -H 64 -o "$folder/wood.png" >/dev/null
-  old "$folder/out" out.png
-  label_now="texture ${fault,,}s before decoding (shim)"
-  run 3 "$label_now" GLINT_FAULT_$fault=wood.png -- render "$folder/scene.json" -o "$folder/out/out.png"
-  grep -q "wood.png" <<<"$err" || fail "$label_now: the texture is not named: $err"
-  reason="No such file or directory"
-  [[ $fault == TRUNCATE ]] && reason="more than the file holds"
-  grep -q "$reason" <<<"$err" || fail "$label_now: not '$reason': $err"
-  keep "$folder/out" out.png
+  label_now="texture ${fault,,}s after it was read (shim)"
+  run 0 "$label_now" GLINT_FAULT_$fault=wood.png -- render "$folder/scene.json" -o "$folder/out/out.png"
+  cmp -s "$folder/out/good.png" "$folder/out/out.png" || fail "$label_now: not the image of the texture as read"
 done
+old "$folder/out" out.png
 "$glint" render -W 64 -H 64 -o "$folder/wood.png" >/dev/null
 # A pixel budget (--max-texture-pixels): the 64 x 64 texture passes at 4096 and is refused at 4095.
 label_now="texture over --max-texture-pixels"

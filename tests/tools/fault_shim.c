@@ -8,7 +8,8 @@
 //                             fails with ENOSPC, whether through write(2), stdio or an ofstream.
 //   GLINT_FAULT_READ_ONLY=S   creating a file whose path contains S fails with EROFS.
 //   GLINT_FAULT_VANISH=S      the second time a file whose path contains S is opened for reading, it is removed
-//                             first (it vanished between identification and decoding).
+//                             first (it vanished between two reads; glint reads a texture once, so this must
+//                             change nothing).
 //   GLINT_FAULT_TRUNCATE=S    the same, but the file is cut to half its size first.
 //   GLINT_FAULT_NO_LIBRARY=S  dlopen of a library whose name contains S fails, as if it were not installed.
 //   GLINT_FAULT_CONTEXT_LOST=always|once  once a draw call has been issued, glGetError reports GL_CONTEXT_LOST
@@ -51,7 +52,7 @@ static int reads_only_mode(const char* mode) {
   return mode[0] == 'r' && strchr(mode, '+') == NULL;
 }
 
-// The read-opens of matching files so far: the first is the identification, the second the decode. Textures may be
+// The read-opens of matching files so far: a second one would read another file than the first. Textures may be
 // opened on worker threads; a test names one texture, so one count serves.
 static _Atomic int read_opens = 0;
 

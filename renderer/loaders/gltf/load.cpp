@@ -148,11 +148,17 @@ void use_webp_sources(LoadedGltf& loaded) {
   }
 }
 
-LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSource& files, int max_vertices) {
+fs::path folder_of(const fs::path& path) {
+  return path.parent_path().empty() ? fs::path(".") : path.parent_path();
+}
+
+// `path` is read from `scene_files`; everything its URIs name from `files`, the ConfinedFiles of its folder.
+LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSource& scene_files,
+                        const FileSource& files, int max_vertices) {
   LoadedGltf loaded;
   loaded.file = path.string();
-  loaded.base_dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-  const std::vector<unsigned char> bytes = files.read(path, loaded.file);
+  loaded.base_dir = folder_of(path);
+  const std::vector<unsigned char> bytes = scene_files.read(path, loaded.file);
   if (bytes.empty()) throw InputError(loaded.file, "", "the file is empty");
   const GltfContainer container = read_gltf_container(bytes, loaded.file);
   loaded.doc = parse_json_strictly(container.json_text, loaded.file);
@@ -316,8 +322,10 @@ FileContents file_contents(const LoadedGltf& loaded, const gltf::AccessorReader&
 
 }  // namespace
 
-Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const FileSource& files) {
-  const LoadedGltf loaded = load_checked(file, options.allow_external, files, options.max_vertices);
+Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const FileSource& scene_files) {
+  // Every file the glTF file names is opened once, beneath its folder (README, "Bad and hostile files").
+  const ConfinedFiles files(scene_files, folder_of(file), options.allow_external);
+  const LoadedGltf loaded = load_checked(file, options.allow_external, scene_files, files, options.max_vertices);
   const gltf::AccessorReader reader(loaded.model, loaded.file);
   gltf::check_gltf_data(loaded, reader);
 
@@ -364,8 +372,9 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const Fi
 }
 
 std::vector<GltfPart> append_gltf_model(Scene& scene, const fs::path& file, bool allow_external,
-                                        const FileSource& files, int max_vertices) {
-  const LoadedGltf loaded = load_checked(file, allow_external, files, max_vertices);
+                                        const FileSource& scene_files, int max_vertices) {
+  const ConfinedFiles files(scene_files, folder_of(file), allow_external);
+  const LoadedGltf loaded = load_checked(file, allow_external, scene_files, files, max_vertices);
   const gltf::AccessorReader reader(loaded.model, loaded.file);
   gltf::check_gltf_data(loaded, reader);
   gltf::NodeGraph graph(loaded.model, gltf::node_poses(loaded.model));

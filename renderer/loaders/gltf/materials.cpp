@@ -142,8 +142,9 @@ std::size_t MaterialBuilder::texture_for(std::size_t index, bool srgb) {
     } else {
       texture.file = resolve_gltf_uri(image.uri, base_dir_, allow_external_, scene_.file,
                                       fmt::format("/images/{}/uri", image_index), files_);
-      // The renderer reads a texture's file from disk; from elsewhere the scene keeps its bytes.
-      if (!files_.on_disk()) texture.encoded = files_.read(texture.file, texture.file.string());
+      // Read once, beneath the glTF file's folder (ConfinedFiles): the renderer decodes these bytes, never the file
+      // by its name again. The loader identified the image already, so it is not empty.
+      texture.encoded = files_.read(texture.file, texture.file.string());
     }
     used_images_.insert(image_index);
   }

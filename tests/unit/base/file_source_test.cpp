@@ -2,12 +2,16 @@
 // must answer the same questions the same way, and confinement asked of either.
 #include "renderer/base/file_source.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <fstream>
 #include <random>
 #include <string>
+#include <thread>
 
 #include "renderer/base/errors.h"
 #include "renderer/base/file_confinement.h"
@@ -156,6 +160,109 @@ TEST_F(FileSourceTest, APathWithANulIsRefusedBeforeAnythingElse) {
                    "one");
     }
   }
+}
+
+// ConfinedFiles: a scene's files opened once, beneath the folder it holds (README, "Bad and hostile files").
+class ConfinedFilesTest : public FileSourceTest {
+ protected:
+  void SetUp() override {
+    FileSourceTest::SetUp();
+    std::ofstream(disk_ / "outside.txt", std::ios::binary) << "outside";
+    std::ofstream(disk_ / "sub/inside.txt", std::ios::binary) << "inside";
+  }
+};
+
+TEST_F(ConfinedFilesTest, ReadsAFileOnceAndHandsItsBytesOver) {
+  const ConfinedFiles files(disk_files(), disk_ / "sub", false);
+  EXPECT_FALSE(files.on_disk());  // loaders keep what they read
+  EXPECT_EQ(files.regular_file_size(disk_ / "sub/a.txt"), 6u);
+  // The file changes after its first open: its size check, a prefix and the whole read all see the bytes then read.
+  std::ofstream(disk_ / "sub/a.txt", std::ios::binary) << "changed!";
+  EXPECT_EQ(files.read(disk_ / "sub/a.txt", "a", 3), bytes_of("abc"));
+  EXPECT_EQ(files.read(disk_ / "sub/./a.txt", "a"), bytes_of("abcdef"));
+  // A second whole read opens it again, beneath the folder as before.
+  EXPECT_EQ(files.read(disk_ / "sub/a.txt", "a"), bytes_of("changed!"));
+}
+
+TEST_F(ConfinedFilesTest, LinksAreFollowedOnlyWhileTheyStayInside) {
+  fs::create_directories(disk_ / "sub/deeper");
+  fs::create_symlink("../inside.txt", disk_ / "sub/deeper/relative-in.txt");
+  fs::create_symlink(disk_ / "sub/inside.txt", disk_ / "sub/absolute-in.txt");
+  fs::create_symlink("../outside.txt", disk_ / "sub/relative-out.txt");
+  fs::create_symlink(disk_ / "outside.txt", disk_ / "sub/absolute-out.txt");
+  fs::create_symlink(disk_, disk_ / "sub/up");
+  const ConfinedFiles files(disk_files(), disk_ / "sub", false);
+  EXPECT_EQ(files.read(disk_ / "sub/deeper/relative-in.txt", "x"), bytes_of("inside"));
+  EXPECT_EQ(files.read(disk_ / "sub/absolute-in.txt", "x"), bytes_of("inside"));
+  for (const char* out : {"relative-out.txt", "absolute-out.txt", "up/outside.txt"}) {
+    EXPECT_EQ(read_error(files, disk_ / "sub" / out),
+              "shown.name: cannot read: a symbolic link on its path leads out of the folder")
+        << out;
+  }
+  EXPECT_EQ(read_error(files, disk_ / "outside.txt"), "shown.name: cannot read: it lies outside the scene's folder");
+  EXPECT_FALSE(files.regular_file_size(disk_ / "sub/relative-out.txt"));
+  // --allow-external: no confinement, names opened as they are.
+  const ConfinedFiles external(disk_files(), disk_ / "sub", true);
+  EXPECT_EQ(external.read(disk_ / "sub/relative-out.txt", "x"), bytes_of("outside"));
+  EXPECT_EQ(external.read(disk_ / "outside.txt", "x"), bytes_of("outside"));
+}
+
+// Where the kernel has no openat2 the walk refuses every link, inside or not, and still reads plain paths.
+TEST_F(ConfinedFilesTest, TheWalkWithoutOpenat2FollowsNoLinkAtAll) {
+  fs::create_directories(disk_ / "sub/deeper");
+  std::ofstream(disk_ / "sub/deeper/plain.txt", std::ios::binary) << "plain";
+  fs::create_symlink("../inside.txt", disk_ / "sub/deeper/link.txt");
+  fs::create_symlink(disk_ / "sub/deeper", disk_ / "sub/folder-link");
+  const int folder = ::open((disk_ / "sub").c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+  ASSERT_GE(folder, 0);
+  int error = 0;
+  const int plain = file_source_detail::open_beneath(folder, "deeper/plain.txt", error, true);
+  EXPECT_GE(plain, 0);
+  if (plain >= 0) ::close(plain);
+  for (const char* refused : {"deeper/link.txt", "folder-link/plain.txt"}) {
+    error = 0;
+    EXPECT_EQ(file_source_detail::open_beneath(folder, refused, error, true), -1) << refused;
+    EXPECT_EQ(error, ENOLINK) << refused;
+  }
+  EXPECT_EQ(file_source_detail::open_beneath(folder, "../outside.txt", error, true), -1);
+  EXPECT_EQ(error, EXDEV);
+  EXPECT_EQ(file_source_detail::open_beneath(folder, "deeper/missing.txt", error, true), -1);
+  EXPECT_EQ(error, ENOENT);
+  EXPECT_NE(file_source_detail::why_not_beneath(ENOLINK).find("symbolic link"), std::string::npos);
+  ::close(folder);
+}
+
+// The race of issue 28: a name that flips between a file inside and a link to one outside while it is read. Checked
+// by path and then opened by name, the outside file was read in about one run in fifteen; opened beneath the held
+// folder, never. Bounded: a few hundred reads, well under a second.
+TEST_F(ConfinedFilesTest, ANameFlippingToALinkOutsideIsNeverReadThroughIt) {
+  const fs::path name = disk_ / "sub/flip.txt";
+  std::ofstream(name, std::ios::binary) << "inside";
+  std::atomic<bool> done{false};
+  std::thread flipper([&] {
+    const fs::path as_file = disk_ / "sub/.flip-file", as_link = disk_ / "sub/.flip-link";
+    while (!done) {
+      std::ofstream(as_file, std::ios::binary) << "inside";
+      std::error_code ignored;
+      fs::rename(as_file, name, ignored);
+      fs::create_symlink("../outside.txt", as_link, ignored);
+      fs::rename(as_link, name, ignored);
+    }
+  });
+  int inside = 0, refused = 0;
+  for (int i = 0; i < 400; ++i) {
+    const ConfinedFiles files(disk_files(), disk_ / "sub", false);
+    try {
+      const std::vector<unsigned char> bytes = files.read(name, "flip.txt");
+      ASSERT_EQ(bytes, bytes_of("inside")) << "read through the link, run " << i;
+      ++inside;
+    } catch (const InputError& error) {
+      ++refused;
+    }
+  }
+  done = true;
+  flipper.join();
+  EXPECT_EQ(inside + refused, 400);
 }
 
 }  // namespace

@@ -283,9 +283,9 @@ TEST_F(GltfSceneTest, AFolderInMemoryLoadsAsTheSameFolderOnDisk) {
   ASSERT_EQ(from_memory.textures.size(), 1u);
   ASSERT_EQ(from_disk.textures.size(), 1u);
   EXPECT_EQ(from_memory.textures[0].file, root / "scene/base colour.png");
-  // The renderer reads textures from disk, so a scene from memory keeps the image's bytes; one from disk does not.
+  // Both keep the image's bytes as the loader read them: the renderer never opens the file by name again.
   EXPECT_EQ(from_memory.textures[0].encoded, png);
-  EXPECT_TRUE(from_disk.textures[0].encoded.empty());
+  EXPECT_EQ(from_disk.textures[0].encoded, png);
 
   // The same refusals as on disk: a URI out of the folder, a missing buffer, a missing scene file.
   const auto message_of = [&](const json& changed) {

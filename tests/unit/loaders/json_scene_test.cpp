@@ -6,11 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "renderer/base/errors.h"
 #include "renderer/base/file_source.h"
@@ -407,6 +409,41 @@ TEST_F(JsonSceneFiles, EveryWayOutOfTheFolderIsRefusedUnlessAllowed) {
               std::filesystem::weakly_canonical(root_ / "secret.png"))
         << file;
   }
+}
+
+// Issue 28's link race: a texture name that flips between a file inside the folder and a link to one outside while
+// scenes load. The loader opens it once, beneath the scene's folder, and keeps the bytes it read: a load either
+// refuses the link or holds the inside file's bytes, never the outside one's (checked by path and then read by name
+// later, the outside file was read about once in fifteen). Bounded: 300 loads, well under a second.
+TEST_F(JsonSceneFiles, ATextureNameFlippingToALinkOutsideIsNeverReadThroughIt) {
+  const std::filesystem::path name = scene() / "images" / "flip.png";
+  std::ofstream(name) << "inside";
+  std::atomic<bool> done{false};
+  std::thread flipper([&] {
+    const std::filesystem::path as_file = scene() / "images/.file", as_link = scene() / "images/.link";
+    while (!done) {
+      std::ofstream(as_file) << "inside";
+      std::error_code ignored;
+      std::filesystem::rename(as_file, name, ignored);
+      std::filesystem::create_symlink("../../secret.png", as_link, ignored);
+      std::filesystem::rename(as_link, name, ignored);
+    }
+  });
+  const std::vector<unsigned char> inside = {'i', 'n', 's', 'i', 'd', 'e'};
+  int loaded = 0, refused = 0;
+  for (int i = 0; i < 300; ++i) {
+    try {
+      const Scene scene = load(with_texture("images/flip.png"));
+      ASSERT_EQ(scene.textures.at(0).encoded, inside) << "run " << i;
+      ++loaded;
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.path(), "/textures/t/file") << error.what();
+      ++refused;
+    }
+  }
+  done = true;
+  flipper.join();
+  EXPECT_EQ(loaded + refused, 300);
 }
 
 TEST_F(JsonSceneFiles, AGltfMeshOutsideTheFolderIsRefusedUnlessAllowed) {

@@ -1,9 +1,14 @@
 #include "renderer/render/texture_levels.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
 
 #include "renderer/base/errors.h"
 #include "renderer/image/crate_texture.h"
+#include "renderer/image/image_io.h"
 #include "renderer/image/mipmap.h"
 #include "renderer/loaders/json_scene.h"
 
@@ -40,6 +45,29 @@ TEST(TextureLevels, BottomLeftOriginFlipsEveryLevelAfterTheChainIsBuilt) {
   crate.uv_origin_bottom_left = false;
   EXPECT_TRUE(same_levels(decode_texture_levels(scene, crate, true), chain));
   EXPECT_EQ(decode_texture_levels(scene, crate, false).size(), 1u);
+}
+
+// A texture file is read once, by the loader, beneath the scene's folder (README, "Bad and hostile files"): what is
+// decoded is what was loaded, whatever happens to the file afterwards (it used to be opened again by its name).
+TEST(TextureLevels, WhatIsDecodedIsWhatTheLoaderReadWhateverTheFileBecomes) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("glint-texture-read-once-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  Image red(2, 2);
+  for (std::size_t i = 0; i < red.rgba.size(); i += 4) red.rgba[i] = red.rgba[i + 3] = 1.0f;
+  write_image(red, folder / "t.png", ImageFormat::png, {});
+  const std::string text = R"({"glint": 1, "camera": {"position": [0, 0, 4]}, "textures": {"t": {"file": "t.png"}},
+    "materials": {"m": {"texture": "t"}}, "lights": [{"type": "point", "position": [1, 2, 3]}],
+    "meshes": {"cube": {"builtin": "cube"}}, "instances": [{"mesh": "cube", "material": "m"}]})";
+  const Scene scene = load_json_scene_text(text, "scene.json", folder, {}, false);
+  std::filesystem::remove(folder / "t.png");
+  std::filesystem::create_symlink("/etc/hostname", folder / "t.png");
+  const std::vector<Rgba8Image> levels = decode_texture_levels(scene, scene.textures.at(0), false);
+  std::filesystem::remove_all(folder);
+  ASSERT_EQ(levels.size(), 1u);
+  ASSERT_EQ(levels[0].width, 2);
+  EXPECT_EQ(levels[0].rgba,
+            std::vector<unsigned char>({255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255}));
 }
 
 TEST(TextureLevels, DecodedAheadEqualsDecodedOnTheSpotAndIsHandedOutOnce) {
