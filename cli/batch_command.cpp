@@ -389,6 +389,7 @@ int run_batch(const BatchArguments& arguments) {
     request.index = job.index;
     const std::string location = manifest_location(name, job.line);
     request.metadata = {{"glint:job", fmt::format("{} (job {})", location, job.index)}};
+    request.confined_to = std::filesystem::path();  // the working folder
 
     nlohmann::json line = {{"job", job.index},
                            {"line", job.line},

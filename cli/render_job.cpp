@@ -137,6 +137,11 @@ TemplateValues template_values(const std::optional<std::filesystem::path>& file,
   return values;
 }
 
+std::optional<std::filesystem::path> confinement_folder(const JobRequest& request) {
+  if (!request.confined_to || request.options.allow_external.value_or(false)) return std::nullopt;
+  return request.confined_to;
+}
+
 std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene) {
   return expand_output_templates(request.outputs,
                                  template_values(request.scene, scene, request.options, request.index));
@@ -157,7 +162,13 @@ JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, doub
   LoadedScene loaded;
   loaded.file = request.scene;
   loaded.before_load = before;
-  loaded.scene = std::make_shared<const Scene>(load_scene(request.scene, request.options));
+  if (const std::optional<std::filesystem::path> folder = confinement_folder(request)) {
+    // A batch's scene file is opened beneath the working folder; what it names, beneath its own (the loaders).
+    const ConfinedFiles working(disk_files(), *folder, false, "the working folder");
+    loaded.scene = std::make_shared<const Scene>(load_scene(request.scene, request.options, working));
+  } else {
+    loaded.scene = std::make_shared<const Scene>(load_scene(request.scene, request.options));
+  }
   for (const std::string& warning : loaded.scene->warnings) print_message("warning", warning);
   scenes_.push_front(std::move(loaded));
   while (scenes_.size() > scenes_kept_) scenes_.pop_back();
@@ -206,7 +217,8 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   check_outputs(settings, outputs);
   job.files = std::make_unique<AtomicOutputs>();
   job.temporaries.reserve(outputs.size());
-  for (const auto& output : outputs) job.temporaries.push_back(job.files->reserve(output.first));
+  for (const auto& output : outputs)
+    job.temporaries.push_back(job.files->reserve(output.first, confinement_folder(request)));
 
   double context_ms = 0.0;
   Image& image = job.image;

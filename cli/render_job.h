@@ -32,6 +32,9 @@ struct JobRequest {
   std::vector<std::string> outputs;            // file names or output templates (batch/output_template.h)
   std::size_t index = 0;                       // {index}
   std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
+  // A batch's working folder: its scene and outputs are opened beneath it, no symbolic link followed out (README,
+  // "Bad and hostile files"), unless --allow-external. None for `glint render`, whose files are the user's own.
+  std::optional<std::filesystem::path> confined_to;
 };
 
 struct JobResult {
@@ -46,6 +49,8 @@ struct JobResult {
   std::vector<std::string> written;  // the outputs, templates expanded
 };
 
+// The folder `request`'s files are opened beneath: its confined_to, unless --allow-external.
+std::optional<std::filesystem::path> confinement_folder(const JobRequest& request);
 // What the outputs of `request` are called once its scene is known.
 std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene);
 // The values output templates take without loading the scene: {index} and {stem}.

@@ -185,7 +185,8 @@ void write_plot(const std::string& path, const std::string& csv, const std::stri
                                         script.string()));
   }
   AtomicOutputs files;
-  const std::filesystem::path temporary = files.reserve(path);
+  // The script is another process: it reaches the temporary by its folder's name.
+  const std::filesystem::path temporary = files.named_path(files.reserve(path));
   const std::filesystem::path data = temporary.string() + ".csv";
   {
     std::ofstream out(data, std::ios::binary);

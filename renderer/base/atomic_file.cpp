@@ -1,10 +1,16 @@
 #include "renderer/base/atomic_file.h"
 
 #include <fcntl.h>
+#include <linux/openat2.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
+#include <map>
+#include <mutex>
 #include <random>
 #include <string>
 #include <string_view>
@@ -31,28 +37,116 @@ std::string random_suffix(std::mt19937& generator) {
   return suffix;
 }
 
-void remove_quietly(const fs::path& file) noexcept {
-  std::error_code ignored;
-  fs::remove(file, ignored);
+// Where each held folder's descriptor came from, for final_path_for: writers are handed the temporary as
+// "/proc/self/fd/N/.NAME.glint-XXXXXX.EXT" and name the output the user asked for in their errors.
+struct HeldFolders {
+  std::mutex mutex;
+  std::map<int, fs::path> folders;
+};
+
+HeldFolders& held_folders() {
+  static HeldFolders held;
+  return held;
 }
+
+constexpr std::string_view descriptor_folder = "/proc/self/fd/";
+
+// Whether a path through /proc/self/fd reaches a held folder here: true where /proc is mounted, as on any Linux
+// that runs glint; where it is not, writers are given the folder's name (and the folder is no longer held for them).
+bool descriptor_paths_work() {
+  static const bool work = ::access("/proc/self/fd", X_OK) == 0;
+  return work;
+}
+
+// The output folder `folder`, opened to be held: beneath `root` with no symbolic link followed out of it when
+// confined, by its name otherwise. -1 with errno set when it cannot be.
+int open_output_folder(const fs::path& folder, const std::optional<fs::path>& root, std::string& why) {
+  constexpr int flags = O_PATH | O_DIRECTORY | O_CLOEXEC;
+  if (!root) {
+    const int descriptor = ::open(folder.c_str(), flags);
+    if (descriptor < 0) why = errno_message(errno);
+    return descriptor;
+  }
+  const fs::path base = root->empty() ? fs::path(".") : root->lexically_normal();
+  fs::path relative = folder.lexically_normal().lexically_relative(base);
+  const auto inside = [](const fs::path& path) { return !path.empty() && *path.begin() != ".."; };
+  if (!inside(relative)) {
+    std::error_code error;
+    const fs::path real = fs::weakly_canonical(fs::absolute(folder), error), real_base = fs::canonical(base, error);
+    if (!error) relative = real.lexically_relative(real_base);
+  }
+  if (!inside(relative)) {
+    why = "it lies outside the working folder";
+    return -1;
+  }
+  const int root_descriptor = ::open(base.c_str(), flags);
+  if (root_descriptor < 0) {
+    why = errno_message(errno);
+    return -1;
+  }
+  open_how how{};
+  how.flags = static_cast<std::uint64_t>(flags);
+  how.resolve = RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS;
+  int descriptor = static_cast<int>(::syscall(SYS_openat2, root_descriptor, relative.c_str(), &how, sizeof how));
+  int error = descriptor < 0 ? errno : 0;
+  if (descriptor < 0 && (error == ENOSYS || error == EPERM)) {
+    // No openat2: a component at a time, no symbolic link followed (renderer/base/file_source.cpp does the same).
+    descriptor = ::dup(root_descriptor);
+    for (const fs::path& part : relative) {
+      if (descriptor < 0 || part.empty() || part == ".") continue;
+      const int next = part == ".." ? -1 : ::openat(descriptor, part.c_str(), flags | O_NOFOLLOW);
+      error = part == ".." ? EXDEV : errno;
+      ::close(descriptor);
+      descriptor = next;
+    }
+  }
+  ::close(root_descriptor);
+  if (descriptor < 0) {
+    why = error == EXDEV ? "a symbolic link on its path leads out of the working folder" : errno_message(error);
+  }
+  return descriptor;
+}
+
 }  // namespace
 
 AtomicOutputs::~AtomicOutputs() {
-  for (const Entry& entry : entries_) remove_quietly(entry.temporary);
+  for (const Entry& entry : entries_) ::unlinkat(entry.folder, entry.temporary_name.c_str(), 0);
+  release_folders();
 }
 
-fs::path AtomicOutputs::reserve(const fs::path& final_path) {
+void AtomicOutputs::release_folders() noexcept {
+  HeldFolders& held = held_folders();
+  const std::lock_guard lock(held.mutex);
+  for (const Entry& entry : entries_) {
+    held.folders.erase(entry.folder);
+    ::close(entry.folder);
+  }
+  entries_.clear();
+}
+
+fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<fs::path>& beneath) {
   // The last line of defence: every path from a file is refused with its JSON pointer before it gets here
   // (refuse_nul, renderer/base/file_confinement.h); a NUL would make the open below write another file.
   if (final_path.native().find('\0') != std::string::npos)
     throw OutputError(final_path.string(), "cannot write: the name holds a NUL byte");
-  std::error_code status_error;
-  if (fs::is_directory(final_path, status_error)) throw OutputError(final_path.string(), "cannot write: is a folder");
+  const fs::path folder_path = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
+  const std::string final_name = final_path.filename().string();
+  if (final_name.empty() || final_name == "." || final_name == "..")
+    throw OutputError(final_path.string(), "cannot write: is a folder");
 
-  const fs::path folder = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
+  // The folder is opened once and held: the temporary is made, written (through /proc/self/fd/N), renamed and
+  // removed in that folder, whatever its name comes to mean meanwhile (README, "Bad and hostile files").
+  std::string why;
+  const int folder = open_output_folder(folder_path, beneath, why);
+  if (folder < 0) throw OutputError(final_path.string(), "cannot write: " + why);
+  struct stat status {};
+  if (::fstatat(folder, final_name.c_str(), &status, 0) == 0 && S_ISDIR(status.st_mode)) {
+    ::close(folder);
+    throw OutputError(final_path.string(), "cannot write: is a folder");
+  }
+
   const std::string stem = final_path.stem().string();
   const std::string extension = final_path.extension().string();
-
   // Not mkstemp: its files are mode 0600, and fixing that with fchmod means reading the umask, which can only
   // be done by changing it (racy in a threaded process). O_EXCL with 0666 lets the kernel apply the umask (and
   // a default ACL) exactly as for any new file.
@@ -65,41 +159,60 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path) {
     std::string name = prefix;
     name += random_suffix(generator);
     name += extension;
-    fs::path candidate = folder / name;
-    const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    const int fd = ::openat(folder, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
-      ::close(fd);  // writers reopen it by name; the empty file only holds the name
-      entries_.push_back({candidate, final_path});
-      return candidate;
+      ::close(fd);  // writers reopen it by a name; the empty file only holds the name
+      const fs::path written = descriptor_paths_work()
+                                   ? fs::path(std::string(descriptor_folder) + std::to_string(folder)) / name
+                                   : folder_path / name;
+      {
+        HeldFolders& held = held_folders();
+        const std::lock_guard lock(held.mutex);
+        held.folders[folder] = folder_path;
+      }
+      entries_.push_back({written, final_path, folder, name, final_name});
+      return written;
     }
     last_error = errno;
   }
+  ::close(folder);
   throw OutputError(final_path.string(), "cannot write: " + errno_message(last_error));
 }
 
-void AtomicOutputs::commit() {
-  std::vector<Entry> pending;
-  pending.swap(entries_);  // whatever happens below, the destructor has nothing left to clean up twice
+fs::path AtomicOutputs::named_path(const fs::path& temporary) const {
+  for (const Entry& entry : entries_) {
+    if (entry.temporary == temporary) return entry.final_path.parent_path() / entry.temporary_name;
+  }
+  return temporary;
+}
 
-  const auto fail = [&pending](std::size_t first_unrenamed, const fs::path& final_path, const std::string& why) {
-    for (std::size_t i = first_unrenamed; i < pending.size(); ++i) remove_quietly(pending[i].temporary);
+void AtomicOutputs::commit() {
+  const auto fail = [this](std::size_t first_unrenamed, fs::path final_path, const std::string& why) {
+    for (std::size_t i = first_unrenamed; i < entries_.size(); ++i)
+      ::unlinkat(entries_[i].folder, entries_[i].temporary_name.c_str(), 0);
+    for (std::size_t i = 0; i < first_unrenamed; ++i) entries_[i].temporary_name.clear();
+    release_folders();
     throw OutputError(final_path.string(), why);
   };
 
   // Check what can be checked before the first rename, so that a set fails as a whole where it can (a rename
   // failing half-way cannot be undone for the outputs already in place).
-  for (const Entry& entry : pending) {
-    std::error_code status_error;
-    if (fs::is_directory(entry.final_path, status_error)) fail(0, entry.final_path, "cannot write: is a folder");
-    if (!fs::exists(entry.temporary, status_error))
-      fail(0, entry.final_path, "cannot write: the temporary file " + entry.temporary.string() + " has gone");
+  for (const Entry& entry : entries_) {
+    struct stat status {};
+    if (::fstatat(entry.folder, entry.final_name.c_str(), &status, 0) == 0 && S_ISDIR(status.st_mode))
+      fail(0, entry.final_path, "cannot write: is a folder");
+    if (::fstatat(entry.folder, entry.temporary_name.c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
+      fail(0, entry.final_path,
+           "cannot write: the temporary file " + (entry.final_path.parent_path() / entry.temporary_name).string() +
+               " has gone");
+    }
   }
-  for (std::size_t i = 0; i < pending.size(); ++i) {
-    std::error_code rename_error;
-    fs::rename(pending[i].temporary, pending[i].final_path, rename_error);
-    if (rename_error)
-      fail(i, pending[i].final_path, "cannot move the finished file into place: " + rename_error.message());
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    const Entry& entry = entries_[i];
+    if (::renameat(entry.folder, entry.temporary_name.c_str(), entry.folder, entry.final_name.c_str()) != 0)
+      fail(i, entry.final_path, "cannot move the finished file into place: " + errno_message(errno));
   }
+  release_folders();
 }
 
 std::string message_naming_output(std::string message, const fs::path& temporary) {
@@ -133,15 +246,28 @@ void write_whole_file(const fs::path& file, std::span<const unsigned char> bytes
 }
 
 fs::path final_path_for(const fs::path& file) {
-  const std::string name = file.filename().string();
-  if (name.size() < 1 + temporary_marker.size() + random_suffix_length || name.front() != '.') return file;
+  fs::path parent = file.parent_path();
+  const std::string& text = parent.native();
+  if (text.starts_with(descriptor_folder)) {
+    int descriptor = -1;
+    const char* digits = text.data() + descriptor_folder.size();
+    const auto [end, error] = std::from_chars(digits, text.data() + text.size(), descriptor);
+    if (error == std::errc() && end == text.data() + text.size()) {
+      HeldFolders& held = held_folders();
+      const std::lock_guard lock(held.mutex);
+      if (const auto found = held.folders.find(descriptor); found != held.folders.end()) parent = found->second;
+    }
+  }
+  const fs::path named = file.has_parent_path() ? parent / file.filename() : file;
+  const std::string name = named.filename().string();
+  if (name.size() < 1 + temporary_marker.size() + random_suffix_length || name.front() != '.') return named;
   const std::size_t marker = name.rfind(temporary_marker);
-  if (marker == std::string::npos || marker == 0) return file;
+  if (marker == std::string::npos || marker == 0) return named;
   const std::size_t after_suffix = marker + temporary_marker.size() + random_suffix_length;
-  if (after_suffix > name.size()) return file;
+  if (after_suffix > name.size()) return named;
   const std::string extension = name.substr(after_suffix);
-  if (!extension.empty() && extension.front() != '.') return file;
-  return file.parent_path() / (name.substr(1, marker - 1) + extension);
+  if (!extension.empty() && extension.front() != '.') return named;
+  return named.parent_path() / (name.substr(1, marker - 1) + extension);
 }
 
 std::string output_display_name(const std::filesystem::path& file) {

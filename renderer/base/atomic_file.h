@@ -3,6 +3,7 @@
 // output of the render has been written, so a failed render never leaves a partial file or clobbers an
 // existing one. A set that is destroyed without commit() removes its temporary files.
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -16,21 +17,33 @@ class AtomicOutputs {
   AtomicOutputs& operator=(const AtomicOutputs&) = delete;
   ~AtomicOutputs();
 
-  // Reserves a temporary file beside `final_path` and returns its path; throws OutputError when the
-  // folder is missing or not writable (before any rendering work is wasted). The temporary is named
+  // Reserves a temporary file beside `final_path` and returns the path to write it by; throws OutputError when
+  // the folder is missing or not writable (before any rendering work is wasted). The temporary is named
   // ".STEM.glint-XXXXXX.EXT": hidden, and keeping the extension so writers that choose a format by
-  // extension (OpenImageIO) still can.
-  std::filesystem::path reserve(const std::filesystem::path& final_path);
+  // extension (OpenImageIO) still can. The folder is opened once and held until commit (README, "Bad and hostile
+  // files"): the temporary is created, renamed and removed relative to that descriptor, and the path returned
+  // reaches it through /proc/self/fd/N, so swapping the folder for a symbolic link mid-render moves nothing
+  // elsewhere. `beneath`: the folder (a batch's working folder) that the output folder is opened beneath, with no
+  // symbolic link followed out of it; none for outputs the command line names.
+  std::filesystem::path reserve(const std::filesystem::path& final_path,
+                                const std::optional<std::filesystem::path>& beneath = std::nullopt);
 
   // Renames every temporary file onto its final path; throws OutputError (and removes what is left) when a
   // rename fails. What can be checked first (a final path that has become a folder, a vanished temporary)
   // is checked before the first rename, so such a set fails as a whole. The set is empty afterwards.
   void commit();
 
+  // A temporary from reserve as its folder's name reaches it, for another process (the plot script of `glint
+  // tradeoff`), which cannot reach this one's descriptors; the folder is then not held for what it writes.
+  std::filesystem::path named_path(const std::filesystem::path& temporary) const;
+
  private:
   struct Entry {
-    std::filesystem::path temporary, final_path;
+    std::filesystem::path temporary, final_path;  // as reserve returned it; as asked for
+    int folder = -1;                              // the held output folder
+    std::string temporary_name, final_name;       // in that folder
   };
+  void release_folders() noexcept;  // closes the held folders; the set is empty afterwards
   std::vector<Entry> entries_;
 };
 

@@ -74,8 +74,13 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
 }
 
 Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderOptions& options) {
+  return load_scene(file, options, disk_files());
+}
+
+Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderOptions& options,
+                 const FileSource& files) {
   check_options_apply(options, scene_kind(file), file ? file->string() : std::string(builtin_crates_name));
-  return load_scene(file, resolve_settings(options).load);
+  return load_scene(file, resolve_settings(options).load, files);
 }
 
 namespace {

@@ -22,6 +22,9 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const LoadOpt
 // The same with the options of one layer (the command line, a batch job): an option set there that does not
 // apply to this kind of scene is a UsageError, never ignored.
 Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderOptions& options);
+// The same with the scene file read from `files` (a batch's working folder, ConfinedFiles).
+Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderOptions& options,
+                 const FileSource& files);
 
 // The settings of one render of `scene`: its render block with `command_line` over it, resolved and checked
 // against the scene, so that no option is silently ignored and no override leaves a camera the scene's own

@@ -44,6 +44,30 @@ static int matches(const char* variable, const char* path) {
   return pattern && path && strstr(path, pattern) != NULL;
 }
 
+// The path a call names, as a test names it: glint creates its temporaries with openat in a held output folder and
+// writes them through "/proc/self/fd/N/NAME" (renderer/base/atomic_file.h), so the folder's descriptor is put back
+// as the folder's own path. `buffer` holds the result where it differs from `path`.
+static const char* full_path(int folder, const char* path, char* buffer, size_t size) {
+  static const char descriptors[] = "/proc/self/fd/";
+  const char* rest = NULL;
+  char link[64];
+  if (path && strncmp(path, descriptors, sizeof descriptors - 1) == 0) {
+    rest = strchr(path + sizeof descriptors - 1, '/');
+    if (!rest) return path;
+    snprintf(link, sizeof link, "%.*s", (int)(rest - path), path);
+  } else if (path && folder != AT_FDCWD && path[0] != '/') {
+    snprintf(link, sizeof link, "%s%d", descriptors, folder);
+    rest = path - 1;  // the name, after a '/' put back below
+  } else {
+    return path;
+  }
+  const ssize_t length = readlink(link, buffer, size - 1);
+  if (length <= 0) return path;
+  buffer[length] = '\0';
+  snprintf(buffer + length, size - (size_t)length, "/%s", rest + 1);
+  return buffer;
+}
+
 static int reads_only(int flags) {
   return (flags & O_ACCMODE) == O_RDONLY;
 }
@@ -72,8 +96,10 @@ typedef FILE* (*fopen_function)(const char*, const char*);
 
 // -1 with errno set where a fault applies, -2 where the real call should go ahead (with `path` replaced by
 // *redirect when it is set).
-static int injected_open(const char* path, int flags, const char** redirect) {
+static int injected_open(int folder, const char* named, int flags, const char** redirect) {
   *redirect = NULL;
+  char buffer[4096];
+  const char* path = full_path(folder, named, buffer, sizeof buffer);
   if (reads_only(flags)) {
     before_read_open(path);
     return -2;
@@ -101,7 +127,7 @@ static int injected_open(const char* path, int flags, const char** redirect) {
 // open(path, ...) is openat(AT_FDCWD, path, ...): both go through the real openat (or openat64) here.
 static int open_with_faults(openat_function real, int folder, const char* path, int flags, mode_t mode) {
   const char* redirect;
-  if (injected_open(path, flags, &redirect) == -1) return -1;
+  if (injected_open(folder, path, flags, &redirect) == -1) return -1;
   if (redirect) return real(AT_FDCWD, redirect, O_WRONLY | (flags & O_CLOEXEC));
   return real(folder, path, flags, mode);
 }
@@ -128,19 +154,21 @@ DEFINE_OPENAT(openat)
 DEFINE_OPENAT(openat64)
 
 #define DEFINE_FOPEN(name)                                                     \
-  FILE* name(const char* path, const char* mode) {                             \
+  FILE* name(const char* named, const char* mode) {                            \
     static fopen_function real = NULL;                                         \
     if (!real) real = (fopen_function)dlsym(RTLD_NEXT, #name);                 \
+    char buffer[4096];                                                         \
+    const char* path = full_path(AT_FDCWD, named, buffer, sizeof buffer);      \
     if (reads_only_mode(mode)) {                                               \
       before_read_open(path);                                                  \
-      return real(path, mode);                                                 \
+      return real(named, mode);                                                \
     }                                                                          \
     if (matches("GLINT_FAULT_READ_ONLY", path)) {                              \
       errno = EROFS;                                                           \
       return NULL;                                                             \
     }                                                                          \
     if (matches("GLINT_FAULT_DISK_FULL", path)) return real("/dev/full", "w"); \
-    return real(path, mode);                                                   \
+    return real(named, mode);                                                  \
   }
 DEFINE_FOPEN(fopen)
 DEFINE_FOPEN(fopen64)

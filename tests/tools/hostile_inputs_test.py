@@ -300,8 +300,63 @@ def messages_are_utf8():
     result.stderr.decode("utf-8")  # raises when any byte is not UTF-8
 
 
+def output_folder_swapped_mid_batch():
+    """A batch's output folder swapped back and forth with a symbolic link to a folder outside while the batch runs
+    (issue 28: by name, jobs' files went through the link and temporaries stayed). Each output folder is opened once,
+    beneath the working folder, and held: a job lands in the real folder or is refused, and nothing is ever written
+    outside or left behind. Bounded: 200 tiny jobs, well under a few seconds."""
+    import threading
+    folder = fresh("swap")
+    work_folder = os.path.join(folder, "work")
+    outside = os.path.join(folder, "outside")
+    out, real = os.path.join(work_folder, "out"), os.path.join(work_folder, "real")
+    os.makedirs(out)
+    os.makedirs(outside)
+    plain_scene(work_folder)
+    jobs = 200
+    with open(os.path.join(work_folder, "jobs.jsonl"), "w", encoding="utf-8") as manifest:
+        for index in range(jobs):
+            manifest.write(json.dumps({"scene": "scene.json", "outputs": [f"out/j{index}.png"]}) + "\n")
+    process = subprocess.Popen([glint, "batch", "jobs.jsonl", "-W", "8", "-H", "6"], cwd=work_folder,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+
+    def flip():
+        # From the first job's output on: the whole manifest is checked before any job, and refused as a whole
+        # while the link is there.
+        while process.poll() is None and not os.path.exists(os.path.join(out, "j0.png")):
+            pass
+        while process.poll() is None:
+            os.rename(out, real)
+            os.symlink("../outside", out)
+            os.remove(out)
+            os.rename(real, out)
+
+    flipper = threading.Thread(target=flip)
+    flipper.start()
+    try:
+        stdout, stderr = process.communicate(timeout=HANG)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        stdout, stderr = process.communicate()
+    flipper.join()
+    check(not os.listdir(outside), f"swapped output folder: written outside: {sorted(os.listdir(outside))[:5]}")
+    landed = os.listdir(out)
+    check(not [name for name in landed if ".glint-" in name], f"swapped output folder: temporaries left: {landed}")
+    lines = [json.loads(line) for line in stdout.decode().splitlines()]
+    done = [line for line in lines if line.get("status") == "ok"]
+    refused = [line for line in lines if line.get("status") == "failed"]
+    check(len(done) + len(refused) == jobs and len(landed) == len(done),
+          f"swapped output folder: {len(done)} rendered, {len(refused)} refused, {len(landed)} files; "
+          f"stderr {text(stderr)[-300:]}")
+    # Refused as outside (by the job's check or by the open beneath), or as missing (caught between the renames).
+    odd = [line for line in refused
+           if "the working folder" not in line.get("error", "") and "No such file" not in line.get("error", "")]
+    check(not odd, f"swapped output folder: a refusal that is not the folder's: {odd[:1]}")
+
+
 checks = [nul_in_manifest_paths, fifo_is_refused, read_error_is_invalid_input, trailing_bytes_are_refused,
-          deep_node_chains, long_values_are_cut, unpaid_elements_are_budgeted, messages_are_utf8]
+          deep_node_chains, long_values_are_cut, unpaid_elements_are_budgeted, messages_are_utf8,
+          output_folder_swapped_mid_batch]
 for function in checks:
     if only and function.__name__ not in only:
         continue

@@ -54,7 +54,8 @@ class AtomicOutputsTest : public ::testing::Test {
 TEST_F(AtomicOutputsTest, ReservesAHiddenTemporaryBesideTheFinalPath) {
   AtomicOutputs outputs;
   const fs::path temporary = outputs.reserve(folder_ / "frame.png");
-  EXPECT_EQ(temporary.parent_path(), folder_);
+  EXPECT_TRUE(fs::equivalent(temporary.parent_path(), folder_)) << temporary;
+  EXPECT_EQ(outputs.named_path(temporary), folder_ / temporary.filename());
   const std::string name = temporary.filename().string();
   EXPECT_EQ(name.rfind(".frame.glint-", 0), 0u) << name;
   EXPECT_EQ(temporary.extension(), ".png") << "the extension is kept so writers can still choose the format by it";
@@ -179,6 +180,53 @@ TEST_F(AtomicOutputsTest, TheDestructorToleratesATemporaryRemovedByHand) {
     fs::remove(outputs.reserve(folder_ / "frame.png"));
   }
   EXPECT_TRUE(listing().empty());
+}
+
+// Issue 28: an output folder swapped for a symbolic link while the render runs. The folder was opened once, at
+// reserve, and the temporary is written, renamed and removed in it: the output lands in the folder reserved, and
+// nothing reaches where the link points (by name, it went there, and the temporaries stayed behind).
+TEST_F(AtomicOutputsTest, AFolderSwappedForALinkMidRenderKeepsEverythingInTheFolderReserved) {
+  fs::create_directories(folder_ / "out");
+  fs::create_directories(folder_ / "elsewhere");
+  {
+    AtomicOutputs outputs;
+    const fs::path temporary = outputs.reserve(folder_ / "out/frame.png");
+    fs::rename(folder_ / "out", folder_ / "reserved");
+    fs::create_directory_symlink("elsewhere", folder_ / "out");
+    write_text(temporary, "pixels");
+    EXPECT_EQ(output_display_name(temporary), (folder_ / "out/frame.png").string());
+    outputs.commit();
+  }
+  EXPECT_EQ(read_text(folder_ / "reserved/frame.png"), "pixels");
+  EXPECT_TRUE(fs::is_empty(folder_ / "elsewhere"));
+  {
+    AtomicOutputs outputs;  // a failed render in the swapped folder: its temporary goes from the folder reserved
+    write_text(outputs.reserve(folder_ / "reserved/second.png"), "half");
+    fs::rename(folder_ / "reserved", folder_ / "moved");
+    fs::create_directory_symlink("elsewhere", folder_ / "reserved");
+  }
+  EXPECT_EQ(fs::directory_iterator(folder_ / "moved")->path().filename(), "frame.png");
+  EXPECT_TRUE(fs::is_empty(folder_ / "elsewhere"));
+}
+
+TEST_F(AtomicOutputsTest, BeneathAFolderNoLinkLeadsOut) {
+  fs::create_directories(folder_ / "work/out");
+  fs::create_directories(folder_ / "outside");
+  fs::create_directory_symlink("out", folder_ / "work/inside-link");
+  fs::create_directory_symlink("../outside", folder_ / "work/outside-link");
+  AtomicOutputs outputs;
+  EXPECT_NO_THROW(outputs.reserve(folder_ / "work/out/a.png", folder_ / "work"));
+  EXPECT_NO_THROW(outputs.reserve(folder_ / "work/inside-link/b.png", folder_ / "work"));
+  try {
+    outputs.reserve(folder_ / "work/outside-link/c.png", folder_ / "work");
+    ADD_FAILURE() << "reserved through a link out of the folder";
+  } catch (const OutputError& error) {
+    EXPECT_EQ(error.message(), "cannot write: a symbolic link on its path leads out of the working folder");
+  }
+  EXPECT_THROW(outputs.reserve(folder_ / "outside/d.png", folder_ / "work"), OutputError);
+  EXPECT_NO_THROW(outputs.reserve(folder_ / "work/outside-link/e.png"));  // not confined: the command line's own
+  EXPECT_TRUE(fs::is_empty(folder_ / "outside") ||
+              fs::directory_iterator(folder_ / "outside")->path().filename().string().find(".e.glint-") == 0);
 }
 
 TEST(AtomicFinalPath, LeavesOrdinaryNamesAlone) {
