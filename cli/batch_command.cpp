@@ -168,8 +168,11 @@ std::vector<ManifestLine> read_manifest(const std::string& manifest, std::string
 
 // A file's identity within one batch: the hash of its absolute, normal path. A batch of a million jobs keeps
 // 8 bytes a file, not the paths.
+// Lexical, against the working folder read once: the check of two jobs writing one file runs over every line of the
+// manifest, whatever the shard, so it makes no system call per line.
 std::size_t file_key(const std::string& file) {
-  return std::hash<std::string>{}(std::filesystem::absolute(file).lexically_normal().string());
+  static const std::filesystem::path working_folder = std::filesystem::current_path();
+  return std::hash<std::string>{}((working_folder / file).lexically_normal().string());
 }
 
 // The files a manifest names, scenes and outputs alike, stay inside the working folder (where its relative paths
@@ -185,12 +188,18 @@ FileConfinement manifest_confinement(bool allow_external) {
 // What the manifest may not say, found before anything renders: a bad output template, a job choosing the GL
 // back-end (the batch's one context is the command line's) or widening its own file access, a file outside the
 // working folder, two jobs writing one file. Files named through {scene} or {camera} are known only once their scene
-// is loaded; run_batch checks those (where they lie, and who else writes them) as it goes.
-void check_manifest(const std::vector<ManifestLine>& lines, const std::string& name, bool allow_external) {
+// is loaded; run_batch checks those (where they lie, and who else writes them) as it goes. Every line is parsed and
+// checked for what it says (a syntax error, a key it may not set, two jobs writing one file stay errors of the whole
+// manifest, on every shard); where its files lie is resolved only for the jobs of `shard`, since resolving asks the
+// filesystem and a million-line manifest split a million ways must not pay that a million times on each machine.
+void check_manifest(const std::vector<ManifestLine>& lines, const std::string& name, bool allow_external,
+                    const Shard& shard) {
   const FileConfinement confinement = manifest_confinement(allow_external);
   std::unordered_map<std::size_t, std::size_t> writers;  // file_key -> the manifest line that writes it
+  writers.reserve(lines.size());
   for (const ManifestLine& line : lines) {
     const BatchJob job = parse_job(line, name);
+    const bool resolved_here = shard.takes(line.index);
     const std::string location = manifest_location(name, job.line);
     if (job.options.backend || job.options.device)
       throw InputError(location, job.options.backend ? "/backend" : "/device",
@@ -199,7 +208,8 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
     if (job.options.allow_external.value_or(false))
       throw InputError(location, "/allow_external", "a manifest cannot widen what its own files may reach",
                        "give --allow-external on the glint batch command line");
-    if (job.scene) confine_path(*job.scene, confinement, location, "/scene", quoted_for_message(job.scene->string()));
+    if (job.scene && resolved_here)
+      confine_path(*job.scene, confinement, location, "/scene", quoted_for_message(job.scene->string()));
     const TemplateValues values = file_template_values(job.scene, job.index);
     for (std::size_t i = 0; i < job.outputs.size(); ++i) {
       const std::string pointer = fmt::format("/outputs/{}", i);
@@ -213,7 +223,7 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       // and run_batch checks the real names (a folder of that name may be a symbolic link pointing out).
       const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_')};
       const std::string written = expand_output_template(job.outputs[i], stand_in);
-      confine_path(written, confinement, location, pointer, quoted_for_message(written));
+      if (resolved_here) confine_path(written, confinement, location, pointer, quoted_for_message(written));
       if (fields.scene || fields.camera) continue;
       const std::string file = expand_output_template(job.outputs[i], values);
       const auto [at, first] = writers.emplace(file_key(file), job.line);
@@ -258,11 +268,11 @@ int run_batch(const BatchArguments& arguments) {
   std::string name;
   const std::vector<ManifestLine> jobs = read_manifest(arguments.manifest, name);
   const RenderOptions defaults = arguments.options->layer();
-  check_manifest(jobs, name, defaults.allow_external.value_or(false));
   const Shard shard =
       arguments.shard.empty() ? Shard{} : parse_shard(arguments.shard, arguments.shard_count, process_environment);
   if (arguments.shard.empty() && arguments.shard_count)
     throw UsageError("--shard-count goes with --shard auto (a Kubernetes Indexed Job)");
+  check_manifest(jobs, name, defaults.allow_external.value_or(false), shard);
   if (arguments.job_timeout && arguments.manifest == "-")
     throw UsageError(
         "--job-timeout needs a manifest file: after a job that timed out the batch restarts itself "

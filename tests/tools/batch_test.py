@@ -210,6 +210,29 @@ def test_shards_and_stdin():
     check([line["job"] for line in lines] == [0, 4], f"Kubernetes index 0 of 4: {lines}")
 
 
+def test_shards_resolve_only_their_own_jobs():
+    """Issue 28: every line is parsed on every shard (a syntax error or a key a job may not set fails them all), but
+    where a job's files lie is resolved only by the shard that runs it, so a million-line manifest split a million
+    ways costs each machine one resolution, not a million."""
+    folder = fresh("shard_confinement")
+    os.makedirs(f"{folder}/work")
+    manifest = write_manifest(f"{folder}/work", [small(["a0.png"]), small(["../outside1.png"]), small(["a2.png"])])
+    result, lines = batch(manifest, "--shard", "0/2", cwd=f"{folder}/work")
+    check(result.returncode == 0 and [line["job"] for line in lines] == [0, 2],
+          f"shard 0/2 runs its own jobs whatever job 1 names: {result.returncode} {result.stderr}")
+    check(not os.path.exists(f"{folder}/outside1.png"), "job 1's file is not written by shard 0")
+    for shard in (["--shard", "1/2"], []):
+        result, lines = batch(manifest, *shard, cwd=f"{folder}/work")
+        check(result.returncode == 3 and "jobs.jsonl:2: /outputs/0" in result.stderr and not lines,
+              f"{shard or 'unsharded'}: job 1's file outside is refused before anything renders: {result.returncode} "
+              f"{result.stderr}")
+    check(not os.path.exists(f"{folder}/outside1.png"), "nothing written outside")
+    bad_key = write_manifest(f"{folder}/work", [small(["a0.png"]), {"outputs": ["b.png"], "bogus": 1}], "bad.jsonl")
+    result, lines = batch(bad_key, "--shard", "0/2", cwd=f"{folder}/work")
+    check(result.returncode == 3 and "bad.jsonl:2" in result.stderr and not lines,
+          f"a bad key on another shard's line fails this shard too: {result.returncode} {result.stderr}")
+
+
 def test_sigterm_finishes_the_write_in_flight():
     folder = fresh("sigterm")
     manifest = write_manifest(folder, [small([f"{folder}/{i:03}.png"]) for i in range(400)])
