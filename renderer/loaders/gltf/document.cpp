@@ -257,14 +257,17 @@ class DocumentChecker {
     }
   }
 
-  void check_uri_resource(const std::string& uri, const std::string& at, std::size_t minimum_size) const {
+  // `buffer`: the index of the buffer the URI is of, whose decoded data: bytes the caller may keep.
+  void check_uri_resource(const std::string& uri, const std::string& at, std::size_t minimum_size,
+                          std::optional<std::size_t> buffer = std::nullopt) const {
     if (is_data_uri(uri)) {
-      const auto data = decode_data_uri(uri);
+      auto data = decode_data_uri(uri);
       if (!data) fail(at, "invalid data: URI");
       if (data->bytes.size() < minimum_size) {
         fail(at, fmt::format("data: URI holds {} bytes, less than the declared byteLength {}", data->bytes.size(),
                              minimum_size));
       }
+      if (buffer && context_.decoded_data_buffers) (*context_.decoded_data_buffers)[*buffer] = std::move(data->bytes);
       return;
     }
     const std::filesystem::path path =
@@ -281,7 +284,7 @@ class DocumentChecker {
     const auto length = integer(buffer, pointer, "byteLength", 1, std::numeric_limits<std::int64_t>::max(), true);
     const auto uri = string(buffer, pointer, "uri");
     if (uri) {
-      check_uri_resource(*uri, join(pointer, "uri"), static_cast<std::size_t>(*length));
+      check_uri_resource(*uri, join(pointer, "uri"), static_cast<std::size_t>(*length), index);
     } else if (is_meshopt_placeholder_buffer(doc_, index)) {
       // A placeholder for the data EXT_meshopt_compression decodes (its bufferViews are checked to be compressed).
     } else if (!context_.binary || index != 0) {

@@ -4,6 +4,7 @@
 // URIs. Private to the glTF loader; split out so that each check can be unit-tested on a small document.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -35,6 +36,9 @@ struct GltfDocumentContext {
   std::optional<std::size_t> binary_chunk_size;
   const FileSource* files = &disk_files();           // where URIs are looked up
   std::int64_t max_vertices = default_max_vertices;  // --max-vertices: the most elements an accessor may have
+  // Where given, the bytes of each buffer's data: URI as the check decoded them (by buffer index), so that a large
+  // one is decoded once, into the buffer it becomes (README, "Bad and hostile files").
+  std::map<std::size_t, std::vector<unsigned char>>* decoded_data_buffers = nullptr;
 };
 
 // A buffer that EXT_meshopt_compression marks as a fallback: its bytes, when it has any, are only the uncompressed

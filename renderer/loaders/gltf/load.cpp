@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <utility>
 
@@ -158,23 +159,53 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSou
   LoadedGltf loaded;
   loaded.file = path.string();
   loaded.base_dir = folder_of(path);
-  const std::vector<unsigned char> bytes = scene_files.read(path, loaded.file);
+  std::vector<unsigned char> bytes = scene_files.read(path, loaded.file);
   if (bytes.empty()) throw InputError(loaded.file, "", "the file is empty");
-  const GltfContainer container = read_gltf_container(bytes, loaded.file);
+  GltfContainer container = read_gltf_container(bytes, loaded.file);
+  if (!container.binary) std::vector<unsigned char>().swap(bytes);  // the text is the container's copy now
   loaded.doc = parse_json_strictly(container.json_text, loaded.file);
+  // A .gltf with a data: buffer is handed to tinygltf rewritten (below), so its text can go before the check decodes.
+  const auto is_data_buffer = [](const json& buffer) {
+    return buffer.is_object() && buffer.contains("uri") && buffer["uri"].is_string() &&
+           is_data_uri(buffer["uri"].get_ref<const std::string&>());
+  };
+  const json* buffers = loaded.doc.is_object() && loaded.doc.contains("buffers") ? &loaded.doc["buffers"] : nullptr;
+  if (!container.binary && buffers && buffers->is_array() &&
+      std::any_of(buffers->begin(), buffers->end(), is_data_buffer)) {
+    std::string().swap(container.json_text);
+  }
+  std::map<std::size_t, std::vector<unsigned char>> data_buffers;  // decoded by the check, once
   GltfDocumentContext context{loaded.file, loaded.base_dir, allow_external, container.binary, std::nullopt, &files};
   if (container.binary_chunk) context.binary_chunk_size = container.binary_chunk->size();
   context.max_vertices = max_vertices;
+  context.decoded_data_buffers = &data_buffers;
   check_gltf_document(loaded.doc, context);
+  // A buffer's data: URI is decoded once, by the check, and tinygltf is given a one-byte stand-in instead, so that
+  // neither the URI's text (which the document drops here) nor a second decoding costs memory; the decoded bytes
+  // become the buffer's data below.
+  for (const auto& [index, decoded] : data_buffers) loaded.doc["buffers"][index]["uri"] = "data:,";
   // tinygltf joins every URI to the base folder, so with --allow-external the external buffers it must read
   // are handed over as relative paths, and a GLB is rebuilt around the new JSON chunk.
-  std::string json_text = container.json_text;
   std::vector<unsigned char> rebuilt;
   const bool external = allow_external && rewrite_external_buffer_uris(loaded.doc, loaded.base_dir, loaded.file, files);
-  const std::optional<json> placeholders = gltf::tinygltf_compatible(loaded.doc);
-  if (external || placeholders) {
-    json_text = placeholders ? placeholders->dump() : loaded.doc.dump();
+  std::optional<json> for_tinygltf = gltf::tinygltf_compatible(loaded.doc);
+  if (!data_buffers.empty()) {
+    if (!for_tinygltf) for_tinygltf = loaded.doc;
+    for (const auto& [index, decoded] : data_buffers) {
+      json& buffer = (*for_tinygltf)["buffers"][index];
+      buffer["byteLength"] = 1;
+      buffer["uri"] = "data:application/octet-stream;base64,AA==";
+    }
+  }
+  std::string json_text;
+  if (external || for_tinygltf) {
+    json_text = for_tinygltf ? for_tinygltf->dump() : loaded.doc.dump();
     if (container.binary) rebuilt = make_glb(json_text, container.binary_chunk);
+    for_tinygltf.reset();
+    std::string().swap(container.json_text);  // parsed and rewritten: not needed any more
+  } else {
+    json_text = std::move(container.json_text);
+    if (json_text.empty() && !container.binary) json_text = loaded.doc.dump();  // its text went early (above)
   }
   const std::vector<unsigned char>& glb = rebuilt.empty() ? bytes : rebuilt;
 
@@ -193,6 +224,7 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSou
     if (first.empty()) first = "tinygltf could not load the file";
     throw InputError(loaded.file, "", fmt::format("tinygltf: {}", first));
   }
+  for (auto& [index, decoded] : data_buffers) loaded.model.buffers[index].data = std::move(decoded);
   use_webp_sources(loaded);
   gltf::decode_compressed_data(loaded);
   // Embedded images must at least be images: their headers are read here, their pixels only when used.

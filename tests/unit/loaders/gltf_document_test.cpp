@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <map>
+#include <vector>
 
 #include "renderer/base/errors.h"
 #include "renderer/loaders/gltf/document.h"
@@ -45,6 +48,20 @@ std::string path_of(const json& doc) {
 
 TEST(GltfDocumentTest, AcceptsAValidTriangle) {
   EXPECT_EQ(problem(triangle()), "ok");
+}
+
+// A buffer's data: URI is decoded once, by this check, and the bytes handed to the loader (issue 28: a 300 MB URI
+// took 2.41 GB, decoded here, dropped, then copied and decoded again by tinygltf).
+TEST(GltfDocumentTest, HandsOverTheDataBuffersItDecoded) {
+  std::map<std::size_t, std::vector<unsigned char>> decoded;
+  GltfDocumentContext context{"t.gltf", ".", false, false, std::nullopt};
+  context.decoded_data_buffers = &decoded;
+  check_gltf_document(triangle(), context);
+  ASSERT_EQ(decoded.size(), 1u);
+  ASSERT_EQ(decoded.at(0).size(), 36u);
+  float second_x = 0.0f;
+  std::memcpy(&second_x, decoded.at(0).data() + 12, sizeof second_x);
+  EXPECT_EQ(second_x, 1.0f);
 }
 
 TEST(GltfDocumentTest, NamesUnresolvedReferences) {
