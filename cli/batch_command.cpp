@@ -175,6 +175,17 @@ std::size_t file_key(const std::string& file) {
   return std::hash<std::string>{}((working_folder / file).lexically_normal().string());
 }
 
+// Whether `path` leaves the working folder as written (".." or an absolute path elsewhere), without asking the
+// filesystem: checked on every shard for every line, where resolving links is left to the shard that runs the job.
+bool lexically_outside(const std::filesystem::path& path) {
+  // The usual case first, with no path arithmetic: a relative name with no ".." anywhere stays inside.
+  const std::string& text = path.native();
+  if (!text.empty() && text.front() != '/' && text.find("..") == std::string::npos) return false;
+  static const std::filesystem::path working_folder = std::filesystem::current_path();
+  const std::filesystem::path relative = (working_folder / path).lexically_normal().lexically_relative(working_folder);
+  return relative.empty() || *relative.begin() == "..";
+}
+
 // The files a manifest names, scenes and outputs alike, stay inside the working folder (where its relative paths
 // start) unless the command line says --allow-external; a job cannot say it for itself (README, "Bad and hostile
 // files").
@@ -189,9 +200,10 @@ FileConfinement manifest_confinement(bool allow_external) {
 // back-end (the batch's one context is the command line's) or widening its own file access, a file outside the
 // working folder, two jobs writing one file. Files named through {scene} or {camera} are known only once their scene
 // is loaded; run_batch checks those (where they lie, and who else writes them) as it goes. Every line is parsed and
-// checked for what it says (a syntax error, a key it may not set, two jobs writing one file stay errors of the whole
-// manifest, on every shard); where its files lie is resolved only for the jobs of `shard`, since resolving asks the
-// filesystem and a million-line manifest split a million ways must not pay that a million times on each machine.
+// checked for what it says (a syntax error, a key it may not set, a NUL or a path that leaves the working folder as
+// written, two jobs writing one file stay errors of the whole manifest, on every shard); where its files lie through
+// symbolic links is resolved only for the jobs of `shard`, since resolving asks the filesystem and a million-line
+// manifest split a million ways must not pay that a million times on each machine.
 void check_manifest(const std::vector<ManifestLine>& lines, const std::string& name, bool allow_external,
                     const Shard& shard) {
   const FileConfinement confinement = manifest_confinement(allow_external);
@@ -208,8 +220,14 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
     if (job.options.allow_external.value_or(false))
       throw InputError(location, "/allow_external", "a manifest cannot widen what its own files may reach",
                        "give --allow-external on the glint batch command line");
-    if (job.scene && resolved_here)
-      confine_path(*job.scene, confinement, location, "/scene", quoted_for_message(job.scene->string()));
+    const auto confine = [&](const std::filesystem::path& path, const std::string& pointer) {
+      if (resolved_here || lexically_outside(path)) {
+        confine_path(path, confinement, location, pointer, quoted_for_message(path.string()));
+      } else {
+        refuse_nul(path.native(), location, pointer);
+      }
+    };
+    if (job.scene) confine(*job.scene, "/scene");
     const TemplateValues values = file_template_values(job.scene, job.index);
     for (std::size_t i = 0; i < job.outputs.size(); ++i) {
       const std::string pointer = fmt::format("/outputs/{}", i);
@@ -223,7 +241,7 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       // and run_batch checks the real names (a folder of that name may be a symbolic link pointing out).
       const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_')};
       const std::string written = expand_output_template(job.outputs[i], stand_in);
-      if (resolved_here) confine_path(written, confinement, location, pointer, quoted_for_message(written));
+      confine(written, pointer);
       if (fields.scene || fields.camera) continue;
       const std::string file = expand_output_template(job.outputs[i], values);
       const auto [at, first] = writers.emplace(file_key(file), job.line);

@@ -1,9 +1,7 @@
 #include "renderer/base/atomic_file.h"
 
 #include <fcntl.h>
-#include <linux/openat2.h>
 #include <sys/stat.h>
-#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +15,7 @@
 #include <system_error>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/file_source.h"
 
 namespace glint {
 namespace {
@@ -59,7 +58,7 @@ bool descriptor_paths_work() {
 }
 
 // The output folder `folder`, opened to be held: beneath `root` with no symbolic link followed out of it when
-// confined, by its name otherwise. -1 with errno set when it cannot be.
+// confined, by its name otherwise. -1 with `why` set when it cannot be.
 int open_output_folder(const fs::path& folder, const std::optional<fs::path>& root, std::string& why) {
   constexpr int flags = O_PATH | O_DIRECTORY | O_CLOEXEC;
   if (!root) {
@@ -68,13 +67,21 @@ int open_output_folder(const fs::path& folder, const std::optional<fs::path>& ro
     return descriptor;
   }
   const fs::path base = root->empty() ? fs::path(".") : root->lexically_normal();
-  fs::path relative = folder.lexically_normal().lexically_relative(base);
   const auto inside = [](const fs::path& path) { return !path.empty() && *path.begin() != ".."; };
-  if (!inside(relative)) {
+  // Where the folder lies in the root as both resolve now: for a path that is not lexically inside, and for a retry
+  // after RESOLVE_BENEATH refused an absolute link (it refuses every one, even one that stays inside).
+  const auto resolved_relative = [&]() -> fs::path {
     std::error_code error;
-    const fs::path real = fs::weakly_canonical(fs::absolute(folder), error), real_base = fs::canonical(base, error);
-    if (!error) relative = real.lexically_relative(real_base);
-  }
+    const fs::path absolute = fs::absolute(folder, error);
+    if (error) return {};
+    const fs::path real = fs::weakly_canonical(absolute, error);
+    if (error) return {};
+    const fs::path real_base = fs::canonical(base, error);
+    if (error) return {};
+    return real.lexically_relative(real_base);
+  };
+  fs::path relative = folder.lexically_normal().lexically_relative(base);
+  if (!inside(relative)) relative = resolved_relative();
   if (!inside(relative)) {
     why = "it lies outside the working folder";
     return -1;
@@ -84,25 +91,17 @@ int open_output_folder(const fs::path& folder, const std::optional<fs::path>& ro
     why = errno_message(errno);
     return -1;
   }
-  open_how how{};
-  how.flags = static_cast<std::uint64_t>(flags);
-  how.resolve = RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS;
-  int descriptor = static_cast<int>(::syscall(SYS_openat2, root_descriptor, relative.c_str(), &how, sizeof how));
-  int error = descriptor < 0 ? errno : 0;
-  if (descriptor < 0 && (error == ENOSYS || error == EPERM)) {
-    // No openat2: a component at a time, no symbolic link followed (renderer/base/file_source.cpp does the same).
-    descriptor = ::dup(root_descriptor);
-    for (const fs::path& part : relative) {
-      if (descriptor < 0 || part.empty() || part == ".") continue;
-      const int next = part == ".." ? -1 : ::openat(descriptor, part.c_str(), flags | O_NOFOLLOW);
-      error = part == ".." ? EXDEV : errno;
-      ::close(descriptor);
-      descriptor = next;
-    }
+  int error = 0;
+  int descriptor = file_source_detail::open_folder_beneath(root_descriptor, relative, error);
+  if (descriptor < 0 && error == EXDEV) {
+    const fs::path again = resolved_relative();
+    if (inside(again) && again != relative)
+      descriptor = file_source_detail::open_folder_beneath(root_descriptor, again, error);
   }
   ::close(root_descriptor);
   if (descriptor < 0) {
-    why = error == EXDEV ? "a symbolic link on its path leads out of the working folder" : errno_message(error);
+    why = error == EXDEV ? "a symbolic link on its path leads out of the working folder"
+                         : file_source_detail::why_not_beneath(error);
   }
   return descriptor;
 }
@@ -161,16 +160,18 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<
     name += extension;
     const int fd = ::openat(folder, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
+      struct stat created {};
+      ::fstat(fd, &created);
       ::close(fd);  // writers reopen it by a name; the empty file only holds the name
-      const fs::path written = descriptor_paths_work()
-                                   ? fs::path(std::string(descriptor_folder) + std::to_string(folder)) / name
-                                   : folder_path / name;
+      fs::path written = descriptor_paths_work()
+                             ? fs::path(std::string(descriptor_folder) + std::to_string(folder)) / name
+                             : folder_path / name;
       {
         HeldFolders& held = held_folders();
         const std::lock_guard lock(held.mutex);
         held.folders[folder] = folder_path;
       }
-      entries_.push_back({written, final_path, folder, name, final_name});
+      entries_.push_back({written, final_path, folder, name, final_name, created.st_dev, created.st_ino});
       return written;
     }
     last_error = errno;
@@ -187,12 +188,13 @@ fs::path AtomicOutputs::named_path(const fs::path& temporary) const {
 }
 
 void AtomicOutputs::commit() {
-  const auto fail = [this](std::size_t first_unrenamed, fs::path final_path, const std::string& why) {
+  const auto fail = [this](std::size_t first_unrenamed, const fs::path& final_path, const std::string& why) {
+    OutputError error(final_path.string(), why);  // before release_folders clears the entry it names
     for (std::size_t i = first_unrenamed; i < entries_.size(); ++i)
       ::unlinkat(entries_[i].folder, entries_[i].temporary_name.c_str(), 0);
     for (std::size_t i = 0; i < first_unrenamed; ++i) entries_[i].temporary_name.clear();
     release_folders();
-    throw OutputError(final_path.string(), why);
+    throw error;
   };
 
   // Check what can be checked before the first rename, so that a set fails as a whole where it can (a rename
@@ -201,11 +203,12 @@ void AtomicOutputs::commit() {
     struct stat status {};
     if (::fstatat(entry.folder, entry.final_name.c_str(), &status, 0) == 0 && S_ISDIR(status.st_mode))
       fail(0, entry.final_path, "cannot write: is a folder");
-    if (::fstatat(entry.folder, entry.temporary_name.c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0) {
-      fail(0, entry.final_path,
-           "cannot write: the temporary file " + (entry.final_path.parent_path() / entry.temporary_name).string() +
-               " has gone");
-    }
+    const std::string temporary = (entry.final_path.parent_path() / entry.temporary_name).string();
+    if (::fstatat(entry.folder, entry.temporary_name.c_str(), &status, AT_SYMLINK_NOFOLLOW) != 0)
+      fail(0, entry.final_path, "cannot write: the temporary file " + temporary + " has gone");
+    // Another writer in the folder may not slip its own file, or a link, in under the temporary's name.
+    if (!S_ISREG(status.st_mode) || status.st_dev != entry.device || status.st_ino != entry.inode)
+      fail(0, entry.final_path, "cannot write: the temporary file " + temporary + " was replaced while it was written");
   }
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const Entry& entry = entries_[i];
@@ -229,7 +232,8 @@ void write_whole_file(const fs::path& file, std::span<const unsigned char> bytes
   const auto fail = [&file](int error) {
     throw OutputError(output_display_name(file), "cannot write: " + errno_message(error));
   };
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  // O_NOFOLLOW: a link put in place of a temporary is not written through.
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd < 0) fail(errno);
   std::size_t done = 0;
   while (done < bytes.size()) {
@@ -258,7 +262,7 @@ fs::path final_path_for(const fs::path& file) {
       if (const auto found = held.folders.find(descriptor); found != held.folders.end()) parent = found->second;
     }
   }
-  const fs::path named = file.has_parent_path() ? parent / file.filename() : file;
+  fs::path named = file.has_parent_path() ? parent / file.filename() : file;
   const std::string name = named.filename().string();
   if (name.size() < 1 + temporary_marker.size() + random_suffix_length || name.front() != '.') return named;
   const std::size_t marker = name.rfind(temporary_marker);

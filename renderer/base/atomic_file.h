@@ -2,6 +2,8 @@
 // Outputs are written to temporary files in their target folders and renamed into place only when every
 // output of the render has been written, so a failed render never leaves a partial file or clobbers an
 // existing one. A set that is destroyed without commit() removes its temporary files.
+#include <sys/types.h>
+
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -42,6 +44,8 @@ class AtomicOutputs {
     std::filesystem::path temporary, final_path;  // as reserve returned it; as asked for
     int folder = -1;                              // the held output folder
     std::string temporary_name, final_name;       // in that folder
+    dev_t device = 0;                             // the temporary as created, checked before the rename
+    ino_t inode = 0;
   };
   void release_folders() noexcept;  // closes the held folders; the set is empty afterwards
   std::vector<Entry> entries_;

@@ -164,15 +164,21 @@ std::vector<unsigned char> read_regular_file(const fs::path& path, const std::st
 
 namespace file_source_detail {
 
-int open_beneath(int folder_descriptor, const fs::path& relative, int& error, bool walk) {
+namespace {
+
+int open_beneath_with(int folder_descriptor, const fs::path& relative, int& error, bool walk, int final_flags) {
   if (!walk) {
     open_how how{};
-    how.flags = static_cast<std::uint64_t>(read_flags);
+    how.flags = static_cast<std::uint64_t>(final_flags);
     how.resolve = RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS;
-    const auto descriptor =
-        static_cast<int>(::syscall(SYS_openat2, folder_descriptor, relative.c_str(), &how, sizeof how));
-    if (descriptor >= 0) return descriptor;
-    error = errno;
+    // EAGAIN: a rename elsewhere in the filesystem raced the lookup, which the kernel will not vouch for; a few tries.
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      const auto descriptor =
+          static_cast<int>(::syscall(SYS_openat2, folder_descriptor, relative.c_str(), &how, sizeof how));
+      if (descriptor >= 0) return descriptor;
+      error = errno;
+      if (error != EAGAIN && error != EINTR) break;
+    }
     // ENOSYS: no openat2 (Linux before 5.6); EPERM: a seccomp filter that refuses calls it does not know.
     if (error != ENOSYS && error != EPERM) return -1;
   }
@@ -194,7 +200,7 @@ int open_beneath(int folder_descriptor, const fs::path& relative, int& error, bo
   int at = folder_descriptor;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const bool last = i + 1 == parts.size();
-    const int flags = last ? read_flags | O_NOFOLLOW : O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC;
+    const int flags = last ? final_flags | O_NOFOLLOW : O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC;
     const int next = ::openat(at, parts[i].c_str(), flags);
     error = errno;
     // O_NOFOLLOW on a link: ELOOP for the file, ENOTDIR for a folder on the way (O_PATH opens the link itself).
@@ -208,6 +214,21 @@ int open_beneath(int folder_descriptor, const fs::path& relative, int& error, bo
     at = next;
   }
   return at;
+}
+
+}  // namespace
+
+int open_beneath(int folder_descriptor, const fs::path& relative, int& error, bool walk) {
+  return open_beneath_with(folder_descriptor, relative, error, walk, read_flags);
+}
+
+int open_folder_beneath(int folder_descriptor, const fs::path& relative, int& error, bool walk) {
+  if (relative.empty() || relative == ".") {
+    const int descriptor = ::fcntl(folder_descriptor, F_DUPFD_CLOEXEC, 0);
+    if (descriptor < 0) error = errno;
+    return descriptor;
+  }
+  return open_beneath_with(folder_descriptor, relative, error, walk, O_PATH | O_DIRECTORY | O_CLOEXEC);
 }
 
 std::string why_not_beneath(int error) {
@@ -235,8 +256,36 @@ ConfinedFiles::ConfinedFiles(const FileSource& files, const fs::path& folder, bo
       allow_external_(allow_external),
       folder_name_(std::move(folder_name)) {
   if (!files_.on_disk() || allow_external_) return;
-  folder_descriptor_ = ::open(folder_.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
-  if (folder_descriptor_ < 0) folder_why_ = "cannot open " + folder_name_ + ": " + system_reason(errno);
+  const auto* parent = dynamic_cast<const ConfinedFiles*>(&files);
+  if (!parent || parent->allow_external_ || parent->folder_descriptor_ < 0) {
+    folder_descriptor_ = ::open(folder_.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+    if (folder_descriptor_ < 0) folder_why_ = "cannot open " + folder_name_ + ": " + system_reason(errno);
+    return;
+  }
+  // A glTF model's folder inside a JSON scene's, a scene's folder inside a batch's working folder: opened beneath the
+  // held parent, so that the folder swapped for a link cannot lead out of it either.
+  const auto inside = [](const fs::path& relative) {
+    return !relative.empty() && *relative.begin() != ".." && !relative.is_absolute();
+  };
+  const auto resolved_relative = [&]() -> fs::path {
+    const std::optional<fs::path> real = files_.resolved(folder_), real_parent = files_.resolved(parent->folder_);
+    return real && real_parent ? real->lexically_relative(*real_parent) : fs::path();
+  };
+  fs::path relative = folder_.lexically_relative(parent->folder_);
+  if (!inside(relative)) relative = resolved_relative();
+  if (!inside(relative)) {
+    folder_why_ = "cannot open " + folder_name_ + ": it lies outside " + parent->folder_name_;
+    return;
+  }
+  int error = 0;
+  folder_descriptor_ = file_source_detail::open_folder_beneath(parent->folder_descriptor_, relative, error);
+  if (folder_descriptor_ < 0 && error == EXDEV) {
+    const fs::path again = resolved_relative();
+    if (inside(again) && again != relative)
+      folder_descriptor_ = file_source_detail::open_folder_beneath(parent->folder_descriptor_, again, error);
+  }
+  if (folder_descriptor_ < 0)
+    folder_why_ = "cannot open " + folder_name_ + ": " + file_source_detail::why_not_beneath(error);
 }
 
 ConfinedFiles::~ConfinedFiles() {

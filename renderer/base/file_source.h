@@ -105,6 +105,9 @@ namespace file_source_detail {
 // ENOLINK: the walk met a link, which it never follows). `walk` forces the O_NOFOLLOW walk that stands in for openat2
 // where the kernel lacks it (tests use it).
 int open_beneath(int folder_descriptor, const std::filesystem::path& relative, int& error, bool walk = false);
+// The same for a folder (O_PATH | O_DIRECTORY), to be held: an output folder, a glTF model's folder inside a scene's.
+// "." or an empty path is the folder itself, duplicated.
+int open_folder_beneath(int folder_descriptor, const std::filesystem::path& relative, int& error, bool walk = false);
 // The reason a message gives for open_beneath's `error`.
 std::string why_not_beneath(int error);
 }  // namespace file_source_detail

@@ -216,17 +216,25 @@ def test_shards_resolve_only_their_own_jobs():
     ways costs each machine one resolution, not a million."""
     folder = fresh("shard_confinement")
     os.makedirs(f"{folder}/work")
-    manifest = write_manifest(f"{folder}/work", [small(["a0.png"]), small(["../outside1.png"]), small(["a2.png"])])
+    os.makedirs(f"{folder}/outside")
+    os.symlink("../outside", f"{folder}/work/link")
+    # Job 1 writes through a link out: only the shard that runs it resolves that.
+    manifest = write_manifest(f"{folder}/work", [small(["a0.png"]), small(["link/out1.png"]), small(["a2.png"])])
     result, lines = batch(manifest, "--shard", "0/2", cwd=f"{folder}/work")
     check(result.returncode == 0 and [line["job"] for line in lines] == [0, 2],
-          f"shard 0/2 runs its own jobs whatever job 1 names: {result.returncode} {result.stderr}")
-    check(not os.path.exists(f"{folder}/outside1.png"), "job 1's file is not written by shard 0")
+          f"shard 0/2 runs its own jobs whatever job 1's link leads to: {result.returncode} {result.stderr}")
+    check(not os.listdir(f"{folder}/outside"), "job 1's file is not written by shard 0")
     for shard in (["--shard", "1/2"], []):
         result, lines = batch(manifest, *shard, cwd=f"{folder}/work")
         check(result.returncode == 3 and "jobs.jsonl:2: /outputs/0" in result.stderr and not lines,
               f"{shard or 'unsharded'}: job 1's file outside is refused before anything renders: {result.returncode} "
               f"{result.stderr}")
-    check(not os.path.exists(f"{folder}/outside1.png"), "nothing written outside")
+    check(not os.listdir(f"{folder}/outside"), "nothing written outside")
+    # A path that leaves the folder as written (no filesystem needed to see it) fails every shard.
+    dotdot = write_manifest(f"{folder}/work", [small(["a0.png"]), small(["../outside1.png"])], "dotdot.jsonl")
+    result, lines = batch(dotdot, "--shard", "0/2", cwd=f"{folder}/work")
+    check(result.returncode == 3 and "dotdot.jsonl:2: /outputs/0" in result.stderr and not lines,
+          f"'..' on another shard's line fails this shard too: {result.returncode} {result.stderr}")
     bad_key = write_manifest(f"{folder}/work", [small(["a0.png"]), {"outputs": ["b.png"], "bogus": 1}], "bad.jsonl")
     result, lines = batch(bad_key, "--shard", "0/2", cwd=f"{folder}/work")
     check(result.returncode == 3 and "bad.jsonl:2" in result.stderr and not lines,

@@ -183,6 +183,23 @@ LoadedGltf load_checked(const fs::path& path, bool allow_external, const FileSou
   // A buffer's data: URI is decoded once, by the check, and tinygltf is given a one-byte stand-in instead, so that
   // neither the URI's text (which the document drops here) nor a second decoding costs memory; the decoded bytes
   // become the buffer's data below.
+  // tinygltf reads images stored in bufferViews while it parses, so their buffers keep their data: URIs; and it
+  // refused a URI holding more than the byteLength, as glint does here.
+  if (loaded.doc.contains("images")) {
+    for (const json& image : loaded.doc["images"]) {
+      if (!image.contains("bufferView")) continue;
+      const auto view = image["bufferView"].get<std::size_t>();
+      data_buffers.erase(loaded.doc["bufferViews"][view]["buffer"].get<std::size_t>());
+    }
+  }
+  for (const auto& [index, decoded] : data_buffers) {
+    const auto declared = loaded.doc["buffers"][index]["byteLength"].get<std::uint64_t>();
+    if (decoded.size() != declared) {
+      throw InputError(
+          loaded.file, fmt::format("/buffers/{}/uri", index),
+          fmt::format("data: URI holds {} bytes, not the declared byteLength {}", decoded.size(), declared));
+    }
+  }
   for (const auto& [index, decoded] : data_buffers) loaded.doc["buffers"][index]["uri"] = "data:,";
   // tinygltf joins every URI to the base folder, so with --allow-external the external buffers it must read
   // are handed over as relative paths, and a GLB is rebuilt around the new JSON chunk.

@@ -213,10 +213,12 @@ TEST_F(AtomicOutputsTest, BeneathAFolderNoLinkLeadsOut) {
   fs::create_directories(folder_ / "work/out");
   fs::create_directories(folder_ / "outside");
   fs::create_directory_symlink("out", folder_ / "work/inside-link");
+  fs::create_directory_symlink(folder_ / "work/out", folder_ / "work/absolute-inside-link");
   fs::create_directory_symlink("../outside", folder_ / "work/outside-link");
   AtomicOutputs outputs;
   EXPECT_NO_THROW(outputs.reserve(folder_ / "work/out/a.png", folder_ / "work"));
   EXPECT_NO_THROW(outputs.reserve(folder_ / "work/inside-link/b.png", folder_ / "work"));
+  EXPECT_NO_THROW(outputs.reserve(folder_ / "work/absolute-inside-link/b2.png", folder_ / "work"));
   try {
     outputs.reserve(folder_ / "work/outside-link/c.png", folder_ / "work");
     ADD_FAILURE() << "reserved through a link out of the folder";
@@ -227,6 +229,25 @@ TEST_F(AtomicOutputsTest, BeneathAFolderNoLinkLeadsOut) {
   EXPECT_NO_THROW(outputs.reserve(folder_ / "work/outside-link/e.png"));  // not confined: the command line's own
   EXPECT_TRUE(fs::is_empty(folder_ / "outside") ||
               fs::directory_iterator(folder_ / "outside")->path().filename().string().find(".e.glint-") == 0);
+}
+
+// A temporary replaced under its name while it was written (by a link or another file) is never renamed into place.
+TEST_F(AtomicOutputsTest, ATemporaryReplacedWhileWrittenIsNotMovedIntoPlace) {
+  write_text(folder_ / "target.txt", "untouched");
+  AtomicOutputs outputs;
+  const fs::path temporary = outputs.reserve(folder_ / "frame.png");
+  const fs::path by_name = outputs.named_path(temporary);
+  fs::remove(by_name);
+  fs::create_symlink("target.txt", by_name);
+  EXPECT_THROW(write_whole_file(temporary, std::vector<unsigned char>{1, 2, 3}), OutputError);  // O_NOFOLLOW
+  try {
+    outputs.commit();
+    ADD_FAILURE() << "a replaced temporary was committed";
+  } catch (const OutputError& error) {
+    EXPECT_NE(error.message().find("was replaced while it was written"), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(fs::exists(folder_ / "frame.png"));
+  EXPECT_EQ(read_text(folder_ / "target.txt"), "untouched");
 }
 
 TEST(AtomicFinalPath, LeavesOrdinaryNamesAlone) {

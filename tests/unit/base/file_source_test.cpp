@@ -207,6 +207,26 @@ TEST_F(ConfinedFilesTest, LinksAreFollowedOnlyWhileTheyStayInside) {
   EXPECT_EQ(external.read(disk_ / "outside.txt", "x"), bytes_of("outside"));
 }
 
+// A folder inside a confined one (a glTF model's inside a JSON scene's) is opened beneath the held parent: swapped for
+// a link out, it cannot be read through.
+TEST_F(ConfinedFilesTest, ANestedFolderIsOpenedBeneathItsParent) {
+  fs::create_directories(disk_ / "sub/model");
+  std::ofstream(disk_ / "sub/model/m.txt", std::ios::binary) << "model";
+  fs::create_directories(disk_ / "elsewhere");
+  std::ofstream(disk_ / "elsewhere/m.txt", std::ios::binary) << "outside";
+  const ConfinedFiles scene(disk_files(), disk_ / "sub", false);
+  {
+    const ConfinedFiles model(scene, disk_ / "sub/model", false);
+    EXPECT_EQ(&model.source(), &disk_files());
+    EXPECT_EQ(model.read(disk_ / "sub/model/m.txt", "m"), bytes_of("model"));
+  }
+  fs::rename(disk_ / "sub/model", disk_ / "sub/model-was");
+  fs::create_directory_symlink("../elsewhere", disk_ / "sub/model");
+  const ConfinedFiles model(scene, disk_ / "sub/model", false);
+  const std::string error = read_error(model, disk_ / "sub/model/m.txt");
+  EXPECT_NE(error.find("leads out of the folder"), std::string::npos) << error;
+}
+
 // Where the kernel has no openat2 the walk refuses every link, inside or not, and still reads plain paths.
 TEST_F(ConfinedFilesTest, TheWalkWithoutOpenat2FollowsNoLinkAtAll) {
   fs::create_directories(disk_ / "sub/deeper");

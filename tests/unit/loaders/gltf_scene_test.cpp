@@ -238,6 +238,57 @@ TEST_F(GltfSceneTest, UsedExtensionsGlintLacksAreIgnoredWithOneWarning) {
   }
 }
 
+// A buffer's data: URI is decoded once and tinygltf given a stand-in (issue 28), except for a buffer that holds an
+// image in a bufferView, which tinygltf reads while it parses: the image's bytes are the file's, not past the end of
+// a one-byte stand-in. And a data: URI holding more than its byteLength is refused, as tinygltf refused it.
+TEST_F(GltfSceneTest, AnImageInADataBuffersBufferViewKeepsItsBytes) {
+  const std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0,   0,   0,   13, 'I', 'H', 'D',
+                                          'R',  0,   0,   0,   1,    0,    0,    0,    1,   8,   6,   0,  0,   0,   0,
+                                          0,    0,   0,   0,   0,    0,    0,    'I',  'D', 'A', 'T', 0,  0,   0,   0,
+                                          0,    0,   0,   0,   'I',  'E',  'N',  'D',  0,   0,   0,   0};
+  std::vector<unsigned char> bytes = decode_data_uri(quad_buffer)->bytes;
+  bytes.insert(bytes.end(), png.begin(), png.end());
+  const auto base64 = [](const std::vector<unsigned char>& data) {
+    static constexpr char alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < data.size(); i += 3) {
+      const std::size_t left = data.size() - i;
+      const unsigned value = (unsigned{data[i]} << 16) | (left > 1 ? unsigned{data[i + 1]} << 8 : 0u) |
+                             (left > 2 ? unsigned{data[i + 2]} : 0u);
+      out += alphabet[(value >> 18) & 63];
+      out += alphabet[(value >> 12) & 63];
+      out += left > 1 ? alphabet[(value >> 6) & 63] : '=';
+      out += left > 2 ? alphabet[value & 63] : '=';
+    }
+    return out;
+  };
+  json doc = triangle_document();
+  doc["buffers"][0] = {{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}};
+  doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 56}, {"byteLength", png.size()}});
+  doc["accessors"].push_back(
+      {{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}, {"byteOffset", 0}});
+  doc["bufferViews"][0]["byteStride"] = 12;
+  doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = 2;
+  doc["images"] = {{{"bufferView", 2}, {"mimeType", "image/png"}}};
+  doc["textures"] = {{{"source", 0}}};
+  doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+  const Scene scene = load(doc);
+  ASSERT_EQ(scene.textures.size(), 1u);
+  EXPECT_EQ(scene.textures[0].encoded, png);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  EXPECT_EQ(scene.meshes[0].vertices[1].position, glm::vec3(1, 0, 0));
+
+  json longer = triangle_document();
+  longer["buffers"][0]["byteLength"] = 55;  // the URI holds 56
+  try {
+    load(longer);
+    ADD_FAILURE() << "a data: URI longer than its byteLength loaded";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), "/buffers/0/uri");
+    EXPECT_NE(error.message().find("not the declared byteLength 55"), std::string::npos) << error.what();
+  }
+}
+
 // The loader reads every file through its FileSource: a scene in a folder that exists only in memory loads as it
 // would from disk, its buffers and images included, with the same confinement (what the fuzz targets rely on).
 TEST_F(GltfSceneTest, AFolderInMemoryLoadsAsTheSameFolderOnDisk) {
