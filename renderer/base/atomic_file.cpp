@@ -36,11 +36,11 @@ std::string random_suffix(std::mt19937& generator) {
   return suffix;
 }
 
-// Where each held folder's descriptor came from, for final_path_for: writers are handed the temporary as
-// "/proc/self/fd/N/.NAME.glint-XXXXXX.EXT" and name the output the user asked for in their errors.
+// The output each held temporary's descriptor stands for, for final_path_for: writers are handed the temporary as
+// "/proc/self/fd/N" and name the output the user asked for in their errors.
 struct HeldFolders {
   std::mutex mutex;
-  std::map<int, fs::path> folders;
+  std::map<int, fs::path> outputs;  // the temporary's descriptor -> the final path
 };
 
 HeldFolders& held_folders() {
@@ -50,8 +50,8 @@ HeldFolders& held_folders() {
 
 constexpr std::string_view descriptor_folder = "/proc/self/fd/";
 
-// Whether a path through /proc/self/fd reaches a held folder here: true where /proc is mounted, as on any Linux
-// that runs glint; where it is not, writers are given the folder's name (and the folder is no longer held for them).
+// Whether a path through /proc/self/fd reaches a held file here: true where /proc is mounted, as on any Linux that
+// runs glint; where it is not, writers are given the temporary's name in its folder.
 bool descriptor_paths_work() {
   static const bool work = ::access("/proc/self/fd", X_OK) == 0;
   return work;
@@ -117,7 +117,8 @@ void AtomicOutputs::release_folders() noexcept {
   HeldFolders& held = held_folders();
   const std::lock_guard lock(held.mutex);
   for (const Entry& entry : entries_) {
-    held.folders.erase(entry.folder);
+    held.outputs.erase(entry.file);
+    ::close(entry.file);
     ::close(entry.folder);
   }
   entries_.clear();
@@ -160,18 +161,23 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<
     name += extension;
     const int fd = ::openat(folder, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
+      // Held open: writers reopen the file itself through /proc/self/fd/N, never its name, so a link or another file
+      // put in its place in the folder is neither written through nor (checked at commit) renamed into place.
       struct stat created {};
       ::fstat(fd, &created);
-      ::close(fd);  // writers reopen it by a name; the empty file only holds the name
-      fs::path written = descriptor_paths_work()
-                             ? fs::path(std::string(descriptor_folder) + std::to_string(folder)) / name
-                             : folder_path / name;
-      {
+      fs::path written =
+          descriptor_paths_work() ? fs::path(std::string(descriptor_folder) + std::to_string(fd)) : folder_path / name;
+      try {
         HeldFolders& held = held_folders();
         const std::lock_guard lock(held.mutex);
-        held.folders[folder] = folder_path;
+        held.outputs[fd] = final_path;
+        entries_.push_back({written, final_path, folder, fd, name, final_name, created.st_dev, created.st_ino});
+      } catch (...) {
+        ::unlinkat(folder, name.c_str(), 0);
+        ::close(fd);
+        ::close(folder);
+        throw;
       }
-      entries_.push_back({written, final_path, folder, name, final_name, created.st_dev, created.st_ino});
       return written;
     }
     last_error = errno;
@@ -232,8 +238,7 @@ void write_whole_file(const fs::path& file, std::span<const unsigned char> bytes
   const auto fail = [&file](int error) {
     throw OutputError(output_display_name(file), "cannot write: " + errno_message(error));
   };
-  // O_NOFOLLOW: a link put in place of a temporary is not written through.
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0666);
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) fail(errno);
   std::size_t done = 0;
   while (done < bytes.size()) {
@@ -249,29 +254,43 @@ void write_whole_file(const fs::path& file, std::span<const unsigned char> bytes
   if (::close(fd) != 0) fail(errno);
 }
 
+namespace {
+
+// ".NAME.glint-XXXXXX.EXT" -> "NAME.EXT" in the same folder; any other path as it is.
+fs::path final_path_by_name(const fs::path& file) {
+  const std::string name = file.filename().string();
+  if (name.size() < 1 + temporary_marker.size() + random_suffix_length || name.front() != '.') return file;
+  const std::size_t marker = name.rfind(temporary_marker);
+  if (marker == std::string::npos || marker == 0) return file;
+  const std::size_t after_suffix = marker + temporary_marker.size() + random_suffix_length;
+  if (after_suffix > name.size()) return file;
+  const std::string extension = name.substr(after_suffix);
+  if (!extension.empty() && extension.front() != '.') return file;
+  return file.parent_path() / (name.substr(1, marker - 1) + extension);
+}
+
+}  // namespace
+
 fs::path final_path_for(const fs::path& file) {
-  fs::path parent = file.parent_path();
-  const std::string& text = parent.native();
+  const std::string& text = file.native();
   if (text.starts_with(descriptor_folder)) {
     int descriptor = -1;
     const char* digits = text.data() + descriptor_folder.size();
     const auto [end, error] = std::from_chars(digits, text.data() + text.size(), descriptor);
     if (error == std::errc() && end == text.data() + text.size()) {
-      HeldFolders& held = held_folders();
-      const std::lock_guard lock(held.mutex);
-      if (const auto found = held.folders.find(descriptor); found != held.folders.end()) parent = found->second;
+      {
+        HeldFolders& held = held_folders();
+        const std::lock_guard lock(held.mutex);
+        if (const auto found = held.outputs.find(descriptor); found != held.outputs.end()) return found->second;
+      }
+      // Not reserved by this copy of glint's base (the OpenImageIO module links its own): the file the descriptor
+      // holds, by the absolute name it has in its folder.
+      std::error_code link_error;
+      const fs::path held_file = fs::read_symlink(file, link_error);
+      if (!link_error) return final_path_by_name(held_file);
     }
   }
-  fs::path named = file.has_parent_path() ? parent / file.filename() : file;
-  const std::string name = named.filename().string();
-  if (name.size() < 1 + temporary_marker.size() + random_suffix_length || name.front() != '.') return named;
-  const std::size_t marker = name.rfind(temporary_marker);
-  if (marker == std::string::npos || marker == 0) return named;
-  const std::size_t after_suffix = marker + temporary_marker.size() + random_suffix_length;
-  if (after_suffix > name.size()) return named;
-  const std::string extension = name.substr(after_suffix);
-  if (!extension.empty() && extension.front() != '.') return named;
-  return named.parent_path() / (name.substr(1, marker - 1) + extension);
+  return final_path_by_name(file);
 }
 
 std::string output_display_name(const std::filesystem::path& file) {

@@ -23,10 +23,11 @@ class AtomicOutputs {
   // the folder is missing or not writable (before any rendering work is wasted). The temporary is named
   // ".STEM.glint-XXXXXX.EXT": hidden, and keeping the extension so writers that choose a format by
   // extension (OpenImageIO) still can. The folder is opened once and held until commit (README, "Bad and hostile
-  // files"): the temporary is created, renamed and removed relative to that descriptor, and the path returned
-  // reaches it through /proc/self/fd/N, so swapping the folder for a symbolic link mid-render moves nothing
-  // elsewhere. `beneath`: the folder (a batch's working folder) that the output folder is opened beneath, with no
-  // symbolic link followed out of it; none for outputs the command line names.
+  // files"): the temporary is created, renamed and removed relative to that descriptor, and is itself held open;
+  // the path returned, /proc/self/fd/N, reaches that file and no other, so swapping the folder for a symbolic link
+  // mid-render, or the temporary for a link, moves nothing elsewhere. `beneath`: the folder (a batch's working folder)
+  // that the output folder is opened beneath, with no symbolic link followed out of it; none for outputs the command
+  // line names.
   std::filesystem::path reserve(const std::filesystem::path& final_path,
                                 const std::optional<std::filesystem::path>& beneath = std::nullopt);
 
@@ -43,6 +44,7 @@ class AtomicOutputs {
   struct Entry {
     std::filesystem::path temporary, final_path;  // as reserve returned it; as asked for
     int folder = -1;                              // the held output folder
+    int file = -1;                                // the temporary, held open
     std::string temporary_name, final_name;       // in that folder
     dev_t device = 0;                             // the temporary as created, checked before the rename
     ino_t inode = 0;

@@ -181,7 +181,8 @@ Image decode_float(const std::vector<float>& samples, const ImageSpec& spec) {
 
 void write_oiio(const Image& image, const fs::path& file, const EncodeOptions& options) {
   const std::string name = output_display_name(file);
-  const std::string extension = lowercase(file.extension().string());
+  // By the output's name: `file` may be a held temporary, /proc/self/fd/N (renderer/base/atomic_file.h).
+  const std::string extension = lowercase(final_path_for(file).extension().string());
   const bool jpeg = extension == ".jpg" || extension == ".jpeg";
   const bool tiff = extension == ".tif" || extension == ".tiff";
   if (!jpeg && !tiff) throw OutputError(name, fmt::format("no writer for '{}' files", extension));

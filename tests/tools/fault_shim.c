@@ -45,15 +45,20 @@ static int matches(const char* variable, const char* path) {
 }
 
 // The path a call names, as a test names it: glint creates its temporaries with openat in a held output folder and
-// writes them through "/proc/self/fd/N/NAME" (renderer/base/atomic_file.h), so the folder's descriptor is put back
-// as the folder's own path. `buffer` holds the result where it differs from `path`.
+// writes them through "/proc/self/fd/N" (renderer/base/atomic_file.h), so a descriptor is put back as the path of
+// what it holds. `buffer` holds the result where it differs from `path`.
 static const char* full_path(int folder, const char* path, char* buffer, size_t size) {
   static const char descriptors[] = "/proc/self/fd/";
   const char* rest = NULL;
   char link[64];
   if (path && strncmp(path, descriptors, sizeof descriptors - 1) == 0) {
     rest = strchr(path + sizeof descriptors - 1, '/');
-    if (!rest) return path;
+    if (!rest) {  // a held file itself: its path is what the link says
+      const ssize_t length = readlink(path, buffer, size - 1);
+      if (length <= 0) return path;
+      buffer[length] = '\0';
+      return buffer;
+    }
     snprintf(link, sizeof link, "%.*s", (int)(rest - path), path);
   } else if (path && folder != AT_FDCWD && path[0] != '/') {
     snprintf(link, sizeof link, "%s%d", descriptors, folder);

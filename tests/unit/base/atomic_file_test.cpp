@@ -53,9 +53,12 @@ class AtomicOutputsTest : public ::testing::Test {
 
 TEST_F(AtomicOutputsTest, ReservesAHiddenTemporaryBesideTheFinalPath) {
   AtomicOutputs outputs;
-  const fs::path temporary = outputs.reserve(folder_ / "frame.png");
-  EXPECT_TRUE(fs::equivalent(temporary.parent_path(), folder_)) << temporary;
-  EXPECT_EQ(outputs.named_path(temporary), folder_ / temporary.filename());
+  const fs::path held = outputs.reserve(folder_ / "frame.png");
+  // Writers get the held file itself (/proc/self/fd/N); by its name it lies beside the final path.
+  const fs::path temporary = outputs.named_path(held);
+  EXPECT_TRUE(fs::equivalent(held, temporary)) << held;
+  EXPECT_EQ(temporary.parent_path(), folder_);
+  EXPECT_EQ(final_path_for(held), folder_ / "frame.png");
   const std::string name = temporary.filename().string();
   EXPECT_EQ(name.rfind(".frame.glint-", 0), 0u) << name;
   EXPECT_EQ(temporary.extension(), ".png") << "the extension is kept so writers can still choose the format by it";
@@ -177,7 +180,7 @@ TEST_F(AtomicOutputsTest, TemporariesGetTheModeOfANormalNewFile) {
 TEST_F(AtomicOutputsTest, TheDestructorToleratesATemporaryRemovedByHand) {
   {
     AtomicOutputs outputs;
-    fs::remove(outputs.reserve(folder_ / "frame.png"));
+    fs::remove(outputs.named_path(outputs.reserve(folder_ / "frame.png")));
   }
   EXPECT_TRUE(listing().empty());
 }
@@ -231,7 +234,8 @@ TEST_F(AtomicOutputsTest, BeneathAFolderNoLinkLeadsOut) {
               fs::directory_iterator(folder_ / "outside")->path().filename().string().find(".e.glint-") == 0);
 }
 
-// A temporary replaced under its name while it was written (by a link or another file) is never renamed into place.
+// A temporary replaced under its name while it was written (by a link or another file) is neither written through nor
+// renamed into place.
 TEST_F(AtomicOutputsTest, ATemporaryReplacedWhileWrittenIsNotMovedIntoPlace) {
   write_text(folder_ / "target.txt", "untouched");
   AtomicOutputs outputs;
@@ -239,7 +243,7 @@ TEST_F(AtomicOutputsTest, ATemporaryReplacedWhileWrittenIsNotMovedIntoPlace) {
   const fs::path by_name = outputs.named_path(temporary);
   fs::remove(by_name);
   fs::create_symlink("target.txt", by_name);
-  EXPECT_THROW(write_whole_file(temporary, std::vector<unsigned char>{1, 2, 3}), OutputError);  // O_NOFOLLOW
+  write_whole_file(temporary, std::vector<unsigned char>{1, 2, 3});  // into the held file, not through the link
   try {
     outputs.commit();
     ADD_FAILURE() << "a replaced temporary was committed";
