@@ -54,9 +54,12 @@ void print_stats(std::FILE* out, const Timings& t, const FrameStats& frame) {
     std::fprintf(out, "glint: stats: %-9s %8.2f ms\n", name, ms);
     total += ms;
   }
-  std::fprintf(out, "glint: stats: %-9s %8.2f ms (%dx%d, %d samples, %s; programs %d compiled %d reused)\n", "total",
-               total, frame.width, frame.height, frame.samples, std::string(to_string(frame.precision)).c_str(),
-               frame.programs_compiled, frame.programs_reused);
+  std::fprintf(
+      out,
+      "glint: stats: %-9s %8.2f ms (%dx%d, %d samples, %s; %zu instances in %zu draws; programs %d compiled %d "
+      "reused)\n",
+      "total", total, frame.width, frame.height, frame.samples, std::string(to_string(frame.precision)).c_str(),
+      frame.instances, frame.draws, frame.programs_compiled, frame.programs_reused);
 }
 
 nlohmann::json gl_info_json(const GlInfo& info) {
@@ -103,6 +106,8 @@ nlohmann::json render_report(const Scene& scene, const RenderSettings& settings,
           {"settings", settings_json(settings)},
           {"gl", gl_info_json(info)},
           {"variants", variants},
+          {"instances", frame.instances},
+          {"draws", frame.draws},
           // OpenImageIO is loaded only by what needs it (image textures, TIFF/JPEG outputs).
           {"openimageio_loaded", openimageio_loaded()},
           {"openimageio_module", openimageio_module_path()},

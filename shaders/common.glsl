@@ -9,9 +9,9 @@ layout(std140) uniform FrameBlock {
   mat4 projection;
 };
 
-layout(std140) uniform ObjectBlock {
-  mat4 model_view;            // camera-relative: composed in double on the CPU, then rounded once
-  mat4 normal_matrix;         // mat3 in the upper-left: the rescaled cofactor of mat3(model_view), from the CPU
+// A material's constants, one block per material the frame draws; each instance's transforms are vertex
+// attributes (phong.vert), so that all the instances of one mesh and material are one instanced draw.
+layout(std140) uniform MaterialBlock {
   vec4 base_color;            // linear RGB, alpha
   vec4 specular;              // rgb: linear specular colour, a: shininess
   vec4 emissive;              // rgb: linear emissive colour

@@ -13,6 +13,11 @@ layout(location = 5) in vec4 in_tangent;  // glTF's TANGENT: xyz, and w the bita
 #ifdef GLINT_VERTEX_COLOR
 layout(location = 4) in vec4 in_color;
 #endif
+// Per instance (a divisor of 1): the camera-relative model-view matrix, composed in double on the CPU and then
+// rounded once, and the normal matrix, the rescaled cofactor of its upper 3x3, also from the CPU
+// (docs/numerics.md, "Scale and position", "Normal matrix").
+layout(location = 6) in mat4 model_view;      // locations 6 to 9
+layout(location = 10) in mat3 normal_matrix;  // locations 10 to 12
 
 out vec3 view_position;
 out vec3 view_normal;
@@ -57,7 +62,7 @@ vec2 transform_uv(vec4 columns[3], vec2 st) {
 void main() {
   vec4 position = model_view * vec4(in_position, 1.0);
   view_position = position.xyz;
-  view_normal = mat3(normal_matrix) * in_normal;
+  view_normal = normal_matrix * in_normal;
 #ifdef GLINT_TEXTURE_UV1
   uv = in_uv1;
 #else

@@ -1,5 +1,7 @@
 #include "renderer/base/strict_json.h"
 
+#include <cstring>
+
 namespace glint {
 namespace strict_json {
 namespace {
@@ -92,17 +94,17 @@ std::pair<std::size_t, std::size_t> line_and_column(std::string_view text, std::
 
 class StrictDocumentBuilder {
  public:
-  StrictDocumentBuilder(std::string_view text, const std::string& display_name) : text_(text), name_(display_name) {}
+  StrictDocumentBuilder(std::string_view text, const std::string& display_name, std::string_view streamed_key = {},
+                        const ElementSink* sink = nullptr)
+      : text_(text), name_(display_name), streamed_key_(streamed_key), sink_(sink) {}
 
-  bool null() { return add(json(nullptr)) != nullptr; }
-  bool boolean(bool value) { return add(json(value)) != nullptr; }
-  bool number_integer(json::number_integer_t value) { return add(json(value)) != nullptr; }
-  bool number_unsigned(json::number_unsigned_t value) { return add(json(value)) != nullptr; }
-  bool number_float(json::number_float_t value, const json::string_t& /*literal*/) {
-    return add(json(value)) != nullptr;
-  }
-  bool string(json::string_t& value) { return add(json(std::move(value))) != nullptr; }
-  bool binary(json::binary_t& value) { return add(json(std::move(value))) != nullptr; }
+  bool null() { return add_scalar(json(nullptr)); }
+  bool boolean(bool value) { return add_scalar(json(value)); }
+  bool number_integer(json::number_integer_t value) { return add_scalar(json(value)); }
+  bool number_unsigned(json::number_unsigned_t value) { return add_scalar(json(value)); }
+  bool number_float(json::number_float_t value, const json::string_t& /*literal*/) { return add_scalar(json(value)); }
+  bool string(json::string_t& value) { return add_scalar(json(std::move(value))); }
+  bool binary(json::binary_t& value) { return add_scalar(json(std::move(value))); }
 
   bool start_object(std::size_t /*size*/) {
     levels_.push_back({add(json::object()), {}});
@@ -118,6 +120,7 @@ class StrictDocumentBuilder {
   }
   bool end_object() {
     levels_.pop_back();
+    hand_over_if_streamed();
     return true;
   }
   bool start_array(std::size_t /*size*/) {
@@ -126,6 +129,7 @@ class StrictDocumentBuilder {
   }
   bool end_array() {
     levels_.pop_back();
+    hand_over_if_streamed();
     return true;
   }
 
@@ -153,6 +157,27 @@ class StrictDocumentBuilder {
     json* container;
     std::string key;  // objects: the key whose value is being parsed
   };
+
+  bool add_scalar(json&& value) {
+    add(std::move(value));
+    hand_over_if_streamed();
+    return true;
+  }
+
+  // Whether the innermost open container is the streamed array: the document's object, at streamed_key_.
+  bool filling_streamed_array() const {
+    return sink_ != nullptr && levels_.size() == 2 && levels_[0].container->is_object() &&
+           levels_[0].key == streamed_key_ && levels_[1].container->is_array();
+  }
+
+  // A value just completed as the streamed array's last element goes to the sink; null stays in its place, so
+  // that the array's size still counts the elements for the pointers of later ones.
+  void hand_over_if_streamed() {
+    if (!filling_streamed_array()) return;
+    json& array = *levels_[1].container;
+    (*sink_)(array.size() - 1, array.back());
+    array.back() = nullptr;
+  }
 
   // Returns the new value's place so containers can be filled in place, as nlohmann's DOM parser does.
   json* add(json&& value) {
@@ -188,6 +213,8 @@ class StrictDocumentBuilder {
 
   std::string_view text_;
   const std::string& name_;
+  std::string_view streamed_key_;
+  const ElementSink* sink_ = nullptr;
   json root_;
   std::vector<Level> levels_;
 };
@@ -198,7 +225,40 @@ std::string json_text(const nlohmann::json& value, int indent) {
   return value.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+void refuse_long_strings(std::string_view text, const std::string& display_name, std::size_t max_bytes,
+                         std::string_view what_strings_are) {
+  const auto next_quote = [text](std::size_t from) -> std::size_t {
+    if (from >= text.size()) return text.size();
+    const void* found = std::memchr(text.data() + from, '"', text.size() - from);
+    return found == nullptr ? text.size() : static_cast<std::size_t>(static_cast<const char*>(found) - text.data());
+  };
+  // Outside strings a quote opens one; inside, the next quote not escaped (after an even run of backslashes)
+  // closes it. Text that is not JSON is the parser's to refuse: here an unclosed string runs to the end.
+  for (std::size_t open = next_quote(0); open < text.size();) {
+    std::size_t close = next_quote(open + 1);
+    while (close < text.size()) {
+      std::size_t backslashes = 0;
+      while (close - backslashes - 1 > open && text[close - backslashes - 1] == '\\') ++backslashes;
+      if (backslashes % 2 == 0) break;
+      close = next_quote(close + 1);
+    }
+    const std::size_t length = close - open - 1;
+    if (length > max_bytes) {
+      const auto [line, column] = line_and_column(text, open);
+      throw InputError(display_name, "",
+                       fmt::format("a string of {} bytes at line {}, column {}: {} at most {} bytes", length, line,
+                                   column, what_strings_are, max_bytes));
+    }
+    open = next_quote(close + 1);
+  }
+}
+
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name) {
+  return parse_json_strictly(text, display_name, {}, nullptr);
+}
+
+nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name,
+                                   std::string_view streamed_key, const ElementSink& sink) {
   // nlohmann's reader ends the input at a NUL byte, so "{}\0garbage" would pass as "{}". JSON text holds no NUL
   // anywhere (in a string it must be written \u0000).
   if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
@@ -208,7 +268,7 @@ nlohmann::json parse_json_strictly(std::string_view text, const std::string& dis
                                  "in a string it is written \\u0000)",
                                  line, column));
   }
-  StrictDocumentBuilder builder(text, display_name);
+  StrictDocumentBuilder builder(text, display_name, streamed_key, sink ? &sink : nullptr);
   // The builder throws on every error, so a parse that returns has succeeded.
   const bool parsed = json::sax_parse(text.begin(), text.end(), &builder, json::input_format_t::json,
                                       /*strict=*/true, /*ignore_comments=*/false);

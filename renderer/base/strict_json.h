@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <glm/glm.hpp>
 #include <initializer_list>
 #include <limits>
@@ -26,6 +27,19 @@ namespace glint {
 // InputErrors with line and column, duplicate keys and numbers out of double range are InputErrors at the pointer
 // of the offending value.
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name);
+
+// Refuses, before any parsing, a string token of more than `max_bytes` bytes as written (exit 3, with its line and
+// column and `what_strings_are`): nlohmann's lexer keeps two growing copies of every token, so a 200 MB string
+// would cost over a gigabyte to refuse after it was read (README, "Bad and hostile files"). One pass of memchr.
+void refuse_long_strings(std::string_view text, const std::string& display_name, std::size_t max_bytes,
+                         std::string_view what_strings_are);
+
+// The same, handing each element of the array at the document's top-level key `streamed_key` to `sink` as soon as
+// it is parsed, with its index, and leaving null in its place: a section of millions of small objects never exists
+// as a whole document (README, "Bad and hostile files"). The sink may keep the element (move it).
+using ElementSink = std::function<void(std::size_t index, nlohmann::json& element)>;
+nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name,
+                                   std::string_view streamed_key, const ElementSink& sink);
 
 // The JSON text of `value` for glint's reports, messages and metadata. A string that is not UTF-8 (a file name in
 // Latin-1, a --set value) comes from the system, not from a parsed document, so its bad bytes are written as U+FFFD
@@ -149,9 +163,11 @@ class Reader {
     return static_cast<int>(x);
   }
 
-  std::string string(const json& value, const std::string& pointer) const {
+  std::string string(const json& value, const std::string& pointer) const { return string_ref(value, pointer); }
+  // The same, without the copy: valid as long as `value` is.
+  const std::string& string_ref(const json& value, const std::string& pointer) const {
     if (!value.is_string()) fail(pointer, fmt::format("expected a string, got {}", describe(value)));
-    return value.get<std::string>();
+    return value.get_ref<const std::string&>();
   }
 
   bool boolean(const json& value, const std::string& pointer) const {
@@ -174,11 +190,23 @@ class Reader {
                               std::size_t max_size) const {
     array(value, pointer, min_size, max_size, "numbers");
     std::vector<double> out;
-    for (std::size_t i = 0; i < value.size(); ++i) out.push_back(number(value[i], child(pointer, i)));
+    out.reserve(value.size());
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      // The element's pointer is made only for its message: a scene of 10^6 instances reads 3 10^6 numbers.
+      const double* x = value[i].get_ptr<const double*>();
+      out.push_back(x != nullptr && std::isfinite(*x) ? *x : number(value[i], child(pointer, i)));
+    }
     return out;
   }
 
   glm::dvec3 vec3(const json& value, const std::string& pointer) const {
+    if (value.is_array() && value.size() == 3) {
+      const double* x = value[0].get_ptr<const double*>();
+      const double* y = value[1].get_ptr<const double*>();
+      const double* z = value[2].get_ptr<const double*>();
+      if (x != nullptr && y != nullptr && z != nullptr && std::isfinite(*x) && std::isfinite(*y) && std::isfinite(*z))
+        return {*x, *y, *z};
+    }
     const std::vector<double> v = numbers(value, pointer, 3, 3);
     return {v[0], v[1], v[2]};
   }

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "renderer/base/errors.h"
+#include "renderer/base/settings.h"
 #include "renderer/base/strict_json.h"
 
 namespace glint {
@@ -74,6 +75,7 @@ std::vector<ManifestLine> read_manifest_lines(std::istream& in, const std::strin
 
 BatchJob parse_job(const ManifestLine& line, const std::string& name) {
   const std::string location = manifest_location(name, line.line);
+  refuse_long_strings(line.text, location, max_scene_string_bytes, "a manifest's strings are paths and names, of");
   BatchJob job = parse_job_object(parse_json_strictly(line.text, location), location);
   job.index = line.index;
   job.line = line.line;

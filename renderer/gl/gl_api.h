@@ -84,6 +84,9 @@ namespace glint::gl {
   X(Uniform2i, PFNGLUNIFORM2IPROC)                                           \
   X(DrawArrays, PFNGLDRAWARRAYSPROC)                                         \
   X(DrawElements, PFNGLDRAWELEMENTSPROC)                                     \
+  X(DrawArraysInstanced, PFNGLDRAWARRAYSINSTANCEDPROC)                       \
+  X(DrawElementsInstanced, PFNGLDRAWELEMENTSINSTANCEDPROC)                   \
+  X(VertexAttribDivisor, PFNGLVERTEXATTRIBDIVISORPROC)                       \
   X(GenQueries, PFNGLGENQUERIESPROC)                                         \
   X(DeleteQueries, PFNGLDELETEQUERIESPROC)                                   \
   X(BeginQuery, PFNGLBEGINQUERYPROC)                                         \

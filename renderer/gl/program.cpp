@@ -53,8 +53,9 @@ Program build_program(const Api& api, State& state, const std::string& vertex_so
     api.GetProgramInfoLog(program.id(), static_cast<GLsizei>(log.size()), nullptr, log.data());
     throw BackendError(fmt::format("program of variant [{}] failed to link: {}", label, log.data()));
   }
-  const std::pair<const char*, BlockBinding> blocks[] = {
-      {"FrameBlock", BlockBinding::frame}, {"ObjectBlock", BlockBinding::object}, {"LightBlock", BlockBinding::lights}};
+  const std::pair<const char*, BlockBinding> blocks[] = {{"FrameBlock", BlockBinding::frame},
+                                                         {"MaterialBlock", BlockBinding::material},
+                                                         {"LightBlock", BlockBinding::lights}};
   for (const auto& [name, binding] : blocks) {
     const GLuint index = api.GetUniformBlockIndex(program.id(), name);
     if (index != GL_INVALID_INDEX) api.UniformBlockBinding(program.id(), index, static_cast<GLuint>(binding));

@@ -17,9 +17,8 @@ struct UvTransform {
   glm::vec4 columns[3] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
 };
 
-struct ObjectBlock {
-  glm::mat4 model_view{1.0f};
-  glm::mat4 normal_matrix{1.0f};
+// A material's constants (shaders/common.glsl, MaterialBlock): one per material a frame draws.
+struct MaterialBlock {
   glm::vec4 base_color{1.0f};
   glm::vec4 specular{0.0f};  // rgb colour, a shininess
   glm::vec4 emissive{0.0f};
@@ -35,11 +34,19 @@ struct ObjectBlock {
   // image's top-left, green up the image), +1 for a texture whose UV origin is its bottom-left corner
   glm::vec4 normal_params{1.0f, -1.0f, 0.0f, 0.0f};
 };
-static_assert(sizeof(ObjectBlock) == 464);
-static_assert(offsetof(ObjectBlock, pbr_params) == 384);
-static_assert(offsetof(ObjectBlock, base_color) == 128);
-static_assert(offsetof(ObjectBlock, base_uv_transform) == 176);
-static_assert(offsetof(ObjectBlock, material_params) == 272);
+static_assert(sizeof(MaterialBlock) == 336);
+static_assert(offsetof(MaterialBlock, pbr_params) == 256);
+static_assert(offsetof(MaterialBlock, base_uv_transform) == 48);
+static_assert(offsetof(MaterialBlock, material_params) == 144);
+
+// An instance's transforms, the per-instance vertex attributes of shaders/phong.vert (locations 6 to 12, a divisor
+// of 1): the camera-relative model-view matrix, composed in double and rounded once, and the normal matrix.
+struct InstanceTransform {
+  glm::mat4 model_view{1.0f};
+  glm::mat3 normal_matrix{1.0f};
+};
+static_assert(sizeof(InstanceTransform) == 100);
+static_assert(offsetof(InstanceTransform, normal_matrix) == 64);
 
 struct LightUniform {
   glm::vec4 position{0.0f};
@@ -50,6 +57,6 @@ struct LightUniform {
 static_assert(sizeof(LightUniform) == 64);
 
 // Uniform block binding points, set once per program after linking (GLSL 3.30 has no layout(binding)).
-enum class BlockBinding : unsigned { frame = 0, object = 1, lights = 2 };
+enum class BlockBinding : unsigned { frame = 0, material = 1, lights = 2 };
 
 }  // namespace glint

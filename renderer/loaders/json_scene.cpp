@@ -7,11 +7,13 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <map>
 #include <memory>
 #include <optional>
 #include <system_error>
+#include <unordered_map>
 #include <utility>
 #include <variant>
 
@@ -49,6 +51,11 @@ class NameIndex {
  public:
   void add(const std::string& name, std::size_t index) { indices_.emplace(name, index); }
 
+  std::optional<std::size_t> find(const std::string& name) const {
+    if (const auto it = indices_.find(name); it != indices_.end()) return it->second;
+    return std::nullopt;
+  }
+
   std::size_t resolve(const Reader& reader, const std::string& name, const std::string& pointer, std::string_view kind,
                       std::string_view section) const {
     if (const auto it = indices_.find(name); it != indices_.end()) return it->second;
@@ -69,6 +76,117 @@ class NameIndex {
   std::map<std::string, std::size_t> indices_;
 };
 
+glm::dmat4 parse_matrix(const Reader& reader, const json& value, const std::string& pointer) {
+  const std::vector<double> elements = reader.numbers(value, pointer, 16, 16);
+  glm::dmat4 m(1.0);
+  std::size_t next = 0;  // the elements are column-major, as glm stores them
+  for (int column = 0; column < 4; ++column) {
+    for (int row = 0; row < 4; ++row) m[column][row] = elements[next++];
+  }
+  if (!is_affine(std::span<const double, 16>(elements.data(), 16))) reader.fail(pointer, not_affine_problem);
+  return m;
+}
+
+glm::dmat4 parse_trs(const Reader& reader, const json& value, const std::string& pointer) {
+  glm::dvec3 translate(0.0);
+  glm::dvec3 axis(0.0, 1.0, 0.0);
+  double degrees = 0.0;
+  glm::dvec3 scale(1.0);
+  if (const json* t = Reader::find(value, "translate")) translate = reader.vec3(*t, child(pointer, "translate"));
+  if (const json* r = Reader::find(value, "rotate")) {
+    const std::string rotate_pointer = child(pointer, "rotate");
+    reader.check_keys(*r, rotate_pointer, {"axis", "deg"}, "rotate");
+    const std::string axis_pointer = child(rotate_pointer, "axis");
+    axis = reader.vec3(reader.required(*r, rotate_pointer, "axis"), axis_pointer);
+    if (!(glm::length(axis) > 0)) reader.fail(axis_pointer, "the rotation axis must not be the zero vector");
+    degrees = reader.number(reader.required(*r, rotate_pointer, "deg"), child(rotate_pointer, "deg"));
+  }
+  if (const json* s = Reader::find(value, "scale")) {
+    const std::string scale_pointer = child(pointer, "scale");
+    // A zero component flattens the instance; its normals come from the cofactor matrix, which stays defined
+    // (docs/numerics.md, "Normal matrix"), as a glTF node's zero scale does.
+    scale = reader.vec3(*s, scale_pointer);
+  }
+  return compose_transform(translate, axis, degrees, scale);
+}
+
+// The "instances" section, read element by element. Streamed (parse_json_strictly's sink), each element is read as
+// soon as it is parsed and its JSON dropped, so that 10^6 instances never exist as a JSON document (README, "Bad
+// and hostile files"); the first problem is kept and reported when the section's turn comes, after the sections
+// before it, as reading the whole document would have. Each read instance holds its transform and source path,
+// and in place of its mesh and material the ids of their names, resolved once the whole file is read (the sections
+// they name may come after it).
+class InstanceReader {
+ public:
+  static constexpr std::size_t no_name = std::numeric_limits<std::size_t>::max();  // no "material"
+
+  InstanceReader(const Reader& reader, int max_vertices) : reader_(reader), max_vertices_(max_vertices) {}
+
+  // Reads the element at `index`, until the first problem or the budget; after that only counts.
+  void read(std::size_t index, const json& value) {
+    if (problem_ || index >= static_cast<std::size_t>(max_vertices_)) return;
+    try {
+      read_one(index, value);
+    } catch (const InputError&) {
+      problem_ = std::current_exception();
+    }
+  }
+
+  std::vector<Instance>& instances() { return read_; }
+  const std::string& name(std::size_t id) const { return names_[id]; }
+  // The problem kept: reported after the names of the instances read before it.
+  void rethrow_kept_problem() const {
+    if (problem_) std::rethrow_exception(problem_);
+  }
+
+ private:
+  void read_one(std::size_t index, const json& value) {
+    std::string pointer = child("/instances", index);
+    reader_.check_keys(value, pointer, {"mesh", "material", "translate", "rotate", "scale", "matrix"}, "an instance");
+    Instance instance;
+    instance.mesh = name_id(string_at(value, pointer, "mesh", true));
+    instance.material =
+        Reader::find(value, "material") ? name_id(string_at(value, pointer, "material", false)) : no_name;
+    if (const json* matrix = Reader::find(value, "matrix")) {
+      for (std::string_view part : {"translate", "rotate", "scale"}) {
+        if (Reader::find(value, part) != nullptr) {
+          reader_.fail(child(pointer, part), fmt::format("{} and matrix exclude each other: place an instance with "
+                                                         "translate/rotate/scale or with matrix, not both",
+                                                         part));
+        }
+      }
+      instance.world = parse_matrix(reader_, *matrix, child(pointer, "matrix"));
+    } else {
+      instance.world = parse_trs(reader_, value, pointer);
+    }
+    instance.source_path = std::move(pointer);
+    read_.push_back(std::move(instance));
+  }
+
+  // The string at `key`; its pointer is made only for a message.
+  const std::string& string_at(const json& value, const std::string& pointer, std::string_view key,
+                               bool required) const {
+    const json* found = Reader::find(value, key);
+    if (found != nullptr && found->is_string()) return found->get_ref<const std::string&>();
+    if (required) found = &reader_.required(value, pointer, key);
+    return reader_.string_ref(*found, child(pointer, key));
+  }
+
+  std::size_t name_id(const std::string& name) {
+    if (const auto found = ids_.find(name); found != ids_.end()) return found->second;
+    ids_.emplace(name, names_.size());
+    names_.push_back(name);
+    return names_.size() - 1;
+  }
+
+  const Reader& reader_;
+  int max_vertices_;
+  std::vector<Instance> read_;
+  std::vector<std::string> names_;
+  std::unordered_map<std::string, std::size_t> ids_;
+  std::exception_ptr problem_;
+};
+
 class SceneParser {
  public:
   SceneParser(const std::string& display_name, const std::filesystem::path& base_dir, bool allow_external,
@@ -80,7 +198,8 @@ class SceneParser {
         max_vertices_(max_vertices),
         files_(files) {}
 
-  Scene parse(const json& doc) {
+  // `instances`: the "instances" section, read as it was parsed where `instances_streamed`.
+  Scene parse(const json& doc, InstanceReader& instances, bool instances_streamed) {
     reader_.check_keys(
         doc, "",
         {"$schema", "glint", "image", "camera", "textures", "materials", "meshes", "lights", "instances", "render"},
@@ -95,7 +214,7 @@ class SceneParser {
     if (const json* materials = Reader::find(doc, "materials")) parse_materials(*materials);
     if (const json* meshes = Reader::find(doc, "meshes")) parse_meshes(*meshes);
     if (const json* lights = Reader::find(doc, "lights")) parse_lights(*lights);
-    if (const json* instances = Reader::find(doc, "instances")) parse_instances(*instances);
+    if (const json* section = Reader::find(doc, "instances")) parse_instances(*section, instances, instances_streamed);
     if (const json* render = Reader::find(doc, "render")) {
       scene_.render_defaults = parse_render_block(*render, reader_.file(), "/render");
     }
@@ -342,7 +461,9 @@ class SceneParser {
     }
   }
 
-  void parse_instances(const json& section) {
+  // `streamed`: the elements were read as they were parsed (the section in `doc` holds nulls), else they are read
+  // here.
+  void parse_instances(const json& section, InstanceReader& instances, bool streamed) {
     reader_.array(section, "/instances", 0, std::numeric_limits<std::size_t>::max(), "instances");
     if (section.size() > static_cast<std::size_t>(max_vertices_)) {
       reader_.fail(
@@ -350,52 +471,56 @@ class SceneParser {
           fmt::format("{} instances, more than the budget of {} (--max-vertices)", section.size(), max_vertices_),
           "pass --max-vertices N to allow more, if the file is trusted and the machine has the memory");
     }
-    for (std::size_t i = 0; i < section.size(); ++i) {
-      const std::string pointer = child("/instances", i);
-      const json& value = section[i];
-      reader_.check_keys(value, pointer, {"mesh", "material", "translate", "rotate", "scale", "matrix"}, "an instance");
-      Instance instance;
-      instance.source_path = pointer;
-      const std::string mesh_pointer = child(pointer, "mesh");
-      const std::string mesh_name = reader_.string(reader_.required(value, pointer, "mesh"), mesh_pointer);
-      const auto gltf = gltf_meshes_.find(mesh_name);
-      const std::string material_pointer = child(pointer, "material");
-      const json* material = Reader::find(value, "material");
-      // A glTF mesh brings its own materials; "material" is then optional and replaces them all.
-      std::optional<std::size_t> material_index;
-      if (material != nullptr || gltf == gltf_meshes_.end()) {
-        material_index = material_names_.resolve(
-            reader_, reader_.string(reader_.required(value, pointer, "material"), material_pointer), material_pointer,
-            "material", "materials");
-      }
+    if (!streamed) {
+      // As the sink reads them: the first problem kept, reported after the names of the instances before it.
+      for (std::size_t i = 0; i < section.size(); ++i) instances.read(i, section[i]);
+    }
+    std::vector<Instance>& read = instances.instances();
+    if (gltf_meshes_.empty()) {
+      // Every instance is one: resolved where it lies, the vector then moved, never copied.
+      for (Instance& instance : read) resolve_names(instances, instance);
+      instances.rethrow_kept_problem();
+      scene_.instances = std::move(read);
+      return;
+    }
+    for (Instance& instance : read) {
+      // A glTF mesh is one instance per part, each with its own materials unless the instance names one, which
+      // then replaces them all.
+      const auto gltf = gltf_meshes_.find(instances.name(instance.mesh));
       if (gltf == gltf_meshes_.end()) {
-        instance.mesh = mesh_names_.resolve(reader_, mesh_name, mesh_pointer, "mesh", "meshes");
-        instance.material = *material_index;
-      }
-      if (const json* matrix = Reader::find(value, "matrix")) {
-        for (std::string_view part : {"translate", "rotate", "scale"}) {
-          if (Reader::find(value, part) != nullptr) {
-            reader_.fail(child(pointer, part), fmt::format("{} and matrix exclude each other: place an instance with "
-                                                           "translate/rotate/scale or with matrix, not both",
-                                                           part));
-          }
-        }
-        instance.world = parse_matrix(*matrix, child(pointer, "matrix"));
-      } else {
-        instance.world = parse_trs(value, pointer);
-      }
-      if (gltf == gltf_meshes_.end()) {
+        resolve_names(instances, instance);
         scene_.instances.push_back(std::move(instance));
         continue;
       }
+      const std::optional<std::size_t> material =
+          instance.material == InstanceReader::no_name
+              ? std::nullopt
+              : std::optional(resolve_name(material_names_, instances.name(instance.material), instance, "material",
+                                           "materials"));
       for (const GltfPart& part : gltf->second) {
         Instance placed = instance;
         placed.mesh = part.mesh;
-        placed.material = material_index.value_or(part.material);
+        placed.material = material.value_or(part.material);
         placed.world = instance.world * part.world;
         scene_.instances.push_back(std::move(placed));
       }
     }
+    instances.rethrow_kept_problem();
+  }
+
+  // The instance's mesh and material names (InstanceReader's ids) replaced by their indices in the scene.
+  void resolve_names(const InstanceReader& instances, Instance& instance) const {
+    if (instance.material == InstanceReader::no_name)
+      reader_.fail(instance.source_path, "missing required key \"material\"");
+    instance.mesh = resolve_name(mesh_names_, instances.name(instance.mesh), instance, "mesh", "meshes");
+    instance.material =
+        resolve_name(material_names_, instances.name(instance.material), instance, "material", "materials");
+  }
+
+  std::size_t resolve_name(const NameIndex& index, const std::string& name, const Instance& instance,
+                           std::string_view kind, std::string_view section) const {
+    if (const std::optional<std::size_t> found = index.find(name)) return *found;
+    return index.resolve(reader_, name, child(instance.source_path, kind), kind, section);
   }
 
   // A file the scene names: a path relative to the scene's folder, and confined to it unless --allow-external,
@@ -433,40 +558,6 @@ class SceneParser {
     if (bytes.empty())
       reader_.fail(pointer, fmt::format("{} is empty (0 bytes)", shortened_for_message(file.string())));
     return bytes;
-  }
-
-  glm::dmat4 parse_matrix(const json& value, const std::string& pointer) const {
-    const std::vector<double> elements = reader_.numbers(value, pointer, 16, 16);
-    glm::dmat4 m(1.0);
-    std::size_t next = 0;  // the elements are column-major, as glm stores them
-    for (int column = 0; column < 4; ++column) {
-      for (int row = 0; row < 4; ++row) m[column][row] = elements[next++];
-    }
-    if (!is_affine(std::span<const double, 16>(elements.data(), 16))) reader_.fail(pointer, not_affine_problem);
-    return m;
-  }
-
-  glm::dmat4 parse_trs(const json& value, const std::string& pointer) const {
-    glm::dvec3 translate(0.0);
-    glm::dvec3 axis(0.0, 1.0, 0.0);
-    double degrees = 0.0;
-    glm::dvec3 scale(1.0);
-    if (const json* t = Reader::find(value, "translate")) translate = reader_.vec3(*t, child(pointer, "translate"));
-    if (const json* r = Reader::find(value, "rotate")) {
-      const std::string rotate_pointer = child(pointer, "rotate");
-      reader_.check_keys(*r, rotate_pointer, {"axis", "deg"}, "rotate");
-      const std::string axis_pointer = child(rotate_pointer, "axis");
-      axis = reader_.vec3(reader_.required(*r, rotate_pointer, "axis"), axis_pointer);
-      if (!(glm::length(axis) > 0)) reader_.fail(axis_pointer, "the rotation axis must not be the zero vector");
-      degrees = reader_.number(reader_.required(*r, rotate_pointer, "deg"), child(rotate_pointer, "deg"));
-    }
-    if (const json* s = Reader::find(value, "scale")) {
-      const std::string scale_pointer = child(pointer, "scale");
-      // A zero component flattens the instance; its normals come from the cofactor matrix, which stays defined
-      // (docs/numerics.md, "Normal matrix"), as a glTF node's zero scale does.
-      scale = reader_.vec3(*s, scale_pointer);
-    }
-    return compose_transform(translate, axis, degrees, scale);
   }
 
   Reader reader_;
@@ -590,7 +681,20 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides,
                            bool allow_external, std::optional<int> sphere_segments, const FileSource& files,
                            int max_vertices) {
-  json doc = parse_json_strictly(text, display_name);
+  refuse_long_strings(text, display_name, max_scene_string_bytes, "a JSON scene's strings are names and paths, of");
+  // The instances are read as they are parsed (InstanceReader), unless a --set assignment writes into them.
+  const bool sets_instances = std::any_of(set_overrides.begin(), set_overrides.end(), [](const std::string& set) {
+    constexpr std::string_view key = "instances";
+    return set.starts_with(key) &&
+           (set.size() == key.size() || std::string_view(".[=").find(set[key.size()]) != std::string_view::npos);
+  });
+  const Reader instance_reader(display_name);
+  InstanceReader instances(instance_reader, max_vertices);
+  json doc = sets_instances
+                 ? parse_json_strictly(text, display_name)
+                 : parse_json_strictly(text, display_name, "instances", [&instances](std::size_t index, json& element) {
+                     instances.read(index, element);
+                   });
   std::vector<std::pair<std::string, const std::string*>> overridden;  // pointer written, assignment
   for (const std::string& assignment : set_overrides) {
     if (!doc.is_object()) break;  // the parse below reports it
@@ -599,8 +703,8 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
   try {
     // Every file the scene names is opened once, beneath its folder (README, "Bad and hostile files").
     const ConfinedFiles beneath(files, base_dir, allow_external);
-    Scene scene =
-        SceneParser(display_name, base_dir, allow_external, sphere_segments, beneath, max_vertices).parse(doc);
+    Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments, beneath, max_vertices)
+                      .parse(doc, instances, !sets_instances);
     validate_scene(scene);
     return scene;
   } catch (const InputError& error) {

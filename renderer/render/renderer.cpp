@@ -80,18 +80,33 @@ struct TextureSampling {
 struct BoundTexture {
   GLuint texture = 0;
   GLuint sampler = 0;
+  bool operator==(const BoundTexture&) const = default;
 };
 
+// One instanced draw: consecutive instances (in drawing order) of one mesh, material and GL state, whose
+// transforms are `count` consecutive InstanceTransforms of the instance buffer from `first`. Prepared per instance,
+// then merged with its predecessor where nothing but the transform differs (docs/architecture.md, "Instanced
+// draws").
 struct Draw {
   const gl::Program* program = nullptr;
   const GpuMesh* mesh = nullptr;
   BoundTexture base, emissive, metallic_roughness, occlusion, normal;
-  std::size_t block = 0;  // the instance's ObjectBlock in the object buffer
+  std::size_t material = 0;  // the MaterialBlock in the material buffer: the scene's material index
   bool cull_back_faces = false;
   bool mirrored = false;  // negative determinant: its front faces wind clockwise on screen
   bool blended = false;
-  double view_depth = 0.0;  // z of the mesh's box centre in view space; the camera looks down -z
+  std::size_t first = 0, count = 1;  // the instance transforms drawn
+  std::size_t instance = 0;          // before merging: the scene's instance
+  double view_depth = 0.0;  // before merging: z of the mesh's box centre in view space (the camera looks down -z)
   PixelRect reached;        // the pixels its samples can cover (covered_pixels.h)
+
+  // Everything but the transform is the same: one instanced draw draws both.
+  bool draws_like(const Draw& other) const {
+    return program == other.program && mesh == other.mesh && base == other.base && emissive == other.emissive &&
+           metallic_roughness == other.metallic_roughness && occlusion == other.occlusion && normal == other.normal &&
+           material == other.material && cull_back_faces == other.cull_back_faces && mirrored == other.mirrored &&
+           blended == other.blended;
+  }
 };
 
 // The off-screen framebuffer of one size, precision and sample count. With MSAA, `multisampled` is drawn
@@ -117,6 +132,14 @@ constexpr std::size_t banding_triangle_limit = 200000;
 
 // Vertices (indices) of one piece of a large draw: 65536 triangles, and a whole number of lines too.
 constexpr GLsizei draw_piece_vertices = 3 * 65536;
+// Vertices of one piece of an instanced draw of a mesh no larger than a piece: whole instances, up to 2^18
+// triangles. Measured (docs/architecture.md, "Instanced draws"): finishing every 65536 triangles of 10^6 cubes cost
+// 0.6 s of a 2.6 s draw, finishing never held 1.35 GB of bins.
+constexpr GLsizei instanced_piece_vertices = 3 * 262144;
+
+// The per-instance vertex attributes (shaders/phong.vert): a mat4 then a mat3, a location per column.
+constexpr GLuint first_instance_location = 6;
+constexpr GLuint end_instance_location = first_instance_location + 4 + 3;
 
 std::size_t color_bytes(Precision precision) {
   switch (precision) {
@@ -260,10 +283,8 @@ UvTransform uv_transform_columns(const glm::dmat3& transform) {
   return columns;
 }
 
-ObjectBlock object_block(const Scene& scene, const Material& material, const glm::dmat4& model_view) {
-  ObjectBlock block;
-  block.model_view = glm::mat4(model_view);
-  block.normal_matrix = glm::mat4(glm::mat3(normal_matrix(glm::dmat3(model_view))));
+MaterialBlock material_block(const Scene& scene, const Material& material) {
+  MaterialBlock block;
   block.base_color = to_vec4(material.color, material.alpha);
   block.specular = to_vec4(material.specular_color, material.shininess);
   block.emissive = to_vec4(material.emissive);
@@ -287,12 +308,11 @@ ObjectBlock object_block(const Scene& scene, const Material& material, const glm
   return block;
 }
 
-// Opaque and masked draws first, in scene order; then the blended ones from the farthest to the nearest, so
-// each is composited over everything behind it (ties keep scene order).
-void order_for_blending(std::vector<Draw>& draws) {
-  const auto blended =
-      std::stable_partition(draws.begin(), draws.end(), [](const Draw& draw) { return !draw.blended; });
-  std::stable_sort(blended, draws.end(), [](const Draw& a, const Draw& b) { return a.view_depth < b.view_depth; });
+// The blended draws, drawn after every opaque and masked one, from the farthest to the nearest, so each is
+// composited over everything behind it (ties keep scene order).
+void order_for_blending(std::vector<Draw>& blended) {
+  std::stable_sort(blended.begin(), blended.end(),
+                   [](const Draw& a, const Draw& b) { return a.view_depth < b.view_depth; });
 }
 
 }  // namespace
@@ -303,10 +323,11 @@ struct Renderer::Impl {
     if (context->info().clip_control) api.ClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     GLint alignment = 256;
     api.GetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &alignment);
-    object_stride = (sizeof(ObjectBlock) + static_cast<std::size_t>(alignment) - 1) /
-                    static_cast<std::size_t>(alignment) * static_cast<std::size_t>(alignment);
+    material_stride = (sizeof(MaterialBlock) + static_cast<std::size_t>(alignment) - 1) /
+                      static_cast<std::size_t>(alignment) * static_cast<std::size_t>(alignment);
     frame_buffer = gl::Buffer(api);
-    object_buffer = gl::Buffer(api);
+    material_buffer = gl::Buffer(api);
+    instance_buffer = gl::Buffer(api);
     light_buffer = gl::Buffer(api);
   }
 
@@ -362,6 +383,7 @@ struct Renderer::Impl {
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
   void execute(const Draw& draw);
+  void point_instance_attributes(std::size_t first_instance);
   void read_rows(const RenderTarget& target, int first_row, int rows, Image& image);
   void resolve(const RenderTarget& target, int rows, int first_column, int columns);
 
@@ -377,14 +399,15 @@ struct Renderer::Impl {
   };
   std::unordered_map<std::uint32_t, GpuSampler> samplers;
   std::unique_ptr<RenderTarget> target;
-  gl::Buffer frame_buffer, object_buffer, light_buffer;
+  gl::Buffer frame_buffer, material_buffer, light_buffer;
+  gl::Buffer instance_buffer;  // the frame's InstanceTransforms, in drawing order: per-instance vertex attributes
   std::vector<gl::Query> drawn_queries;  // per band, GL_ANY_SAMPLES_PASSED over its draws: was anything drawn
   std::vector<float> spare_pixels;       // a finished frame's buffer, given back by recycle()
   // The MSAA resolve (shaders/resolve.*): one program per sample count, and the empty vertex array its
   // attribute-less triangle needs in a core profile.
   std::unordered_map<int, gl::Program> resolve_programs;
   gl::VertexArray resolve_vertex_array;
-  std::size_t object_stride = 256;
+  std::size_t material_stride = 256;
 };
 
 const gl::Program& Renderer::Impl::program_for(const ShaderKey& key, FrameStats& stats) {
@@ -433,6 +456,11 @@ const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, std::uint64_t key, Fra
                    mesh.tangents.data(), GL_STATIC_DRAW);
     api.EnableVertexAttribArray(5);
     api.VertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(glm::vec4), nullptr);
+  }
+  // The instance transforms, one per instance; where in the instance buffer each draw's begin is set as it draws.
+  for (GLuint location = first_instance_location; location < end_instance_location; ++location) {
+    api.EnableVertexAttribArray(location);
+    api.VertexAttribDivisor(location, 1);
   }
   gpu.indexed = !mesh.indices.empty();
   if (gpu.indexed) {
@@ -734,7 +762,8 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   if (sampled.normal) {
     draw.normal = bound_texture(prepared, *sampled.normal, least_lods[*sampled.normal], sampling, stats);
   }
-  draw.block = index;
+  draw.material = instance.material;
+  draw.instance = index;
   draw.cull_back_faces = !material.double_sided;
   draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
   draw.blended = material.alpha_mode == AlphaMode::blend;
@@ -764,8 +793,8 @@ void Renderer::Impl::execute(const Draw& draw) {
   state.enable(GL_CULL_FACE, draw.cull_back_faces);
   state.front_face(draw.mirrored ? GL_CW : GL_CCW);
   state.use_program(draw.program->id());
-  state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::object), object_buffer.id(),
-                          static_cast<GLintptr>(draw.block * object_stride), sizeof(ObjectBlock));
+  state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::material), material_buffer.id(),
+                          static_cast<GLintptr>(draw.material * material_stride), sizeof(MaterialBlock));
   const std::pair<const BoundTexture&, GLint> units[] = {{draw.base, gl::texture_unit_base},
                                                          {draw.emissive, gl::texture_unit_emissive},
                                                          {draw.metallic_roughness, gl::texture_unit_metallic_roughness},
@@ -777,19 +806,50 @@ void Renderer::Impl::execute(const Draw& draw) {
     state.bind_sampler(static_cast<GLuint>(unit), bound.sampler);
   }
   state.bind_vertex_array(draw.mesh->vertex_array.id());
-  // Large meshes in pieces, each finished before the next is set up (docs/architecture.md, "Large draws"): llvmpipe
-  // bins a whole draw before its threads rasterise it, and 1M triangles in one draw binned ~100 MB.
-  for (GLsizei first = 0; first < draw.mesh->count; first += draw_piece_vertices) {
-    const GLsizei count = std::min(draw_piece_vertices, draw.mesh->count - first);
-    if (draw.mesh->indexed) {
-      // GL takes the offset into the element buffer as a pointer.
-      const std::uintptr_t offset = static_cast<std::uintptr_t>(first) * sizeof(GLuint);
-      api.DrawElements(draw.mesh->mode, count, GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>(offset));  // NOLINT(performance-no-int-to-ptr)
-    } else {
-      api.DrawArrays(draw.mesh->mode, first, count);
+  const GLsizei corners = draw.mesh->count;
+  if (corners == 0) return;
+  // Large draws in pieces of at most draw_piece_vertices corners, each finished before the next is set up
+  // (docs/architecture.md, "Large draws"): llvmpipe bins a whole draw before its threads rasterise it, and 1M
+  // triangles in one draw binned ~100 MB. A piece is several whole instances of a small mesh, or a part of one
+  // instance of a large one. GL 3.3 has no base instance: each piece points the instance attributes at its first.
+  const std::size_t per_piece =
+      corners > draw_piece_vertices ? 1 : static_cast<std::size_t>(instanced_piece_vertices / corners);
+  const bool in_pieces = corners > draw_piece_vertices || draw.count > per_piece;
+  for (std::size_t done = 0; done < draw.count; done += per_piece) {
+    const auto instances = static_cast<GLsizei>(std::min(per_piece, draw.count - done));
+    point_instance_attributes(draw.first + done);
+    for (GLsizei first = 0; first < corners; first += draw_piece_vertices) {
+      const GLsizei count = std::min(draw_piece_vertices, corners - first);
+      if (draw.mesh->indexed) {
+        // GL takes the offset into the element buffer as a pointer.
+        const std::uintptr_t offset = static_cast<std::uintptr_t>(first) * sizeof(GLuint);
+        api.DrawElementsInstanced(draw.mesh->mode, count, GL_UNSIGNED_INT,
+                                  reinterpret_cast<const void*>(offset),  // NOLINT(performance-no-int-to-ptr)
+                                  instances);
+      } else {
+        api.DrawArraysInstanced(draw.mesh->mode, first, count, instances);
+      }
+      if (in_pieces) api.Finish();
     }
-    if (count < draw.mesh->count) api.Finish();
+  }
+}
+
+// The instance attributes (shaders/phong.vert, locations 6 to 12) of the bound vertex array, from this instance on.
+void Renderer::Impl::point_instance_attributes(std::size_t first_instance) {
+  state.bind_buffer(GL_ARRAY_BUFFER, instance_buffer.id());
+  const std::size_t base = first_instance * sizeof(InstanceTransform);
+  const auto attribute = [this, base](GLuint location, GLint components, std::size_t offset) {
+    // GL takes an offset into the bound buffer as a pointer.
+    api.VertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, sizeof(InstanceTransform),
+                            reinterpret_cast<const void*>(base + offset));  // NOLINT(performance-no-int-to-ptr)
+  };
+  for (GLuint column = 0; column < 4; ++column) {
+    attribute(first_instance_location + column, 4,
+              offsetof(InstanceTransform, model_view) + column * sizeof(glm::vec4));
+  }
+  for (GLuint column = 0; column < 3; ++column) {
+    attribute(first_instance_location + 4 + column, 3,
+              offsetof(InstanceTransform, normal_matrix) + column * sizeof(glm::vec3));
   }
 }
 
@@ -877,24 +937,61 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
   return least;
 }
 
-// Programs, meshes and textures for what the instances use, nothing else, and each instance's object block.
+// Programs, meshes and textures for what the instances use, nothing else; each material's block; and the instance
+// transforms in drawing order, consecutive instances that draw alike merged into one instanced draw.
 std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, const FrameView& view,
                                                 FrameStats& stats) {
   const Scene& scene = *prepared.scene;
-  std::vector<std::uint8_t> object_bytes(object_stride * scene.instances.size());
-  std::vector<Draw> draws;
   const std::vector<double> least_lods = least_uv_lods(prepared, view, view.skip_texture_levels);
+  std::vector<InstanceTransform> transforms;
+  transforms.reserve(scene.instances.size());
+  const auto transform_of = [&](std::size_t index) {
+    const glm::dmat4 model_view = view.view * scene.instances[index].world;  // in double: camera-relative, then rounded
+    return InstanceTransform{glm::mat4(model_view), glm::mat3(normal_matrix(glm::dmat3(model_view)))};
+  };
+  std::vector<Draw> draws;
+  const auto append = [&](Draw draw) {
+    draw.first = transforms.size();
+    draw.count = 1;
+    transforms.push_back(transform_of(draw.instance));
+    if (!draws.empty() && draws.back().draws_like(draw)) {
+      ++draws.back().count;
+      draws.back().reached = united(draws.back().reached, draw.reached);
+    } else {
+      draws.push_back(draw);
+    }
+  };
+  // Opaque and masked instances in scene order, merged as they come; the blended ones are ordered first.
+  std::vector<Draw> blended;
+  std::vector<bool> material_drawn(scene.materials.size(), false);
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& instance = scene.instances[i];
-    const glm::dmat4 model_view = view.view * instance.world;  // in double: camera-relative before rounding
-    draws.push_back(prepare_draw(prepared, i, model_view, view, least_lods, stats));
-    const ObjectBlock block = object_block(scene, scene.materials.at(instance.material), model_view);
-    std::memcpy(object_bytes.data() + i * object_stride, &block, sizeof(block));
+    Draw draw = prepare_draw(prepared, i, view.view * instance.world, view, least_lods, stats);
+    material_drawn.at(instance.material) = true;
+    if (draw.blended) {
+      blended.push_back(draw);
+    } else {
+      append(draw);
+    }
   }
-  order_for_blending(draws);
-  state.bind_buffer(GL_UNIFORM_BUFFER, object_buffer.id());
-  api.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(std::max<std::size_t>(object_bytes.size(), object_stride)),
-                 object_bytes.empty() ? nullptr : object_bytes.data(), GL_DYNAMIC_DRAW);
+  order_for_blending(blended);
+  for (const Draw& draw : blended) append(draw);
+  stats.instances = scene.instances.size();
+  stats.draws = draws.size();
+
+  std::vector<std::uint8_t> material_bytes(material_stride * std::max<std::size_t>(1, scene.materials.size()));
+  for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+    if (!material_drawn[m]) continue;
+    const MaterialBlock block = material_block(scene, scene.materials[m]);
+    std::memcpy(material_bytes.data() + m * material_stride, &block, sizeof(block));
+  }
+  state.bind_buffer(GL_UNIFORM_BUFFER, material_buffer.id());
+  api.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(material_bytes.size()), material_bytes.data(),
+                 GL_DYNAMIC_DRAW);
+  state.bind_buffer(GL_ARRAY_BUFFER, instance_buffer.id());
+  api.BufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(std::max<std::size_t>(1, transforms.size()) * sizeof(InstanceTransform)),
+                 transforms.empty() ? nullptr : transforms.data(), GL_DYNAMIC_DRAW);
   return draws;
 }
 
@@ -1034,7 +1131,7 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   const double nested_ms = stats.compile_ms + stats.upload_ms - nested_before;
   upload_frame_blocks(scene, view);
   std::size_t triangles = 0;
-  for (const Draw& draw : draws) triangles += static_cast<std::size_t>(draw.mesh->count) / 3;
+  for (const Draw& draw : draws) triangles += static_cast<std::size_t>(draw.mesh->count) / 3 * draw.count;
   const BandLayout layout = band_layout(draws, view, settings.frame, triangles);
   RenderTarget& render_target = target_for(view.width, view.height, settings.frame.precision, view.samples,
                                            layout.band_rows, std::max(1, layout.area.width()));

@@ -23,6 +23,9 @@ struct FrameStats {
   int textures_uploaded = 0, textures_reused = 0;
   // Fine mip levels left out of the uploads because no pixel samples them (docs/architecture.md, "Texture footprint").
   int texture_levels_skipped = 0;
+  // The instances drawn and the instanced draws that drew them: consecutive instances of one mesh and material in
+  // the same GL state are one draw (docs/architecture.md, "Instanced draws").
+  std::size_t instances = 0, draws = 0;
   int width = 0, height = 0;
   int samples = 1;  // the MSAA sample count the GL actually allocated (GL_TEXTURE_SAMPLES)
   int bands = 1;    // bands of rows the frame was drawn in (docs/architecture.md, "MSAA in bands")

@@ -105,6 +105,65 @@ TEST(LargeDraws, AMeshDrawnInPiecesCoversEveryPixel) {
   }
 }
 
+// Consecutive instances of one mesh and material are one instanced draw, in pieces of whole instances
+// (docs/architecture.md, "Instanced draws"). 144 overlapping cells of a 64x64 grid plane (8192 triangles, so 32
+// instances a piece: five pieces), some mirrored (a draw of their own: their faces wind the other way), at
+// depths that order the blended ones, render exactly, bit for bit, what one draw per instance renders: the same
+// scene with a copy of the material for each instance, which no draw can share.
+TEST(InstancedDraws, InstancesSharingAMaterialDrawExactlyWhatOneDrawEachDraws) {
+  constexpr int cells = 12;
+  constexpr int image_size = 96;
+  for (const AlphaMode mode : {AlphaMode::opaque, AlphaMode::blend}) {
+    Scene shared = square_view(image_size);
+    Light light;
+    light.position = {0.3, 0.2, 1.5};
+    light.attenuation = 0.25;
+    light.ambient_coefficient = 0.0625;
+    shared.lights.push_back(light);
+    Material material = shiny(true);
+    material.alpha_mode = mode;
+    material.alpha = 0.5;
+    const std::size_t mesh = add_mesh(shared, grid_plane(64, true), "grid");
+    const std::size_t surface = add_material(shared, material, "surface");
+    std::size_t mirrored = 0;
+    for (int i = 0; i < cells * cells; ++i) {
+      const int column = i % cells, row = i / cells;
+      const double x = -1.0 + (2.0 * column + 1.0) / cells;
+      const double y = -1.0 + (2.0 * row + 1.0) / cells;
+      const double depth = 0.01 * ((i * 7) % 11);  // overlapping neighbours at different depths
+      const bool mirror = i % 29 == 28;
+      mirrored += mirror ? 1 : 0;
+      add_instance(shared, mesh, surface,
+                   translation(x, y, depth) * scaling((mirror ? -1.5 : 1.5) / cells, 1.5 / cells, 1.0));
+    }
+    Scene separate = shared;
+    for (std::size_t i = 0; i < separate.instances.size(); ++i) {
+      separate.instances[i].material = add_material(separate, material, "surface" + std::to_string(i));
+    }
+    FrameStats shared_stats, separate_stats;
+    const Image instanced = shared_renderer().render(shared, exact_settings(), &shared_stats);
+    const Image one_each = shared_renderer().render(separate, exact_settings(), &separate_stats);
+    const char* label = mode == AlphaMode::opaque ? "opaque" : "blended";
+    EXPECT_EQ(separate_stats.draws, separate.instances.size()) << label;
+    EXPECT_EQ(shared_stats.instances, shared.instances.size()) << label;
+    if (mode == AlphaMode::opaque) {
+      // Each mirrored instance ends the draw before it and is one of its own.
+      EXPECT_EQ(shared_stats.draws, 2 * mirrored + 1) << label;
+    } else {
+      // Ordered far to near, the blended instances still share draws between the mirrored ones.
+      EXPECT_LT(shared_stats.draws, shared.instances.size() / 2) << label;
+    }
+    bool any_lit = false;
+    for (int y = 0; y < image_size; ++y) {
+      for (int x = 0; x < image_size; ++x) {
+        ASSERT_EQ(pixel(instanced, x, y), pixel(one_each, x, y)) << label << " pixel (" << x << ", " << y << ")";
+        any_lit = any_lit || pixel(instanced, x, y) != glm::vec4(0, 0, 0, 1);
+      }
+    }
+    EXPECT_TRUE(any_lit) << label;
+  }
+}
+
 TEST(Faces, ASingleSidedPlaneSeenFromBehindIsNotDrawn) {
   EXPECT_TRUE(all_background(shared_renderer().render(lit_plane(shiny(false), turned_around), exact_settings())));
   EXPECT_FALSE(all_background(shared_renderer().render(lit_plane(shiny(true), turned_around), exact_settings())))

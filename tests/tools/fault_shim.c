@@ -200,6 +200,10 @@ static int recovered = 0;      // "once", and a new context was created after th
 static get_error_function real_get_error = NULL;
 static draw_elements_function real_draw_elements = NULL;
 static draw_arrays_function real_draw_arrays = NULL;
+typedef void (*draw_elements_instanced_function)(unsigned int, int, unsigned int, const void*, int);
+typedef void (*draw_arrays_instanced_function)(unsigned int, int, int, int);
+static draw_elements_instanced_function real_draw_elements_instanced = NULL;
+static draw_arrays_instanced_function real_draw_arrays_instanced = NULL;
 
 static unsigned int lost_get_error(void) {
   if (drawn && !recovered) {
@@ -229,6 +233,16 @@ static void counted_draw_arrays(unsigned int mode, int first, int count) {
   drawn = 1;
 }
 
+static void counted_draw_elements_instanced(unsigned int mode, int count, unsigned int type, const void* indices,
+                                            int instances) {
+  real_draw_elements_instanced(mode, count, type, indices, instances);
+  drawn = 1;
+}
+static void counted_draw_arrays_instanced(unsigned int mode, int first, int count, int instances) {
+  real_draw_arrays_instanced(mode, first, count, instances);
+  drawn = 1;
+}
+
 gl_function eglGetProcAddress(const char* name) {
   static gl_function (*real)(const char*) = NULL;
   if (!real) real = (gl_function(*)(const char*))dlsym(RTLD_NEXT, "eglGetProcAddress");
@@ -246,6 +260,14 @@ gl_function eglGetProcAddress(const char* name) {
   if (strcmp(name, "glDrawArrays") == 0) {
     real_draw_arrays = (draw_arrays_function)function;
     return (gl_function)counted_draw_arrays;
+  }
+  if (strcmp(name, "glDrawElementsInstanced") == 0) {
+    real_draw_elements_instanced = (draw_elements_instanced_function)function;
+    return (gl_function)counted_draw_elements_instanced;
+  }
+  if (strcmp(name, "glDrawArraysInstanced") == 0) {
+    real_draw_arrays_instanced = (draw_arrays_instanced_function)function;
+    return (gl_function)counted_draw_arrays_instanced;
   }
   return function;
 }

@@ -220,24 +220,32 @@ def deep_node_chains():
 
 
 def long_values_are_cut():
-    """A 10 MB string in a scene: the error line quotes its ends and its length, not all of it."""
+    """A 1 MB string in a scene: the error line quotes its ends and its length, not all of it. A 10 MB one (or 200 MB:
+    issue 28 measured 1.4-3.1 GB to refuse it) is refused before parsing, by the strings' limit of 1 MiB: one line
+    with its length, its place and the limit, in little more memory than the file."""
     folder = fresh("long")
-    long_name = "a" * 5_000_000 + "é" + "b" * 5_000_000
-    texture_scene = scene_with_texture(folder, long_name, "texture.json")
-    key_scene = plain_scene(folder, "key.json")
-    with open(key_scene, encoding="utf-8") as handle:
-        doc = json.load(handle)
-    doc["materials"]["m"][long_name] = 1  # an unknown key: the pointer that names it is cut
-    with open(key_scene, "w", encoding="utf-8") as out:
-        json.dump(doc, out)
-    for scene in (texture_scene, key_scene):
-        result = run(["render", scene, "-o", os.path.join(folder, "out.png")])
-        err = text(result.stderr) if result else "hung"
-        name = os.path.basename(scene)
-        check(result is not None and result.returncode == 3, f"long value in {name}: exit {result and result.returncode}")
-        check(len(err) < 20_000, f"long value in {name}: an error of {len(err)} bytes")
-        check("[10000002 bytes]" in err, f"long value in {name}: the length is not named: {err[:600]}")
-        check(err.count("\n") <= 2, f"long value in {name}: more than two lines: {err[:600]}")
+    for half, length in ((500_000, "[1000002 bytes]"), (5_000_000, None)):
+        long_name = "a" * half + "é" + "b" * half
+        texture_scene = scene_with_texture(folder, long_name, "texture.json")
+        key_scene = plain_scene(folder, "key.json")
+        with open(key_scene, encoding="utf-8") as handle:
+            doc = json.load(handle)
+        doc["materials"]["m"][long_name] = 1  # an unknown key: the pointer that names it is cut
+        with open(key_scene, "w", encoding="utf-8") as out:
+            json.dump(doc, out)
+        for scene in (texture_scene, key_scene):
+            result = run(["render", scene, "-o", os.path.join(folder, "out.png")])
+            err = text(result.stderr) if result else "hung"
+            name = f"{os.path.basename(scene)} ({2 * half + 2} bytes)"
+            check(result is not None and result.returncode == 3, f"long value in {name}: exit {result and result.returncode}")
+            check(len(err) < 20_000, f"long value in {name}: an error of {len(err)} bytes")
+            if length:
+                check(length in err, f"long value in {name}: the length is not named: {err[:600]}")
+            else:
+                # json.dump writes é as \u00e9: six bytes as written.
+                check(f"a string of {2 * half + 6} bytes at line 1, column " in err and
+                      "strings are names and paths, of at most 1048576 bytes" in err, f"long value in {name}: {err[:600]}")
+            check(err.count("\n") <= 2, f"long value in {name}: more than two lines: {err[:600]}")
 
 
 def unpaid_elements_are_budgeted():
@@ -354,9 +362,45 @@ def output_folder_swapped_mid_batch():
     check(not odd, f"swapped output folder: a refusal that is not the folder's: {odd[:1]}")
 
 
+def many_instances_stay_lean():
+    """5 10^5 instances of one cube (a 34 MB scene; issue 28 measured 10^6 at 3.2 GB): read as they are parsed and
+    drawn as instanced draws, glint stays within a few hundred bytes an instance. Before, the JSON document alone took
+    ~900 bytes an instance and each instance's uniform block 512 more: info peaked near 470 MB, a render near 730 MB.
+    Peak RSS, not time, is judged: the bounds leave over half again what this build takes (175 and 312 MB)."""
+    folder = fresh("instances")
+    count = 500000
+    scene = os.path.join(folder, "instances.json")
+    with open(scene, "w", encoding="utf-8") as out:
+        out.write('{"glint": 1, "image": {"width": 32, "height": 24}, '
+                  '"camera": {"position": [750, 375, 1500], "look_at": [750, 375, 0], "near": 100, "far": 3000}, '
+                  '"instances": [')
+        out.write(", ".join(f'{{"mesh": "cube", "material": "m", "translate": [{(i % 1000) * 1.5}, {(i // 1000) * 1.5}, 0]}}'
+                            for i in range(count)))
+        # The names the instances use come after them: resolved once the whole file is read.
+        out.write('], "materials": {"m": {"color": [1, 0.5, 0.2]}}, "meshes": {"cube": {"builtin": "cube"}}, '
+                  '"lights": [{"type": "directional", "direction": [0.3, 0.2, -1], "intensities": [1, 1, 1]}]}')
+
+    # The peak of the one child a fresh interpreter ran: RUSAGE_CHILDREN here would be the largest of every child.
+    for command, bound_mb in ((["info", scene], 300), (["render", scene, "-o", os.path.join(folder, "out.png"),
+                                                        "--json"], 500)):
+        script = ("import resource, subprocess, sys\n"
+                  "r = subprocess.run(sys.argv[1:], capture_output=True)\n"
+                  "sys.stdout.write(str(r.returncode) + ' ' + "
+                  "str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) + '\\n')\n"
+                  "sys.stdout.write(r.stdout.decode(errors='replace') + r.stderr.decode(errors='replace'))\n")
+        result = subprocess.run([sys.executable, "-c", script, glint, *command], capture_output=True, timeout=HANG)
+        first = result.stdout.decode().split("\n", 1)[0].split()
+        code, peak = int(first[0]), int(first[1]) // 1024
+        check(code == 0, f"{command[0]} of {count} instances: exit {code}: {result.stdout.decode()[-300:]}")
+        check(peak <= bound_mb, f"{command[0]} of {count} instances: peak RSS {peak} MB, more than {bound_mb} MB")
+        if command[0] == "info":
+            check(f"instances  {count}" in result.stdout.decode(), f"info: {result.stdout.decode()[-300:]}")
+        print(f"   {command[0]}: peak RSS {peak} MB (bound {bound_mb} MB)")
+
+
 checks = [nul_in_manifest_paths, fifo_is_refused, read_error_is_invalid_input, trailing_bytes_are_refused,
           deep_node_chains, long_values_are_cut, unpaid_elements_are_budgeted, messages_are_utf8,
-          output_folder_swapped_mid_batch]
+          output_folder_swapped_mid_batch, many_instances_stay_lean]
 for function in checks:
     if only and function.__name__ not in only:
         continue

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace glint {
 namespace {
@@ -29,6 +31,62 @@ TEST(StrictJson, NothingButWhitespaceMayFollowTheDocument) {
   EXPECT_EQ(parse_error("{\"a\": 1} {}").rfind("scene.json: invalid JSON at line 1, column 10: ", 0), 0u);
   // Written as an escape, a NUL is a character of the string.
   EXPECT_EQ(parse_json_strictly(R"({"a": "x\u0000y"})", "scene.json")["a"].get<std::string>(), "x\0y"s);
+}
+
+// The top-level array at the streamed key goes to the sink element by element, each as soon as it is complete, and
+// null stays in its place; an array of that name anywhere else is the document's.
+TEST(StrictJson, TheStreamedArraysElementsGoToTheSinkAndLeaveNulls) {
+  std::vector<std::pair<std::size_t, nlohmann::json>> seen;
+  const nlohmann::json doc = parse_json_strictly(
+      R"({"a": {"instances": [1]}, "instances": [{"m": [1, {"instances": [2]}]}, 7, [3], "s"], "b": [4]})",
+      "scene.json", "instances",
+      [&seen](std::size_t index, nlohmann::json& element) { seen.emplace_back(index, std::move(element)); });
+  ASSERT_EQ(seen.size(), 4u);
+  EXPECT_EQ(seen[0], std::pair(std::size_t{0}, nlohmann::json::parse(R"({"m": [1, {"instances": [2]}]})")));
+  EXPECT_EQ(seen[1], std::pair(std::size_t{1}, nlohmann::json(7)));
+  EXPECT_EQ(seen[2], std::pair(std::size_t{2}, nlohmann::json::parse("[3]")));
+  EXPECT_EQ(seen[3], std::pair(std::size_t{3}, nlohmann::json("s")));
+  EXPECT_EQ(doc,
+            nlohmann::json::parse(R"({"a": {"instances": [1]}, "instances": [null, null, null, null], "b": [4]})"));
+}
+
+// Streamed or not, a streamed element's duplicate key and out-of-range number are named by their pointers.
+TEST(StrictJson, AStreamedElementsErrorsNameTheirPointers) {
+  const auto error_of = [](std::string_view text) {
+    try {
+      parse_json_strictly(text, "scene.json", "instances", [](std::size_t, nlohmann::json&) {});
+    } catch (const InputError& error) {
+      return error.path() + ": " + error.message();
+    }
+    return std::string("parsed");
+  };
+  EXPECT_EQ(error_of(R"({"instances": [{}, {"mesh": "a", "mesh": "b"}]})"),
+            "/instances/1/mesh: duplicate key (each key may appear once in an object)");
+  EXPECT_EQ(error_of(R"({"instances": [{}, {}, {"translate": [0, 1e999]}]})")
+                .rfind("/instances/2/translate/1: number 1e999 is out of range", 0),
+            0u);
+}
+
+// Strings are measured as written, between their unescaped quotes, before any parsing: an escaped quote stays
+// inside, an escaped backslash before a quote does not.
+TEST(StrictJson, StringsLongerThanTheLimitAreRefusedBeforeParsing) {
+  const auto refusal = [](std::string_view text, std::size_t limit) {
+    try {
+      refuse_long_strings(text, "scene.json", limit, "names are");
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.path(), "");
+      return error.message();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal(R"({"abcd": "efgh"})", 4), "accepted");
+  EXPECT_EQ(refusal("{\"abcd\":\n  \"efghi\"}", 4),
+            "a string of 5 bytes at line 2, column 3: names are at most 4 bytes");
+  EXPECT_EQ(refusal(R"({"a\"bc": 1})", 4), "a string of 5 bytes at line 1, column 2: names are at most 4 bytes");
+  EXPECT_EQ(refusal(R"({"ab\\": "x\\\"y"})", 4), "a string of 6 bytes at line 1, column 10: names are at most 4 bytes");
+  EXPECT_EQ(refusal(R"({"ab\\": "xyz"})", 4), "accepted");
+  EXPECT_EQ(refusal(R"(["", "", "abcde)", 4), "a string of 5 bytes at line 1, column 10: names are at most 4 bytes")
+      << "an unclosed string runs to the end";
 }
 
 TEST(StrictJson, AMegabyteStringIsShownCutInMessages) {

@@ -150,6 +150,49 @@ TEST(JsonSceneErrors, AnInstanceOfABuiltinMeshStillNeedsAMaterial) {
                          "missing required key \"material\"");
 }
 
+// The instances are read as they are parsed (README, "Bad and hostile files"): names resolve whatever the sections'
+// order in the file, the scene is the one --set (which reads the whole document) would load, and a problem in an
+// instance is reported in the section's turn, after an earlier section's, and after an earlier instance's unknown
+// name.
+TEST(JsonScene, StreamedInstancesLoadWhatTheWholeDocumentWould) {
+  const std::string instances_first = R"({"glint": 1, "instances": [
+      {"mesh": "cube", "material": "red", "translate": [1, 2, 3]},
+      {"mesh": "cube", "material": "red", "matrix": [2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 4, 5, 6, 1]},
+      {"mesh": "ball", "material": "blue", "rotate": {"axis": [0, 1, 0], "deg": 30}, "scale": [1, 2, 3]}],
+    "camera": {"position": [0, 0, 5]},
+    "materials": {"red": {"color": [1, 0, 0]}, "blue": {"color": [0, 0, 1]}},
+    "meshes": {"cube": {"builtin": "cube"}, "ball": {"builtin": "sphere"}}})";
+  const Scene streamed = load_text(instances_first);
+  // An assignment into the instances reads them from the whole document, as every other section is read.
+  const Scene whole = load_text(instances_first, {"instances[0].translate=[1, 2, 3]"});
+  ASSERT_EQ(streamed.instances.size(), 3u);
+  ASSERT_EQ(whole.instances.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(streamed.instances[i].source_path, "/instances/" + std::to_string(i));
+    EXPECT_EQ(streamed.instances[i].source_path, whole.instances[i].source_path);
+    EXPECT_EQ(streamed.instances[i].mesh, whole.instances[i].mesh);
+    EXPECT_EQ(streamed.instances[i].material, whole.instances[i].material);
+    EXPECT_EQ(streamed.instances[i].world, whole.instances[i].world);
+  }
+  EXPECT_EQ(streamed.meshes.at(streamed.instances[2].mesh).name, "ball");
+  EXPECT_EQ(streamed.materials.at(streamed.instances[2].material).name, "blue");
+  EXPECT_EQ(glm::dvec3(streamed.instances[1].world[3]), glm::dvec3(4, 5, 6));
+
+  json doc = json::parse(instances_first);
+  doc["instances"][2]["translate"] = {0, "x", 0};
+  doc["lights"] = {{{"type", "point"}, {"positon", {0, 0, 0}}}};
+  expect_input_error([&] { load_doc(doc); }, "/lights/0/positon", "unknown key");
+  doc.erase("lights");
+  expect_input_error([&] { load_doc(doc); }, "/instances/2/translate/1", "expected a number");
+  doc["instances"][1]["material"] = "green";
+  expect_input_error([&] { load_doc(doc); }, "/instances/1/material", "no material named \"green\"");
+  doc["instances"][0].erase("material");
+  expect_input_error([&] { load_doc(doc); }, "/instances/0", "missing required key \"material\"");
+  // The same problems, read from the whole document, in the same order.
+  expect_input_error([&] { load_doc(doc, {"instances[2].mesh=cube"}); }, "/instances/0",
+                     "missing required key \"material\"");
+}
+
 // --max-vertices bounds a scene's instances too, checked on the array before any instance is built.
 TEST(JsonSceneErrors, InstancesBeyondTheVertexBudgetAreRefused) {
   const std::string text = crates_document().dump();
