@@ -67,43 +67,29 @@ int open_output_folder(const fs::path& folder, const std::optional<fs::path>& ro
     return descriptor;
   }
   const fs::path base = root->empty() ? fs::path(".") : root->lexically_normal();
-  const auto inside = [](const fs::path& path) { return !path.empty() && *path.begin() != ".."; };
-  // Where the folder lies in the root as both resolve now: for a path that is not lexically inside, and for a retry
-  // after RESOLVE_BENEATH refused an absolute link (it refuses every one, even one that stays inside).
-  const auto resolved_relative = [&]() -> fs::path {
-    std::error_code error;
-    const fs::path absolute = fs::absolute(folder, error);
-    if (error) return {};
-    const fs::path real = fs::weakly_canonical(absolute, error);
-    if (error) return {};
-    const fs::path real_base = fs::canonical(base, error);
-    if (error) return {};
-    return real.lexically_relative(real_base);
-  };
-  fs::path relative = folder.lexically_normal().lexically_relative(base);
-  if (!inside(relative)) relative = resolved_relative();
-  if (!inside(relative)) {
-    why = "it lies outside the working folder";
-    return -1;
-  }
   const int root_descriptor = ::open(base.c_str(), flags);
   if (root_descriptor < 0) {
     why = errno_message(errno);
     return -1;
   }
-  int error = 0;
-  int descriptor = file_source_detail::open_folder_beneath(root_descriptor, relative, error);
-  if (descriptor < 0 && error == EXDEV) {
-    const fs::path again = resolved_relative();
-    if (inside(again) && again != relative)
-      descriptor = file_source_detail::open_folder_beneath(root_descriptor, again, error);
-  }
+  const auto resolve = [](const fs::path& path) -> std::optional<fs::path> {
+    std::error_code error;
+    const fs::path absolute = fs::absolute(path, error);
+    if (error) return std::nullopt;
+    fs::path real = fs::weakly_canonical(absolute, error);
+    if (error) return std::nullopt;
+    return real;
+  };
+  const file_source_detail::OpenedBeneath opened =
+      file_source_detail::open_path_beneath(root_descriptor, base, folder, resolve, true);
   ::close(root_descriptor);
-  if (descriptor < 0) {
-    why = error == EXDEV ? "a symbolic link on its path leads out of the working folder"
-                         : file_source_detail::why_not_beneath(error);
+  if (opened.outside) {
+    why = "it lies outside the working folder";
+  } else if (opened.descriptor < 0) {
+    why = opened.error == EXDEV ? "a symbolic link on its path leads out of the working folder"
+                                : file_source_detail::why_not_beneath(opened.error);
   }
-  return descriptor;
+  return opened.descriptor;
 }
 
 }  // namespace

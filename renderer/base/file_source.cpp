@@ -162,6 +162,12 @@ std::vector<unsigned char> read_regular_file(const fs::path& path, const std::st
   return read_opened(opened, limit, display_name);
 }
 
+std::string read_failure_reason(const InputError& error) {
+  constexpr std::string_view prefix = "cannot read: ";
+  const std::string_view message = error.message();
+  return std::string(message.substr(message.starts_with(prefix) ? prefix.size() : 0));
+}
+
 namespace file_source_detail {
 
 namespace {
@@ -231,6 +237,34 @@ int open_folder_beneath(int folder_descriptor, const fs::path& relative, int& er
   return open_beneath_with(folder_descriptor, relative, error, walk, O_PATH | O_DIRECTORY | O_CLOEXEC);
 }
 
+OpenedBeneath open_path_beneath(int folder_descriptor, const fs::path& folder, const fs::path& path,
+                                const Resolver& resolve, bool as_folder) {
+  const auto inside = [](const fs::path& relative) {
+    return !relative.empty() && *relative.begin() != ".." && !relative.is_absolute();
+  };
+  const auto resolved_relative = [&]() -> fs::path {
+    const std::optional<fs::path> real = resolve(path), real_folder = resolve(folder);
+    return real && real_folder ? real->lexically_relative(*real_folder) : fs::path();
+  };
+  const auto open = [&](const fs::path& relative, int& error) {
+    return as_folder ? open_folder_beneath(folder_descriptor, relative, error)
+                     : open_beneath(folder_descriptor, relative, error);
+  };
+  OpenedBeneath opened;
+  fs::path relative = path.lexically_normal().lexically_relative(folder.lexically_normal());
+  if (!inside(relative)) relative = resolved_relative();
+  if (!inside(relative)) {
+    opened.outside = true;
+    return opened;
+  }
+  opened.descriptor = open(relative, opened.error);
+  if (opened.descriptor < 0 && opened.error == EXDEV) {
+    const fs::path again = resolved_relative();
+    if (inside(again) && again != relative) opened.descriptor = open(again, opened.error);
+  }
+  return opened;
+}
+
 std::string why_not_beneath(int error) {
   if (error == EXDEV) return "a symbolic link on its path leads out of the folder";
   if (error == ENOLINK)
@@ -264,28 +298,15 @@ ConfinedFiles::ConfinedFiles(const FileSource& files, const fs::path& folder, bo
   }
   // A glTF model's folder inside a JSON scene's, a scene's folder inside a batch's working folder: opened beneath the
   // held parent, so that the folder swapped for a link cannot lead out of it either.
-  const auto inside = [](const fs::path& relative) {
-    return !relative.empty() && *relative.begin() != ".." && !relative.is_absolute();
-  };
-  const auto resolved_relative = [&]() -> fs::path {
-    const std::optional<fs::path> real = files_.resolved(folder_), real_parent = files_.resolved(parent->folder_);
-    return real && real_parent ? real->lexically_relative(*real_parent) : fs::path();
-  };
-  fs::path relative = folder_.lexically_relative(parent->folder_);
-  if (!inside(relative)) relative = resolved_relative();
-  if (!inside(relative)) {
+  const file_source_detail::OpenedBeneath opened = file_source_detail::open_path_beneath(
+      parent->folder_descriptor_, parent->folder_, folder_,
+      [this](const fs::path& path) { return files_.resolved(path); }, true);
+  folder_descriptor_ = opened.descriptor;
+  if (opened.outside) {
     folder_why_ = "cannot open " + folder_name_ + ": it lies outside " + parent->folder_name_;
-    return;
+  } else if (folder_descriptor_ < 0) {
+    folder_why_ = "cannot open " + folder_name_ + ": " + file_source_detail::why_not_beneath(opened.error);
   }
-  int error = 0;
-  folder_descriptor_ = file_source_detail::open_folder_beneath(parent->folder_descriptor_, relative, error);
-  if (folder_descriptor_ < 0 && error == EXDEV) {
-    const fs::path again = resolved_relative();
-    if (inside(again) && again != relative)
-      folder_descriptor_ = file_source_detail::open_folder_beneath(parent->folder_descriptor_, again, error);
-  }
-  if (folder_descriptor_ < 0)
-    folder_why_ = "cannot open " + folder_name_ + ": " + file_source_detail::why_not_beneath(error);
 }
 
 ConfinedFiles::~ConfinedFiles() {
@@ -294,58 +315,34 @@ ConfinedFiles::~ConfinedFiles() {
 
 ConfinedFiles::Kept ConfinedFiles::open_and_read(const fs::path& path) const {
   Kept kept;
-  const auto why_of = [](const InputError& error) {
-    constexpr std::string_view prefix = "cannot read: ";
-    const std::string_view message = error.message();
-    return std::string(message.substr(message.starts_with(prefix) ? prefix.size() : 0));
-  };
   if (!files_.on_disk()) {
     try {
       kept.bytes = files_.read(path, path.string());
     } catch (const InputError& error) {
-      kept.why = why_of(error);
+      kept.why = read_failure_reason(error);
     }
     kept.size = kept.bytes.size();
     return kept;
   }
-  // Where the path lies in the folder: lexically, else (an absolute path through a link to the folder) as both
-  // resolve now. Either way the open below is what decides, beneath the held descriptor.
-  const auto inside = [](const fs::path& relative) {
-    return !relative.empty() && *relative.begin() != ".." && !relative.is_absolute();
-  };
-  fs::path relative = path.lexically_normal().lexically_relative(folder_);
-  if (!allow_external_ && !inside(relative)) {
-    const std::optional<fs::path> real = files_.resolved(path), real_folder = files_.resolved(folder_);
-    if (real && real_folder) relative = real->lexically_relative(*real_folder);
-  }
   OpenedFile opened;
   if (allow_external_) {
     opened = open_regular_file(path);  // no confinement: by its name, links followed wherever they lead
-  } else if (!inside(relative)) {
-    kept.why = "it lies outside " + folder_name_;
-    return kept;
-  } else if (folder_descriptor_ < 0) {
-    kept.why = folder_why_;
-    return kept;
   } else {
-    int error = 0;
-    int descriptor = file_source_detail::open_beneath(folder_descriptor_, relative, error);
-    if (descriptor < 0 && error == EXDEV) {
-      // RESOLVE_BENEATH refuses every absolute link, even one that names a file inside: where the path resolves
-      // inside now, it is opened again by that resolved path, still beneath the folder (a link changed in between is
-      // refused the same way).
-      const std::optional<fs::path> real = files_.resolved(path), real_folder = files_.resolved(folder_);
-      if (real && real_folder) {
-        const fs::path resolved_relative = real->lexically_relative(*real_folder);
-        if (inside(resolved_relative) && resolved_relative != relative)
-          descriptor = file_source_detail::open_beneath(folder_descriptor_, resolved_relative, error);
-      }
-    }
-    if (descriptor < 0) {
-      kept.why = file_source_detail::why_not_beneath(error);
+    const file_source_detail::OpenedBeneath beneath = file_source_detail::open_path_beneath(
+        folder_descriptor_, folder_, path, [this](const fs::path& at) { return files_.resolved(at); }, false);
+    if (beneath.outside) {
+      kept.why = "it lies outside " + folder_name_;
       return kept;
     }
-    opened = checked(descriptor);
+    if (folder_descriptor_ < 0) {
+      kept.why = folder_why_;
+      return kept;
+    }
+    if (beneath.descriptor < 0) {
+      kept.why = file_source_detail::why_not_beneath(beneath.error);
+      return kept;
+    }
+    opened = checked(beneath.descriptor);
   }
   if (!opened.why.empty()) {
     kept.why = opened.why;
@@ -354,7 +351,7 @@ ConfinedFiles::Kept ConfinedFiles::open_and_read(const fs::path& path) const {
   try {
     kept.bytes = read_opened(opened, std::numeric_limits<std::size_t>::max(), path.string());
   } catch (const InputError& error) {
-    kept.why = why_of(error);
+    kept.why = read_failure_reason(error);
   }
   kept.size = kept.bytes.size();
   return kept;

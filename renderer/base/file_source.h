@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -14,6 +15,8 @@
 #include <vector>
 
 namespace glint {
+
+struct InputError;
 
 class FileSource {
  public:
@@ -99,6 +102,10 @@ class ConfinedFiles final : public FileSource {
   mutable std::map<std::filesystem::path, Kept> kept_;
 };
 
+// Why a FileSource::read failed, without the "cannot read: " its message starts with, for a message of the caller's
+// own ("cannot open textures/wood.png: it is not a regular file (a FIFO)").
+std::string read_failure_reason(const InputError& error);
+
 namespace file_source_detail {
 // A descriptor of `relative` beneath the folder `folder_descriptor`, opened for reading without blocking, with no
 // symbolic link followed out of the folder; -1 with `error` set when it cannot be (EXDEV: a link or ".." leads out;
@@ -110,6 +117,20 @@ int open_beneath(int folder_descriptor, const std::filesystem::path& relative, i
 int open_folder_beneath(int folder_descriptor, const std::filesystem::path& relative, int& error, bool walk = false);
 // The reason a message gives for open_beneath's `error`.
 std::string why_not_beneath(int error);
+
+// `path` opened beneath the held `folder_descriptor` of `folder` (as a folder to hold, or a file to read): relative to
+// the folder lexically, else as both resolve now through `resolve` (an absolute path through a link to the folder).
+// RESOLVE_BENEATH refuses every absolute link, even one that names a file inside, so a refusal (EXDEV) is retried
+// once by the path as it resolves now; a link changed in between is refused the same way. `outside`: the path lies
+// outside the folder either way, and nothing was opened.
+struct OpenedBeneath {
+  int descriptor = -1;
+  int error = 0;
+  bool outside = false;
+};
+using Resolver = std::function<std::optional<std::filesystem::path>(const std::filesystem::path&)>;
+OpenedBeneath open_path_beneath(int folder_descriptor, const std::filesystem::path& folder,
+                                const std::filesystem::path& path, const Resolver& resolve, bool as_folder);
 }  // namespace file_source_detail
 
 // Files held in memory under an absolute root, as if that folder held them; a relative path starts at the root.

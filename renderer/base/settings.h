@@ -84,10 +84,10 @@ inline constexpr int largest_max_texture_pixels = 1 << 30;
 inline constexpr int default_max_vertices = 1 << 24;
 inline constexpr int largest_max_vertices = std::numeric_limits<int>::max();
 
-// The longest string a JSON scene or a batch manifest line may hold, as written: their strings are names, paths and
-// keywords, and a longer one is refused before it is parsed (README, "Bad and hostile files"). glTF files, whose
-// data: URIs are legitimately hundreds of megabytes, have no such limit.
-inline constexpr std::size_t max_scene_string_bytes = std::size_t{1} << 20;
+// The longest string or number a JSON scene or a batch manifest line may hold, as written: their strings are names,
+// paths and keywords, and a longer token is refused before it is parsed (README, "Bad and hostile files"). glTF
+// files, whose data: URIs are legitimately hundreds of megabytes, have no such limit.
+inline constexpr std::size_t max_json_token_bytes = std::size_t{1} << 20;
 
 // What a scene file yields: given to the loaders before the scene (and so its render block) exists.
 struct LoadOptions {

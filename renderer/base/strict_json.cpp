@@ -165,18 +165,21 @@ class StrictDocumentBuilder {
   }
 
   // Whether the innermost open container is the streamed array: the document's object, at streamed_key_.
-  bool filling_streamed_array() const {
-    return sink_ != nullptr && levels_.size() == 2 && levels_[0].container->is_object() &&
+  bool filling_streamed_array() const { return levels_.size() == 2 && filling_streamed_array_at(1); }
+  // Whether the open container at `level` (of those open) is the streamed array.
+  bool filling_streamed_array_at(std::size_t level) const {
+    return sink_ != nullptr && level == 1 && levels_.size() > 1 && levels_[0].container->is_object() &&
            levels_[0].key == streamed_key_ && levels_[1].container->is_array();
   }
 
-  // A value just completed as the streamed array's last element goes to the sink; null stays in its place, so
-  // that the array's size still counts the elements for the pointers of later ones.
+  // A value just completed as the streamed array's element goes to the sink and leaves the array, which so never
+  // holds more than the element being parsed; streamed_ counts those gone, for the pointers of later ones.
   void hand_over_if_streamed() {
     if (!filling_streamed_array()) return;
     json& array = *levels_[1].container;
-    (*sink_)(array.size() - 1, array.back());
-    array.back() = nullptr;
+    (*sink_)(streamed_, array.back());
+    array.erase(array.size() - 1);
+    ++streamed_;
   }
 
   // Returns the new value's place so containers can be filled in place, as nlohmann's DOM parser does.
@@ -204,7 +207,7 @@ class StrictDocumentBuilder {
       } else {
         // An enclosing array already holds the container being filled (its last element); the innermost
         // array is about to receive its next element.
-        const std::size_t size = level.container->size();
+        const std::size_t size = level.container->size() + (i == 1 && filling_streamed_array_at(i) ? streamed_ : 0);
         pointer = child(pointer, i + 1 < levels_.size() ? size - 1 : size);
       }
     }
@@ -215,6 +218,7 @@ class StrictDocumentBuilder {
   const std::string& name_;
   std::string_view streamed_key_;
   const ElementSink* sink_ = nullptr;
+  std::size_t streamed_ = 0;  // elements handed to the sink
   json root_;
   std::vector<Level> levels_;
 };
@@ -225,16 +229,41 @@ std::string json_text(const nlohmann::json& value, int indent) {
   return value.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-void refuse_long_strings(std::string_view text, const std::string& display_name, std::size_t max_bytes,
-                         std::string_view what_strings_are) {
+void refuse_long_tokens(std::string_view text, const std::string& display_name, std::size_t max_bytes,
+                        std::string_view tokens_are) {
+  const auto refuse = [&](std::string_view kind, std::size_t length, std::size_t at) {
+    const auto [line, column] = line_and_column(text, at);
+    throw InputError(display_name, "",
+                     fmt::format("{} of {} bytes at line {}, column {}: {} at most {} bytes", kind, length, line,
+                                 column, tokens_are, max_bytes));
+  };
   const auto next_quote = [text](std::size_t from) -> std::size_t {
     if (from >= text.size()) return text.size();
     const void* found = std::memchr(text.data() + from, '"', text.size() - from);
     return found == nullptr ? text.size() : static_cast<std::size_t>(static_cast<const char*>(found) - text.data());
   };
+  // Between strings: the runs of characters a number is written with.
+  const auto check_numbers = [&](std::size_t from, std::size_t to) {
+    std::size_t run = 0;
+    for (std::size_t i = from; i < to; ++i) {
+      const char c = text[i];
+      const bool number_character = (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
+      run = number_character ? run + 1 : 0;
+      if (run > max_bytes) {
+        std::size_t end = i;
+        while (end < to && ((text[end] >= '0' && text[end] <= '9') ||
+                            std::string_view("+-.eE").find(text[end]) != std::string_view::npos))
+          ++end;
+        refuse("a number", end - (i + 1 - run), i + 1 - run);
+      }
+    }
+  };
   // Outside strings a quote opens one; inside, the next quote not escaped (after an even run of backslashes)
   // closes it. Text that is not JSON is the parser's to refuse: here an unclosed string runs to the end.
-  for (std::size_t open = next_quote(0); open < text.size();) {
+  std::size_t outside_from = 0;
+  for (std::size_t open = next_quote(0);;) {
+    check_numbers(outside_from, open);
+    if (open >= text.size()) return;
     std::size_t close = next_quote(open + 1);
     while (close < text.size()) {
       std::size_t backslashes = 0;
@@ -242,23 +271,14 @@ void refuse_long_strings(std::string_view text, const std::string& display_name,
       if (backslashes % 2 == 0) break;
       close = next_quote(close + 1);
     }
-    const std::size_t length = close - open - 1;
-    if (length > max_bytes) {
-      const auto [line, column] = line_and_column(text, open);
-      throw InputError(display_name, "",
-                       fmt::format("a string of {} bytes at line {}, column {}: {} at most {} bytes", length, line,
-                                   column, what_strings_are, max_bytes));
-    }
+    if (close - open - 1 > max_bytes) refuse("a string", close - open - 1, open);
+    outside_from = close + 1;
     open = next_quote(close + 1);
   }
 }
 
-nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name) {
-  return parse_json_strictly(text, display_name, {}, nullptr);
-}
-
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name,
-                                   std::string_view streamed_key, const ElementSink& sink) {
+                                   const StrictJsonOptions& options) {
   // nlohmann's reader ends the input at a NUL byte, so "{}\0garbage" would pass as "{}". JSON text holds no NUL
   // anywhere (in a string it must be written \u0000).
   if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
@@ -268,7 +288,12 @@ nlohmann::json parse_json_strictly(std::string_view text, const std::string& dis
                                  "in a string it is written \\u0000)",
                                  line, column));
   }
-  StrictDocumentBuilder builder(text, display_name, streamed_key, sink ? &sink : nullptr);
+  // Only for what may be a document: text that starts otherwise is the parser's to refuse, at its first byte.
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (options.max_token_bytes > 0 && first != std::string_view::npos && (text[first] == '{' || text[first] == '[')) {
+    refuse_long_tokens(text, display_name, options.max_token_bytes, options.tokens_are);
+  }
+  StrictDocumentBuilder builder(text, display_name, options.streamed_key, options.sink ? &options.sink : nullptr);
   // The builder throws on every error, so a parse that returns has succeeded.
   const bool parsed = json::sax_parse(text.begin(), text.end(), &builder, json::input_format_t::json,
                                       /*strict=*/true, /*ignore_comments=*/false);

@@ -23,23 +23,32 @@
 
 namespace glint {
 
+// Handed each element of a streamed array as soon as it is parsed, with its index; it may keep the element (move it).
+using ElementSink = std::function<void(std::size_t index, nlohmann::json& element)>;
+
+struct StrictJsonOptions {
+  // Tokens (strings and numbers, as written) longer than this are refused before any parsing, naming their line and
+  // column and `tokens_are` ("a JSON scene's strings are names and paths, of"): nlohmann's lexer keeps two growing
+  // copies of every token, so a 200 MB string would cost over a gigabyte to refuse once read (README, "Bad and
+  // hostile files"). 0: no limit (glTF, whose data: URIs are legitimately hundreds of megabytes).
+  std::size_t max_token_bytes = 0;
+  std::string_view tokens_are;
+  // The array at the document's top-level key `streamed_key` goes to `sink` element by element and is left empty
+  // in the document: a section of millions of small objects never exists as a whole document.
+  std::string_view streamed_key;
+  ElementSink sink;
+};
+
 // Parses JSON text strictly: syntax errors (a NUL byte anywhere, anything but whitespace after the document) are
 // InputErrors with line and column, duplicate keys and numbers out of double range are InputErrors at the pointer
 // of the offending value.
-nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name);
-
-// Refuses, before any parsing, a string token of more than `max_bytes` bytes as written (exit 3, with its line and
-// column and `what_strings_are`): nlohmann's lexer keeps two growing copies of every token, so a 200 MB string
-// would cost over a gigabyte to refuse after it was read (README, "Bad and hostile files"). One pass of memchr.
-void refuse_long_strings(std::string_view text, const std::string& display_name, std::size_t max_bytes,
-                         std::string_view what_strings_are);
-
-// The same, handing each element of the array at the document's top-level key `streamed_key` to `sink` as soon as
-// it is parsed, with its index, and leaving null in its place: a section of millions of small objects never exists
-// as a whole document (README, "Bad and hostile files"). The sink may keep the element (move it).
-using ElementSink = std::function<void(std::size_t index, nlohmann::json& element)>;
 nlohmann::json parse_json_strictly(std::string_view text, const std::string& display_name,
-                                   std::string_view streamed_key, const ElementSink& sink);
+                                   const StrictJsonOptions& options = {});
+
+// The token check of StrictJsonOptions::max_token_bytes on its own: one pass of memchr over the strings, and a byte
+// loop over what lies between them for runs of number characters.
+void refuse_long_tokens(std::string_view text, const std::string& display_name, std::size_t max_bytes,
+                        std::string_view tokens_are);
 
 // The JSON text of `value` for glint's reports, messages and metadata. A string that is not UTF-8 (a file name in
 // Latin-1, a --set value) comes from the system, not from a parsed document, so its bad bytes are written as U+FFFD

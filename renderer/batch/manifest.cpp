@@ -75,8 +75,10 @@ std::vector<ManifestLine> read_manifest_lines(std::istream& in, const std::strin
 
 BatchJob parse_job(const ManifestLine& line, const std::string& name) {
   const std::string location = manifest_location(name, line.line);
-  refuse_long_strings(line.text, location, max_scene_string_bytes, "a manifest's strings are paths and names, of");
-  BatchJob job = parse_job_object(parse_json_strictly(line.text, location), location);
+  StrictJsonOptions options;
+  options.max_token_bytes = max_json_token_bytes;
+  options.tokens_are = "a manifest's strings and numbers are paths, names and values, of";
+  BatchJob job = parse_job_object(parse_json_strictly(line.text, location, options), location);
   job.index = line.index;
   job.line = line.line;
   return job;

@@ -122,8 +122,11 @@ class InstanceReader {
 
   InstanceReader(const Reader& reader, int max_vertices) : reader_(reader), max_vertices_(max_vertices) {}
 
-  // Reads the element at `index`, until the first problem or the budget; after that only counts.
+  // Reads the element at `index`, until the first problem or the budget; after that only counts. Past the budget
+  // the file is refused whatever follows, and what was read is let go at once.
   void read(std::size_t index, const json& value) {
+    count_ = index + 1;
+    if (index == static_cast<std::size_t>(max_vertices_)) read_ = {};
     if (problem_ || index >= static_cast<std::size_t>(max_vertices_)) return;
     try {
       read_one(index, value);
@@ -133,6 +136,7 @@ class InstanceReader {
   }
 
   std::vector<Instance>& instances() { return read_; }
+  std::size_t count() const { return count_; }  // the elements the section has
   const std::string& name(std::size_t id) const { return names_[id]; }
   // The problem kept: reported after the names of the instances read before it.
   void rethrow_kept_problem() const {
@@ -185,6 +189,7 @@ class InstanceReader {
   std::vector<std::string> names_;
   std::unordered_map<std::string, std::size_t> ids_;
   std::exception_ptr problem_;
+  std::size_t count_ = 0;
 };
 
 class SceneParser {
@@ -461,15 +466,15 @@ class SceneParser {
     }
   }
 
-  // `streamed`: the elements were read as they were parsed (the section in `doc` holds nulls), else they are read
+  // `streamed`: the elements were read as they were parsed (the section in `doc` is left empty), else they are read
   // here.
   void parse_instances(const json& section, InstanceReader& instances, bool streamed) {
     reader_.array(section, "/instances", 0, std::numeric_limits<std::size_t>::max(), "instances");
-    if (section.size() > static_cast<std::size_t>(max_vertices_)) {
-      reader_.fail(
-          "/instances",
-          fmt::format("{} instances, more than the budget of {} (--max-vertices)", section.size(), max_vertices_),
-          "pass --max-vertices N to allow more, if the file is trusted and the machine has the memory");
+    const std::size_t count = streamed ? instances.count() : section.size();
+    if (count > static_cast<std::size_t>(max_vertices_)) {
+      reader_.fail("/instances",
+                   fmt::format("{} instances, more than the budget of {} (--max-vertices)", count, max_vertices_),
+                   "pass --max-vertices N to allow more, if the file is trusted and the machine has the memory");
     }
     if (!streamed) {
       // As the sink reads them: the first problem kept, reported after the names of the instances before it.
@@ -483,6 +488,7 @@ class SceneParser {
       scene_.instances = std::move(read);
       return;
     }
+    scene_.instances.reserve(read.size());
     for (Instance& instance : read) {
       // A glTF mesh is one instance per part, each with its own materials unless the instance names one, which
       // then replaces them all.
@@ -512,9 +518,10 @@ class SceneParser {
   void resolve_names(const InstanceReader& instances, Instance& instance) const {
     if (instance.material == InstanceReader::no_name)
       reader_.fail(instance.source_path, "missing required key \"material\"");
-    instance.mesh = resolve_name(mesh_names_, instances.name(instance.mesh), instance, "mesh", "meshes");
+    // The material first, as reading the whole document did.
     instance.material =
         resolve_name(material_names_, instances.name(instance.material), instance, "material", "materials");
+    instance.mesh = resolve_name(mesh_names_, instances.name(instance.mesh), instance, "mesh", "meshes");
   }
 
   std::size_t resolve_name(const NameIndex& index, const std::string& name, const Instance& instance,
@@ -550,10 +557,8 @@ class SceneParser {
     try {
       bytes = files_.read(file, file.string());
     } catch (const InputError& error) {
-      constexpr std::string_view prefix = "cannot read: ";
-      std::string_view why = error.message();
-      if (why.starts_with(prefix)) why.remove_prefix(prefix.size());
-      reader_.fail(pointer, fmt::format("cannot open {}: {}", shortened_for_message(file.string()), why));
+      reader_.fail(pointer,
+                   fmt::format("cannot open {}: {}", shortened_for_message(file.string()), read_failure_reason(error)));
     }
     if (bytes.empty())
       reader_.fail(pointer, fmt::format("{} is empty (0 bytes)", shortened_for_message(file.string())));
@@ -681,7 +686,6 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
                            const std::filesystem::path& base_dir, const std::vector<std::string>& set_overrides,
                            bool allow_external, std::optional<int> sphere_segments, const FileSource& files,
                            int max_vertices) {
-  refuse_long_strings(text, display_name, max_scene_string_bytes, "a JSON scene's strings are names and paths, of");
   // The instances are read as they are parsed (InstanceReader), unless a --set assignment writes into them.
   const bool sets_instances = std::any_of(set_overrides.begin(), set_overrides.end(), [](const std::string& set) {
     constexpr std::string_view key = "instances";
@@ -690,11 +694,14 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
   });
   const Reader instance_reader(display_name);
   InstanceReader instances(instance_reader, max_vertices);
-  json doc = sets_instances
-                 ? parse_json_strictly(text, display_name)
-                 : parse_json_strictly(text, display_name, "instances", [&instances](std::size_t index, json& element) {
-                     instances.read(index, element);
-                   });
+  StrictJsonOptions options;
+  options.max_token_bytes = max_json_token_bytes;
+  options.tokens_are = "a JSON scene's strings and numbers are names, paths and values, of";
+  if (!sets_instances) {
+    options.streamed_key = "instances";
+    options.sink = [&instances](std::size_t index, json& element) { instances.read(index, element); };
+  }
+  json doc = parse_json_strictly(text, display_name, options);
   std::vector<std::pair<std::string, const std::string*>> overridden;  // pointer written, assignment
   for (const std::string& assignment : set_overrides) {
     if (!doc.is_object()) break;  // the parse below reports it

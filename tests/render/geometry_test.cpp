@@ -107,13 +107,15 @@ TEST(LargeDraws, AMeshDrawnInPiecesCoversEveryPixel) {
 
 // Consecutive instances of one mesh and material are one instanced draw, in pieces of whole instances
 // (docs/architecture.md, "Instanced draws"). 144 overlapping cells of a 64x64 grid plane (8192 triangles, so 32
-// instances a piece: five pieces), some mirrored (a draw of their own: their faces wind the other way), at
-// depths that order the blended ones, render exactly, bit for bit, what one draw per instance renders: the same
-// scene with a copy of the material for each instance, which no draw can share.
+// instances a piece), one mirrored (a draw of its own, between a draw of 100 instances in four pieces and one of 43:
+// its faces wind the other way), at depths that order the blended ones, indexed or not, render exactly, bit for
+// bit, what one draw per instance renders: the same scene with a copy of the material for each instance, which no
+// draw can share.
 TEST(InstancedDraws, InstancesSharingAMaterialDrawExactlyWhatOneDrawEachDraws) {
   constexpr int cells = 12;
   constexpr int image_size = 96;
-  for (const AlphaMode mode : {AlphaMode::opaque, AlphaMode::blend}) {
+  for (const auto& [mode, indexed] :
+       {std::pair{AlphaMode::opaque, true}, std::pair{AlphaMode::blend, true}, std::pair{AlphaMode::opaque, false}}) {
     Scene shared = square_view(image_size);
     Light light;
     light.position = {0.3, 0.2, 1.5};
@@ -123,7 +125,7 @@ TEST(InstancedDraws, InstancesSharingAMaterialDrawExactlyWhatOneDrawEachDraws) {
     Material material = shiny(true);
     material.alpha_mode = mode;
     material.alpha = 0.5;
-    const std::size_t mesh = add_mesh(shared, grid_plane(64, true), "grid");
+    const std::size_t mesh = add_mesh(shared, grid_plane(64, indexed), "grid");
     const std::size_t surface = add_material(shared, material, "surface");
     std::size_t mirrored = 0;
     for (int i = 0; i < cells * cells; ++i) {
@@ -131,7 +133,7 @@ TEST(InstancedDraws, InstancesSharingAMaterialDrawExactlyWhatOneDrawEachDraws) {
       const double x = -1.0 + (2.0 * column + 1.0) / cells;
       const double y = -1.0 + (2.0 * row + 1.0) / cells;
       const double depth = 0.01 * ((i * 7) % 11);  // overlapping neighbours at different depths
-      const bool mirror = i % 29 == 28;
+      const bool mirror = i == 100;
       mirrored += mirror ? 1 : 0;
       add_instance(shared, mesh, surface,
                    translation(x, y, depth) * scaling((mirror ? -1.5 : 1.5) / cells, 1.5 / cells, 1.0));
@@ -143,15 +145,17 @@ TEST(InstancedDraws, InstancesSharingAMaterialDrawExactlyWhatOneDrawEachDraws) {
     FrameStats shared_stats, separate_stats;
     const Image instanced = shared_renderer().render(shared, exact_settings(), &shared_stats);
     const Image one_each = shared_renderer().render(separate, exact_settings(), &separate_stats);
-    const char* label = mode == AlphaMode::opaque ? "opaque" : "blended";
+    const std::string label =
+        std::string(mode == AlphaMode::opaque ? "opaque" : "blended") + (indexed ? ", indexed" : ", not indexed");
     EXPECT_EQ(separate_stats.draws, separate.instances.size()) << label;
     EXPECT_EQ(shared_stats.instances, shared.instances.size()) << label;
     if (mode == AlphaMode::opaque) {
-      // Each mirrored instance ends the draw before it and is one of its own.
+      // The mirrored instance ends the draw before it and is one of its own.
       EXPECT_EQ(shared_stats.draws, 2 * mirrored + 1) << label;
+      ASSERT_EQ(mirrored, 1u);
     } else {
-      // Ordered far to near, the blended instances still share draws between the mirrored ones.
-      EXPECT_LT(shared_stats.draws, shared.instances.size() / 2) << label;
+      // Ordered far to near, the blended instances still share draws, broken where the mirrored one comes.
+      EXPECT_LE(shared_stats.draws, 3u) << label;
     }
     bool any_lit = false;
     for (int y = 0; y < image_size; ++y) {

@@ -244,7 +244,7 @@ def long_values_are_cut():
             else:
                 # json.dump writes é as \u00e9: six bytes as written.
                 check(f"a string of {2 * half + 6} bytes at line 1, column " in err and
-                      "strings are names and paths, of at most 1048576 bytes" in err, f"long value in {name}: {err[:600]}")
+                      "strings and numbers are names, paths and values, of at most 1048576 bytes" in err, f"long value in {name}: {err[:600]}")
             check(err.count("\n") <= 2, f"long value in {name}: more than two lines: {err[:600]}")
 
 
@@ -388,7 +388,13 @@ def many_instances_stay_lean():
                   "sys.stdout.write(str(r.returncode) + ' ' + "
                   "str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) + '\\n')\n"
                   "sys.stdout.write(r.stdout.decode(errors='replace') + r.stderr.decode(errors='replace'))\n")
-        result = subprocess.run([sys.executable, "-c", script, glint, *command], capture_output=True, timeout=HANG)
+        # llvmpipe's threads as on the 2-core machine the bounds were measured on.
+        try:
+            result = subprocess.run([sys.executable, "-c", script, glint, *command], capture_output=True,
+                                    timeout=HANG, env={**os.environ, "LP_NUM_THREADS": "2"})
+        except subprocess.TimeoutExpired:
+            check(False, f"{command[0]} of {count} instances: hung")
+            continue
         first = result.stdout.decode().split("\n", 1)[0].split()
         code, peak = int(first[0]), int(first[1]) // 1024
         check(code == 0, f"{command[0]} of {count} instances: exit {code}: {result.stdout.decode()[-300:]}")

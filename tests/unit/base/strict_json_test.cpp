@@ -34,27 +34,31 @@ TEST(StrictJson, NothingButWhitespaceMayFollowTheDocument) {
 }
 
 // The top-level array at the streamed key goes to the sink element by element, each as soon as it is complete, and
-// null stays in its place; an array of that name anywhere else is the document's.
-TEST(StrictJson, TheStreamedArraysElementsGoToTheSinkAndLeaveNulls) {
+// leaves the document; an array of that name anywhere else is the document's.
+TEST(StrictJson, TheStreamedArraysElementsGoToTheSinkAndLeaveTheDocument) {
   std::vector<std::pair<std::size_t, nlohmann::json>> seen;
+  StrictJsonOptions options;
+  options.streamed_key = "instances";
+  options.sink = [&seen](std::size_t index, nlohmann::json& element) { seen.emplace_back(index, std::move(element)); };
   const nlohmann::json doc = parse_json_strictly(
       R"({"a": {"instances": [1]}, "instances": [{"m": [1, {"instances": [2]}]}, 7, [3], "s"], "b": [4]})",
-      "scene.json", "instances",
-      [&seen](std::size_t index, nlohmann::json& element) { seen.emplace_back(index, std::move(element)); });
+      "scene.json", options);
   ASSERT_EQ(seen.size(), 4u);
   EXPECT_EQ(seen[0], std::pair(std::size_t{0}, nlohmann::json::parse(R"({"m": [1, {"instances": [2]}]})")));
   EXPECT_EQ(seen[1], std::pair(std::size_t{1}, nlohmann::json(7)));
   EXPECT_EQ(seen[2], std::pair(std::size_t{2}, nlohmann::json::parse("[3]")));
   EXPECT_EQ(seen[3], std::pair(std::size_t{3}, nlohmann::json("s")));
-  EXPECT_EQ(doc,
-            nlohmann::json::parse(R"({"a": {"instances": [1]}, "instances": [null, null, null, null], "b": [4]})"));
+  EXPECT_EQ(doc, nlohmann::json::parse(R"({"a": {"instances": [1]}, "instances": [], "b": [4]})"));
 }
 
 // Streamed or not, a streamed element's duplicate key and out-of-range number are named by their pointers.
 TEST(StrictJson, AStreamedElementsErrorsNameTheirPointers) {
   const auto error_of = [](std::string_view text) {
     try {
-      parse_json_strictly(text, "scene.json", "instances", [](std::size_t, nlohmann::json&) {});
+      StrictJsonOptions options;
+      options.streamed_key = "instances";
+      options.sink = [](std::size_t, nlohmann::json&) {};
+      parse_json_strictly(text, "scene.json", options);
     } catch (const InputError& error) {
       return error.path() + ": " + error.message();
     }
@@ -68,11 +72,11 @@ TEST(StrictJson, AStreamedElementsErrorsNameTheirPointers) {
 }
 
 // Strings are measured as written, between their unescaped quotes, before any parsing: an escaped quote stays
-// inside, an escaped backslash before a quote does not.
-TEST(StrictJson, StringsLongerThanTheLimitAreRefusedBeforeParsing) {
+// inside, an escaped backslash before a quote does not. Numbers are the runs of their characters between strings.
+TEST(StrictJson, TokensLongerThanTheLimitAreRefusedBeforeParsing) {
   const auto refusal = [](std::string_view text, std::size_t limit) {
     try {
-      refuse_long_strings(text, "scene.json", limit, "names are");
+      refuse_long_tokens(text, "scene.json", limit, "names are");
     } catch (const InputError& error) {
       EXPECT_EQ(error.path(), "");
       return error.message();
@@ -87,6 +91,30 @@ TEST(StrictJson, StringsLongerThanTheLimitAreRefusedBeforeParsing) {
   EXPECT_EQ(refusal(R"({"ab\\": "xyz"})", 4), "accepted");
   EXPECT_EQ(refusal(R"(["", "", "abcde)", 4), "a string of 5 bytes at line 1, column 10: names are at most 4 bytes")
       << "an unclosed string runs to the end";
+  EXPECT_EQ(refusal(R"({"a": [1.5e3, -1234]})", 5), "accepted");
+  EXPECT_EQ(refusal(R"({"a": [1.5e3, -12345], "b": "abcde"})", 5),
+            "a number of 6 bytes at line 1, column 15: names are at most 5 bytes");
+  EXPECT_EQ(refusal("[1234567", 5), "a number of 7 bytes at line 1, column 2: names are at most 5 bytes");
+}
+
+// Given a limit, the parse checks the tokens of what may be a document, after the NUL check; other text is the
+// parser's to refuse.
+TEST(StrictJson, TheTokenLimitAppliesToDocumentsOnly) {
+  StrictJsonOptions options;
+  options.max_token_bytes = 3;
+  options.tokens_are = "names are";
+  const auto error_of = [&options](std::string_view text) {
+    try {
+      parse_json_strictly(text, "scene.json", options);
+    } catch (const InputError& error) {
+      return error.message();
+    }
+    return std::string("parsed");
+  };
+  EXPECT_EQ(error_of(R"({"abc": 123})"), "parsed");
+  EXPECT_EQ(error_of(R"( {"abcd": 1})"), "a string of 4 bytes at line 1, column 3: names are at most 3 bytes");
+  EXPECT_EQ(error_of(R"(["a", 1234])"), "a number of 4 bytes at line 1, column 7: names are at most 3 bytes");
+  EXPECT_EQ(error_of(R"(x"abcdefgh)").rfind("invalid JSON at line 1, column 1: ", 0), 0u);
 }
 
 TEST(StrictJson, AMegabyteStringIsShownCutInMessages) {

@@ -176,7 +176,11 @@ TEST(JsonScene, StreamedInstancesLoadWhatTheWholeDocumentWould) {
   }
   EXPECT_EQ(streamed.meshes.at(streamed.instances[2].mesh).name, "ball");
   EXPECT_EQ(streamed.materials.at(streamed.instances[2].material).name, "blue");
+  EXPECT_EQ(glm::dvec3(streamed.instances[0].world[3]), glm::dvec3(1, 2, 3));
   EXPECT_EQ(glm::dvec3(streamed.instances[1].world[3]), glm::dvec3(4, 5, 6));
+  EXPECT_EQ(streamed.instances[1].world[0][0], 2.0);
+  EXPECT_EQ(streamed.instances[2].world[1][1] * streamed.instances[2].world[1][1], 4.0)
+      << "scaled 2 in y, turned about y";
 
   json doc = json::parse(instances_first);
   doc["instances"][2]["translate"] = {0, "x", 0};
