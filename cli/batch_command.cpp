@@ -18,6 +18,7 @@
 #include <functional>
 #include <future>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/interrupts.h"
 #include "cli/option_parsing.h"
 #include "cli/render_job.h"
 #include "cli/report.h"
@@ -138,22 +140,9 @@ void remove_temporaries_of(const std::string& output) {
   }
 }
 
-// SIGINT and SIGTERM: the job in flight finishes (its outputs are renamed into place whole, or not at all), then
-// the batch stops. The handlers are one-shot, so a second signal ends the process at once.
+// SIGINT, SIGTERM and SIGHUP (cli/interrupts.h): the first lets the jobs in flight finish (their outputs are renamed
+// into place whole, or not at all) and then stops the batch; a second ends it at once, its unfinished outputs removed.
 std::atomic<int> stop_signal{0};
-
-extern "C" void on_stop_signal(int signal) {
-  stop_signal.store(signal);
-}
-
-void install_stop_handlers() {
-  struct sigaction action {};
-  action.sa_handler = on_stop_signal;
-  action.sa_flags = SA_RESETHAND;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
 
 std::vector<ManifestLine> read_manifest(const std::string& manifest, std::string& name) {
   if (manifest == "-") {
@@ -303,9 +292,37 @@ int run_batch(const BatchArguments& arguments) {
     if (!arguments.resume_at || line.index >= *arguments.resume_at) mine.push_back(&line);
   }
 
-  install_stop_handlers();
   const bool progress = isatty(STDERR_FILENO) != 0;
   const bool json_lines = isatty(STDOUT_FILENO) == 0;
+  // The jobs begun and not yet reported, by index: a second signal reports them "interrupted". Each line is printed
+  // under the lock, so that a job is reported once, one way or the other.
+  std::mutex unreported_mutex;
+  std::map<std::size_t, nlohmann::json> unreported;
+  std::atomic<std::size_t> rendering{0};  // the job being rendered, for the first signal's message
+  on_interrupt(
+      [&](int signal) {
+        stop_signal.store(signal);
+        if (progress) std::fprintf(stderr, "\r\033[K");
+        print_message("note", fmt::format("stopping after job {} (the jobs in flight finish); send the signal again "
+                                          "(press Ctrl-C again) to abort",
+                                          rendering.load()));
+        std::fflush(stderr);
+      },
+      [&](int /*signal*/) {
+        unreported_mutex.lock();  // NOLINT(bugprone-unused-return-value): held until the process ends
+        for (auto& [index, line] : unreported) {
+          line["status"] = "interrupted";
+          if (json_lines) std::printf("%s\n", json_text(line).c_str());
+        }
+        std::fflush(stdout);
+      });
+  // The handlers above reach this function's locals: gone with them, however it ends.
+  struct ForgetHandlers {
+    ForgetHandlers() = default;
+    ForgetHandlers(const ForgetHandlers&) = delete;
+    ForgetHandlers& operator=(const ForgetHandlers&) = delete;
+    ~ForgetHandlers() { on_interrupt({}, {}); }
+  } forget_handlers;
   // 8 MiB MSAA bands: measured on the built-in scene at 800x600, 100 jobs, 38.9 images/s against 34-35 with one
   // render's 1.4 MiB bands and 36.3 with the whole frame at once (README, "Batch throughput").
   constexpr std::size_t batch_band_bytes = std::size_t{8} << 20;
@@ -332,6 +349,8 @@ int run_batch(const BatchArguments& arguments) {
       print_message("error", fmt::format("{} (job {}): {}", location, line["job"].get<std::size_t>(), error->what()));
     }
     ++done;
+    const std::lock_guard lock(unreported_mutex);
+    unreported.erase(line["job"].get<std::size_t>());
     if (json_lines) {
       std::printf("%s\n", json_text(line).c_str());
       std::fflush(stdout);
@@ -422,6 +441,11 @@ int run_batch(const BatchArguments& arguments) {
     nlohmann::json line = {{"job", job.index},
                            {"line", job.line},
                            {"scene", job.scene ? nlohmann::json(job.scene->string()) : nlohmann::json(nullptr)}};
+    rendering.store(job.index);
+    {
+      const std::lock_guard lock(unreported_mutex);
+      unreported[job.index] = line;
+    }
     std::optional<RenderedJob> finished;
     std::optional<Error> failure;
     bool skip = false;
@@ -487,7 +511,7 @@ int run_batch(const BatchArguments& arguments) {
     std::fprintf(stderr,
                  "glint: batch stopped by %s after %zu of %zu jobs; every file written is whole. To go on, run the "
                  "same command with --skip-existing\n",
-                 signal == SIGINT ? "SIGINT" : "SIGTERM", done, shard_jobs);
+                 signal == SIGINT ? "SIGINT" : (signal == SIGTERM ? "SIGTERM" : "SIGHUP"), done, shard_jobs);
     code = 128 + signal;
   }
   // As `glint render` does: the outputs are in place, the context is left to the kernel (README, "Speed").

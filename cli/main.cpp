@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/interrupts.h"
 #include "cli/memory.h"
 #include "cli/report.h"
 #include "renderer/base/errors.h"
@@ -31,6 +32,9 @@ int main(int argc, char** argv) {
                    std::string_view(argv[1]) == "compare")) {
     glint::cli::reexec_with_huge_pages(argv);
   }
+  // Before any other thread exists: every thread inherits the blocked signals, which one thread takes (README,
+  // "Interrupted commands").
+  glint::cli::watch_interrupts();
   // The set-up of the command line is inside the handlers below too: what it throws (CLI11's ConstructionError
   // for an option declared twice, std::bad_alloc) is a bug or out of memory, reported as such, not an abort.
   try {

@@ -3,7 +3,6 @@
 // variation of the GL engine's settings in one process; each row gets its cold first-frame time, its median frame
 // time, and its error against the reference.
 #include <fmt/format.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/interrupts.h"
 #include "cli/option_parsing.h"
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
@@ -194,10 +194,8 @@ void write_plot(const std::string& path, const std::string& csv, const std::stri
   }
   // Debian's interpreter, the one python3-matplotlib installs for, ahead of any other python3 on the PATH.
   const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command =
-      fmt::format("{} '{}' '{}' '{}' '{}'", python, script.string(), data.string(), temporary.string(), title);
-  const int result = std::system(command.c_str());
-  const int status = WIFEXITED(result) ? WEXITSTATUS(result) : result;
+  // Run directly, not through a shell: no quoting of the paths and title, and an interrupt ends the script too.
+  const int status = run_program({python, script.string(), data.string(), temporary.string(), title});
   std::filesystem::remove(data, ignored);
   if (status != 0) {
     throw OutputError(path, fmt::format("the plot script failed (exit status {}); it needs python3 and matplotlib "

@@ -134,6 +134,11 @@ set_tests_properties(cli.non_utf8_names PROPERTIES LABELS cli)
 add_test(NAME cli.hostile_inputs COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/hostile_inputs_test.py
                                          $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/hostile)
 set_tests_properties(cli.hostile_inputs PROPERTIES LABELS cli TIMEOUT 300)
+# SIGINT, SIGTERM and SIGHUP to a render, a reference render and a batch (README, "Interrupted commands"; issue 29):
+# nothing but whole outputs left, 128 + the signal, one line.
+add_test(NAME cli.interrupts COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/interrupt_test.py
+                                     $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/interrupts)
+set_tests_properties(cli.interrupts PROPERTIES LABELS cli TIMEOUT 300)
 # Faults on every write and read path (README, "Bad and hostile files"): real ones where the machine allows (a tmpfs
 # in a private mount namespace), and always the same through the LD_PRELOAD library tools/fault_shim.c.
 add_library(glint_fault_shim MODULE tools/fault_shim.c)

@@ -1,15 +1,19 @@
 #include "renderer/base/atomic_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <ctime>
 #include <map>
 #include <mutex>
 #include <random>
+#include <set>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -38,9 +42,15 @@ std::string random_suffix(std::mt19937& generator) {
 
 // The output each held temporary's descriptor stands for, for final_path_for: writers are handed the temporary as
 // "/proc/self/fd/N" and name the output the user asked for in their errors.
+// Also what an interrupted command removes (abandon_unfinished_outputs): every temporary not yet renamed into place.
 struct HeldFolders {
+  struct Held {
+    fs::path final_path;
+    int folder = -1;             // the held output folder
+    std::string temporary_name;  // in that folder
+  };
   std::mutex mutex;
-  std::map<int, fs::path> outputs;  // the temporary's descriptor -> the final path
+  std::map<int, Held> outputs;  // the temporary's descriptor -> what it stands for
 };
 
 HeldFolders& held_folders() {
@@ -92,6 +102,57 @@ int open_output_folder(const fs::path& folder, const std::optional<fs::path>& ro
   return opened.descriptor;
 }
 
+// Whether `name` is one of AtomicOutputs' temporaries: ".NAME.glint-XXXXXX.EXT".
+bool is_temporary_name(std::string_view name) {
+  if (name.size() < 1 + temporary_marker.size() + random_suffix_length || name.front() != '.') return false;
+  const std::size_t marker = name.rfind(temporary_marker);
+  if (marker == std::string_view::npos || marker == 0) return false;
+  const std::size_t after_suffix = marker + temporary_marker.size() + random_suffix_length;
+  return after_suffix <= name.size() && (after_suffix == name.size() || name[after_suffix] == '.');
+}
+
+// A temporary younger than this is left alone whatever its lock says: its writer may be between creating and locking
+// it (glint locks at once; an older glint never did).
+constexpr std::time_t stale_after_seconds = 10;
+
+// The temporaries of writers that are gone (a kill -9, a power cut) in the held folder `folder`, removed once per
+// folder and process before the first output is reserved there (README, "Interrupted commands"). Gone is proved by
+// the kernel: the writer holds a lock on its temporary while it lives, and the lock is granted here only once no
+// process holds the file open with it. Over NFS, flock is a whole-file lock its server arbitrates.
+void remove_stale_temporaries(int folder) {
+  struct stat folder_status {};
+  if (::fstat(folder, &folder_status) != 0) return;
+  {
+    static std::mutex mutex;
+    static std::set<std::pair<dev_t, ino_t>> swept;
+    const std::lock_guard lock(mutex);
+    if (!swept.emplace(folder_status.st_dev, folder_status.st_ino).second) return;
+  }
+  const int listing = ::openat(folder, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (listing < 0) return;
+  DIR* entries = ::fdopendir(listing);
+  if (entries == nullptr) {
+    ::close(listing);
+    return;
+  }
+  const std::time_t now = std::time(nullptr);
+  while (const dirent* entry = ::readdir(entries)) {
+    const std::string_view name = entry->d_name;
+    if (!is_temporary_name(name)) continue;
+    const int file = ::openat(folder, entry->d_name, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (file < 0) continue;
+    struct stat opened {
+    }, named{};
+    const bool stale = ::fstat(file, &opened) == 0 && S_ISREG(opened.st_mode) &&
+                       now - opened.st_mtime >= stale_after_seconds && ::flock(file, LOCK_EX | LOCK_NB) == 0 &&
+                       ::fstatat(folder, entry->d_name, &named, AT_SYMLINK_NOFOLLOW) == 0 &&
+                       named.st_dev == opened.st_dev && named.st_ino == opened.st_ino;
+    if (stale) ::unlinkat(folder, entry->d_name, 0);
+    ::close(file);
+  }
+  ::closedir(entries);
+}
+
 }  // namespace
 
 AtomicOutputs::~AtomicOutputs() {
@@ -131,6 +192,7 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<
     throw OutputError(final_path.string(), "cannot write: is a folder");
   }
 
+  remove_stale_temporaries(folder);
   const std::string stem = final_path.stem().string();
   const std::string extension = final_path.extension().string();
   // Not mkstemp: its files are mode 0600, and fixing that with fchmod means reading the umask, which can only
@@ -145,8 +207,14 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<
     std::string name = prefix;
     name += random_suffix(generator);
     name += extension;
+    // Made and registered in one step: an interrupt (abandon_unfinished_outputs) finds every temporary there is.
+    HeldFolders& held = held_folders();
+    const std::lock_guard lock(held.mutex);
     const int fd = ::openat(folder, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
+      // Locked while it lives: a later glint's sweep (remove_stale_temporaries) removes only temporaries whose writer
+      // is gone, which the kernel proves by granting the lock. Where the filesystem has no locks, none is removed.
+      ::flock(fd, LOCK_EX | LOCK_NB);
       // Held open: writers reopen the file itself through /proc/self/fd/N, never its name, so a link or another file
       // put in its place in the folder is neither written through nor (checked at commit) renamed into place.
       struct stat created {};
@@ -154,9 +222,7 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<
       fs::path written =
           descriptor_paths_work() ? fs::path(std::string(descriptor_folder) + std::to_string(fd)) : folder_path / name;
       try {
-        HeldFolders& held = held_folders();
-        const std::lock_guard lock(held.mutex);
-        held.outputs[fd] = final_path;
+        held.outputs[fd] = HeldFolders::Held{final_path, folder, name};
         entries_.push_back({written, final_path, folder, fd, name, final_name, created.st_dev, created.st_ino});
       } catch (...) {
         ::unlinkat(folder, name.c_str(), 0);
@@ -204,8 +270,18 @@ void AtomicOutputs::commit() {
   }
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const Entry& entry = entries_[i];
-    if (::renameat(entry.folder, entry.temporary_name.c_str(), entry.folder, entry.final_name.c_str()) != 0)
-      fail(i, entry.final_path, "cannot move the finished file into place: " + errno_message(errno));
+    int error = 0;
+    {
+      // Renamed and unregistered in one step: an interrupt removes a temporary or finds it in place, never both.
+      HeldFolders& held = held_folders();
+      const std::lock_guard lock(held.mutex);
+      if (::renameat(entry.folder, entry.temporary_name.c_str(), entry.folder, entry.final_name.c_str()) == 0) {
+        held.outputs.erase(entry.file);
+      } else {
+        error = errno;
+      }
+    }
+    if (error != 0) fail(i, entry.final_path, "cannot move the finished file into place: " + errno_message(error));
   }
   release_folders();
 }
@@ -267,7 +343,8 @@ fs::path final_path_for(const fs::path& file) {
       {
         HeldFolders& held = held_folders();
         const std::lock_guard lock(held.mutex);
-        if (const auto found = held.outputs.find(descriptor); found != held.outputs.end()) return found->second;
+        if (const auto found = held.outputs.find(descriptor); found != held.outputs.end())
+          return found->second.final_path;
       }
       // Not reserved by this copy of glint's base (the OpenImageIO module links its own): the file the descriptor
       // holds, by the absolute name it has in its folder.
@@ -281,6 +358,17 @@ fs::path final_path_for(const fs::path& file) {
 
 std::string output_display_name(const std::filesystem::path& file) {
   return final_path_for(file).string();
+}
+
+std::vector<fs::path> abandon_unfinished_outputs() {
+  HeldFolders& held = held_folders();
+  // Locked for good: no temporary is made or renamed after this, in any thread, before the process ends.
+  held.mutex.lock();  // NOLINT(bugprone-unused-return-value): never unlocked, by design
+  std::vector<fs::path> removed;
+  for (const auto& [descriptor, output] : held.outputs) {
+    if (::unlinkat(output.folder, output.temporary_name.c_str(), 0) == 0) removed.push_back(output.final_path);
+  }
+  return removed;
 }
 
 }  // namespace glint

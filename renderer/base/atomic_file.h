@@ -53,6 +53,11 @@ class AtomicOutputs {
   std::vector<Entry> entries_;
 };
 
+// For a command interrupted by a signal, just before it ends (cli/interrupts.h): removes every temporary of every
+// AtomicOutputs of the process that is not yet renamed into place, and returns the outputs they stood for. Outputs
+// already in place are kept. From then on no temporary is made or renamed in this process: call it only to end it.
+std::vector<std::filesystem::path> abandon_unfinished_outputs();
+
 // A library's error message about writing `temporary`, as one line that names the output the user asked for.
 std::string message_naming_output(std::string message, const std::filesystem::path& temporary);
 
