@@ -105,9 +105,13 @@ void wait_for_signals() {
 
 }  // namespace
 
-void watch_interrupts() {
+void block_interrupts() {
   const sigset_t set = watched_set();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+void watch_interrupts() {
+  block_interrupts();
   std::thread(wait_for_signals).detach();
 }
 

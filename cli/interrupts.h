@@ -9,8 +9,10 @@
 
 namespace glint::cli {
 
-// Blocks the three signals in the calling thread, which every thread started later inherits, and starts the thread
-// that waits for them. Called first thing in main, before any other thread exists.
+// Blocks the three signals in the calling thread, which every thread started later (and a program it execs)
+// inherits. Called first thing in main, before any other thread exists.
+void block_interrupts();
+// Starts the thread that waits for them (blocking them first, if block_interrupts was not called).
 void watch_interrupts();
 
 // A command that can stop cleanly (`glint batch`: after the job in flight) gives what the first signal does instead;

@@ -27,13 +27,15 @@ void print_error(const std::string& message, const std::string& hint) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The interrupting signals blocked first of all, before any other thread exists and before the exec below, which
+  // keeps them blocked (and pending) in the new image: one thread takes them once it starts (README, "Interrupted
+  // commands"), and none that arrives meanwhile ends the process with its temporaries.
+  glint::cli::block_interrupts();
   // First, before any allocation worth the name; only for the commands that allocate images (an exec costs ~12 ms).
   if (argc > 1 && (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "batch" ||
                    std::string_view(argv[1]) == "compare")) {
     glint::cli::reexec_with_huge_pages(argv);
   }
-  // Before any other thread exists: every thread inherits the blocked signals, which one thread takes (README,
-  // "Interrupted commands").
   glint::cli::watch_interrupts();
   // The set-up of the command line is inside the handlers below too: what it throws (CLI11's ConstructionError
   // for an option declared twice, std::bad_alloc) is a bug or out of memory, reported as such, not an abort.

@@ -54,7 +54,7 @@ def renders():
     }
     for label, command in commands.items():
         for signal_number in NAMES:
-            for moment in (0.05, 1.0):
+            for moment in (0.3, 1.0):
                 folder = fresh_folder(work, f"{label}-{NAMES[signal_number]}-{moment}")
                 with open(os.path.join(folder, "old.png"), "wb") as old:
                     old.write(b"the old file")
