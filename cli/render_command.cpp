@@ -9,11 +9,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
 #include "cli/render_job.h"
 #include "cli/report.h"
+#include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/base/strict_json.h"
 #include "renderer/loaders/scene_loader.h"
@@ -86,6 +88,7 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
   if (views.size() > 1) {
     // Two views writing one file: refused before anything renders.
     std::map<std::filesystem::path, std::size_t> writers;
+    std::set<std::filesystem::path> folders;
     for (JobRequest& view : views) {
       std::vector<std::string> outputs;
       try {
@@ -94,11 +97,17 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
         continue;  // its scene cannot be loaded: the view fails when it renders, and is reported then
       }
       for (const std::string& output : outputs) {
-        const auto [at, first] = writers.emplace(std::filesystem::absolute(output).lexically_normal(), view.index);
+        const std::filesystem::path absolute = std::filesystem::absolute(output).lexically_normal();
+        const auto [at, first] = writers.emplace(absolute, view.index);
         if (!first)
           throw UsageError(
               fmt::format("views {} and {} would both write {}", at->second, view.index, output),
               "name the outputs with {index}, {stem}, {scene} or {camera}, e.g. -o 'out/{stem}_{index}.png'");
+        // Each folder made (or found unmakeable: one error, exit 5) before anything renders.
+        if (folders.insert(absolute.parent_path()).second) {
+          AtomicOutputs probe;  // uncommitted: its temporary is removed again
+          probe.reserve(output);
+        }
       }
     }
   }

@@ -46,8 +46,8 @@ glint_cli_test(negative_attenuation 3 "glint: error: builtin:crates: /lights/0/a
                render --set lights[0].attenuation=-0.5 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(missing_reference 3 "glint: error: builtin:crates: /instances/1/mesh: "
                render --set instances[1].mesh=cub -o ${GLINT_CLI_WORK}/never.png)
-glint_cli_test(unwritable_output 5 "glint: error: [^ ]*no-such-folder/out.png: "
-               render -W 16 -H 16 -o ${GLINT_CLI_WORK}/no-such-folder/out.png)
+glint_cli_test(unwritable_output 5 "glint: error: /dev/null/out.png: cannot write: Not a directory"
+               render -W 16 -H 16 -o /dev/null/out.png)
 glint_cli_test(render_builtin 0 "wrote .*builtin.png \\(64x48\\)" render -W 64 -H 48 -o ${GLINT_CLI_WORK}/builtin.png)
 glint_cli_test(scene_after_output 0 "wrote .*after.png \\(320x240\\)"
                render -o ${GLINT_CLI_WORK}/after.png ${PROJECT_SOURCE_DIR}/scenes/three_lights.json)
@@ -272,8 +272,8 @@ glint_cli_test(compare_skipped_diff_says_why 1 "--diff/--mask not written: no pi
                compare ${GLINT_GOLDEN}/scene_crates.png ${GLINT_GOLDEN}/crates.png --diff ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(compare_bad_space 2 "glint: error:.*--space" compare ${GLINT_GOLDEN}/crates.png ${GLINT_GOLDEN}/crates.png --space log)
 glint_cli_test(compare_one_image 2 "glint: error:.*EXPECTED" compare ${GLINT_GOLDEN}/crates.png)
-glint_cli_test(compare_unwritable_diff 5 "glint: error: [^ ]*no-such-folder/diff.png: "
-               compare ${GLINT_GOLDEN}/crates_no_msaa.png ${GLINT_GOLDEN}/crates.png --diff ${GLINT_CLI_WORK}/no-such-folder/diff.png)
+glint_cli_test(compare_unwritable_diff 5 "glint: error: /dev/null/diff.png: cannot write: Not a directory"
+               compare ${GLINT_GOLDEN}/crates_no_msaa.png ${GLINT_GOLDEN}/crates.png --diff /dev/null/diff.png)
 
 # The artefacts, --json, --junit and the golden workflow end to end (missing golden, accepting it, a failing case
 # with its heat map, mask and HTML report).

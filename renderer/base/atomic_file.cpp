@@ -69,10 +69,49 @@ bool descriptor_paths_work() {
 
 // The output folder `folder`, opened to be held: beneath `root` with no symbolic link followed out of it when
 // confined, by its name otherwise. -1 with `why` set when it cannot be.
+// The folders of `relative` that do not exist yet made beneath the held `root_descriptor`, one component at a time,
+// each opened beneath the one before (no link followed out), and the last returned opened; -1 with `error` set.
+int create_folders_beneath(int root_descriptor, const fs::path& relative, int& error) {
+  int at = ::fcntl(root_descriptor, F_DUPFD_CLOEXEC, 0);
+  if (at < 0) {
+    error = errno;
+    return -1;
+  }
+  for (const fs::path& part : relative) {
+    if (part.empty() || part == ".") continue;
+    int next = file_source_detail::open_folder_beneath(at, part, error);
+    if (next < 0 && error == ENOENT) {
+      // EEXIST: another writer made it first, which is as good.
+      if (::mkdirat(at, part.c_str(), 0777) != 0 && errno != EEXIST) {
+        error = errno;
+        ::close(at);
+        return -1;
+      }
+      next = file_source_detail::open_folder_beneath(at, part, error);
+    }
+    ::close(at);
+    if (next < 0) return -1;
+    at = next;
+  }
+  return at;
+}
+
+// The output folder `folder`, opened to be held, and made first where it does not exist (as Blender's `-o //out/`
+// and batch tools do; README, "Output files"): beneath `root` with no symbolic link followed out of it when
+// confined, by its name otherwise. -1 with `why` set when it cannot be.
 int open_output_folder(const fs::path& folder, const std::optional<fs::path>& root, std::string& why) {
   constexpr int flags = O_PATH | O_DIRECTORY | O_CLOEXEC;
   if (!root) {
-    const int descriptor = ::open(folder.c_str(), flags);
+    int descriptor = ::open(folder.c_str(), flags);
+    if (descriptor < 0 && errno == ENOENT) {
+      std::error_code error;
+      fs::create_directories(folder, error);
+      if (error) {
+        why = "cannot make the folder " + folder.string() + ": " + errno_message(error.value());
+        return -1;
+      }
+      descriptor = ::open(folder.c_str(), flags);
+    }
     if (descriptor < 0) why = errno_message(errno);
     return descriptor;
   }
@@ -90,8 +129,14 @@ int open_output_folder(const fs::path& folder, const std::optional<fs::path>& ro
     if (error) return std::nullopt;
     return real;
   };
-  const file_source_detail::OpenedBeneath opened =
+  file_source_detail::OpenedBeneath opened =
       file_source_detail::open_path_beneath(root_descriptor, base, folder, resolve, true);
+  if (opened.descriptor < 0 && opened.error == ENOENT) {
+    // Lexically inside (a folder that does not exist yet cannot be reached through a link): made beneath the root.
+    const fs::path relative = folder.lexically_normal().lexically_relative(base);
+    if (!relative.empty() && *relative.begin() != ".." && !relative.is_absolute())
+      opened.descriptor = create_folders_beneath(root_descriptor, relative, opened.error);
+  }
   ::close(root_descriptor);
   if (opened.outside) {
     why = "it lies outside the working folder";

@@ -81,8 +81,7 @@ TEST(FrameLoop, AWriteErrorStopsTheLoopAndKeepsTheFramesBeforeIt) {
   const Scene scene = small_crates();
   const PreparedScene prepared = prepare_scene(scene);
   const fs::path folder = fresh_folder("error");
-  std::vector<LoopFrame> frames{moved_frame(0, folder / "first.png"),
-                                moved_frame(1, folder / "missing-folder" / "second.png"),
+  std::vector<LoopFrame> frames{moved_frame(0, folder / "first.png"), moved_frame(1, "/dev/null/second.png"),
                                 moved_frame(2, folder / "third.png")};
   EXPECT_THROW(render_frames(shared_renderer(), prepared, frames), OutputError);
   EXPECT_TRUE(fs::exists(folder / "first.png"));

@@ -29,7 +29,7 @@ only_outputs || fail "temporary files left behind: $(ls -A "$work")"
 
 # One unwritable output among two (exit 5): the writable one is not replaced either.
 set +e
-"$glint" render -W 32 -H 24 -o "$work/out.png" -o "$work/missing-folder/out.exr"; code=$?
+"$glint" render -W 32 -H 24 -o "$work/out.png" -o "/dev/null/out.exr"; code=$?
 set -e
 [[ $code -eq 5 ]] || fail "unwritable output exited $code, expected 5"
 unchanged || fail "a render with an unwritable output replaced the other output"

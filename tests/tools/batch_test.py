@@ -157,6 +157,26 @@ def test_manifest_files_stay_in_the_working_folder():
     check(os.path.exists(f"{folder}/a.png") and os.path.exists(f"{inner}/b.png"), "--allow-external wrote both")
 
 
+def test_output_folders_are_made():
+    """A job's output folder that does not exist is made beneath the working folder (issue 29: the README's manifest
+    failed every job with "No such file or directory"); one that would lie through a link outside is refused."""
+    folder = fresh("made")
+    os.makedirs(os.path.join(folder, "outside"))
+    work_folder = os.path.join(folder, "work")
+    os.makedirs(work_folder)
+    os.symlink("../outside", os.path.join(work_folder, "out-link"))
+    write_manifest(work_folder, [small(["renders/{index}/a.png", "renders/b_{index}.exr"])])
+    result, lines = batch("jobs.jsonl", cwd=work_folder)
+    check(result.returncode == 0 and lines and lines[0]["status"] == "ok" and
+          os.path.isfile(os.path.join(work_folder, "renders/0/a.png")) and
+          os.path.isfile(os.path.join(work_folder, "renders/b_0.exr")), f"made: {result.stderr}")
+    write_manifest(work_folder, [small(["out-link/new/c.png"])])
+    result, lines = batch("jobs.jsonl", cwd=work_folder)
+    check(result.returncode == 3 and "outside the working folder" in result.stderr,
+          f"made through a link outside: exit {result.returncode}: {result.stderr}")
+    check(os.listdir(os.path.join(folder, "outside")) == [], "made: a folder was made outside")
+
+
 def test_skip_existing_resumes():
     folder = fresh("resume")
     manifest = write_manifest(folder, [small([f"{folder}/{i}.png"]) for i in range(3)])

@@ -77,7 +77,7 @@ f=c.getElementsByTagName("failure"); assert f and "no-such-golden.png" in f[0].g
 
 # An unwritable artefact (exit 5) is found before anything is written: an existing diff stays as it was.
 printf 'keep me' >"$work/keep.png"
-"$glint" compare "$work/moved.png" "$work/good.png" --diff "$work/keep.png" --mask "$work/no-such-folder/mask.png" >/dev/null 2>&1
+"$glint" compare "$work/moved.png" "$work/good.png" --diff "$work/keep.png" --mask "/dev/null/mask.png" >/dev/null 2>&1
 code=$?
 [[ $code -eq 5 ]] || fail "an unwritable mask exited $code, expected 5"
 [[ $(cat "$work/keep.png") == "keep me" ]] || fail "a failed compare replaced an existing diff"

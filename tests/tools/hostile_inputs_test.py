@@ -333,11 +333,16 @@ def output_folder_swapped_mid_batch():
         # while the link is there.
         while process.poll() is None and not os.path.exists(os.path.join(out, "j0.png")):
             pass
+        # Each step may find the name taken: glint makes a missing output folder (beneath the working folder), so
+        # while the real one is away a job may make "out" anew, and the real one then stays "real".
+        steps = (lambda: os.rename(out, real), lambda: os.symlink("../outside", out),
+                 lambda: os.remove(out) if os.path.islink(out) else None, lambda: os.rename(real, out))
         while process.poll() is None:
-            os.rename(out, real)
-            os.symlink("../outside", out)
-            os.remove(out)
-            os.rename(real, out)
+            for step in steps:
+                try:
+                    step()
+                except OSError:
+                    pass
 
     flipper = threading.Thread(target=flip)
     flipper.start()
@@ -348,7 +353,9 @@ def output_folder_swapped_mid_batch():
         stdout, stderr = process.communicate()
     flipper.join()
     check(not os.listdir(outside), f"swapped output folder: written outside: {sorted(os.listdir(outside))[:5]}")
-    landed = os.listdir(out)
+    if os.path.islink(out):
+        os.remove(out)
+    landed = [name for folder_left in (out, real) if os.path.isdir(folder_left) for name in os.listdir(folder_left)]
     check(not [name for name in landed if ".glint-" in name], f"swapped output folder: temporaries left: {landed}")
     lines = [json.loads(line) for line in stdout.decode().splitlines()]
     done = [line for line in lines if line.get("status") == "ok"]

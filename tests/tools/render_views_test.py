@@ -63,6 +63,18 @@ if assets and os.path.exists(cameras):
 else:
     print("note: --camera all not checked: the shared sample models are absent")
 
+# The README's example as written: a folder the outputs name is made (issue 29: 16 "cannot write: No such file or
+# directory" and exit 1); a folder that cannot be made (a file stands in its place) is one error, exit 5.
+result = render("--orbit", "3", "-o", f"{work}/turn/deeper/{{index}}.png")
+check(result.returncode == 0, f"--orbit into a missing folder: {result.stderr}")
+check(sorted(os.listdir(f"{work}/turn/deeper")) == ["0.png", "1.png", "2.png"] if os.path.isdir(f"{work}/turn/deeper")
+      else False, "--orbit into a missing folder: the folder was not made")
+with open(f"{work}/a-file", "w", encoding="utf-8") as stand_in:
+    stand_in.write("not a folder")
+result = render("--orbit", "3", "-o", f"{work}/a-file/{{index}}.png")
+check(result.returncode == 5 and result.stderr.count("glint: error:") == 1 and "Not a directory" in result.stderr,
+      f"a folder that cannot be made: exit {result.returncode}: {result.stderr}")
+
 if failures:
     sys.exit(f"{len(failures)} checks failed")
 print("all view checks passed")

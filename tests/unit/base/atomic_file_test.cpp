@@ -108,18 +108,36 @@ TEST_F(AtomicOutputsTest, TwoOutputsAreCommittedTogether) {
   EXPECT_EQ(listing(), (std::set<std::string>{"frame.exr", "frame.png"}));
 }
 
-TEST_F(AtomicOutputsTest, AMissingFolderIsAnOutputErrorAtReserve) {
-  AtomicOutputs outputs;
-  const fs::path missing = folder_ / "no-such-folder" / "frame.png";
-  try {
-    outputs.reserve(missing);
-    FAIL() << "reserve in a missing folder succeeded";
-  } catch (const OutputError& error) {
-    EXPECT_EQ(error.code(), ExitCode::output_failed);
-    EXPECT_EQ(error.file(), missing.string());
-    EXPECT_NE(error.message().find("cannot write"), std::string::npos) << error.what();
-    EXPECT_NE(error.message().find("No such file or directory"), std::string::npos) << error.what();
+// A missing output folder is made, as Blender's -o //out/ and batch tools make theirs (README, "Output files"), the
+// command line's by its name and a batch's beneath the working folder, one folder at a time with no link followed out.
+TEST_F(AtomicOutputsTest, AMissingFolderIsMadeAtReserve) {
+  {
+    AtomicOutputs outputs;
+    write_text(outputs.reserve(folder_ / "new/deeper/frame.png"), "png");
+    outputs.commit();
   }
+  EXPECT_EQ(read_text(folder_ / "new/deeper/frame.png"), "png");
+  fs::create_directories(folder_ / "work");
+  fs::create_directories(folder_ / "outside");
+  fs::create_directory_symlink("../outside", folder_ / "work/outside-link");
+  {
+    AtomicOutputs outputs;
+    write_text(outputs.reserve(folder_ / "work/turn/a/frame.png", folder_ / "work"), "beneath");
+    outputs.commit();
+  }
+  EXPECT_EQ(read_text(folder_ / "work/turn/a/frame.png"), "beneath");
+  AtomicOutputs outputs;
+  for (const fs::path& refused : {folder_ / "work/outside-link/made/frame.png", folder_ / "elsewhere/frame.png"}) {
+    try {
+      outputs.reserve(refused, folder_ / "work");
+      ADD_FAILURE() << "made a folder outside the working folder for " << refused;
+    } catch (const OutputError& error) {
+      EXPECT_EQ(error.code(), ExitCode::output_failed);
+      EXPECT_NE(error.message().find("working folder"), std::string::npos) << error.what();
+    }
+  }
+  EXPECT_TRUE(fs::is_empty(folder_ / "outside"));
+  EXPECT_FALSE(fs::exists(folder_ / "elsewhere"));
 }
 
 TEST_F(AtomicOutputsTest, AFolderThatIsAFileIsAnOutputErrorAtReserve) {
@@ -135,7 +153,7 @@ TEST_F(AtomicOutputsTest, AFolderThatIsAFileIsAnOutputErrorAtReserve) {
 
 TEST_F(AtomicOutputsTest, AnUnwritableFolderIsAnOutputErrorAtReserve) {
   if (::geteuid() == 0)
-    GTEST_SKIP() << "root may write into a read-only folder; the missing-folder test covers the path";
+    GTEST_SKIP() << "root may write into a read-only folder; a folder under a plain file covers the path";
   const fs::path locked = folder_ / "locked";
   fs::create_directory(locked);
   fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
