@@ -264,10 +264,12 @@ def test_shards_resolve_only_their_own_jobs():
 def test_sigterm_finishes_the_write_in_flight():
     folder = fresh("sigterm")
     manifest = write_manifest(folder, [small([f"{folder}/{i:03}.png"]) for i in range(400)])
-    process = subprocess.Popen([glint, "batch", manifest], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    first = process.stdout.readline()
+    # Unbuffered, so that reading the first line takes no later one with it (communicate reads the pipe itself and
+    # would never see what a buffered readline had taken: 4 files, 3 lines).
+    process = subprocess.Popen([glint, "batch", manifest], stdout=subprocess.PIPE, stderr=subprocess.PIPE, bufsize=0)
+    first = process.stdout.readline().decode()
     process.send_signal(signal.SIGTERM)
-    rest, errors = process.communicate(timeout=60)
+    rest, errors = (data.decode() for data in process.communicate(timeout=60))
     check(process.returncode == 128 + signal.SIGTERM, f"exit 143 after SIGTERM, got {process.returncode}")
     check("stopped by SIGTERM" in errors and "--skip-existing" in errors, f"says how to resume: {errors}")
     lines = [json.loads(line) for line in (first + rest).splitlines() if line.strip()]
