@@ -121,14 +121,7 @@ int open_output_folder(const fs::path& folder, const std::optional<fs::path>& ro
     why = errno_message(errno);
     return -1;
   }
-  const auto resolve = [](const fs::path& path) -> std::optional<fs::path> {
-    std::error_code error;
-    const fs::path absolute = fs::absolute(path, error);
-    if (error) return std::nullopt;
-    fs::path real = fs::weakly_canonical(absolute, error);
-    if (error) return std::nullopt;
-    return real;
-  };
+  const auto resolve = [](const fs::path& path) { return disk_files().resolved(path); };
   file_source_detail::OpenedBeneath opened =
       file_source_detail::open_path_beneath(root_descriptor, base, folder, resolve, true);
   if (opened.descriptor < 0 && opened.error == ENOENT) {

@@ -243,17 +243,16 @@ void refuse_long_tokens(std::string_view text, const std::string& display_name, 
     return found == nullptr ? text.size() : static_cast<std::size_t>(static_cast<const char*>(found) - text.data());
   };
   // Between strings: the runs of characters a number is written with.
+  const auto number_character = [](char c) {
+    return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
+  };
   const auto check_numbers = [&](std::size_t from, std::size_t to) {
     std::size_t run = 0;
     for (std::size_t i = from; i < to; ++i) {
-      const char c = text[i];
-      const bool number_character = (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
-      run = number_character ? run + 1 : 0;
+      run = number_character(text[i]) ? run + 1 : 0;
       if (run > max_bytes) {
         std::size_t end = i;
-        while (end < to && ((text[end] >= '0' && text[end] <= '9') ||
-                            std::string_view("+-.eE").find(text[end]) != std::string_view::npos))
-          ++end;
+        while (end < to && number_character(text[end])) ++end;
         refuse("a number", end - (i + 1 - run), i + 1 - run);
       }
     }
