@@ -124,9 +124,14 @@ std::vector<std::string> expand_output_templates(const std::vector<std::string>&
 TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
                                const RenderOptions& options, std::size_t index) {
   TemplateValues values = file_template_values(file, index);
+  // An unnamed glTF scene is the file's stem, as a user expects; only where the file has several scenes does the
+  // index join it, so that two of them never write one file.
   values.scene = values.stem;
+  const bool several_scenes = scene.contents.scenes.size() > 1;
   for (const FileItem& item : scene.contents.scenes) {
-    if (item.used) values.scene = item.name.empty() ? fmt::format("scene{}", item.index) : item.name;
+    if (!item.used) continue;
+    if (!item.name.empty()) values.scene = item.name;
+    else if (several_scenes) values.scene = fmt::format("{}_scene{}", values.stem, item.index);
   }
   // A glTF file without a camera is framed by glint; a JSON scene always has its camera.
   values.camera = scene_kind(file) == SceneKind::gltf ? "auto" : "default";

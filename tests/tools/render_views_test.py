@@ -63,6 +63,36 @@ if assets and os.path.exists(cameras):
 else:
     print("note: --camera all not checked: the shared sample models are absent")
 
+# {scene} of an unnamed glTF scene is the file's stem (issue 29: it was "scene0", so two files in one command wrote one
+# image); where a file has several unnamed scenes the index joins the stem.
+def write_triangle_gltf(path, scene_count):
+    import base64
+    import json
+    import struct
+    positions = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    document = {"asset": {"version": "2.0"}, "scene": 0,
+                "scenes": [{"nodes": [0]} for _ in range(scene_count)], "nodes": [{"mesh": 0}],
+                "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+                "buffers": [{"byteLength": len(positions),
+                             "uri": "data:application/octet-stream;base64," + base64.b64encode(positions).decode()}],
+                "bufferViews": [{"buffer": 0, "byteLength": len(positions)}],
+                "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                               "min": [0, 0, 0], "max": [1, 1, 0]}]}
+    with open(path, "w", encoding="utf-8") as out:
+        json.dump(document, out)
+
+
+os.makedirs(f"{work}/named")
+write_triangle_gltf(f"{work}/first.gltf", 1)
+write_triangle_gltf(f"{work}/second.gltf", 1)
+write_triangle_gltf(f"{work}/pair.gltf", 2)
+result = render(f"{work}/first.gltf", f"{work}/second.gltf", "-o", f"{work}/named/{{scene}}.png")
+check(result.returncode == 0, f"two unnamed glTF scenes: {result.stderr}")
+result = render(f"{work}/pair.gltf", "--scene", "1", "-o", f"{work}/named/{{scene}}.png")
+check(result.returncode == 0, f"scene 1 of two unnamed: {result.stderr}")
+check(sorted(os.listdir(f"{work}/named")) == ["first.png", "pair_scene1.png", "second.png"],
+      f"{{scene}} of unnamed glTF scenes: {sorted(os.listdir(f'{work}/named'))}")
+
 # The README's example as written: a folder the outputs name is made (issue 29: 16 "cannot write: No such file or
 # directory" and exit 1); a folder that cannot be made (a file stands in its place) is one error, exit 5.
 result = render("--orbit", "3", "-o", f"{work}/turn/deeper/{{index}}.png")
