@@ -18,6 +18,7 @@
 #include <functional>
 #include <future>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -432,6 +433,7 @@ int run_batch(const BatchArguments& arguments) {
     request.scene = job.scene;
     request.options = defaults;
     request.options.merge(job.options);
+    request.must_take_effect = job.options;
     request.outputs = job.outputs;
     request.index = job.index;
     const std::string location = manifest_location(name, job.line);
@@ -529,12 +531,17 @@ void add_batch_command(CLI::App& app, Action& run) {
       ->required();
   command->add_option("--shard", arguments->shard,
                       "take every N-th job from I: I/N (from 0), or auto (Slurm array task, Kubernetes Indexed Job)");
-  command->add_option("--shard-count", arguments->shard_count,
-                      "with --shard auto in a Kubernetes Indexed Job: the Job's completions");
+  command
+      ->add_option("--shard-count", arguments->shard_count,
+                   "with --shard auto in a Kubernetes Indexed Job: the Job's completions, 1 or more")
+      ->type_name("N")
+      ->check(whole_number_from(1, std::numeric_limits<int>::max()));
   command
       ->add_option("--job-timeout", arguments->job_timeout,
-                   "fail a job that runs longer than S seconds and go on with the next (the batch restarts itself)")
-      ->check(CLI::PositiveNumber);
+                   "fail a job that runs longer than S seconds (more than 0) and go on with the next (the batch "
+                   "restarts itself)")
+      ->type_name("S")
+      ->check(positive_seconds());
   command->add_option("--resume-at", arguments->resume_at)->group("");  // the batch's own restart (Watchdog)
   command->add_option("--resume-state", arguments->resume_state)->group("");
   command->add_flag("--skip-existing", arguments->skip_existing,

@@ -125,13 +125,15 @@ int run_info(const InfoArguments& arguments) {
   for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
     const Mesh& mesh = scene.meshes[i];
     const std::size_t elements = mesh.indices.empty() ? mesh.vertices.size() : mesh.indices.size();
-    report["meshes"].push_back({{"name", mesh.name},
+    report["meshes"].push_back({{"index", i},
+                                {"name", mesh.name},
                                 {"vertices", mesh.vertices.size()},
                                 {"triangles", mesh.mode == PrimitiveMode::triangles ? elements / 3 : 0},
                                 {"used", used_meshes.count(i) > 0}});
   }
   for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-    report["materials"].push_back({{"name", scene.materials[i].name}, {"used", used_materials.count(i) > 0}});
+    report["materials"].push_back(
+        {{"index", i}, {"name", scene.materials[i].name}, {"used", used_materials.count(i) > 0}});
   }
   for (std::size_t i = 0; i < scene.textures.size(); ++i) {
     const Texture& texture = scene.textures[i];
@@ -158,13 +160,19 @@ int run_info(const InfoArguments& arguments) {
               scene.camera.position.x, scene.camera.position.y, scene.camera.position.z,
               scene.camera.source_path == "/cameras" ? "framed automatically" : scene.camera.source_path.c_str());
   print_file_contents(contents, options.time);
+  // An unnamed mesh or material is called by its index, as glTF tools do ("mesh 0").
+  const auto called = [](const nlohmann::json& entry, std::string_view kind) {
+    const std::string name = entry["name"].get<std::string>();
+    return name.empty() ? fmt::format("{} {}", kind, entry["index"].get<std::size_t>()) : name;
+  };
   for (const auto& mesh : report["meshes"]) {
-    std::printf("mesh       %s: %zu vertices, %zu triangles%s\n", mesh["name"].get<std::string>().c_str(),
-                mesh["vertices"].get<std::size_t>(), mesh["triangles"].get<std::size_t>(),
+    const std::size_t triangles = mesh["triangles"].get<std::size_t>();
+    std::printf("mesh       %s: %zu vertices, %zu triangle%s%s\n", called(mesh, "mesh").c_str(),
+                mesh["vertices"].get<std::size_t>(), triangles, triangles == 1 ? "" : "s",
                 mesh["used"].get<bool>() ? "" : " (unused: not uploaded)");
   }
   for (const auto& material : report["materials"]) {
-    std::printf("material   %s%s\n", material["name"].get<std::string>().c_str(),
+    std::printf("material   %s%s\n", called(material, "material").c_str(),
                 material["used"].get<bool>() ? "" : " (unused)");
   }
   for (const auto& texture : report["textures"]) {

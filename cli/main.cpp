@@ -5,8 +5,10 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,12 +18,59 @@
 #include "cli/memory.h"
 #include "cli/report.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/render_options.h"
+#include "renderer/base/strict_json.h"
 
 namespace {
 
 void print_error(const std::string& message, const std::string& hint) {
   glint::cli::print_message("error", message);
   if (!hint.empty()) glint::cli::print_message("hint", hint);
+}
+
+// CLI11 says only "The following argument was not expected: --msa". The first option on the command line that the
+// subcommand does not have gets a message naming the subcommand, and the option it most likely meant; a render
+// option another subcommand has no use for says why it has none.
+bool explain_unknown_option(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return false;
+  const CLI::App* command = nullptr;
+  try {
+    command = app.get_subcommand(argv[1]);
+  } catch (const CLI::OptionNotFound&) {
+    return false;  // `glint --bogus`: no subcommand to name
+  }
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--") break;
+    // A value such as -1,0,0 or -.5 is not an option.
+    if (arg.size() < 2 || arg[0] != '-' || std::isdigit(static_cast<unsigned char>(arg[1])) || arg[1] == '.') continue;
+    const std::string name(arg.substr(0, arg.find('=')));
+    if (command->get_option_no_throw(name) != nullptr) continue;
+    const std::string bare = name.substr(name.find_first_not_of('-'));
+    std::vector<std::string> known;
+    for (const CLI::Option* option : command->get_options()) {
+      if (option->get_group().empty()) continue;  // hidden: the batch's own restart options
+      for (const std::string& long_name : option->get_lnames()) known.push_back(long_name);
+    }
+    std::string why;
+    std::string row_name = bare;  // --bit-depth is the row "bit_depth"
+    std::replace(row_name.begin(), row_name.end(), '-', '_');
+    if (const glint::OptionRow* row = glint::find_render_option(row_name); row != nullptr) {
+      if (row->chooses_quality) why = "it measures every preset and engine itself";
+      if (row->encoding) why = "it writes no images, so nothing is encoded";
+    }
+    if (!why.empty()) {
+      print_error(fmt::format("glint {} has no {}: {}", command->get_name(), name, why), "");
+    } else if (const std::optional<std::string> meant = glint::strict_json::nearest_name(bare, known)) {
+      print_error(fmt::format("glint {}: unknown option {} (did you mean --{}?)", command->get_name(), name, *meant),
+                  fmt::format("run `glint {} --help` for the options", command->get_name()));
+    } else {
+      print_error(fmt::format("glint {}: unknown option {}", command->get_name(), name),
+                  fmt::format("run `glint {} --help` for the options", command->get_name()));
+    }
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -70,6 +119,10 @@ int main(int argc, char** argv) {
       return app.exit(request);
     } catch (const CLI::CallForVersion& request) {
       return app.exit(request);
+    } catch (const CLI::ExtrasError& failure) {
+      if (!explain_unknown_option(app, argc, argv))
+        print_error(failure.what(), "run `glint --help` or `glint SUBCOMMAND --help` for the options");
+      return static_cast<int>(glint::ExitCode::usage);
     } catch (const CLI::ParseError& failure) {
       print_error(failure.what(), "run `glint --help` or `glint SUBCOMMAND --help` for the options");
       return static_cast<int>(glint::ExitCode::usage);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 
 namespace glint::cli {
@@ -38,6 +40,7 @@ std::vector<std::string> given(const OptionRow& row, const CLI::Option* option) 
 RenderOptionBindings::RenderOptionBindings(CLI::App& command, Rows rows) {
   for (const OptionRow& row : render_option_table()) {
     if (rows == Rows::before_load && !row.before_load) continue;
+    if (rows == Rows::measured && (row.chooses_quality || row.encoding)) continue;
     Bound bound{&row, bind(command, row, row.name), nullptr};
     if (!row.deprecated.empty()) {
       bound.deprecated = bind(command, row, row.deprecated);
@@ -61,6 +64,34 @@ RenderOptions RenderOptionBindings::layer() const {
     set_option_from_text(*bound.row, layer, option_flag(bound.row->name), values);
   }
   return layer;
+}
+
+CLI::Validator whole_number_from(long long low, long long high) {
+  return CLI::Validator(
+      [low, high](const std::string& text) -> std::string {
+        long long value = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (text.empty() || end != text.data() + text.size() ||
+            (error != std::errc() && error != std::errc::result_out_of_range))
+          return fmt::format("'{}' is not a whole number", text);
+        if (error == std::errc::result_out_of_range || value < low || value > high)
+          return fmt::format("{} is out of range ({} to {})", text, low, high);
+        return "";
+      },
+      "");
+}
+
+CLI::Validator positive_seconds() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        double value = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (text.empty() || end != text.data() + text.size() || error != std::errc() || !std::isfinite(value))
+          return fmt::format("'{}' is not a finite number of seconds", text);
+        if (value <= 0) return fmt::format("must be more than 0 seconds, got {}", text);
+        return "";
+      },
+      "");
 }
 
 void add_scene_argument(CLI::App& command, std::string& scene) {

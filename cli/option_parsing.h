@@ -15,7 +15,9 @@ namespace glint::cli {
 
 class RenderOptionBindings {
  public:
-  enum class Rows { before_load, all };  // `info` takes only what chooses what the scene yields
+  // `info` takes only what chooses what the scene yields; `tradeoff` everything but what it measures itself (the
+  // engine, the presets) and what it never writes (image files' encoding).
+  enum class Rows { before_load, measured, all };
   RenderOptionBindings(CLI::App& command, Rows rows);
 
   // The layer the command line sets; prints a warning for each deprecated spelling used.
@@ -29,6 +31,12 @@ class RenderOptionBindings {
   };
   std::vector<Bound> bound_;
 };
+
+// Checks for the options outside the render options table. CLI11's own say "Value abc not in range 1 to 100000"
+// for a word, and show ranges as "INT:INT in [1 - 100000]" (or a 309-digit double) in --help: these say whether the
+// text is not a number or out of range, and leave the range to the help text, in words.
+CLI::Validator whole_number_from(long long low, long long high);
+CLI::Validator positive_seconds();
 
 // The positional SCENE of `render` and `info`: empty means the built-in scene.
 void add_scene_argument(CLI::App& command, std::string& scene);

@@ -1,9 +1,11 @@
 // `glint probe`: which GL back-ends work here, with what driver and limits.
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/option_parsing.h"
 #include "cli/report.h"
 #include "renderer/base/errors.h"
 #include "renderer/base/strict_json.h"
@@ -55,7 +57,9 @@ int run_probe(const ProbeArguments& arguments) {
 void add_probe_command(CLI::App& app, Action& run) {
   auto arguments = std::make_shared<ProbeArguments>();
   CLI::App* command = app.add_subcommand("probe", "list the GL/EGL back-ends available here and their limits");
-  command->add_option("--device", arguments->device, "EGL device index to try for egl-device [default: 0]");
+  command->add_option("--device", arguments->device, "EGL device index to try for egl-device [default: 0]")
+      ->type_name("N")
+      ->check(whole_number_from(0, std::numeric_limits<int>::max()));
   command->add_flag("--json", arguments->json, "print the result as JSON");
   command->callback([arguments, &run] { run = [arguments] { return run_probe(*arguments); }; });
 }

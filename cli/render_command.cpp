@@ -18,6 +18,7 @@
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/base/strict_json.h"
+#include "renderer/loaders/json_scene.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/scene/camera.h"
 
@@ -44,9 +45,13 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
   if (scenes.empty()) scenes.emplace_back();
   std::vector<JobRequest> views;
   for (const auto& scene : scenes) {
+    // --camera all on a JSON scene is the glTF-only option it is, not "has no cameras".
+    if (all_cameras)
+      check_options_apply(layer, scene_kind(scene), scene ? scene->string() : std::string(builtin_crates_name));
     JobRequest base;
     base.scene = scene;
     base.options = layer;
+    base.must_take_effect = layer;
     base.outputs = arguments.outputs.empty() ? std::vector<std::string>{"glint.png"} : arguments.outputs;
     // A scene that cannot be loaded among several is rendered (and fails, and is reported) like the others.
     const auto loads = [&](const JobRequest& request) {
@@ -177,8 +182,9 @@ void add_render_command(CLI::App& app, Action& run) {
   command
       ->add_option("--orbit", arguments->orbit,
                    "N views around the scene's centre, about the camera's up axis, at its distance and height; "
-                   "name the outputs with {index}")
-      ->check(CLI::Range(1, 100000));
+                   "name the outputs with {index}; 1 to 100000")
+      ->type_name("N")
+      ->check(whole_number_from(1, 100000));
   command->add_flag("--json", arguments->json,
                     "print one JSON object: outputs, timings, back-end, settings (an array of them for several views)");
   command->add_flag("--stats", arguments->stats, "print the time of each phase on stderr");

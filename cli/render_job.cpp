@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <functional>
 #include <set>
@@ -50,6 +52,61 @@ void check_outputs(const RenderSettings& settings, const JobOutputs& outputs) {
                        sixteen_bit ? "use --precision rgba32f (the default) for 16-bit output"
                                    : "use --precision rgba16f or rgba32f (the default) for EXR or gamma outputs");
     }
+  }
+}
+
+// The rule of docs/cli.md, "Options that cannot apply": an option the user gave for this render that cannot change
+// its image or its files is an error naming the option and why, never silently ignored. (A value the machine
+// cannot give, such as more MSAA samples than the GL has, is a warning instead: render_options_warnings.)
+void check_options_take_effect(const RenderOptions& given, const RenderSettings& settings, const JobOutputs& outputs) {
+  const auto refuse = [](std::string_view option, const std::string& why, const std::string& hint = "") {
+    throw UsageError(fmt::format("{} {}", option_flag(option), why), hint);
+  };
+  const FrameSettings& frame = settings.frame;
+  if (frame.auto_quality) {
+    if (given.engine) refuse("engine", "cannot be given with --auto-quality, which chooses the engine itself");
+    if (given.quality) refuse("quality", "cannot be given with --auto-quality, which chooses the preset itself");
+  } else if (frame.engine == Engine::reference) {
+    const auto exact = [&](std::string_view option, bool is_given) {
+      if (is_given) {
+        refuse(option, "does nothing with --engine reference, which computes each sample exactly in double precision",
+               "--reference-samples S sets its samples per pixel");
+      }
+    };
+    exact("msaa", given.msaa.has_value());
+    exact("ssaa", given.ssaa.has_value());
+    exact("precision", given.precision.has_value());
+    exact("lighting", given.lighting.has_value());
+  } else {
+    const std::string why = "applies to the reference engine only, and this render uses the GL engine";
+    if (given.reference_samples) refuse("reference_samples", why, "add --engine reference");
+    if (given.reference_jitter) refuse("reference_jitter", why, "add --engine reference");
+  }
+  if (given.gamma && settings.output.transfer != Transfer::gamma)
+    refuse("gamma", "applies to --transfer gamma only, and the transfer is srgb", "add --transfer gamma");
+
+  bool png = false, tiff = false, jpeg = false, exr = false;
+  for (const auto& [path, format] : outputs) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    png = png || format == ImageFormat::png;
+    exr = exr || format == ImageFormat::exr;
+    const bool is_jpeg = format == ImageFormat::other && (extension == ".jpg" || extension == ".jpeg");
+    jpeg = jpeg || is_jpeg;
+    tiff = tiff || (format == ImageFormat::other && !is_jpeg);
+  }
+  const auto none_is = [&](std::string_view option, bool applies, std::string_view formats) {
+    if (!applies) refuse(option, fmt::format("applies to {} outputs only, and this render writes none", formats));
+  };
+  if (given.bit_depth) none_is("bit_depth", png || tiff, "PNG and TIFF");
+  if (given.png_level) none_is("png_level", png, "PNG");
+  if (given.exr_type) none_is("exr_type", exr, "EXR");
+  for (const auto& [option, is_given] :
+       {std::pair{"transfer", given.transfer.has_value()}, std::pair{"gamma", given.gamma.has_value()},
+        std::pair{"dither", given.dither.has_value()}}) {
+    // EXR is linear: no transfer curve, no quantisation to dither.
+    if (is_given) none_is(option, png || tiff || jpeg, "PNG, TIFF and JPEG");
   }
 }
 
@@ -130,8 +187,10 @@ TemplateValues template_values(const std::optional<std::filesystem::path>& file,
   const bool several_scenes = scene.contents.scenes.size() > 1;
   for (const FileItem& item : scene.contents.scenes) {
     if (!item.used) continue;
-    if (!item.name.empty()) values.scene = item.name;
-    else if (several_scenes) values.scene = fmt::format("{}_scene{}", values.stem, item.index);
+    if (!item.name.empty())
+      values.scene = item.name;
+    else if (several_scenes)
+      values.scene = fmt::format("{}_scene{}", values.stem, item.index);
   }
   // A glTF file without a camera is framed by glint; a JSON scene always has its camera.
   values.camera = scene_kind(file) == SceneKind::gltf ? "auto" : "default";
@@ -220,6 +279,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   JobOutputs& outputs = job.outputs;
   for (const std::string& path : expand_outputs(request, scene)) outputs.emplace_back(path, output_format(path));
   check_outputs(settings, outputs);
+  check_options_take_effect(request.must_take_effect, settings, outputs);
   job.files = std::make_unique<AtomicOutputs>();
   job.temporaries.reserve(outputs.size());
   for (const auto& output : outputs)
@@ -253,7 +313,15 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
         result.auto_quality = nlohmann::json::parse(choice.report);
         std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
       }
-      if (settings.frame.engine == Engine::gl) image = render_encoding_png(*prepared, settings, outputs, job);
+      if (settings.frame.engine == Engine::gl) {
+        image = render_encoding_png(*prepared, settings, outputs, job);
+        // A value the machine cannot give is a warning, not an error (docs/cli.md, "Options that cannot apply").
+        if (settings.frame.msaa > 1 && frame.samples < settings.frame.msaa) {
+          warn(result.warnings, fmt::format("--msaa {}: this GL gives at most {} samples per pixel (GL_MAX_SAMPLES), "
+                                            "so the frame has {}",
+                                            settings.frame.msaa, result.gl_info.max_samples, frame.samples));
+        }
+      }
     } catch (const ContextLostError&) {
       renderer_.reset();  // its GL objects are gone: the next job starts a new context
       throw;

@@ -29,8 +29,11 @@ namespace glint::cli {
 struct JobRequest {
   std::optional<std::filesystem::path> scene;  // nothing: the built-in crates scene
   RenderOptions options;                       // every layer merged: the command line's, a batch job's
-  std::vector<std::string> outputs;            // file names or output templates (batch/output_template.h)
-  std::size_t index = 0;                       // {index}
+  // What the user gave for this job alone (render: its command line; batch: the job's own keys): each must change
+  // the image or a file, else it is an error (check_options_take_effect in render_job.cpp).
+  RenderOptions must_take_effect;
+  std::vector<std::string> outputs;  // file names or output templates (batch/output_template.h)
+  std::size_t index = 0;             // {index}
   std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
   // A batch's working folder: its scene and outputs are opened beneath it, no symbolic link followed out (README,
   // "Bad and hostile files"), unless --allow-external. None for `glint render`, whose files are the user's own.

@@ -206,7 +206,6 @@ void write_plot(const std::string& path, const std::string& csv, const std::stri
 }
 
 int run_tradeoff(const TradeoffArguments& arguments) {
-  if (arguments.frames < 1) throw UsageError("--frames must be at least 1");
   const RenderOptions command_line = arguments.options->layer();
   const std::optional<std::filesystem::path> file = scene_path(arguments.scene);
   const Scene scene = load_scene(file, command_line);
@@ -347,8 +346,10 @@ void add_tradeoff_command(CLI::App& app, Action& run) {
   CLI::App* command =
       app.add_subcommand("tradeoff", "the speed/accuracy table of every quality setting against the reference engine");
   add_scene_argument(*command, arguments->scene);
-  arguments->options = std::make_unique<RenderOptionBindings>(*command, RenderOptionBindings::Rows::all);
-  command->add_option("--frames", arguments->frames, "frames timed per row after the first [default: 5]");
+  arguments->options = std::make_unique<RenderOptionBindings>(*command, RenderOptionBindings::Rows::measured);
+  command->add_option("--frames", arguments->frames, "frames timed per row after the first, 1 to 1000 [default: 5]")
+      ->type_name("N")
+      ->check(whole_number_from(1, 1000));
   command->add_option("--csv", arguments->csv, "write the table as CSV");
   command->add_option("--json", arguments->json, "write the table and the reference's convergence as JSON");
   command->add_option("--plot", arguments->plot,

@@ -103,6 +103,7 @@ endif()
 set_tests_properties(style.clang_format PROPERTIES LABELS style SKIP_RETURN_CODE 77)
 
 include(cli_tests.cmake)
+include(cli_option_rules_tests.cmake)
 include(golden_tests.cmake)
 
 # glint compare against OpenImageIO's idiff on the same generated pairs (tests/compare/): runs the real glint.

@@ -27,7 +27,10 @@ std::vector<double> parse_numbers(const std::string& flag, const std::string& te
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    // "1, 2, 3" as a shell user quotes it: blanks around a number are not part of it.
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
     double value = 0;
     const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), value);
     if (item.empty() || error != std::errc() || end != item.data() + item.size() || !std::isfinite(value)) {
@@ -58,11 +61,18 @@ struct Integer {
   static int parse(const std::string& flag, const std::string& text) {
     int value = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
-      throw UsageError(fmt::format("{}: '{}' is not an integer", flag, text));
+    if (text.empty() || end != text.data() + text.size() ||
+        (error != std::errc() && error != std::errc::result_out_of_range)) {
+      throw UsageError(fmt::format("{}: '{}' is not a whole number", flag, text));
     }
+    if (error == std::errc::result_out_of_range)
+      throw OutOfRange{text[0] == '-' ? std::numeric_limits<int>::min() : std::numeric_limits<int>::max()};
     return value;
   }
+  // A whole number beyond an int: the row says what its range is (from_text).
+  struct OutOfRange {
+    int nearest;
+  };
   static int read(const Reader& reader, const json& value, const std::string& pointer) {
     return reader.integer(value, pointer, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
   }
@@ -382,6 +392,7 @@ OptionRow row(OptionRow row) {
       row.value_name = Kind::value_name;
     }
   }
+  row.encoding = std::is_same_v<decltype(Part), OutputSettings RenderSettings::*>;
   row.is_set = [](const RenderOptions& layer) { return (layer.*Member).has_value(); };
   row.take = [](RenderOptions& into, const RenderOptions& from) {
     if ((from.*Member).has_value()) into.*Member = from.*Member;
@@ -390,6 +401,19 @@ OptionRow row(OptionRow row) {
     if (values.empty()) return;
     if constexpr (std::is_same_v<Kind, TextList>) {
       layer.*Member = values;
+    } else if constexpr (std::is_same_v<Kind, Integer>) {
+      try {
+        layer.*Member = Kind::parse(flag, values.back());
+      } catch (const Integer::OutOfRange& beyond) {
+        // "-W 99999999999" is out of the option's range, not "not an integer": the range check of the nearest int
+        // says which range, without its ", got N".
+        std::string range;
+        if constexpr (!std::is_same_v<decltype(Check), std::nullptr_t>) {
+          if (Problem problem = Check(beyond.nearest, layer)) range = problem->substr(0, problem->rfind(", got "));
+        }
+        throw UsageError(range.empty() ? fmt::format("{}: {} is out of range", flag, values.back())
+                                       : fmt::format("{}: {} is out of range: {}", flag, values.back(), range));
+      }
     } else {
       layer.*Member = Kind::parse(flag, values.back());
     }
@@ -446,8 +470,9 @@ const std::vector<OptionRow>& table() {
            .scope = OptionScope::gltf,
            .before_load = true}),
       row<&O::camera, &S::load, &LoadOptions::camera, Text>({.name = "camera",
-                                                             .help = "glTF: camera by name or index",
-                                                             .value_name = "NAME|INDEX",
+                                                             .help = "glTF: camera by name or index; all: one image "
+                                                                     "per camera (glint render only)",
+                                                             .value_name = "NAME|INDEX|all",
                                                              .default_text = "its first camera, else auto-framed",
                                                              .scope = OptionScope::gltf,
                                                              .before_load = true}),
@@ -514,6 +539,7 @@ const std::vector<OptionRow>& table() {
           {.name = "quality",
            .help = "preset of the quality knobs below, chosen by measurement (README, \"Quality presets\"); a knob "
                    "given as well overrides it",
+           .chooses_quality = true,
            .reported = true,
            .summarised_unless_default = true}),
       row<&O::auto_quality, &S::frame, &FrameSettings::auto_quality, Text, quality_target>(
@@ -521,11 +547,13 @@ const std::vector<OptionRow>& table() {
            .help = "choose the cheapest knobs whose error on a small trial render against the reference engine meets "
                    "EPS: psnr:DB or levels:N (knobs given as well are kept)",
            .value_name = "EPS",
+           .chooses_quality = true,
            .reported = true,
            .summarised_unless_default = true}),
       row<&O::engine, &S::frame, &FrameSettings::engine, Choice<Engine>>(
           {.name = "engine",
            .help = "gl (the GL rasteriser) or reference (the exact CPU ray caster in double precision, slow)",
+           .chooses_quality = true,
            .reported = true,
            .summarised_unless_default = true}),
       row<&O::reference_samples, &S::frame, &FrameSettings::reference_samples, Integer, reference_sample_count>(
@@ -551,7 +579,7 @@ const std::vector<OptionRow>& table() {
           {.name = "fov", .help = "vertical field of view in degrees", .value_name = "DEG", .reported = true}),
       row<&O::msaa, &S::frame, &FrameSettings::msaa, Integer, sample_count>(
           {.name = "msaa",
-           .help = "MSAA samples per pixel: 1 (off), 2, 4, 8, 16; clamped to the GL maximum",
+           .help = "MSAA samples per pixel: 1 (off), 2, 4, 8, 16; more than the GL has gives its most, with a warning",
            .reported = true,
            .summarised = true}),
       row<&O::ssaa, &S::frame, &FrameSettings::ssaa, Integer, supersampling_factor>(
@@ -632,7 +660,11 @@ const std::vector<OptionRow>& table() {
            .help = "GL back-end: auto, egl-device, egl-surfaceless, egl-pbuffer, osmesa",
            .reported = true}),
       row<&O::device, &S::backend, &BackendSettings::device, Integer, device_index>(
-          {.name = "device", .help = "EGL device index for egl-device (and auto)", .reported = true}),
+          {.name = "device",
+           .help = "EGL device index: only that device is tried (with auto too), so one that does not exist is an "
+                   "error",
+           .default_text = "auto tries device 0, then the other back-ends",
+           .reported = true}),
   };
   return rows;
 }

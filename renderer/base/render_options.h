@@ -78,10 +78,14 @@ struct OptionRow {
   std::string_view default_text;  // --help's default where RenderSettings{} cannot say it ("the scene's")
   OptionScope scope = OptionScope::any;
   bool before_load = false;  // chooses what the scene yields: not in a scene's render block
-  bool flag = false;         // takes no value on the command line (--transparent); true/false elsewhere
-  bool repeatable = false;   // --set: every value given is kept, in order
-  bool reported = false;     // in the --json "settings" object (when set, for options without a default)
-  bool summarised = false;   // in the settings summary of image metadata
+  // Chooses the engine or a preset of knobs, or only how image files are encoded (OutputSettings, set from the
+  // row's settings member): what `glint tradeoff` measures or never writes, so it has no such option.
+  bool chooses_quality = false;
+  bool encoding = false;
+  bool flag = false;        // takes no value on the command line (--transparent); true/false elsewhere
+  bool repeatable = false;  // --set: every value given is kept, in order
+  bool reported = false;    // in the --json "settings" object (when set, for options without a default)
+  bool summarised = false;  // in the settings summary of image metadata
   // Summarised only away from its default, so that the summary of a render that does not use a newer option is
   // the one images have always carried (--ssaa).
   bool summarised_unless_default = false;

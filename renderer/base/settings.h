@@ -162,7 +162,9 @@ struct OutputSettings {
 
 struct BackendSettings {
   BackendKind kind = BackendKind::automatic;
-  int device = 0;
+  // An explicit EGL device: only it is tried, so a --device that does not exist is an error rather than a quiet
+  // fall back to software rendering (auto then means egl-device). Unset: device 0, and auto goes on to the others.
+  std::optional<int> device;
 };
 
 struct RenderSettings {

@@ -41,7 +41,10 @@ class Renderer {
  public:
   // Creates the GL context; throws BackendError (exit 4) when no back-end works.
   Renderer(BackendKind backend, int device);
-  explicit Renderer(const BackendSettings& backend) : Renderer(backend.kind, backend.device) {}
+  // An explicit device is that EGL device or nothing (BackendSettings::device).
+  explicit Renderer(const BackendSettings& backend)
+      : Renderer(backend.device && backend.kind == BackendKind::automatic ? BackendKind::egl_device : backend.kind,
+                 backend.device.value_or(0)) {}
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

@@ -101,6 +101,18 @@ def test_command_line_options_are_defaults():
     check(lines[1]["settings"].startswith("20x36 msaa=1"), f"the job's width wins: {lines[1]}")
 
 
+def test_a_job_option_that_cannot_apply_fails_the_job():
+    # Issue 29: a job's own key that cannot change its image or its files fails that job (exit 2), the others
+    # render; the command line's options are defaults for every job and are not held to each job's outputs.
+    folder = fresh("cannot_apply")
+    manifest = write_manifest(folder, [small([f"{folder}/a.exr"], gamma=2.0), small([f"{folder}/b.exr"])])
+    result, lines = batch(manifest, "--png-level", "6")
+    check(result.returncode == 1, f"one failed job: exit 1, got {result.returncode}: {result.stderr}")
+    check([line["status"] for line in lines] == ["failed", "ok"], f"statuses: {lines}")
+    check(lines and lines[0].get("exit_code") == 2 and "--gamma applies to --transfer gamma only" in
+          lines[0].get("error", ""), f"the job's error: {lines[:1]}")
+
+
 def test_manifest_refused_whole():
     folder = fresh("refused")
     cases = [

@@ -103,11 +103,12 @@ done
 if [[ $can_mount -eq 1 ]]; then
   folder=$work/full-mount && mkdir -p "$folder"
   for output in out.png out.exr; do
+    exr_type=() && [[ $output == *.exr ]] && exr_type=(--exr-type float)  # the option applies to EXR alone
     set +e
     inside=$(unshare -m bash -c "
       mount -t tmpfs -o size=32k tmpfs '$folder' || exit 90
       printf 'old $output' >'$folder/$output'
-      '$glint' render -W 1024 -H 768 --exr-type float -o '$folder/$output' 2>&1 >/dev/null; code=\$?
+      '$glint' render -W 1024 -H 768 ${exr_type[*]} -o '$folder/$output' 2>&1 >/dev/null; code=\$?
       echo \"exit=\$code\"; echo \"content=\$(cat '$folder/$output')\"; echo \"files=\$(ls -A '$folder' | tr '\n' ' ')\"")
     set -e
     grep -q '^exit=5$' <<<"$inside" || fail "full tmpfs, $output: $inside"

@@ -6,8 +6,11 @@ does not stop the others.
 Usage: render_views_test.py GLINT WORK [ASSETS]. The --camera all check reads ASSETS/gltf/Cameras.gltf (the shared
 Khronos sample models) and is skipped, saying so, where it is absent.
 """
+import base64
+import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 
@@ -26,6 +29,20 @@ def render(*args):
 
 def same(a, b):
     return subprocess.run([glint, "compare", a, b], capture_output=True, text=True).returncode == 0
+
+
+def write_triangle_gltf(path, scene_count):
+    positions = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    document = {"asset": {"version": "2.0"}, "scene": 0,
+                "scenes": [{"nodes": [0]} for _ in range(scene_count)], "nodes": [{"mesh": 0}],
+                "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+                "buffers": [{"byteLength": len(positions),
+                             "uri": "data:application/octet-stream;base64," + base64.b64encode(positions).decode()}],
+                "bufferViews": [{"buffer": 0, "byteLength": len(positions)}],
+                "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                               "min": [0, 0, 0], "max": [1, 1, 0]}]}
+    with open(path, "w", encoding="utf-8") as out:
+        json.dump(document, out)
 
 
 # --orbit: N files, view 0 the camera itself, the others elsewhere.
@@ -50,6 +67,10 @@ check(not os.path.exists(f"{work}/clash.png"), "nothing written for a clash")
 result = render("--orbit", "2", "--camera", "all", "-o", f"{work}/x{{index}}.png")
 check(result.returncode == 2, "--orbit with --camera all is a usage error")
 result = render("--camera", "all", "-o", f"{work}/x{{index}}.png")
+check(result.returncode == 2 and "--camera applies to glTF files only" in result.stderr,
+      f"--camera all on a JSON scene: {result.stderr}")
+write_triangle_gltf(f"{work}/no-cameras.gltf", 1)
+result = render(f"{work}/no-cameras.gltf", "--camera", "all", "-o", f"{work}/x{{index}}.png")
 check(result.returncode == 2 and "has no cameras" in result.stderr, f"--camera all without cameras: {result.stderr}")
 
 cameras = os.path.join(assets, "gltf", "Cameras.gltf")
@@ -65,23 +86,6 @@ else:
 
 # {scene} of an unnamed glTF scene is the file's stem (issue 29: it was "scene0", so two files in one command wrote one
 # image); where a file has several unnamed scenes the index joins the stem.
-def write_triangle_gltf(path, scene_count):
-    import base64
-    import json
-    import struct
-    positions = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
-    document = {"asset": {"version": "2.0"}, "scene": 0,
-                "scenes": [{"nodes": [0]} for _ in range(scene_count)], "nodes": [{"mesh": 0}],
-                "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-                "buffers": [{"byteLength": len(positions),
-                             "uri": "data:application/octet-stream;base64," + base64.b64encode(positions).decode()}],
-                "bufferViews": [{"buffer": 0, "byteLength": len(positions)}],
-                "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-                               "min": [0, 0, 0], "max": [1, 1, 0]}]}
-    with open(path, "w", encoding="utf-8") as out:
-        json.dump(document, out)
-
-
 os.makedirs(f"{work}/named")
 write_triangle_gltf(f"{work}/first.gltf", 1)
 write_triangle_gltf(f"{work}/second.gltf", 1)

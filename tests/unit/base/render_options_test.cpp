@@ -169,10 +169,19 @@ TEST(RenderOptionsTable, CommandLineTextIsParsedPerKind) {
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(message("msaa", "four"), "--msaa: 'four' is not an integer");
+  EXPECT_EQ(message("msaa", "four"), "--msaa: 'four' is not a whole number");
   EXPECT_EQ(message("look_at", "1,2"), "--look-at: expected 3 comma-separated numbers, got 2");
   EXPECT_EQ(message("precision", "rgba9"), "--precision: unknown value 'rgba9' (did you mean 'rgba8'?)");
   EXPECT_EQ(message("dither", "maybe"), "--dither: expected on or off, got 'maybe'");
+  // Beyond an int is out of the option's range, not "not an integer" (issue 29).
+  EXPECT_EQ(message("width", "99999999999"),
+            "--width: 99999999999 is out of range: must be between 1 and 65536 pixels");
+  EXPECT_EQ(message("png_level", "-99999999999"),
+            "--png-level: -99999999999 is out of range: must be a zlib level from 0 to 9");
+  // Blanks after the commas, as a user quotes "1, 2, 3" in a shell, are not part of the numbers.
+  EXPECT_EQ(message("look_from", " 4, 5,\t6 "), "accepted");
+  EXPECT_EQ(layer.look_from, glm::dvec3(4, 5, 6));
+  EXPECT_EQ(message("look_from", "1,,3"), "--look-from: '' is not a finite number");
 }
 
 TEST(RenderOptionsTable, HelpDefaultsComeFromTheDefaultSettings) {

@@ -77,7 +77,7 @@ TEST(Settings, ResolvingAnEmptyLayerGivesTheDefaults) {
   EXPECT_EQ(s.output.exposure, 0.0);
   EXPECT_FALSE(s.frame.transparent);
   EXPECT_EQ(s.backend.kind, BackendKind::automatic);
-  EXPECT_EQ(s.backend.device, 0);
+  EXPECT_FALSE(s.backend.device);  // unset: auto may fall back past the devices
   EXPECT_FALSE(s.frame.width || s.frame.height || s.camera.look_from || s.camera.look_at || s.camera.up ||
                s.camera.fov || s.frame.background);
   EXPECT_TRUE(s.load.set_overrides.empty());

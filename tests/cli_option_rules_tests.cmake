@@ -1,0 +1,68 @@
+# Issue 29 §3 and §5: no option silently does nothing, and parsing that helps (docs/cli.md, "Options that cannot
+# apply"). An option that cannot apply to the command is an error naming it and why (exit 2); a value the machine
+# cannot give is a warning. Each case below was accepted without a word, or answered unhelpfully, before.
+set(GLINT_RULES_WORK ${GLINT_CLI_WORK}/option_rules)
+file(MAKE_DIRECTORY ${GLINT_RULES_WORK})
+
+# Options that cannot change the image or its files.
+glint_cli_test(rule_reference_engine_takes_no_ssaa 2 "--ssaa does nothing with --engine reference"
+               render --engine reference --ssaa 2 -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+glint_cli_test(rule_reference_engine_takes_no_msaa 2 "--msaa does nothing with --engine reference"
+               render --engine reference --msaa 8 -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+glint_cli_test(rule_reference_preset_takes_no_precision 2 "--precision does nothing with --engine reference"
+               render --quality reference --precision rgba16f -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+glint_cli_test(rule_gl_engine_takes_no_reference_samples 2
+               "--reference-samples applies to the reference engine only"
+               render --reference-samples 2 -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+glint_cli_test(rule_gamma_needs_transfer_gamma 2 "--gamma applies to --transfer gamma only"
+               render --gamma 2.0 -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+glint_cli_test(rule_gamma_with_transfer_gamma_renders 0 "wrote"
+               render --transfer gamma --gamma 2.0 -W 8 -H 6 -o ${GLINT_RULES_WORK}/gamma.png)
+glint_cli_test(rule_bit_depth_needs_png_or_tiff 2 "--bit-depth applies to PNG and TIFF outputs only"
+               render --bit-depth 16 -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.jpg)
+glint_cli_test(rule_bit_depth_with_a_png_among_outputs 0 "wrote"
+               render --bit-depth 16 -W 8 -H 6 -o ${GLINT_RULES_WORK}/deep.png -o ${GLINT_RULES_WORK}/deep.jpg)
+glint_cli_test(rule_png_level_needs_png 2 "--png-level applies to PNG outputs only"
+               render --png-level 6 -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.exr)
+glint_cli_test(rule_exr_type_needs_exr 2 "--exr-type applies to EXR outputs only"
+               render --exr-type float -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+glint_cli_test(rule_dither_needs_an_encoded_output 2 "--dither applies to PNG, TIFF and JPEG outputs only"
+               render --dither off -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.exr)
+glint_cli_test(rule_auto_quality_chooses_the_engine 2 "--engine cannot be given with --auto-quality"
+               render --auto-quality psnr:30 --engine gl -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+# An explicit --device is that EGL device or an error, never a quiet fall back to another back-end (exit 4).
+glint_cli_test(rule_missing_device_is_an_error 4 "--device 99 does not exist"
+               render --device 99 -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
+# A value the machine cannot give is a warning, in --json's warnings too (llvmpipe has 4 samples at most; a GPU
+# with 16 fails this test, saying so).
+glint_cli_test(rule_msaa_beyond_the_gl_warns 0 "\"--msaa 16: this GL gives at most"
+               render --msaa 16 --json -W 8 -H 6 -o ${GLINT_RULES_WORK}/msaa.png)
+# glint tradeoff measures the presets and engines itself and writes no images: those options are not its own.
+glint_cli_test(rule_tradeoff_has_no_quality 2 "glint tradeoff has no --quality: it measures every preset"
+               tradeoff --quality final)
+glint_cli_test(rule_tradeoff_has_no_bit_depth 2 "glint tradeoff has no --bit-depth: it writes no images"
+               tradeoff --bit-depth 16)
+glint_cli_test(rule_camera_all_is_gltf_only 2 "--camera applies to glTF files only"
+               render ${PROJECT_SOURCE_DIR}/scenes/crates.json --camera all -o ${GLINT_RULES_WORK}/never_{index}.png)
+
+# Parsing that helps.
+glint_cli_test(rule_mistyped_option_suggests 2 "glint render: unknown option --msa \\(did you mean --msaa\\?\\)"
+               render --msa 4)
+glint_cli_test(rule_mistyped_batch_option_suggests 2 "unknown option --skip-existin \\(did you mean --skip-existing\\?\\)"
+               batch - --skip-existin)
+glint_cli_test(rule_orbit_word_is_not_a_number 2 "--orbit: 'abc' is not a whole number" render --orbit abc)
+glint_cli_test(rule_orbit_zero_is_out_of_range 2 "--orbit: 0 is out of range \\(1 to 100000\\)" render --orbit 0)
+glint_cli_test(rule_width_beyond_an_int_is_out_of_range 2
+               "--width: 99999999999 is out of range: must be between 1 and 65536 pixels" render -W 99999999999)
+glint_cli_test(rule_vector_with_blanks 0 "wrote"
+               render --look-from "1, 2, 17" -W 8 -H 6 -o ${GLINT_RULES_WORK}/blanks.png)
+glint_cli_test(rule_job_timeout_nan 2 "--job-timeout: 'nan' is not a finite number of seconds" batch - --job-timeout nan)
+glint_cli_test(rule_job_timeout_zero 2 "--job-timeout: must be more than 0 seconds, got 0$" batch - --job-timeout 0)
+glint_cli_test(rule_info_calls_an_unnamed_mesh_by_index 0 "mesh       mesh 0: 4 vertices, 2 triangles"
+               info ${GLINT_GLTF_FIXTURES_DIR}/base_color.gltf)
+# --help gives ranges in words: never CLI11's "INT:INT in [1 - 100000]", nor a 309-digit double.
+foreach(subcommand render batch info compare probe tradeoff)
+  add_test(NAME cli.rule_${subcommand}_help_in_words COMMAND $<TARGET_FILE:glint> ${subcommand} --help)
+  set_tests_properties(cli.rule_${subcommand}_help_in_words PROPERTIES LABELS cli
+                       FAIL_REGULAR_EXPRESSION "in \\[|INT:|FLOAT|[0-9]{12}|--camera NAME\\|INDEX ")
+endforeach()
