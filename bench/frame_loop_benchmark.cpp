@@ -1,4 +1,4 @@
-// The per-frame cost of many frames in one process (issue 11.4; docs/architecture.md, "Frame loop"): the built-in
+// The per-frame cost of many frames in one process (issue 11.4; docs/dev/architecture.md, "Frame loop"): the built-in
 // crates scene at 800x600 with glint's defaults, the camera moving a little every frame, each frame written as
 // an 8-bit PNG. Measurements only, never a pass/fail test.
 //   BM_OneFrame:  render then encode and write, one after the other: the per-frame floor of the same work

@@ -1,6 +1,6 @@
 // Mipmap chains: glint's CPU chain (image/mipmap.h: decode, 2x2 average in linear light, exact re-encode, then the
 // upload of every level) against llvmpipe's glGenerateMipmap (level 0 uploaded, the GL builds the rest), per
-// texture size (issue 11.2; docs/architecture.md, "Textures decoded ahead"). Measurements only, never a pass/fail
+// texture size (issue 11.2; docs/dev/architecture.md, "Textures decoded ahead"). Measurements only, never a pass/fail
 // test.
 //   BM_CpuChain/N:        build_mip_chain + upload of the N x N chain, finished
 //   BM_GlGenerateMipmap/N: upload of level 0 + glGenerateMipmap, read back of level 1 (which waits for it)

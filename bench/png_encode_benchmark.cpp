@@ -1,4 +1,4 @@
-// The 8-bit PNG encode of one frame, piece by piece (issue 11.1; docs/architecture.md, "Encoding"): the built-in
+// The 8-bit PNG encode of one frame, piece by piece (issue 11.1; docs/dev/architecture.md, "Encoding"): the built-in
 // crates scene at 800x600 with glint's defaults, rendered once, then
 //   BM_Quantize8:  linear float -> dithered sRGB codes, one thread (AVX2 where the CPU has it)
 //   BM_Quantize8Portable: the same one value at a time (to8_row_portable), what a CPU without AVX2 runs

@@ -394,7 +394,7 @@ int run_batch(const BatchArguments& arguments) {
   }
 
   // The job whose outputs a worker thread encodes and writes while this thread renders the next (the Frame loop of
-  // docs/architecture.md): at most one, so that two frames at most are in memory.
+  // docs/dev/architecture.md): at most one, so that two frames at most are in memory.
   struct InFlight {
     RenderedJob job;
     nlohmann::json line;

@@ -1,6 +1,6 @@
 // glint's entry point: builds the command line, runs the chosen subcommand, and turns every failure into
-// one line on stderr and the exit code of docs/coding-style.md, "Errors and exit codes". This is the only place that
-// catches.
+// one line on stderr and the exit code of docs/dev/coding-style.md, "Errors and exit codes". This is the only place
+// that catches.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 

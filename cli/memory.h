@@ -1,8 +1,8 @@
 #pragma once
-// Transparent huge pages for glint's heap, and what a render reports of its memory (docs/architecture.md, "Memory"). On
-// the machines glint targets a fresh 4 KiB page costs a fault of several microseconds (far more in a VM), so touching a
-// new 30 MB framebuffer, a decoded texture or a 24 MB glTF buffer cost ~2.5 ms per MB; in 2 MiB pages it costs a few
-// percent of that. glibc (2.35 and later) advises huge pages for what malloc maps when its tunable
+// Transparent huge pages for glint's heap, and what a render reports of its memory (docs/dev/architecture.md,
+// "Memory"). On the machines glint targets a fresh 4 KiB page costs a fault of several microseconds (far more in a VM),
+// so touching a new 30 MB framebuffer, a decoded texture or a 24 MB glTF buffer cost ~2.5 ms per MB; in 2 MiB pages it
+// costs a few percent of that. glibc (2.35 and later) advises huge pages for what malloc maps when its tunable
 // glibc.malloc.hugetlb=1 is set, and tunables are read only at exec, so glint execs itself once with the tunable added.
 namespace glint::cli {
 

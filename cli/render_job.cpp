@@ -24,8 +24,8 @@ void check_outputs(const RenderSettings& settings, const JobOutputs& outputs) {
   const FrameSettings& frame = settings.frame;
   const OutputSettings& output = settings.output;
   if (frame.precision == Precision::rgba16f && output.bit_depth == 16) {
-    // docs/numerics.md, "Half floats": a half framebuffer (11 significant bits, rounding toward zero) is off by up to
-    // 11 levels of a 16-bit code; 16-bit output must come from float32.
+    // docs/dev/numerics.md, "Half floats": a half framebuffer (11 significant bits, rounding toward zero) is off by up
+    // to 11 levels of a 16-bit code; 16-bit output must come from float32.
     throw UsageError(
         "--bit-depth 16 needs a float32 framebuffer: --precision rgba16f would cost up to 11 of its levels",
         "use --precision rgba32f (the default)");
@@ -58,7 +58,7 @@ std::string reference_engine_name(const ReferenceStats& stats) {
                      stats.samples_per_axis, stats.samples_per_axis, stats.jittered ? "jittered" : "centred");
 }
 
-// The reference engine (docs/reference.md), with a progress bar on stderr when it is a terminal.
+// The reference engine (docs/dev/reference.md), with a progress bar on stderr when it is a terminal.
 Image render_with_reference_engine(const Scene& scene, const RenderSettings& settings, FrameStats& frame,
                                    ReferenceStats& stats) {
   const bool terminal = isatty(STDERR_FILENO) != 0;
@@ -223,7 +223,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   double context_ms = 0.0;
   Image& image = job.image;
   if (settings.frame.engine == Engine::gl) {
-    // The textures decode on worker threads while this thread starts the context (docs/architecture.md, "Textures
+    // The textures decode on worker threads while this thread starts the context (docs/dev/architecture.md, "Textures
     // decoded ahead"); the renderer waits for each where it uploads it.
     std::shared_ptr<PreparedScene> prepared = loaded.prepared;
     if (!prepared) {
@@ -290,7 +290,7 @@ EncodeOptions JobRenderer::encode_options(const RenderSettings& settings, const 
   return encode;
 }
 
-// A PNG output's image data is made while the frame is drawn, band by band (docs/architecture.md, "Encoding while
+// A PNG output's image data is made while the frame is drawn, band by band (docs/dev/architecture.md, "Encoding while
 // drawing"); the pixels and the file are the same as when it is made after.
 Image JobRenderer::render_encoding_png(const PreparedScene& prepared, const RenderSettings& settings,
                                        const JobOutputs& outputs, RenderedJob& job) {

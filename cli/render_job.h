@@ -75,7 +75,7 @@ struct RenderedJob {
   JobOutputs outputs;
   std::vector<std::filesystem::path> temporaries;
   std::unique_ptr<AtomicOutputs> files;  // owns the temporaries: removed unless committed
-  // The PNG image data made while the frame was drawn (docs/architecture.md, "Encoding while drawing"); after
+  // The PNG image data made while the frame was drawn (docs/dev/architecture.md, "Encoding while drawing"); after
   // `image`, so that its threads stop before the frame's buffer goes.
   std::unique_ptr<StreamedPngData> png_made_while_drawn;
 };
@@ -83,7 +83,7 @@ struct RenderedJob {
 class JobRenderer {
  public:
   // `scenes_kept`: how many loaded scenes the cache holds (the least recently used goes first). `band_bytes`: the
-  // MSAA band size (FrameSettings::multisample_band_bytes; 0, one render's: the cost model of docs/architecture.md,
+  // MSAA band size (FrameSettings::multisample_band_bytes; 0, one render's: the cost model of docs/dev/architecture.md,
   // "MSAA in bands"). Many frames fault the storage in once, so a batch takes larger bands (README, "Batch
   // throughput").
   explicit JobRenderer(std::size_t scenes_kept = 4, std::size_t band_bytes = 0)

@@ -1,5 +1,5 @@
 # The renderer library, one static library per wing. Dependencies point one way only, and each wing links its
-# system libraries PRIVATE, so the linker (not review) keeps the layers apart (docs/architecture.md):
+# system libraries PRIVATE, so the linker (not review) keeps the layers apart (docs/dev/architecture.md):
 #
 #   cli -> render, reference, compare, loaders -> gl, shading, scene, image -> base
 #
@@ -79,7 +79,7 @@ target_link_libraries(glint_shading PUBLIC glint_scene glint_image)
 glint_wing(glint_render render)
 target_link_libraries(glint_render PUBLIC glint_gl glint_shading glint_scene glint_image PRIVATE Threads::Threads)
 
-# reference: the CPU reference engine, double precision, no GL (docs/reference.md).
+# reference: the CPU reference engine, double precision, no GL (docs/dev/reference.md).
 glint_wing(glint_reference reference)
 target_link_libraries(glint_reference PUBLIC glint_shading glint_scene glint_image PRIVATE Threads::Threads)
 

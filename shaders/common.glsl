@@ -2,7 +2,7 @@
 // layout in renderer/gl/uniform_blocks.h (static_asserts there keep the two in step).
 
 // The largest value a fragment writes: the float maximum over 16, so that the MSAA resolve, which sums up to 16
-// samples before it divides, stays finite (docs/numerics.md, "Saturation"). renderer.cpp clears to no more either.
+// samples before it divides, stays finite (docs/dev/numerics.md, "Saturation"). renderer.cpp clears to no more either.
 const float largest_output = 2.12676467e37;
 
 layout(std140) uniform FrameBlock {

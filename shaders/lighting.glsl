@@ -1,7 +1,7 @@
-// The Phong model's per-light terms (docs/shading.md, "The Phong model"), shared by both stages: the fragment stage
+// The Phong model's per-light terms (docs/dev/shading.md, "The Phong model"), shared by both stages: the fragment stage
 // lights every fragment with sum_of_lights, the vertex stage every vertex with light_parts under
 // --lighting vertex. Written so that no input produces NaN or Inf: llvmpipe flushes denormals, returns NaN for pow
-// of negatives and 0 for pow(0, 0) (docs/numerics.md, "Shader functions"), so every normalisation is pre-scaled, the
+// of negatives and 0 for pow(0, 0) (docs/dev/numerics.md, "Shader functions"), so every normalisation is pre-scaled, the
 // specular base is clamped, and x^0 is handled explicitly.
 // Writes the unit vector of v to `unit` and returns true, or returns false when v has no usable direction.
 // Dividing by the largest component first keeps tiny vectors clear of flush-to-zero and huge ones clear of
@@ -134,7 +134,7 @@ vec3 sum_of_lights(vec3 position, vec3 normal, vec3 to_camera, vec3 surface_colo
 #ifdef GLINT_VERTEX_LIGHTING
 // Per-vertex (Gouraud) lighting, split so that each fragment's surface colour can multiply it: the sum over lights
 // is C * tint + highlight, tint the ambient and diffuse factors a s L + f max(0, N.L) L, highlight the specular
-// terms f lobe S L (docs/shading.md, "Vertex lighting").
+// terms f lobe S L (docs/dev/shading.md, "Vertex lighting").
 void add_light(Light light, vec3 to_light, float distance_factor, vec3 normal, vec3 to_camera, inout vec3 tint,
                inout vec3 highlight) {
   float coefficient = material_params.y >= 0.0 ? material_params.y : light.params.y;

@@ -1,4 +1,4 @@
-// The tutorial's Phong model (docs/shading.md, "The Phong model"), summed over lights per fragment (lighting.glsl), or
+// The tutorial's Phong model (docs/dev/shading.md, "The Phong model"), summed over lights per fragment (lighting.glsl), or
 // per vertex under --lighting vertex, where this stage only multiplies the interpolated parts by the surface colour.
 in vec3 view_position;
 in vec3 view_normal;
@@ -52,7 +52,7 @@ uniform sampler2D normal_texture;  // unit 4: the tangent-space normal as 0.5 + 
 out vec4 frag_color;
 
 #ifdef GLINT_NORMAL_TEXTURE
-// The normal texture's normal about the unit `normal` (docs/shading.md, "Normal maps"). The tangent is the file's,
+// The normal texture's normal about the unit `normal` (docs/dev/shading.md, "Normal maps"). The tangent is the file's,
 // else dp/du from the screen-space derivatives of position and UV (as MikkTSpace takes it from the triangle); either
 // is made orthogonal to `normal`, and the bitangent is normal x tangent on the side the file's bitangent, or the
 // side of +v that normal_params.y names, lies. The texel's x and y are scaled by the texture's scale. Without a
@@ -131,7 +131,7 @@ void main() {
 #if !defined(GLINT_UNLIT) && !defined(GLINT_VERTEX_LIGHTING)
   surface_specular = specular;
 #ifdef GLINT_METALLIC_ROUGHNESS_TEXTURE
-  // The constant factors' mapping (docs/shading.md, "From PBR to Phong"), per pixel: the factors times the texture.
+  // The constant factors' mapping (docs/dev/shading.md, "From PBR to Phong"), per pixel: the factors times the texture.
   vec2 metallic_roughness = texture(metallic_roughness_texture, metallic_roughness_uv).bg;
   float metallic = clamp(pbr_params.x * metallic_roughness.x, 0.0, 1.0);
   float roughness = clamp(pbr_params.y * metallic_roughness.y, 0.0, 1.0);

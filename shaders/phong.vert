@@ -15,7 +15,7 @@ layout(location = 4) in vec4 in_color;
 #endif
 // Per instance (a divisor of 1): the camera-relative model-view matrix, composed in double on the CPU and then
 // rounded once, and the normal matrix, the rescaled cofactor of its upper 3x3, also from the CPU
-// (docs/numerics.md, "Scale and position", "Normal matrix").
+// (docs/dev/numerics.md, "Scale and position", "Normal matrix").
 layout(location = 6) in mat4 model_view;      // locations 6 to 9
 layout(location = 10) in mat3 normal_matrix;  // locations 10 to 12
 
@@ -119,7 +119,7 @@ void main() {
   vertex_color = in_color;
 #endif
 #ifdef GLINT_VERTEX_LIGHTING
-  // Lit here, once per vertex (docs/shading.md, "Vertex lighting"). Without derivatives there is no face normal to
+  // Lit here, once per vertex (docs/dev/shading.md, "Vertex lighting"). Without derivatives there is no face normal to
   // fall back on: a zero normal faces the camera.
   vec3 to_camera = direction_to_camera(view_position);
   vec3 normal;

@@ -1,5 +1,5 @@
 // The MSAA resolve's one triangle, which covers the whole viewport: no vertex data, only gl_VertexID
-// (docs/architecture.md, "MSAA resolve").
+// (docs/dev/architecture.md, "MSAA resolve").
 void main() {
   const vec2 corners[3] = vec2[3](vec2(-1.0, -1.0), vec2(3.0, -1.0), vec2(-1.0, 3.0));
   gl_Position = vec4(corners[gl_VertexID], 0.0, 1.0);

@@ -36,7 +36,7 @@ glint_test_executable(glint_render_tests render render LIBRARIES glint_render gl
 # absent) and the generated fixtures.
 glint_test_executable(glint_gltf_tests gltf gltf LIBRARIES glint_render glint_loaders)
 # Numerical edge cases (tests/stability/): extreme shininess, attenuation, scales, positions, depth, HDR and
-# image sizes, each against a double evaluation of the Phong model (docs/shading.md, "The Phong model") or an
+# image sizes, each against a double evaluation of the Phong model (docs/dev/shading.md, "The Phong model") or an
 # invariance.
 glint_test_executable(glint_stability_tests stability stability LIBRARIES glint_render glint_loaders)
 # The same suite once more on softpipe (GL 3.3, C floats) where Mesa has it; skipped (77) where it does not.
@@ -82,7 +82,7 @@ else()
 endif()
 set_tests_properties(gltf.fixtures_pass_gltf_validator PROPERTIES LABELS gltf SKIP_RETURN_CODE 77)
 
-# The layers of docs/architecture.md: no wing includes a wing above it and no two modules include each other
+# The layers of docs/dev/architecture.md: no wing includes a wing above it and no two modules include each other
 # (the linker enforces the libraries' order; this also covers header-only includes). The second test shows the
 # check can fail.
 add_test(NAME style.include_graph

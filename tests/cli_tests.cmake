@@ -1,4 +1,4 @@
-# The CLI contract (docs/coding-style.md, "Tests"): documented exit codes and one-line errors, checked through the
+# The CLI contract (docs/dev/coding-style.md, "Tests"): documented exit codes and one-line errors, checked through the
 # real binary. glint_cli_test(NAME EXIT REGEX ARGS...) expects exit code EXIT and output matching REGEX.
 set(GLINT_CLI_WORK ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${GLINT_CLI_WORK})
@@ -15,6 +15,10 @@ add_test(NAME cli.help_defaults_match_the_readme
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/help_defaults_test.py $<TARGET_FILE:glint>
                  ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(cli.help_defaults_match_the_readme PROPERTIES LABELS cli)
+# Every citation of the docs in the source tree ("docs/dev/numerics.md" or "README" with a quoted section) names a
+# file and heading that exist, and every relative link and anchor of README.md and docs/ leads somewhere (issue 29).
+add_test(NAME cli.doc_citations COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/doc_citations_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.doc_citations PROPERTIES LABELS cli)
 glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 glint_cli_test(render_help 0 "--msaa" render --help)
 glint_cli_test(no_subcommand 2 "glint: error:")
@@ -62,7 +66,7 @@ glint_cli_test(render_osmesa 0 "wrote" render --backend osmesa -W 32 -H 24 -o ${
 glint_cli_test(render_egl_device 0 "wrote" render --backend egl-device -W 32 -H 24 -o ${GLINT_CLI_WORK}/device.png)
 glint_cli_test(missing_egl_device 4 "glint: error: .*--device 99 does not exist"
                render --backend egl-device --device 99 -W 32 -H 24 -o ${GLINT_CLI_WORK}/never.png)
-# The default display initialises only when EGL_PLATFORM names a platform (docs/numerics.md, "Platform facts"); with it,
+# The default display initialises only when EGL_PLATFORM names a platform (docs/dev/numerics.md, "Platform facts"); with it,
 # the pbuffer back-end works headless too.
 glint_cli_test(render_egl_pbuffer 0 "wrote" render --backend egl-pbuffer -W 32 -H 24 -o ${GLINT_CLI_WORK}/pbuffer.png)
 set_tests_properties(cli.render_egl_pbuffer PROPERTIES ENVIRONMENT EGL_PLATFORM=surfaceless)
@@ -78,7 +82,7 @@ glint_cli_test(texture_lod_bias_reported 0 "\"texture_lod_bias\": -2.0"
                render -W 16 -H 16 --texture-lod-bias -2 --json -o ${GLINT_CLI_WORK}/bias.png)
 glint_cli_test(half_framebuffer_for_16_bit 2 "glint: error: --bit-depth 16 needs a float32 framebuffer"
                render --precision rgba16f --bit-depth 16 -o ${GLINT_CLI_WORK}/never.png)
-# OpenImageIO (libglint_oiio.so) is loaded only where needed (docs/architecture.md, "image"): not for PNG and EXR of the
+# OpenImageIO (libglint_oiio.so) is loaded only where needed (docs/dev/architecture.md, "image"): not for PNG and EXR of the
 # built-in scene (procedural texture), but for a TIFF output.
 glint_cli_test(png_exr_without_openimageio 0 "\"openimageio_loaded\": false"
                render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/no-oiio.png -o ${GLINT_CLI_WORK}/no-oiio.exr)

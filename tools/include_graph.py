@@ -6,7 +6,7 @@ levels, cycles, and the wings (renderer/<wing>/, cli/) with the direction their 
     tools/include_graph.py [ROOT] --check    exit 1 when a wing includes a wing above it, or rooms form a cycle
     tools/include_graph.py [ROOT] --dot      the room graph for Graphviz
 
-The allowed direction is docs/architecture.md's: cli -> render, compare, loaders -> gl, scene, image -> base
+The allowed direction is docs/dev/architecture.md's: cli -> render, compare, loaders -> gl, scene, image -> base
 (loaders/gltf is part of loaders and sits below it: loaders -> loaders/gltf -> scene).
 """
 import os

@@ -1,6 +1,6 @@
 #pragma once
 // glint's error policy: input and I/O failures throw one of the types below, each carrying the file, the
-// JSON pointer or glTF path, and the exit code (docs/coding-style.md, "Errors and exit codes"). Only cli/main.cpp
+// JSON pointer or glTF path, and the exit code (docs/dev/coding-style.md, "Errors and exit codes"). Only cli/main.cpp
 // catches them, and `glint batch` (cli/batch_command.cpp), which reports a failed job and goes on to the next.
 // Programming errors (broken invariants) use GLINT_CHECK, which aborts: they are bugs, not user errors.
 #include <stdexcept>

@@ -4,7 +4,7 @@
 // applies to). Everything else is derived from the rows: the command line's bindings and --help defaults
 // (cli/option_parsing.cpp), a scene's or a batch job's render block, merging of layers, validation, the
 // --json "settings" object and the settings summary written into image metadata. Adding an option is one row
-// (render_options.cpp) plus its use. docs/architecture.md, "The render options table".
+// (render_options.cpp) plus its use. docs/dev/architecture.md, "The render options table".
 //
 // Names are the long option names with '-' written '_': "bit_depth" is --bit-depth on the command line and
 // "bit_depth" in a render block or batch job.

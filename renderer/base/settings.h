@@ -132,14 +132,14 @@ struct FrameSettings {
   double texture_lod_bias = -1.0;
   // Unset: each texture is sampled as its sampler says (glTF's samplers; JSON scenes: trilinear).
   std::optional<TextureFilter> texture_filter;
-  // Multisample colour and depth storage of one band of rows (docs/architecture.md, "MSAA in bands"). 0, the
+  // Multisample colour and depth storage of one band of rows (docs/dev/architecture.md, "MSAA in bands"). 0, the
   // default, lets the renderer choose by its cost model, at most 6 MiB. A library setting, no render option.
   std::size_t multisample_band_bytes = 0;
-  // Leave out the mip levels finer than any pixel samples (docs/architecture.md, "Texture footprint"); the image is
+  // Leave out the mip levels finer than any pixel samples (docs/dev/architecture.md, "Texture footprint"); the image is
   // the same either way. A library setting, no render option: off, every level is uploaded.
   bool skip_unsampled_texture_levels = true;
   // Draw and resolve the multisample bands only over the pixels the geometry's bounding boxes reach
-  // (docs/architecture.md, "MSAA only where the geometry is"); the image is the same either way, up to the rare
+  // (docs/dev/architecture.md, "MSAA only where the geometry is"); the image is the same either way, up to the rare
   // edge sample that a shifted viewport moves. A library setting, no render option: off, over the whole frame.
   bool multisample_only_where_drawn = true;
   std::optional<glm::dvec4> background;  // unset: the scene's
@@ -155,7 +155,7 @@ struct OutputSettings {
   // --png-level): the built-in scene's 800x600 PNG is 118 KB in ~7 ms at 1, 133 KB in ~26 ms at 6 and 130 KB in
   // ~86 ms at 9 (the whole encode).
   int png_level = 1;
-  bool dither = true;  // 8-bit outputs: seeded dither before quantisation, deterministic (docs/numerics.md, "Dither")
+  bool dither = true;  // 8-bit outputs: a seeded, deterministic dither (docs/dev/numerics.md, "Dither")
   ExrType exr_type = ExrType::half;
   double exposure = 0.0;  // EV: linear values are scaled by 2^exposure before encoding
 };

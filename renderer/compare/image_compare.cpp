@@ -27,7 +27,7 @@ std::string channel_description(const ImageFileInfo& info) {
                      info.color_channels == 1 ? "gray" : "RGB", info.has_alpha ? " and alpha" : "");
 }
 
-// How one image's premultiplied linear values (docs/architecture.md, "Alpha") become the numbers that are
+// How one image's premultiplied linear values (docs/dev/architecture.md, "Alpha") become the numbers that are
 // compared: premultiplied colour in the linear space; in the encoded space the straight colour encoded (and snapped
 // to the file's codes where the file stores it so), then multiplied by alpha.
 struct Conversion {

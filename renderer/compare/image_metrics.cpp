@@ -411,7 +411,7 @@ DisplayImage to_display(const Image& linear) {
   const std::size_t n = area(linear.width, linear.height);
   GLINT_CHECK(linear.rgba.size() == n * 4);
   out.rgb.resize(n * 3);
-  // The colour is premultiplied (docs/architecture.md, "Alpha"): as it is, it is the image over black.
+  // The colour is premultiplied (docs/dev/architecture.md, "Alpha"): as it is, it is the image over black.
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t c = 0; c < 3; ++c)
       out.rgb[3 * i + c] = static_cast<float>(srgb_encode(static_cast<double>(linear.rgba[4 * i + c])));

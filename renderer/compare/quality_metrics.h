@@ -1,6 +1,6 @@
 #pragma once
-// How far a render is from the reference engine's (docs/reference.md), in the measures `glint tradeoff` reports: the
-// error in linear light, in 8-bit sRGB levels as a viewer's PNG shows it, SSIM and FLIP, and the error split into
+// How far a render is from the reference engine's (docs/dev/reference.md), in the measures `glint tradeoff` reports:
+// the error in linear light, in 8-bit sRGB levels as a viewer's PNG shows it, SSIM and FLIP, and the error split into
 // the pixels near geometric edges and the rest.
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
-// A headless GL context from one of four back-ends (docs/architecture.md, "gl"), tried in this order by `automatic`:
-// EGL device platform, EGL surfaceless, EGL default display + pbuffer, OSMesa. None needs X11 or a display.
-// The context object outlives every GL object made in it (the Renderer owns both, context first).
+// A headless GL context from one of four back-ends (docs/dev/architecture.md, "gl"), tried in this order by
+// `automatic`: EGL device platform, EGL surfaceless, EGL default display + pbuffer, OSMesa. None needs X11 or a
+// display. The context object outlives every GL object made in it (the Renderer owns both, context first).
 #include <memory>
 #include <string>
 #include <vector>

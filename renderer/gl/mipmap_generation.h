@@ -1,6 +1,6 @@
 #pragma once
 // The GL's own mipmap generation beside uploading a chain built on the CPU, for bench/mipmap_benchmark.cpp: the
-// renderer builds its chains on the CPU (image/mipmap.h, docs/architecture.md, "Textures decoded ahead"), and this
+// renderer builds its chains on the CPU (image/mipmap.h, docs/dev/architecture.md, "Textures decoded ahead"), and this
 // keeps the measurement behind that choice reproducible. Each call makes one GL_SRGB8_ALPHA8 texture in the
 // current context and finishes the GL's work before it returns, so that a caller's clock sees all of it.
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// The one place GL state changes (docs/coding-style.md, "GL objects and state": every glEnable/glBind* goes through
+// The one place GL state changes (docs/dev/coding-style.md, "GL objects and state": every glEnable/glBind* goes through
 // here). Like Filament's OpenGLState it issues a call only when the value differs from what it last set; invalidate()
 // forgets everything, which the renderer does at the start of each frame (objects may have been deleted since).
 #include <array>

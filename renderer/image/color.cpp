@@ -10,7 +10,7 @@
 namespace glint {
 namespace {
 // Written as !(x > 0) rather than x < 0 so that NaN also maps to 0: a transfer function has no sensible
-// NaN output, and image writers refuse NaN before they get here (docs/numerics.md, "NaN and Inf").
+// NaN output, and image writers refuse NaN before they get here (docs/dev/numerics.md, "NaN and Inf").
 double clamp_unit(double x) {
   if (!(x > 0.0)) return 0.0;
   return x < 1.0 ? x : 1.0;

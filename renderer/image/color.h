@@ -1,7 +1,7 @@
 #pragma once
 // Transfer functions. The exact sRGB curve (IEC 61966-2-1) is the default output encoding; pow(c, 1/G) is
-// the tutorial's gamma (docs/shading.md, "Gamma"), kept as an option (docs/numerics.md, "Colour curves": the two differ
-// by up to 8.5 levels at 8 bits).
+// the tutorial's gamma (docs/dev/shading.md, "Gamma"), kept as an option (docs/dev/numerics.md, "Colour curves": the
+// two differ by up to 8.5 levels at 8 bits).
 #include <array>
 
 namespace glint {
@@ -15,7 +15,7 @@ const std::array<float, 256>& srgb_decode_table8();
 double gamma_encode(double linear, double gamma);
 double gamma_decode(double encoded, double gamma);
 
-// Alpha (docs/architecture.md, "Alpha"): an Image holds premultiplied (associated) linear colour, as GL blending
+// Alpha (docs/dev/architecture.md, "Alpha"): an Image holds premultiplied (associated) linear colour, as GL blending
 // and the MSAA resolve produce it and as OpenEXR stores it. PNG, TIFF and JPEG store straight colour: their
 // writers un-premultiply, their readers premultiply.
 void premultiply_alpha(Image& image);

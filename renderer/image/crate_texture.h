@@ -2,7 +2,7 @@
 // The built-in "builtin:crate" texture: a procedural wooden crate face (a frame of darker boards, horizontal
 // planks with grain, a diagonal brace, dark gaps between boards, nails). Generated from seeded integer hash
 // noise with integer arithmetic only, so it is bit-identical on every run, compiler and CPU
-// (docs/coding-style.md, "Tests"), and golden images that show it do not depend on a file.
+// (docs/dev/coding-style.md, "Tests"), and golden images that show it do not depend on a file.
 #include "renderer/image/image.h"
 
 namespace glint {

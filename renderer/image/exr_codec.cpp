@@ -1,4 +1,4 @@
-// EXR through OpenEXR directly (docs/architecture.md, "image"): linear values as rendered, half or float,
+// EXR through OpenEXR directly (docs/dev/architecture.md, "image"): linear values as rendered, half or float,
 // ZIP-compressed. OpenEXR reports every failure as an exception (Iex::BaseExc, a std::exception); each entry point
 // turns it into glint's OutputError or InputError naming the file.
 #include "renderer/image/exr_codec.h"
@@ -34,8 +34,8 @@ constexpr float half_max = 65504.0f;
 constexpr int exr_zip_level = 1;
 constexpr const char* channel_name[4] = {"R", "G", "B", "A"};
 
-// Glint's policy for values beyond the half range (docs/numerics.md, "Half floats"): clamp to +-65504. OpenEXR's own
-// conversion would make anything from 65520 up +Inf, which a later tone map or comparison cannot recover from.
+// Glint's policy for values beyond the half range (docs/dev/numerics.md, "Half floats"): clamp to +-65504. OpenEXR's
+// own conversion would make anything from 65520 up +Inf, which a later tone map or comparison cannot recover from.
 Imath::half to_half(float value) {
   return Imath::half(std::clamp(value, -half_max, half_max));
 }

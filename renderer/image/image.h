@@ -1,5 +1,5 @@
 #pragma once
-// The single internal image type (docs/architecture.md, "image"): linear float RGBA, top row first. Every frame the
+// The single internal image type (docs/dev/architecture.md, "image"): linear float RGBA, top row first. Every frame the
 // renderer reads back becomes one; every encoder takes one.
 #include <cstddef>
 #include <string>
@@ -30,7 +30,7 @@ struct Image {
 };
 
 // An Image's pixels looked at through its buffer, not the Image object: a vector keeps its buffer when the Image is
-// moved, so an encoder working on rows while the frame is drawn (docs/architecture.md, "Encoding while drawing")
+// moved, so an encoder working on rows while the frame is drawn (docs/dev/architecture.md, "Encoding while drawing")
 // can hold one across the move that returns the frame.
 struct ImageView {
   int width = 0;

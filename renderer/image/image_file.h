@@ -38,7 +38,7 @@ struct ImageFileInfo {
   Transfer transfer = Transfer::srgb;
   double gamma = 2.2;  // the decoding exponent when transfer is gamma (1: linear integer data)
   // How the file stores colour where it has alpha: associated (premultiplied: EXR, an associated TIFF) or straight
-  // (PNG, TIFF marked unassociated). read_image returns premultiplied colour either way (docs/architecture.md,
+  // (PNG, TIFF marked unassociated). read_image returns premultiplied colour either way (docs/dev/architecture.md,
   // "Alpha").
   bool associated_alpha = false;
 };

@@ -105,7 +105,7 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
   GLINT_CHECK(image.rgba.size() == static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4);
   if (image.empty()) throw OutputError(output_display_name(file), "the image is empty");
   const int channels = options.write_alpha ? 4 : 3;
-  // The image is premultiplied; EXR stores it so, the others straight (docs/architecture.md, "Alpha"). Without an
+  // The image is premultiplied; EXR stores it so, the others straight (docs/dev/architecture.md, "Alpha"). Without an
   // alpha channel every format stores the colour as it is: the image composited over black.
   const bool to_straight = options.write_alpha && format != ImageFormat::exr;
   Image adjusted;  // one copy, only when exposure or un-premultiplying changes the values
@@ -178,8 +178,8 @@ std::string read_image_file_bytes(const std::filesystem::path& file) {
 }
 
 // PNG, JPEG and WebP textures are decoded by libpng, libjpeg and libwebp directly, the libraries OpenImageIO itself
-// uses for them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load (docs/architecture.md,
-// "image"); every other format goes to OpenImageIO.
+// uses for them, so that a textured render does not pay OpenImageIO's ~200 ms and ~130 MiB load
+// (docs/dev/architecture.md, "image"); every other format goes to OpenImageIO.
 Rgba8Image read_texture_rgba8(const std::filesystem::path& file, long long max_pixels) {
   return read_texture_rgba8(read_regular_file(file, file.string()), file, max_pixels);
 }

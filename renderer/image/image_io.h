@@ -1,8 +1,8 @@
 #pragma once
 // Image I/O, the only place glint reads or writes image files. PNG and EXR are written through libpng
 // and OpenEXR directly (the hot path); textures and other formats go through OpenImageIO, which lives in a module
-// of its own (libglint_oiio.so) loaded on first use behind this same interface (docs/architecture.md, "image": Debian's
-// libOpenImageIO costs ~200 ms and 128 MiB to load).
+// of its own (libglint_oiio.so) loaded on first use behind this same interface (docs/dev/architecture.md, "image":
+// Debian's libOpenImageIO costs ~200 ms and 128 MiB to load).
 #include <filesystem>
 #include <map>
 #include <span>

@@ -1,6 +1,6 @@
 #pragma once
 // JPEG textures through libjpeg(-turbo) (jpeg_codec.cpp), the library OpenImageIO itself decodes JPEG with: the
-// same pixels without loading OpenImageIO (docs/architecture.md, "image"). Writing JPEG stays with OpenImageIO.
+// same pixels without loading OpenImageIO (docs/dev/architecture.md, "image"). Writing JPEG stays with OpenImageIO.
 #include <span>
 #include <string>
 

@@ -14,7 +14,7 @@ unsigned char encode_exactly(double linear) {
   return static_cast<unsigned char>(std::lround(std::clamp(srgb_encode(linear), 0.0, 1.0) * 255.0));
 }
 
-// encode_exactly without a pow per channel (docs/architecture.md, "Textures decoded ahead"). first_linear[c - 1]
+// encode_exactly without a pow per channel (docs/dev/architecture.md, "Textures decoded ahead"). first_linear[c - 1]
 // is the least double that encodes to c or more: found from the curve's inverse and corrected ulp by ulp against
 // encode_exactly itself, so the two agree wherever encode_exactly is monotonic (tested over a dense sweep and
 // every threshold's neighbourhood). The thresholds are at least 3e-4 apart (the linear segment's code width), so a

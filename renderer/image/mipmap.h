@@ -1,8 +1,8 @@
 #pragma once
 // Mipmap chains built on the CPU in linear light: each level averages 2x2 texels after sRGB decoding and
 // re-encodes with the exact curve (averaging encoded values darkens). It also avoids the 75-140 ms llvmpipe
-// spends compiling the internal shaders behind glGenerateMipmap in every process (docs/numerics.md, "Platform facts";
-// measured against the CPU chain per size in docs/architecture.md, "Textures decoded ahead").
+// spends compiling the internal shaders behind glGenerateMipmap in every process (docs/dev/numerics.md, "Platform
+// facts"; measured against the CPU chain per size in docs/dev/architecture.md, "Textures decoded ahead").
 #include <vector>
 
 #include "renderer/image/image.h"

@@ -1,13 +1,13 @@
 // The one file that includes OpenImageIO. It is built as a module of its own, libglint_oiio.so, which
-// oiio_codec.cpp loads with dlopen the first time a path needs it (docs/architecture.md, "image": Debian's
+// oiio_codec.cpp loads with dlopen the first time a path needs it (docs/dev/architecture.md, "image": Debian's
 // libOpenImageIO costs ~200 ms and 128 MiB to load, so a render that writes PNG and EXR from a scene without image
 // textures never loads it). The module exports one symbol, glint_oiio_codec_v2; everything else here is hidden, and the
 // glint functions it calls (errors, quantisation, decoding tables) resolve to the executable's own copies.
 //
 // Choices made here:
 // - TIFF follows EncodeOptions::bit_depth like PNG (8 or 16-bit, the same encoded codes), with alpha marked
-//   unassociated (write_image un-premultiplies for it, docs/architecture.md "Alpha"). JPEG is always 8-bit RGB; alpha
-//   in a JPEG is a UsageError.
+//   unassociated (write_image un-premultiplies for it, docs/dev/architecture.md "Alpha"). JPEG is always 8-bit RGB;
+//   alpha in a JPEG is a UsageError.
 // - Neither format stores arbitrary metadata: "Software" goes to the Software tag and every other key into
 //   ImageDescription as one JSON object, which read_oiio_metadata expands again.
 // - Reading: integer data is taken as sRGB-encoded (or as the file's own gamma or linear space when it names
@@ -86,7 +86,7 @@ struct OpenedInput {
 OpenedInput open_input(const std::string& format_name, std::string name, std::string failure,
                        std::unique_ptr<OIIO::Filesystem::IOMemReader> memory) {
   ImageSpec config;
-  // OpenImageIO otherwise premultiplies PNG/TIFF colour by alpha on read (docs/numerics.md, "Platform facts") in
+  // OpenImageIO otherwise premultiplies PNG/TIFF colour by alpha on read (docs/dev/numerics.md, "Platform facts") in
   // 8 or 16 bits; glint premultiplies the decoded linear values itself, in float, and textures stay straight.
   config.attribute("oiio:UnassociatedAlpha", 1);
   if (memory) {

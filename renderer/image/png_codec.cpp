@@ -1,4 +1,4 @@
-// PNG through libpng directly: the hot path of every render (docs/architecture.md, "image"), without OpenImageIO's
+// PNG through libpng directly: the hot path of every render (docs/dev/architecture.md, "image"), without OpenImageIO's
 // start-up cost.
 //
 // libpng reports errors by longjmp. A longjmp that skips a C++ destructor is undefined behaviour, so every
@@ -73,7 +73,7 @@ std::string errno_message(int error) {
 
 // ---------------------------------------------------------------- writing
 
-// The image data of a PNG, made in horizontal segments on parallel threads (docs/architecture.md, "Encoding"):
+// The image data of a PNG, made in horizontal segments on parallel threads (docs/dev/architecture.md, "Encoding"):
 // each thread quantises its rows, Paeth-filters them and deflates them into a raw deflate stream of its own. Every
 // stream but the last ends on a sync flush, which closes it at a byte boundary with no final block, so the
 // segments laid end to end are one valid deflate stream; the zlib header goes before it and the Adler-32 of all
@@ -243,7 +243,7 @@ class PngDataWriter {
 
   void deflate_segment(PngSegment& segment, bool final) const {
     // Level 1 is glint's own run-length deflate, over the segment's filtered rows once they are all made
-    // (docs/architecture.md, "Run-length deflate"); other levels are zlib's, fed row by row.
+    // (docs/dev/architecture.md, "Run-length deflate"); other levels are zlib's, fed row by row.
     const bool run_length = level_ == 1;
     z_stream z{};
     const auto rows = static_cast<std::size_t>(segment.last_row - segment.first_row);
@@ -706,7 +706,7 @@ Image read_png(const fs::path& file, ImageFileInfo* info) {
       }
     }
   }
-  if (header.alpha) premultiply_alpha(image);  // PNG's alpha is straight (docs/architecture.md, "Alpha")
+  if (header.alpha) premultiply_alpha(image);  // PNG's alpha is straight (docs/dev/architecture.md, "Alpha")
   return image;
 }
 

@@ -15,7 +15,7 @@ namespace glint::image_io_detail {
 
 // Writers get a validated, finite image; readers throw InputError and fill `info` when it is given.
 void write_png(const Image& image, const std::filesystem::path& file, const EncodeOptions& options);
-// The same with the image data deflated in `segments` pieces on parallel threads (docs/architecture.md,
+// The same with the image data deflated in `segments` pieces on parallel threads (docs/dev/architecture.md,
 // "Encoding"); 0, what write_png uses, is one per 64 rows, at most 8. Any count gives the same pixels and the same
 // filtered rows.
 void write_png(const Image& image, const std::filesystem::path& file, const EncodeOptions& options, int segments);
@@ -49,7 +49,7 @@ std::vector<unsigned char> png_image_data(ImageView image, const EncodeOptions& 
 Image read_png(const std::filesystem::path& file, ImageFileInfo* info);
 std::map<std::string, std::string> read_png_metadata(const std::filesystem::path& file);
 // A texture: the file's 8-bit codes as RGBA (gray spread, palettes and tRNS expanded, 16-bit rounded to 8), the
-// same pixels OpenImageIO gives, without loading it (docs/architecture.md, "image"). `name` is what errors call it.
+// same pixels OpenImageIO gives, without loading it (docs/dev/architecture.md, "image"). `name` is what errors call it.
 Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name,
                             long long max_pixels = max_texture_pixels);
 }  // namespace glint::image_io_detail

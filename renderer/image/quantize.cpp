@@ -268,9 +268,9 @@ void look_up_levels(const float* values, int pixels, const std::uint8_t* starts,
   }
 }
 
-// In chunks of pixels, three passes (docs/architecture.md, "Quantising eight values at a time"): the values clamped,
-// eight lanes at a time; each colour value's level looked up (look_up_levels); then the fraction, the dither hash
-// and the choice of code eight lanes (two RGBA pixels) at a time again, the alpha lanes worked as colour and
+// In chunks of pixels, three passes (docs/dev/architecture.md, "Quantising eight values at a time"): the values
+// clamped, eight lanes at a time; each colour value's level looked up (look_up_levels); then the fraction, the dither
+// hash and the choice of code eight lanes (two RGBA pixels) at a time again, the alpha lanes worked as colour and
 // dropped, eight pixels packed to bytes together. Every step is to8's, in the same float operations and order, so
 // the codes are the same bit for bit. Not `fma`: a fused multiply-add would round differently from to8.
 __attribute__((target("avx2"))) bool ColorQuantizer::to8_row_avx2(const float* rgba, int width, int y, int channels,

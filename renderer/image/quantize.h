@@ -20,11 +20,11 @@ class ColorQuantizer {
   // (thousands of pow calls), which a batch would pay for every image.
   static std::shared_ptr<const ColorQuantizer> shared(Transfer transfer, double gamma, bool dither);
 
-  // Round to nearest of the exact curve (or, with dither, the seeded dither of docs/numerics.md, "Dither") at
+  // Round to nearest of the exact curve (or, with dither, the seeded dither of docs/dev/numerics.md, "Dither") at
   // pixel (x, y).
   std::uint8_t to8(float linear, int x, int y, int channel) const;
   // One row's codes: `width` RGBA pixels of row `y` into `channels` (3 or 4) codes a pixel, exactly what to8 and
-  // alpha_to8 give value by value. Eight values at a time where the CPU has AVX2 (docs/architecture.md,
+  // alpha_to8 give value by value. Eight values at a time where the CPU has AVX2 (docs/dev/architecture.md,
   // "Quantising eight values at a time"), else to8_row_portable. Returns whether every value it quantised (the
   // first `channels` of each pixel) was finite, so that an encoder need not make a pass of its own for check_finite.
   bool to8_row(const float* rgba, int width, int y, int channels, std::uint8_t* out) const;

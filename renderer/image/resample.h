@@ -1,7 +1,7 @@
 #pragma once
 // Box filtering in linear light, for supersampling (FrameSettings::ssaa): each output pixel is the mean of a
 // factor x factor block of input pixels, premultiplied colour and alpha alike (the framebuffer's convention,
-// docs/architecture.md, "Alpha"), summed in double.
+// docs/dev/architecture.md, "Alpha"), summed in double.
 #include "renderer/image/image.h"
 
 namespace glint {

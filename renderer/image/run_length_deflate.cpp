@@ -1,4 +1,4 @@
-// Run-length deflate (docs/architecture.md, "Run-length deflate"): each block's bytes become literals and runs of
+// Run-length deflate (docs/dev/architecture.md, "Run-length deflate"): each block's bytes become literals and runs of
 // the byte before (length 3 to 258 at distance 1), counted as they are found, then coded with Huffman codes made
 // for that block (RFC 1951 section 3.2.7). zlib's Z_RLE strategy makes the same kind of stream; this one skips
 // zlib's general machinery (a hash table it never uses for runs, a block decision per token), which is half its

@@ -1,5 +1,5 @@
 #pragma once
-// glint's own deflate encoder for PNG level 1 (docs/architecture.md, "Run-length deflate"): runs of the previous
+// glint's own deflate encoder for PNG level 1 (docs/dev/architecture.md, "Run-length deflate"): runs of the previous
 // byte and literals, Huffman coded per block, what zlib makes with its Z_RLE strategy, at about twice the speed of
 // zlib's level 1 on filtered renders and a quarter smaller.
 #include <cstddef>

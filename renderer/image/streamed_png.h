@@ -1,5 +1,5 @@
 #pragma once
-// A PNG's image data made while the frame is drawn (docs/architecture.md, "Encoding while drawing").
+// A PNG's image data made while the frame is drawn (docs/dev/architecture.md, "Encoding while drawing").
 #include <memory>
 #include <vector>
 
@@ -9,7 +9,7 @@
 namespace glint {
 
 // A PNG's image data (its quantised, filtered and deflated rows) made on worker threads while the frame is still
-// being drawn (docs/architecture.md, "Encoding while drawing"): each block of rows is worked on as soon as
+// being drawn (docs/dev/architecture.md, "Encoding while drawing"): each block of rows is worked on as soon as
 // rows_final says it is final, so the encode overlaps the draw. The data is what write_image would make itself,
 // byte for byte. Not for exposure or an alpha channel, which write_image applies to a copy (can_serve).
 class StreamedPngData {

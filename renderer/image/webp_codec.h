@@ -1,6 +1,6 @@
 #pragma once
 // WebP textures (glTF's EXT_texture_webp) through libwebp (webp_codec.cpp), the library OpenImageIO itself reads
-// WebP with: a textured render does not pay OpenImageIO's load for them either (docs/architecture.md, "image").
+// WebP with: a textured render does not pay OpenImageIO's load for them either (docs/dev/architecture.md, "image").
 #include <span>
 #include <string>
 

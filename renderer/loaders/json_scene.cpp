@@ -104,7 +104,7 @@ glm::dmat4 parse_trs(const Reader& reader, const json& value, const std::string&
   if (const json* s = Reader::find(value, "scale")) {
     const std::string scale_pointer = child(pointer, "scale");
     // A zero component flattens the instance; its normals come from the cofactor matrix, which stays defined
-    // (docs/numerics.md, "Normal matrix"), as a glTF node's zero scale does.
+    // (docs/dev/numerics.md, "Normal matrix"), as a glTF node's zero scale does.
     scale = reader.vec3(*s, scale_pointer);
   }
   return compose_transform(translate, axis, degrees, scale);

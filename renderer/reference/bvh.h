@@ -1,6 +1,6 @@
 #pragma once
 // A bounding volume hierarchy over triangles in double precision, for the reference engine's rays
-// (docs/reference.md, "Rays"). Hits are ordered by (distance, triangle index), so that the nearest of two coplanar
+// (docs/dev/reference.md, "Rays"). Hits are ordered by (distance, triangle index), so that the nearest of two coplanar
 // triangles is the one drawn first, as the GL's strict depth test keeps it, and walking the hits one after another
 // visits every surface along a ray exactly once, in a fixed order.
 #include <cstdint>

@@ -153,7 +153,7 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
     if (!samplers_[index]) {
       const Texture& texture = scene.textures.at(index);
       // Anisotropic filtering is left to the implementation by the GL specification: the reference samples it as
-      // trilinear, and its many samples per pixel integrate the footprint instead (docs/reference.md, "Textures").
+      // trilinear, and its many samples per pixel integrate the footprint instead (docs/dev/reference.md, "Textures").
       const Sampler sampler = effective_sampler(texture.sampler, frame.texture_filter);
       samplers_[index] = std::make_unique<TextureSampler>(decode_texture_levels(scene, texture, sampler.mipmaps),
                                                           sampler, frame.texture_lod_bias, texture.srgb);
@@ -392,7 +392,7 @@ glm::dvec3 light_term(const ViewSpaceLight& light, const glm::dvec3& to_light, d
   return ambient + distance_factor * lit * light.intensities;
 }
 
-// A normal texture's normal about the unit `normal` (docs/shading.md, "Normal maps"), as the GL engine's
+// A normal texture's normal about the unit `normal` (docs/dev/shading.md, "Normal maps"), as the GL engine's
 // mapped_normal takes it: the tangent made orthogonal to the normal, the bitangent normal x tangent on the side of
 // the file's bitangent or of the UVs' (up the image), the texel's x and y times `scale`.
 glm::dvec3 mapped_normal(const SurfacePoint& point, const glm::dvec3& normal, double scale) {
@@ -406,7 +406,7 @@ glm::dvec3 mapped_normal(const SurfacePoint& point, const glm::dvec3& normal, do
   return mapped;
 }
 
-// docs/shading.md, "The Phong model": the sum over lights plus emissive, with the GL engine's fallbacks (a zero
+// docs/dev/shading.md, "The Phong model": the sum over lights plus emissive, with the GL engine's fallbacks (a zero
 // normal lights with the face normal, a light on the surface adds its ambient term only).
 glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) const {
   glm::dvec3 normal;

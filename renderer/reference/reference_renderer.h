@@ -1,8 +1,8 @@
 #pragma once
-// The reference engine (docs/reference.md): the same Scene and settings as the GL engine, rendered on the CPU in
+// The reference engine (docs/dev/reference.md): the same Scene and settings as the GL engine, rendered on the CPU in
 // double precision by casting rays through a BVH of the scene's triangles, with S x S samples per pixel at the
 // centres of an S x S grid of sub-pixels (S = 1: the pixel centre, where the GL engine evaluates a pixel) and the
-// very equations of docs/shading.md, "The Phong model". It is the ground truth that glint's quality settings are
+// very equations of docs/dev/shading.md, "The Phong model". It is the ground truth that glint's quality settings are
 // measured against; it shares the lights and camera (shading/view_space.h) and the decoded textures
 // (shading/texture_decode.h) with the GL engine, none of its GL code.
 #include <cstddef>

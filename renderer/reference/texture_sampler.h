@@ -2,7 +2,7 @@
 // Texture lookups in double, as OpenGL 4.6 specifies them (§8.14, "Texture Minification"; §8.15, "Texture
 // Magnification"): the level of detail from the lookup's screen-space derivatives, the sampler's minification and
 // magnification filters, wrap modes, and sRGB texels decoded by the exact curve before filtering
-// (docs/reference.md, "Textures").
+// (docs/dev/reference.md, "Textures").
 #include <glm/glm.hpp>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The window pixels a frame's geometry can reach, from the meshes' bounding boxes, so that the multisample work
-// is done only there (docs/architecture.md, "MSAA only where the geometry is"); every other pixel is the
+// is done only there (docs/dev/architecture.md, "MSAA only where the geometry is"); every other pixel is the
 // background.
 #include <glm/glm.hpp>
 

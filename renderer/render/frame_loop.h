@@ -1,5 +1,5 @@
 #pragma once
-// Many frames of one prepared scene in a loop (docs/architecture.md, "Frame loop"): the calling thread, which owns
+// Many frames of one prepared scene in a loop (docs/dev/architecture.md, "Frame loop"): the calling thread, which owns
 // the GL context, renders frame i + 1 while a worker thread encodes and writes frame i. The batch and tradeoff
 // commands build on it; bench/frame_loop_benchmark.cpp measures it.
 #include <cstddef>

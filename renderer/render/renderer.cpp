@@ -51,11 +51,11 @@ struct GpuMesh {
 struct GpuTexture {
   gl::Texture texture;
   bool mipmapped = false;     // the chain is built only once a use samples with mipmaps
-  int first_level = 0;        // the chain level uploaded as GL level 0 (docs/architecture.md, "Texture footprint")
+  int first_level = 0;        // the chain level uploaded as GL level 0 (docs/dev/architecture.md, "Texture footprint")
   int width = 0, height = 0;  // of the chain's level 0
 };
 
-// The finest chain levels no pixel of the frame samples (docs/architecture.md, "Texture footprint"): those below
+// The finest chain levels no pixel of the frame samples (docs/dev/architecture.md, "Texture footprint"): those below
 // floor(lambda) - 1, lambda the least biased level of detail the footprint allows. Only for power-of-two sizes,
 // where the remaining levels uploaded as a texture 2^k times smaller give the GL a level of detail smaller by
 // exactly k (a power-of-two scale of the derivatives, an exponent shift in the logarithm): the same levels and
@@ -85,7 +85,7 @@ struct BoundTexture {
 
 // One instanced draw: consecutive instances (in drawing order) of one mesh, material and GL state, whose
 // transforms are `count` consecutive InstanceTransforms of the instance buffer from `first`. Prepared per instance,
-// then merged with its predecessor where nothing but the transform differs (docs/architecture.md, "Instanced
+// then merged with its predecessor where nothing but the transform differs (docs/dev/architecture.md, "Instanced
 // draws").
 struct Draw {
   const gl::Program* program = nullptr;
@@ -124,7 +124,7 @@ struct RenderTarget {
   gl::Renderbuffer multisampled_depth, resolved_color, resolved_depth;
 };
 
-// MSAA in bands (docs/architecture.md, "MSAA in bands"): multisample colour and depth are allocated for a band of
+// MSAA in bands (docs/dev/architecture.md, "MSAA in bands"): multisample colour and depth are allocated for a band of
 // rows of at most FrameSettings::multisample_band_bytes, and the frame is drawn and resolved band by band, each
 // band drawing every instance again. Above this many triangles, drawing the geometry again costs more than the
 // memory saves.
@@ -133,7 +133,7 @@ constexpr std::size_t banding_triangle_limit = 200000;
 // Vertices (indices) of one piece of a large draw: 65536 triangles, and a whole number of lines too.
 constexpr GLsizei draw_piece_vertices = 3 * 65536;
 // Vertices of one piece of an instanced draw of a mesh no larger than a piece: whole instances, up to 2^18
-// triangles. Measured (docs/architecture.md, "Instanced draws"): finishing every 65536 triangles of 10^6 cubes cost
+// triangles. Measured (docs/dev/architecture.md, "Instanced draws"): finishing every 65536 triangles of 10^6 cubes cost
 // 0.6 s of a 2.6 s draw, finishing never held 1.35 GB of bins.
 constexpr GLsizei instanced_piece_vertices = 3 * 262144;
 
@@ -153,7 +153,7 @@ std::size_t color_bytes(Precision precision) {
   return 16;
 }
 
-// The band size trades two costs measured on llvmpipe (docs/architecture.md, "MSAA in bands"): fresh multisample
+// The band size trades two costs measured on llvmpipe (docs/dev/architecture.md, "MSAA in bands"): fresh multisample
 // storage costs ~2 ms per MiB to fault in; each band draws every instance again, ~43 ns a triangle plus ~0.1 ms.
 // For M MiB of storage in all and T triangles, f b + (M / b)(c T + o) is least at b = sqrt(M (c T + o) / f):
 // 1.4 MiB for a few triangles at 800x600 4x RGBA32F, 5 MiB at 30k, 9 MiB at 100k.
@@ -186,7 +186,7 @@ int band_rows_for(int width, int height, int samples, Precision precision, std::
   return (height + bands - 1) / bands;
 }
 
-// Where a frame's multisample bands go (docs/architecture.md, "MSAA only where the geometry is"): over `area`
+// Where a frame's multisample bands go (docs/dev/architecture.md, "MSAA only where the geometry is"): over `area`
 // only, the pixels the geometry can reach, in `bands` bands of `band_rows` rows from its bottom row up; every
 // other pixel is the background. Without MSAA, one band over the whole frame.
 struct BandLayout {
@@ -669,7 +669,7 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
 }
 
 // Every pixel the mean of its samples, drawn by glint's own program into the single-sample target
-// (docs/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
+// (docs/dev/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
 // was too; Mesa's disk cache makes it a lookup after the first run.
 void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int first_column, int columns) {
   auto found = resolve_programs.find(render_target.samples);
@@ -737,7 +737,7 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   ShaderKey key = prepared.shader_keys.at(index);
   if (view.vertex_lighting && !key.has(ShaderFeature::unlit)) {
     // Lit per vertex, a material has its constant Phong values: the data textures are per-pixel quantities
-    // (docs/shading.md, "Vertex lighting").
+    // (docs/dev/shading.md, "Vertex lighting").
     key.set(ShaderFeature::vertex_lighting);
     key.set(ShaderFeature::metallic_roughness_textured, false).set(ShaderFeature::metallic_roughness_uv1, false);
     key.set(ShaderFeature::occlusion_textured, false).set(ShaderFeature::occlusion_uv1, false);
@@ -809,7 +809,7 @@ void Renderer::Impl::execute(const Draw& draw) {
   const GLsizei corners = draw.mesh->count;
   if (corners == 0) return;
   // Large draws in pieces of at most draw_piece_vertices corners, each finished before the next is set up
-  // (docs/architecture.md, "Large draws"): llvmpipe bins a whole draw before its threads rasterise it, and 1M
+  // (docs/dev/architecture.md, "Large draws"): llvmpipe bins a whole draw before its threads rasterise it, and 1M
   // triangles in one draw binned ~100 MB. A piece is several whole instances of a small mesh, or a part of one
   // instance of a large one. GL 3.3 has no base instance: each piece points the instance attributes at its first.
   const std::size_t per_piece =
@@ -1006,15 +1006,15 @@ void Renderer::Impl::upload_frame_blocks(const Scene& scene, const FrameView& vi
 // Band by band (one band without MSAA or below the band size): each band's rows are drawn into the multisample
 // storage through a viewport shifted down by the band's first row and left by the area's first column, which moves
 // every sample by whole pixels and so leaves the rasterisation as it is, resolved into its columns of the
-// band-sized single-sample target and read back into its rows of `image` (docs/architecture.md, "MSAA in bands",
+// band-sized single-sample target and read back into its rows of `image` (docs/dev/architecture.md, "MSAA in bands",
 // "MSAA only where the geometry is"). The pixels outside the area are the background, cleared once. The bands go
 // from the top of the image down and each is turned the right way up as it is read, so that its rows are final at
-// once and `rows_final` hears of them (docs/architecture.md, "Encoding while drawing"). readback_ms gets the
+// once and `rows_final` hears of them (docs/dev/architecture.md, "Encoding while drawing"). readback_ms gets the
 // reading's time, the finish before it counted as drawing.
 bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
                                 const FrameView& view, const RenderTarget& render_target, const BandLayout& layout,
                                 Image& image, double& readback_ms, const RowsFinal* rows_final) {
-  // The framebuffer holds premultiplied colour (docs/architecture.md, "Alpha"): a fragment's straight colour is
+  // The framebuffer holds premultiplied colour (docs/dev/architecture.md, "Alpha"): a fragment's straight colour is
   // multiplied by its alpha and composited "over" what is there, colour and alpha alike, which is what the MSAA
   // resolve's average and OpenEXR expect. The clear colour is the straight background premultiplied.
   const glm::dvec4 straight_background = settings.frame.background.value_or(scene.image.background);
@@ -1142,7 +1142,7 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   const std::size_t floats = static_cast<std::size_t>(view.width) * static_cast<std::size_t>(view.height) * 4;
   if (spare_pixels.size() == floats) {
     // draw_frame writes every pixel (each band's rows whole, every other row the background), so a frame given
-    // back is drawn over as it is: no allocation, no zeroing (docs/architecture.md, "Frame loop").
+    // back is drawn over as it is: no allocation, no zeroing (docs/dev/architecture.md, "Frame loop").
     image.width = view.width;
     image.height = view.height;
     image.rgba = std::exchange(spare_pixels, {});

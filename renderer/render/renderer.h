@@ -21,14 +21,15 @@ struct FrameStats {
   int programs_compiled = 0, programs_reused = 0;
   int meshes_uploaded = 0, meshes_reused = 0;
   int textures_uploaded = 0, textures_reused = 0;
-  // Fine mip levels left out of the uploads because no pixel samples them (docs/architecture.md, "Texture footprint").
+  // Fine mip levels left out of the uploads because no pixel samples them (docs/dev/architecture.md, "Texture
+  // footprint").
   int texture_levels_skipped = 0;
   // The instances drawn and the instanced draws that drew them: consecutive instances of one mesh and material in
-  // the same GL state are one draw (docs/architecture.md, "Instanced draws").
+  // the same GL state are one draw (docs/dev/architecture.md, "Instanced draws").
   std::size_t instances = 0, draws = 0;
   int width = 0, height = 0;
   int samples = 1;  // the MSAA sample count the GL actually allocated (GL_TEXTURE_SAMPLES)
-  int bands = 1;    // bands of rows the frame was drawn in (docs/architecture.md, "MSAA in bands")
+  int bands = 1;    // bands of rows the frame was drawn in (docs/dev/architecture.md, "MSAA in bands")
   int ssaa = 1;     // supersampling factor per axis: the GL drew width * ssaa x height * ssaa
   Precision precision = Precision::rgba32f;
   std::vector<ShaderKey> variants;  // the programs this frame used
@@ -53,7 +54,7 @@ class Renderer {
   // and InputError for textures that cannot be decoded.
   Image render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats* stats = nullptr);
   // The same, telling `rows_final` each time more of the frame's rows are final, top row first, so that an encoder
-  // can work on them while later rows are drawn (docs/architecture.md, "Encoding while drawing"). It is called on
+  // can work on them while later rows are drawn (docs/dev/architecture.md, "Encoding while drawing"). It is called on
   // this thread with the frame being drawn, whose buffer (frame.rgba.data()) the returned Image keeps, and the
   // number of its rows from the top that will not change again; the last call has them all. Not called with
   // supersampling, whose rows are final only once the whole frame is filtered down. When the render throws, it is
@@ -67,7 +68,7 @@ class Renderer {
 
   // Gives back a frame the caller is done with (nothing may read its buffer any more): the next render of the same
   // size draws into that buffer instead of allocating and zeroing a new one, ~8 MB at 800x600 (a batch's frame
-  // loop; docs/architecture.md, "Frame loop"). One is kept. Not thread-safe, as render is not.
+  // loop; docs/dev/architecture.md, "Frame loop"). One is kept. Not thread-safe, as render is not.
   void recycle(Image&& finished);
 
  private:

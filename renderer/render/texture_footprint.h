@@ -1,6 +1,6 @@
 #pragma once
 // How finely a frame can sample a texture: a lower bound on the level of detail over every pixel a textured mesh
-// covers, from its triangles' footprint on screen (docs/architecture.md, "Texture footprint"). The renderer then
+// covers, from its triangles' footprint on screen (docs/dev/architecture.md, "Texture footprint"). The renderer then
 // uploads no mip level finer than any pixel can sample.
 #include <glm/glm.hpp>
 

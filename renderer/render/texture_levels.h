@@ -1,7 +1,7 @@
 #pragma once
 // A texture's pixels as the GL uploads them: decoded, its mip chain built when a sampler needs one, each level's
 // rows in upload order. The renderer makes them on the spot, or takes them from TexturesDecodedAhead, which
-// decodes every texture a scene samples on worker threads while the GL context starts (docs/architecture.md,
+// decodes every texture a scene samples on worker threads while the GL context starts (docs/dev/architecture.md,
 // "Textures decoded ahead").
 #include <atomic>
 #include <cstdint>

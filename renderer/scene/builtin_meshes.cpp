@@ -15,9 +15,9 @@ struct Corner {
   glm::vec2 uv;
 };
 
-// One face of the tutorial's cube (docs/shading.md, "The tutorial"): its four corners and its two triangles as indices
-// into them. The corner order and UVs reproduce the tutorial's 36-vertex table, so textures land exactly as they did
-// there (including its mirrored front and back faces).
+// One face of the tutorial's cube (docs/dev/shading.md, "The tutorial"): its four corners and its two triangles as
+// indices into them. The corner order and UVs reproduce the tutorial's 36-vertex table, so textures land exactly as
+// they did there (including its mirrored front and back faces).
 struct CubeFace {
   glm::vec3 normal;
   std::array<Corner, 4> corners;

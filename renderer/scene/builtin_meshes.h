@@ -10,8 +10,8 @@ inline constexpr int min_sphere_segments = 3;
 inline constexpr int max_sphere_segments = 4096;
 inline constexpr int default_sphere_segments = 64;
 
-// The tutorial's cube (tomdalling's opengl-series; docs/shading.md, "The tutorial"): [-1,1]^3, 24 vertices (4 per face)
-// with face normals and the tutorial's per-face UVs, each face covering (0,0)..(1,1); 36 indices.
+// The tutorial's cube (tomdalling's opengl-series; docs/dev/shading.md, "The tutorial"): [-1,1]^3, 24 vertices (4 per
+// face) with face normals and the tutorial's per-face UVs, each face covering (0,0)..(1,1); 36 indices.
 Mesh make_cube();
 
 // The square [-1,1]^2 in the XY plane at z = 0, normal +z, UV (0,0) at (-1,-1) and (1,1) at (1,1).

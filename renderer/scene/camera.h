@@ -12,7 +12,7 @@ namespace glint {
 
 // Which depth range the projection targets. reversed_zero_to_one (with glClipControl(GL_LOWER_LEFT,
 // GL_ZERO_TO_ONE), a D32F buffer cleared to 0 and GL_GREATER) keeps float precision where the depth values
-// are small, i.e. far away; standard is the fallback for GL without clip control (docs/numerics.md, "Depth").
+// are small, i.e. far away; standard is the fallback for GL without clip control (docs/dev/numerics.md, "Depth").
 enum class DepthConvention { reversed_zero_to_one, standard };
 
 // The scene's camera with the command line's --look-from/--look-at/--up/--fov applied. Clip planes glint derived
@@ -22,14 +22,14 @@ Camera effective_camera(const Camera& camera, const CameraSettings& settings);
 
 // Near and far planes that hold a sphere seen from `eye`: half the distance to its surface and twice the distance
 // to its far side. From inside the sphere (or on it) near is 1e-4 of the far side's distance, which reversed-Z
-// depth resolves (docs/numerics.md, "Depth").
+// depth resolves (docs/dev/numerics.md, "Depth").
 struct ClipPlanes {
   double near_plane;
   double far_plane;
 };
 ClipPlanes clip_planes_around(const glm::dvec3& eye, const glm::dvec3& center, double radius);
 
-// view = Rx(pitch) Ry(yaw) T(-position) as in the tutorial's camera (docs/shading.md, "The tutorial"), or
+// view = Rx(pitch) Ry(yaw) T(-position) as in the tutorial's camera (docs/dev/shading.md, "The tutorial"), or
 // lookAt(position, look_at, up).
 glm::dmat4 view_matrix(const Camera& camera);
 
@@ -39,7 +39,7 @@ glm::dmat4 projection_matrix(const Camera& camera, double aspect, DepthConventio
 // (sqrt(near * far) for a perspective camera, the view height for an orthographic one). The renderer divides
 // the view matrix, near, far and the view height by it and multiplies attenuation by its square, in double,
 // so a scene modelled in units of 1e-20 or 1e20 reaches the float pipeline at unit scale, where llvmpipe's
-// flush-to-zero and float overflow cannot touch it (docs/numerics.md, "Scale and position"). A power of two scales
+// flush-to-zero and float overflow cannot touch it (docs/dev/numerics.md, "Scale and position"). A power of two scales
 // every float exactly: a scene near unit scale renders bit-identically to no rescale at all.
 double view_space_unit(const Camera& camera);
 
@@ -55,7 +55,7 @@ glm::dmat3 normal_matrix(const glm::dmat3& model_view);
 // size against its columns' lengths: a zero scale component, which glTF animations use to hide parts). A flattened
 // closed mesh's two halves coincide, so each lights with its normal turned to the side it is seen from, as glTF's
 // double-sided back faces do; otherwise the half that wins a depth tie would decide whether the surface is lit
-// (docs/numerics.md, "Normal matrix").
+// (docs/dev/numerics.md, "Normal matrix").
 bool flattens(const glm::dmat4& world);
 
 // Whether a column-major 4x4 matrix (a JSON instance's or a glTF node's) is affine: its last row 0, 0, 0, 1. A

@@ -1,8 +1,8 @@
 #pragma once
-// The engine-neutral Scene model (docs/architecture.md, "scene"). Every loader (JSON and glTF) produces one; the
+// The engine-neutral Scene model (docs/dev/architecture.md, "scene"). Every loader (JSON and glTF) produces one; the
 // renderer never sees a JSON or glTF object. Transforms and light/camera values are double precision: the renderer
-// composes model-view in double and only then rounds to float (docs/numerics.md, "Scale and position"). Every element
-// remembers the source path it came from so the validator and the renderer can name it.
+// composes model-view in double and only then rounds to float (docs/dev/numerics.md, "Scale and position"). Every
+// element remembers the source path it came from so the validator and the renderer can name it.
 #include <cstdint>
 #include <filesystem>
 #include <glm/glm.hpp>
@@ -74,8 +74,8 @@ struct Texture {
   std::vector<unsigned char> encoded;
   std::string mime_type;
   Sampler sampler;
-  // JSON scenes follow the tutorial (docs/shading.md, "The tutorial": UV (0,0) is the picture's bottom-left corner);
-  // glTF puts (0,0) at the top-left, so its images are uploaded without the vertical flip.
+  // JSON scenes follow the tutorial (docs/dev/shading.md, "The tutorial": UV (0,0) is the picture's bottom-left
+  // corner); glTF puts (0,0) at the top-left, so its images are uploaded without the vertical flip.
   bool uv_origin_bottom_left = true;
   // Colour (base colour, emissive: sRGB-encoded, decoded by the GPU) or data (metallic-roughness, occlusion:
   // the codes are the values). The glTF loader makes one Texture per use, so an image used both ways is two.
@@ -104,7 +104,8 @@ struct Material {
   glm::dvec3 emissive{0.0};        // linear RGB (glTF: emissiveFactor x KHR_materials_emissive_strength)
   std::optional<TextureBinding> emissive_texture;  // multiplies `emissive`
   // glTF's metallic-roughness texture (B: metallic, G: roughness, linear), times these factors, maps to shininess
-  // and specular colour per pixel by the same formulas as the constant factors (docs/shading.md, "glTF materials").
+  // and specular colour per pixel by the same formulas as the constant factors (docs/dev/shading.md, "From PBR to
+  // Phong").
   std::optional<TextureBinding> metallic_roughness_texture;
   double metallic_factor = 1.0;
   double roughness_factor = 1.0;
@@ -112,7 +113,7 @@ struct Material {
   std::optional<TextureBinding> occlusion_texture;
   double occlusion_strength = 1.0;
   // glTF's normal texture (RGB, linear): the tangent-space normal 2 x rgb - 1, its x and y times `normal_scale`,
-  // replaces the interpolated normal (docs/shading.md, "Normal maps").
+  // replaces the interpolated normal (docs/dev/shading.md, "Normal maps").
   std::optional<TextureBinding> normal_texture;
   double normal_scale = 1.0;
   AlphaMode alpha_mode = AlphaMode::opaque;

@@ -1,9 +1,9 @@
 #pragma once
-// The Scene validator (docs/architecture.md, "scene"). It runs on every Scene, whichever loader made it, before
+// The Scene validator (docs/dev/architecture.md, "scene"). It runs on every Scene, whichever loader made it, before
 // anything is rendered: the renderer may then assume finite numbers, indices in range, non-negative material and light
-// parameters, a sane image size and a camera with a defined view direction (docs/numerics.md, "Input validation"; the
-// sections before it say what NaN, inf or a zero vector would do on the GPU). Errors are InputError(scene.file, element
-// source path + "/field", message), e.g. "/materials/crate/shininess: must be >= 0, got -1".
+// parameters, a sane image size and a camera with a defined view direction (docs/dev/numerics.md, "Input validation";
+// the sections before it say what NaN, inf or a zero vector would do on the GPU). Errors are InputError(scene.file,
+// element source path + "/field", message), e.g. "/materials/crate/shininess: must be >= 0, got -1".
 #include <cstddef>
 #include <string>
 

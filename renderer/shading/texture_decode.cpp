@@ -35,9 +35,9 @@ Rgba8Image decode_texture(const Scene& scene, const Texture& texture) {
 }
 
 // Image rows are top first, and GL's t = 0 is the first row uploaded. JSON scenes follow the tutorial
-// (docs/shading.md, "The tutorial"), UV (0,0) at the picture's bottom-left corner, so their rows go up bottom first;
-// glTF's (0,0) is the top-left. In place, after the chain is built: the chain's odd-size rule folds the last row into
-// its neighbours, so flipping before building would fold the other end.
+// (docs/dev/shading.md, "The tutorial"), UV (0,0) at the picture's bottom-left corner, so their rows go up bottom
+// first; glTF's (0,0) is the top-left. In place, after the chain is built: the chain's odd-size rule folds the last row
+// into its neighbours, so flipping before building would fold the other end.
 void flip_rows(Rgba8Image& image) {
   const std::size_t row = static_cast<std::size_t>(image.width) * 4;
   for (int top = 0, bottom = image.height - 1; top < bottom; ++top, --bottom) {

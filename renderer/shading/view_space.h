@@ -2,7 +2,7 @@
 // The frame's camera and lights in view space, as both engines take them: the GL engine rounds these doubles to
 // floats for its uniform blocks (render/renderer.cpp), the reference engine shades with them as they are
 // (reference/reference_renderer.h). One definition, so that the two engines evaluate the same equations on the same
-// inputs (docs/shading.md, "The Phong model"; docs/numerics.md, "Scale and position").
+// inputs (docs/dev/shading.md, "The Phong model"; docs/dev/numerics.md, "Scale and position").
 #include <glm/glm.hpp>
 #include <vector>
 

@@ -170,8 +170,8 @@ TEST_F(IdiffComparisonTest, ANanPixelFailsOnlyInGlint) {
 
 TEST_F(IdiffComparisonTest, AnInfinitePixelFailsOnlyInGlint) {
   // What a half EXR holds where a renderer without glint's output policy wrote 65520 or more
-  // (docs/numerics.md, "Half floats"). idiff 2.4 passes it, as it does a NaN: it leaves non-finite values out of its
-  // error counts. glint names the value and the pixel.
+  // (docs/dev/numerics.md, "Half floats"). idiff 2.4 passes it, as it does a NaN: it leaves non-finite values out of
+  // its error counts. glint names the value and the pixel.
   Image overflow = gradient();
   overflow.pixel(6, 2)[0] = std::numeric_limits<float>::infinity();
   expect(write_pfm("a.pfm", overflow), write_pfm("e.pfm", gradient()), "", 1, 0, "an infinite pixel");

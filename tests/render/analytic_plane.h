@@ -1,6 +1,6 @@
 #pragma once
-// The analytic plane (docs/coding-style.md, "Tests"): a plane facing the camera under one point light, whose value at
-// every point has a closed form. The GL engine's test (render/analytic_test.cpp) and the reference engine's
+// The analytic plane (docs/dev/coding-style.md, "Tests"): a plane facing the camera under one point light, whose value
+// at every point has a closed form. The GL engine's test (render/analytic_test.cpp) and the reference engine's
 // (unit/reference/reference_renderer_test.cpp) both check against it.
 #include <algorithm>
 #include <array>
@@ -85,8 +85,8 @@ inline SpotFactor spot_factor(const PlaneSetup& s, const glm::dvec3& p) {
   return spot;
 }
 
-// The Phong model (docs/shading.md, "The Phong model") in double: ambient + attenuation * (diffuse + specular), for the
-// point `p` on the plane z = 0 (times the spot falloff, for a spot light).
+// The Phong model (docs/dev/shading.md, "The Phong model") in double: ambient + attenuation * (diffuse + specular), for
+// the point `p` on the plane z = 0 (times the spot falloff, for a spot light).
 inline glm::dvec3 expected_radiance(const PlaneSetup& s, const glm::dvec3& p) {
   const glm::dvec3 normal{0, 0, 1};
   const glm::dvec3 to_light = glm::normalize(s.light - p);

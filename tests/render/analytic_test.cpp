@@ -1,6 +1,6 @@
-// The analytic test (docs/coding-style.md, "Tests"): a plane facing the camera under one point light has a closed-form
-// value at every pixel centre. The GPU's float EXR must match a double-precision evaluation of the very
-// same equations (docs/shading.md, "The Phong model") there, which catches what a golden image would bless.
+// The analytic test (docs/dev/coding-style.md, "Tests"): a plane facing the camera under one point light has a
+// closed-form value at every pixel centre. The GPU's float EXR must match a double-precision evaluation of the very
+// same equations (docs/dev/shading.md, "The Phong model") there, which catches what a golden image would bless.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -57,7 +57,7 @@ TEST(Frame, PngEqualsSrgbEncodingOfExrWithinOneLevel) {
 
 TEST(Frame, Rgba8FastPathStaysWithinTwoLevelsOfTheFloatPath) {
   // llvmpipe's sRGB render-target encoding is a polynomial, 1 level off for ~7 % of values
-  // (docs/numerics.md, "Colour curves"); the float path is encoded on the CPU with the exact curve.
+  // (docs/dev/numerics.md, "Colour curves"); the float path is encoded on the CPU with the exact curve.
   const Scene scene = small_crates();
   RenderSettings exact;
   RenderSettings fast;
@@ -126,7 +126,7 @@ TEST(Frame, NoMsaaMeansOneSample) {
   EXPECT_GE(stats.samples, 2);
 }
 
-// MSAA in bands (docs/architecture.md, "MSAA in bands"): the same frame drawn and resolved in bands of rows
+// MSAA in bands (docs/dev/architecture.md, "MSAA in bands"): the same frame drawn and resolved in bands of rows
 // equals it drawn whole, up to the rare edge sample that the shifted viewport's float rounding moves; and the
 // default band size splits an 800x600 4x RGBA32F frame (38 MB of samples) into bands, smaller ones than the 6 MiB
 // bound for the crates' 60 triangles.
@@ -160,7 +160,7 @@ TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
   EXPECT_GT(default_stats.bands, 7);  // 6 MiB bands would be 7
 }
 
-// MSAA only where the geometry is (docs/architecture.md): the bands cover only the pixels the meshes' boxes reach,
+// MSAA only where the geometry is (docs/dev/architecture.md): the bands cover only the pixels the meshes' boxes reach,
 // and the frame equals the one drawn over every pixel, up to the rare edge sample the shifted viewport moves, in
 // every precision and with a transparent background; every pixel outside is exactly the background. A camera
 // inside the geometry (a box corner behind the eye) gets the whole frame, and a view of nothing gets no band.
@@ -264,7 +264,7 @@ TEST(Frame, RecycledFramesAreDrawnOverWhole) {
   EXPECT_EQ(other.rgba.size(), std::size_t{64} * 48 * 4);
 }
 
-// Encoding while drawing (docs/architecture.md): the renderer says, band by band from the top, how many rows are
+// Encoding while drawing (docs/dev/architecture.md): the renderer says, band by band from the top, how many rows are
 // final, and those rows are already what the returned frame holds; the frame is the same as without being told,
 // in the same buffer; and a supersampled frame, final only once filtered down, says nothing.
 TEST(Frame, RowsAreFinalFromTheTopBandByBand) {

@@ -86,7 +86,7 @@ Mesh grid_plane(int n, bool indexed) {
   return mesh;
 }
 
-// Meshes above 65536 triangles are drawn in pieces (docs/architecture.md, "Large draws"): a 200x200 grid (80 000
+// Meshes above 65536 triangles are drawn in pieces (docs/dev/architecture.md, "Large draws"): a 200x200 grid (80 000
 // triangles, two pieces) still covers every pixel of the view, each with the plane's colour, indexed or not.
 TEST(LargeDraws, AMeshDrawnInPiecesCoversEveryPixel) {
   for (bool indexed : {true, false}) {
@@ -106,7 +106,7 @@ TEST(LargeDraws, AMeshDrawnInPiecesCoversEveryPixel) {
 }
 
 // Consecutive instances of one mesh and material are one instanced draw, in pieces of whole instances
-// (docs/architecture.md, "Instanced draws"). 144 overlapping cells of a 64x64 grid plane (8192 triangles, so 32
+// (docs/dev/architecture.md, "Instanced draws"). 144 overlapping cells of a 64x64 grid plane (8192 triangles, so 32
 // instances a piece), one mirrored (a draw of its own, between a draw of 100 instances in four pieces and one of 43:
 // its faces wind the other way), at depths that order the blended ones, indexed or not, render exactly, bit for
 // bit, what one draw per instance renders: the same scene with a copy of the material for each instance, which no
@@ -198,7 +198,7 @@ TEST(Faces, ADoubleSidedBackFaceLightsLikeItsFrontWhenTheMaterialAsks) {
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) expect_same_lighting(pixel(back, x, y), pixel(front, x, y), x, y);
   }
-  // The tutorial's rule (JSON; docs/shading.md, "Faces"): the back face keeps its normal, away from the light, and
+  // The tutorial's rule (JSON; docs/dev/shading.md, "Faces"): the back face keeps its normal, away from the light, and
   // shows ambient only.
   material.flip_back_face_normals = false;
   const Scene tutorial = lit_plane(material, turned_around);

@@ -1,4 +1,4 @@
-// Each quality knob changes what it claims, measured against the reference engine (docs/reference.md) at small
+// Each quality knob changes what it claims, measured against the reference engine (docs/dev/reference.md) at small
 // sizes: supersampling lowers the error at edges, nearest filtering raises it inside textured faces, vertex lighting
 // and coarse spheres raise it, anisotropic filtering lowers it, and the presets are ordered by accuracy. Each claim
 // must hold by a margin of 1 dB of PSNR: a knob's effect, not a rounding's. Timings are the tradeoff benchmark's

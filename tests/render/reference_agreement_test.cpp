@@ -1,6 +1,6 @@
-// The reference engine against the GL engine (docs/reference.md, "Agreement"): at one sample per pixel both evaluate
-// the same equations at the same pixel centres, so away from geometric edges they may differ only by the GL's float
-// arithmetic. The bound is derived from float precision below, not tuned to the result.
+// The reference engine against the GL engine (docs/dev/reference.md, "Checks"): at one sample per pixel both
+// evaluate the same equations at the same pixel centres, so away from geometric edges they may differ only by the GL's
+// float arithmetic. The bound is derived from float precision below, not tuned to the result.
 #include <gtest/gtest.h>
 
 #include <cmath>

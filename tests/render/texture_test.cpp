@@ -53,8 +53,8 @@ double wrapped(double t, Wrap wrap) {
 }
 
 // The texel nearest sampling picks at (s, t) in [0,1]^2. Row 0 of `texels` is the image's top row; it sits at
-// t = 1 when the UV origin is the bottom-left corner (JSON, the tutorial: docs/shading.md, "The tutorial"), at t = 0
-// otherwise (glTF).
+// t = 1 when the UV origin is the bottom-left corner (JSON, the tutorial: docs/dev/shading.md, "The tutorial"), at t =
+// 0 otherwise (glTF).
 glm::vec4 texel_at(const std::vector<glm::vec4>& texels, int size, double s, double t, bool origin_bottom_left) {
   const int column = std::min(static_cast<int>(std::floor(s * size)), size - 1);
   const int from_t0 = std::min(static_cast<int>(std::floor(t * size)), size - 1);
@@ -248,7 +248,7 @@ TEST(Texture, MipmapsAreBuiltWhenASamplerFirstAsksForThem) {
   }
   EXPECT_GT(covered, 0);
   EXPECT_EQ(without_stats.textures_uploaded, 1);
-  // Level of detail 3 (2.5 with the default bias): the chain is uploaded from level 1 (docs/architecture.md,
+  // Level of detail 3 (2.5 with the default bias): the chain is uploaded from level 1 (docs/dev/architecture.md,
   // "Texture footprint"), a texture of its own, and the sampler without mipmaps needs level 0 again.
   EXPECT_EQ(with_stats.textures_uploaded, 1);
   EXPECT_EQ(with_stats.texture_levels_skipped, 1);
@@ -269,7 +269,7 @@ TEST(Texture, MipmapsAreBuiltWhenASamplerFirstAsksForThem) {
   EXPECT_EQ(shared_stats.textures_uploaded, 0);
 }
 
-// docs/architecture.md, "Texture footprint": a 256x256 texture of varied texels on a plane 16 pixels wide
+// docs/dev/architecture.md, "Texture footprint": a 256x256 texture of varied texels on a plane 16 pixels wide
 // (level of detail 4, 3.5 with the default bias) leaves out chain levels 0 and 1, and the image is the very one
 // rendered with every level; a later frame that may sample finer gets them all again.
 TEST(Texture, UnsampledFineLevelsAreLeftOutAndTheImageStaysTheSame) {

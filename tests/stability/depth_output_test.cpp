@@ -1,5 +1,5 @@
 // Depth precision, output encodings and image sizes (cases 10-12, 14, 15 of the stability suite;
-// docs/numerics.md, "Testing at the edges").
+// docs/dev/numerics.md, "Testing at the edges").
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -59,8 +59,8 @@ int pixels_of(const Image& image, const glm::dvec3& colour) {
 // (depth ~ near / D), so g = 1e-6 (~16 float ulps of the view-space depth) must separate them everywhere.
 // Without clip control glint falls back to standard depth, where the window depth is ~1 - near / D: two
 // depths differ by near g / D against a spacing of 2^-24 near 1 (D32F and D24 alike), so they separate only
-// for g >= m 2^-24 D / near. docs/numerics.md, "Depth", measured 3% at D = 1000, i.e. m ~ 5 (the interpolation error of
-// depth across a triangle); the weaker expectation uses m = 10 (6e-6 at D = 0.1, 6% at 1000, 3 at 5e4).
+// for g >= m 2^-24 D / near. docs/dev/numerics.md, "Depth", measured 3% at D = 1000, i.e. m ~ 5 (the interpolation
+// error of depth across a triangle); the weaker expectation uses m = 10 (6e-6 at D = 0.1, 6% at 1000, 3 at 5e4).
 TEST(Stability, SurfacesARelativeGapApartDoNotZFight) {
   const GlInfo& info = shared_renderer().gl_info();
   const double near_plane = 0.01;
@@ -270,7 +270,7 @@ TEST(Stability, TheGlSizeLimitIsEnforcedAndAStripAtTheLimitRenders) {
 }
 
 // Case 15: a slow ramp 0.200 -> 0.210 (linear) spans under 3 8-bit codes over 1024 pixels: without dither the
-// codes stay flat for ~400 pixels (banding, docs/numerics.md, "Dither"); the seeded dither must break it into runs
+// codes stay flat for ~400 pixels (banding, docs/dev/numerics.md, "Dither"); the seeded dither must break it into runs
 // under 64 along every row and channel, and be deterministic (the same bytes on every write). glint's first dither,
 // rectangular (uniform in +-0.49 level), failed this (longest run 90; every one of the 8 rows had a run >= 64): for
 // such a dither a ramp of slope 0.0027 level/pixel keeps its code over a run of L pixels centred on a code with

@@ -1,5 +1,6 @@
 // Which rasteriser ran the suite: printed first so that logs tell environment drift from a regression
-// (docs/coding-style.md, "Tests"), and read by tests/tools/stability_softpipe.sh to decide whether softpipe is there.
+// (docs/dev/coding-style.md, "Tests"), and read by tests/tools/stability_softpipe.sh to decide whether softpipe is
+// there.
 #include "tests/stability/stability_support.h"
 
 namespace glint::stability {

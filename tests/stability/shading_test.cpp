@@ -1,7 +1,8 @@
 // Shading at its numerical edges (cases 1-3, 8, 9, 13 of the stability suite;
-// docs/numerics.md, "Testing at the edges"): extreme shininess and attenuation, lights at infinity and on the surface,
-// degenerate vertex normals, back faces, denormal intensities. Each is checked against spec_radiance (the Phong model
-// of docs/shading.md, "The Phong model", in double) at pixel centres or against another render that must match.
+// docs/dev/numerics.md, "Testing at the edges"): extreme shininess and attenuation, lights at infinity and on the
+// surface, degenerate vertex normals, back faces, denormal intensities. Each is checked against spec_radiance (the
+// Phong model of docs/dev/shading.md, "The Phong model", in double) at pixel centres or against another render that
+// must match.
 #include <cstdio>
 
 #include "renderer/scene/builtin_meshes.h"
@@ -159,7 +160,7 @@ TEST(Stability, HighShininessPeakAndHalfMaximumWidthMatchTheDoubleEvaluation) {
 
     // The error budget. The lobe is exp(-s (1 - R.V)) and the shader takes 1 - R.V = |R - V|^2 / 2, so an
     // error dt in the angle t = |R - V| moves the exponent by s t dt: the relative error of the lobe is
-    // s t dt, not s x ulp(1) as for pow(R.V, s) (docs/numerics.md, "Shader functions": llvmpipe's pow has absolute
+    // s t dt, not s x ulp(1) as for pow(R.V, s) (docs/dev/numerics.md, "Shader functions": llvmpipe's pow has absolute
     // error ~5e-8 n, which at n = 10^6 would be 0.05). dt comes from the float view-space position (|p| ~ 5,
     // interpolated across the triangle: ~1 ulp of 5 = 4.8e-7, i.e. ~1e-7 rad seen from 5 away) and from normalising V
     // and L (~6e-8 rad each); dt = 5e-7 is their sum with a margin of ~2. At the half maximum t = sqrt(2 ln 2 / s): a
@@ -270,8 +271,8 @@ TEST(Stability, APointLightAtDistance1e20MatchesADirectionalLight) {
 // Case 3. An orthographic view of the plane z = 0 (every pixel centre a known point; view-space z is exactly
 // -5 at every vertex and constant across the plane), lit by a point light at height h above the centre of
 // pixel (20, 40). The shader sees the light at the float nearest to -5 + h: for h below ulp(5)/2 = 2.4e-7 the
-// light is on the surface, where the Phong model gives ambient only (N.L = 0; docs/numerics.md, "Normalisation") and
-// the direction to the light is zero at the light's own point. The double evaluation uses the true h; the GPU may
+// light is on the surface, where the Phong model gives ambient only (N.L = 0; docs/dev/numerics.md, "Normalisation")
+// and the direction to the light is zero at the light's own point. The double evaluation uses the true h; the GPU may
 // differ by the rounding of the light's height (and of the interpolated depth), dz <= 2 ulp(5) ~ 9.5e-7, which changes
 // N.L = h / d by at most dz / d. That bound is what "where meaningful" means: for h = 1e-4 it is a 1% match, for
 // h = 1e-30 it says the surface shows (essentially) ambient only.

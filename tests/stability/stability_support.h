@@ -1,6 +1,6 @@
 #pragma once
 // Helpers of the stability suite: renders checked for NaN/Inf, 8-bit sRGB "levels", a float-EXR round trip,
-// and a double-precision evaluation of the Phong model (docs/shading.md, "The Phong model": ambient + attenuation x
+// and a double-precision evaluation of the Phong model (docs/dev/shading.md, "The Phong model": ambient + attenuation x
 // (diffuse + specular)) that shares no code with the renderer or its shaders.
 #include <fmt/format.h>
 #include <gtest/gtest.h>

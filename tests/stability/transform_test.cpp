@@ -1,7 +1,7 @@
-// Scale and position (cases 4-7 of the stability suite; docs/numerics.md, "Testing at the edges"): the whole scene
+// Scale and position (cases 4-7 of the stability suite; docs/dev/numerics.md, "Testing at the edges"): the whole scene
 // translated far from the origin or scaled down, extreme and degenerate instance scales, mirrored instances. Each
 // render must match another one that is the same picture (<= 1 level, no coverage change) or the double evaluation of
-// the Phong model (docs/shading.md, "The Phong model").
+// the Phong model (docs/dev/shading.md, "The Phong model").
 #include <cstdio>
 
 #include "renderer/loaders/json_scene.h"
@@ -84,8 +84,8 @@ void expect_same_picture(const Image& reference, const Image& image, const Scene
 }
 
 // Case 4: model-view is composed in double and lighting happens in view space, so moving everything 1e7 away
-// from the origin changes nothing visible (docs/numerics.md, "Scale and position": with float world coordinates it was
-// 34-171 levels and 628 pixels of coverage at 1e6).
+// from the origin changes nothing visible (docs/dev/numerics.md, "Scale and position": with float world coordinates it
+// was 34-171 levels and 628 pixels of coverage at 1e6).
 TEST(Stability, TheSceneTranslatedUpTo1e7MatchesTheUntranslatedRender) {
   for (Projection projection : {Projection::perspective, Projection::orthographic}) {
     const Scene scene = composite_scene(projection);
@@ -114,7 +114,7 @@ TEST(Stability, TheSceneScaledDownTo1em20MatchesScaleOne) {
 
 // Case 6: uniform instance scales 1e-13 and 1e13 (with the camera and light scaled to match, so the picture
 // is the same). The CPU's rescaled cofactor normal matrix is exact here, where transpose(inverse(M)) in the
-// shader gives NaN (docs/numerics.md, "Normal matrix").
+// shader gives NaN (docs/dev/numerics.md, "Normal matrix").
 TEST(Stability, UniformInstanceScalesOf1e13AndItsInverseShadeAsScaleOne) {
   for (Projection projection : {Projection::perspective, Projection::orthographic}) {
     Scene scene = composite_scene(projection);

@@ -16,8 +16,8 @@ namespace {
 using nlohmann::json;
 
 // No camera: look at the bounding sphere of what is drawn down -Z (glTF's "front"), with the tutorial's
-// 50 degree vertical field of view (docs/shading.md, "No camera, no light"), from the distance at which the sphere fits
-// both fields of view.
+// 50 degree vertical field of view (docs/dev/shading.md, "No camera, no light"), from the distance at which the sphere
+// fits both fields of view.
 void frame_automatically(Scene& scene) {
   const Bounds bounds = world_bounds(scene);
   Camera& camera = scene.camera;

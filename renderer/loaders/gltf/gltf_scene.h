@@ -11,7 +11,7 @@
 // and only when a rendered material samples them.
 //
 // Lights (KHR_lights_punctual). glTF point and spot lights fall off with the inverse square of the distance
-// and have an optional `range`; the tutorial's model has 1/(1 + k d^2) (docs/shading.md, "glTF lights"). With
+// and have an optional `range`; the tutorial's model has 1/(1 + k d^2) (docs/dev/shading.md, "glTF lights"). With
 // --light-falloff gltf (the default) a light of intensity I is given k = 1/r0^2 and intensities I k, so that
 //     I k / (1 + k d^2) = I / (r0^2 + d^2),
 // the inverse-square law softened within r0 = 1 mm of the light (at 1 cm it is 1% below I/d^2, beyond 10 cm

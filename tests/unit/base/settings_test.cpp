@@ -1,4 +1,4 @@
-// The settings tree: enum spellings (docs/architecture.md, "The render options table"), layer merging and the range
+// The settings tree: enum spellings (docs/dev/architecture.md, "The render options table"), layer merging and the range
 // checks of resolve_settings.
 #include "renderer/base/settings.h"
 

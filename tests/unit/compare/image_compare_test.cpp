@@ -223,7 +223,7 @@ TEST(ImageCompareTest, HalfCoveredExrIsNotMultipliedByAlphaAgain) {
 TEST(ImageCompareTest, HalfCoverageComparesColourTimesAlpha) {
   // Straight colour 200 at alpha 128/255 against 204 at the same alpha: premultiplied the difference is
   // 4 * 128 / 255 = 2.01 levels, under --fail 3/255; straight it would be 4 levels and fail.
-  // Images are premultiplied (docs/architecture.md, "Alpha"), as read_image returns a straight PNG.
+  // Images are premultiplied (docs/dev/architecture.md, "Alpha"), as read_image returns a straight PNG.
   Image actual = gradient(), expected = gradient();
   const float alpha = 128.0f / 255.0f;
   for (Image* image : {&actual, &expected}) {

@@ -78,7 +78,7 @@ TEST(ColorGamma, RoundTrips) {
   EXPECT_EQ(gamma_encode(0.25, 1.0), 0.25);
 }
 
-// docs/numerics.md, "Colour curves": the exact curve and pow(x, 1/2.2) differ by up to 8.5 levels at 8 bits, near
+// docs/dev/numerics.md, "Colour curves": the exact curve and pow(x, 1/2.2) differ by up to 8.5 levels at 8 bits, near
 // linear 0.002, and 215 of the 256 codes change when decoded exactly and re-encoded with the gamma-2.2 curve.
 TEST(ColorSrgb, DiffersFromGamma22ByUpToEightAndAHalfLevels) {
   double largest = 0.0;

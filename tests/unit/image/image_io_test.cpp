@@ -61,7 +61,7 @@ Image opaque(Image image) {
   return image;
 }
 
-// Premultiplied images (docs/architecture.md, "Alpha") whose straight colour is the probe's and whose alpha sits on
+// Premultiplied images (docs/dev/architecture.md, "Alpha") whose straight colour is the probe's and whose alpha sits on
 // 8-bit codes 0..255 in turn.
 Image premultiplied_probe(int width, int height) {
   Image image = quantisation_probe(width, height);
@@ -283,7 +283,7 @@ std::vector<unsigned char> png_rgba8_codes(const fs::path& file) {
 }
 
 TEST_F(ImageIoTest, AlphaIsWrittenOnlyWhenAsked) {
-  // Premultiplied (docs/architecture.md, "Alpha"): the ramp's straight colour times alpha 0.25.
+  // Premultiplied (docs/dev/architecture.md, "Alpha"): the ramp's straight colour times alpha 0.25.
   Image image = ramp(8, 8, 0.25f);
   for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
     for (std::size_t c = 0; c < 3; ++c) image.rgba[i + c] *= 0.25f;
@@ -388,7 +388,7 @@ TEST_F(ImageIoTest, PngSegmentsDeflatedApartMakeOneValidStream) {
   }
 }
 
-// Encoding while drawing (docs/architecture.md): the image data made as the rows become final is the data
+// Encoding while drawing (docs/dev/architecture.md): the image data made as the rows become final is the data
 // write_image makes from the finished frame, byte for byte, for 8 and 16 bits, dithered or not. Rows that are not
 // final yet hold NaN, so any read of them too early would change the file (or be refused).
 TEST_F(ImageIoTest, PngDataMadeWhileDrawingIsTheSameFile) {
@@ -551,7 +551,7 @@ TEST_F(ImageIoTest, DitherKeepsExactCodesAndBreaksUpBands) {
     ASSERT_EQ(srgb_code(flat_back.rgba[i], 255), 100) << "sample " << i;
   }
 
-  // docs/numerics.md, "Dither": a slow 0.200 -> 0.210 ramp bands into long flat runs without dither.
+  // docs/dev/numerics.md, "Dither": a slow 0.200 -> 0.210 ramp bands into long flat runs without dither.
   Image slow(1000, 4);
   for (int y = 0; y < slow.height; ++y)
     for (int x = 0; x < slow.width; ++x)
@@ -676,7 +676,7 @@ TEST_F(ImageIoTest, NanIsRefusedWithThePixelAndNoFileIsWritten) {
 }
 
 // PNG data made while drawing has seen every value as it was quantised, and write_image skips its own pass when
-// they were all finite (docs/architecture.md, "Encoding"): a NaN or an Inf anywhere in the colour, in any
+// they were all finite (docs/dev/architecture.md, "Encoding"): a NaN or an Inf anywhere in the colour, in any
 // segment, must still be refused with the same message, for 8 and 16 bits; a NaN in the alpha that is not
 // written is still no error.
 TEST_F(ImageIoTest, NanIsRefusedThroughPngDataMadeWhileDrawing) {

@@ -83,7 +83,7 @@ std::vector<float> as_runs(const std::vector<float>& values, int width, int& hei
   return pixels;
 }
 
-// docs/architecture.md, "Quantising eight values at a time": the AVX2 path must give to8's codes bit for bit, for
+// docs/dev/architecture.md, "Quantising eight values at a time": the AVX2 path must give to8's codes bit for bit, for
 // every curve, with and without dither, 3 and 4 channels, odd widths (the last pixel done alone), rows far down
 // and columns far right (the dither hash's products wrap).
 TEST(ColorQuantizer, VectorRowsGiveExactlyTheCodesOfOneValueAtATime) {

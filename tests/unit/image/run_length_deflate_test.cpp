@@ -51,7 +51,7 @@ std::vector<unsigned char> random_bytes(std::size_t size, int distinct, std::uin
   return data;
 }
 
-// docs/architecture.md, "Run-length deflate": zlib inflates what it makes back to the same bytes, for the inputs
+// docs/dev/architecture.md, "Run-length deflate": zlib inflates what it makes back to the same bytes, for the inputs
 // where an encoder goes wrong: nothing, one byte, one value throughout (runs of 258 and the rest, across the
 // block boundary at 256 KiB), every byte value once, noise over few and over all values, runs of every length
 // 1 to 300 between other bytes, and a frame-like mix of long runs and noise over several blocks.

@@ -120,8 +120,8 @@ TEST_F(GltfSceneTest, PointLightFalloffMapsOntoTheTutorialsAttenuation) {
   EXPECT_DOUBLE_EQ(light.intensities.x, 2.0 * k);
   EXPECT_DOUBLE_EQ(light.ambient_scale, 1.0 / k);
   EXPECT_EQ(light.position, glm::dvec3(0, 0, 3));
-  // At 2 m the tutorial's formula (docs/shading.md, "glTF lights") with these values is the inverse-square law within
-  // 1e-6.
+  // At 2 m the tutorial's formula (docs/dev/shading.md, "glTF lights") with these values is the inverse-square law
+  // within 1e-6.
   const double d = 2.0;
   EXPECT_NEAR(light.intensities.x / (1 + light.attenuation * d * d), 2.0 / (d * d), 1e-6 * 2.0 / (d * d));
   LoadOptions phong;

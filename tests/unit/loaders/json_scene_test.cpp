@@ -1,5 +1,5 @@
-// The JSON scene loader: values of the tutorial scene (docs/shading.md, "The default scene"), defaults, every class of
-// error with its pointer and message, --set overrides and the render block.
+// The JSON scene loader: values of the tutorial scene (docs/dev/shading.md, "The default scene"), defaults, every class
+// of error with its pointer and message, --set overrides and the render block.
 #include "renderer/loaders/json_scene.h"
 
 #include <gtest/gtest.h>
@@ -780,7 +780,7 @@ TEST(JsonSceneErrors, Instances) {
 }
 
 // A zero scale component flattens an instance, as in glTF (where animations use it to hide parts): accepted, the
-// normals coming from the cofactor matrix (docs/numerics.md, "Normal matrix"; rendered in
+// normals coming from the cofactor matrix (docs/dev/numerics.md, "Normal matrix"; rendered in
 // tests/stability/transform_test.cpp).
 TEST(JsonScene, AZeroScaleComponentFlattensTheInstance) {
   json doc = crates_document();

@@ -1,5 +1,5 @@
-// The Scene validator (docs/architecture.md, "scene") on scenes built in code, as any loader would produce them: each
-// broken value is reported at its element's source path plus the field.
+// The Scene validator (docs/dev/architecture.md, "scene") on scenes built in code, as any loader would produce them:
+// each broken value is reported at its element's source path plus the field.
 #include "renderer/scene/scene_validate.h"
 
 #include <gtest/gtest.h>

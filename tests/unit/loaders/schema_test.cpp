@@ -190,8 +190,8 @@ struct Mutation {
   std::function<void(json&)> apply;
 };
 
-// Mutations of the tutorial scene (docs/shading.md, "The default scene") that the format forbids: the schema and the
-// loader must both reject each.
+// Mutations of the tutorial scene (docs/dev/shading.md, "The default scene") that the format forbids: the schema and
+// the loader must both reject each.
 const std::vector<Mutation>& invalid_mutations() {
   static const std::vector<Mutation> mutations{
       {"unknown top-level key", [](json& d) { d["camra"] = json::object(); }},

@@ -91,7 +91,7 @@ TEST(BuiltinMeshes, CubeFacesAreAxisAlignedAndCoverTheirUnitSquare) {
 }
 
 TEST(BuiltinMeshes, CubeKeepsTheTutorialsTextureCoordinates) {
-  // Spot checks against the tutorial's vertex table (docs/shading.md, "The tutorial"; including its mirrored front
+  // Spot checks against the tutorial's vertex table (docs/dev/shading.md, "The tutorial"; including its mirrored front
   // face).
   const Mesh cube = make_cube();
   auto uv_at = [&](glm::vec3 position, glm::vec3 normal) {

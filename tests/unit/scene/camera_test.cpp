@@ -25,8 +25,8 @@ TEST(Camera, YawPitchZeroLooksDownNegativeZ) {
 }
 
 TEST(Camera, PositiveYawTurnsTheViewRight) {
-  // The tutorial's camera (docs/shading.md, "The tutorial"): view = Rx(pitch) Ry(yaw) T(-p). A point to the right of
-  // the view axis comes closer to the centre when the camera yaws right.
+  // The tutorial's camera (docs/dev/shading.md, "The tutorial"): view = Rx(pitch) Ry(yaw) T(-p). A point to the right
+  // of the view axis comes closer to the centre when the camera yaws right.
   Camera camera;
   camera.yaw_deg = 90;
   const glm::dvec3 right = glm::dvec3(view_matrix(camera) * glm::dvec4(1, 0, 0, 1));
