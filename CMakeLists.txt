@@ -64,13 +64,15 @@ if(GLINT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# cmake --install (README, "Installing"): the executable, its OpenImageIO module and plot script in a private
-# folder that glint finds relative to itself, the man page.
+# cmake --install (docs/install.md, "Installing"): the executable, its OpenImageIO module and plot script in a private
+# folder that glint finds relative to itself, the man page, and the README with the user guide it links to.
 install(TARGETS glint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS glint_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
 install(FILES tools/plot_tradeoff.py DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
 install(FILES docs/glint.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs FILES_MATCHING PATTERN "*.md" PATTERN "*.png"
+        PATTERN "dev" EXCLUDE)
 
 # cpack -G DEB: the dependencies are the Debian runtime packages the installed files link (dpkg-shlibdeps), and
 # Mesa's EGL and drivers, which glvnd loads at run time and no link names.

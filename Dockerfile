@@ -1,6 +1,6 @@
-# glint in a container (README, "Installing"): `docker build -t glint .` builds glint's .deb on Debian 12 and
+# glint in a container (docs/install.md, "Installing"): `docker build -t glint .` builds glint's .deb on Debian 12 and
 # installs it, with the Debian runtime packages it depends on, into a clean Debian 12 image. The image runs
-# `glint batch` as the README's Kubernetes Indexed Job expects: glint on the PATH, work in /data.
+# `glint batch` as the Kubernetes Indexed Job of docs/batch.md expects: glint on the PATH, work in /data.
 FROM debian:12 AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build pkg-config dpkg-dev file \

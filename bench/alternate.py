@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Whole processes timed in alternated rounds, so that the machine's drift falls on every command alike (README,
-"Speed"). A benchmark, never a pass/fail test.
+"""Whole processes timed in alternated rounds, so that the machine's drift falls on every command alike (docs/speed.md,
+"Against the bars of issue 11"). A benchmark, never a pass/fail test.
 
 Each round runs every command once, in the order given, after one untimed warm-up round (shader caches). For each
 command: the median wall time, the interquartile range, the median peak RSS (ru_maxrss from wait4) and the ratio of

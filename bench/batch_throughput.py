@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Images per second for many images (issue 13.6; README, "Batch throughput"). A benchmark, never a pass/fail test.
+"""Images per second for many images (issue 13.6; docs/batch.md, "Batch throughput"). A benchmark, never a pass/fail
+test.
 
 In one run, round after round (so that the machine's drift falls on every row alike), it times:
   batch          glint batch: JOBS jobs of the built-in crates scene at 800x600, glint's defaults, PNG; with
@@ -100,8 +101,8 @@ def main():
         os.makedirs(folder)
         env = dict(os.environ, LP_NUM_THREADS=str(threads))
         start = time.perf_counter()
-        # The manifest names a scene outside the job's output folder: --allow-external (README, "Bad and hostile
-        # files").
+        # The manifest names a scene outside the job's output folder: --allow-external (docs/robustness.md, "Bad and
+        # hostile files").
         commands = [[glint, "batch", "--allow-external", manifest] +
                     (["--shard", f"{i}/{processes}"] if processes > 1 else []) for i in range(processes)]
         running = [subprocess.Popen(c, env=env, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

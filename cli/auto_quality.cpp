@@ -21,7 +21,8 @@ struct Step {
 };
 
 // The GL engine's settings from the cheapest to the most accurate, as `glint tradeoff` measured them on the
-// built-in scene and Duck (README, "Speed against accuracy"): the presets, then more supersampling and filtering.
+// built-in scene and Duck (docs/quality.md, "Speed against accuracy"): the presets, then more supersampling and
+// filtering.
 std::vector<Step> ladder() {
   std::vector<Step> steps;
   for (Quality quality : {Quality::draft, Quality::preview, Quality::final}) {

@@ -1,6 +1,6 @@
 #pragma once
-// --auto-quality EPS (README, "Speed against accuracy"): the cheapest setting of the quality ladder whose error on a
-// small trial render of this scene, against the reference engine, meets EPS.
+// --auto-quality EPS (docs/quality.md, "--auto-quality EPS"): the cheapest setting of the quality ladder whose error on
+// a small trial render of this scene, against the reference engine, meets EPS.
 #include <string>
 #include <vector>
 

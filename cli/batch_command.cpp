@@ -1,4 +1,4 @@
-// `glint batch MANIFEST`: many jobs in one process and one GL context (README, "Batch rendering"). Each job is
+// `glint batch MANIFEST`: many jobs in one process and one GL context (docs/batch.md, "Batch rendering"). Each job is
 // rendered as `glint render` would render it (cli/render_job.h); a job that fails is reported and the batch goes
 // on. The manifest is read and checked whole before the first job renders: a line that is not a job, or two jobs
 // that would write the same file, stop the batch before any work is done.
@@ -60,9 +60,9 @@ struct BatchArguments {
   std::string resume_state;
 };
 
-// --job-timeout S (README, "Batch rendering"): a GL or reference render cannot be interrupted from another thread,
-// so a job that runs past S seconds is reported as failed by this watchdog, its temporary files are removed, and
-// the process execs itself to go on with the next job: the kernel ends the stuck threads, and the new process
+// --job-timeout S (docs/batch.md, "Batch rendering"): a GL or reference render cannot be interrupted from another
+// thread, so a job that runs past S seconds is reported as failed by this watchdog, its temporary files are removed,
+// and the process execs itself to go on with the next job: the kernel ends the stuck threads, and the new process
 // carries the counts so far.
 class Watchdog {
  public:
@@ -176,8 +176,8 @@ bool lexically_outside(const std::filesystem::path& path) {
 }
 
 // The files a manifest names, scenes and outputs alike, stay inside the working folder (where its relative paths
-// start) unless the command line says --allow-external; a job cannot say it for itself (README, "Bad and hostile
-// files").
+// start) unless the command line says --allow-external; a job cannot say it for itself (docs/robustness.md, "Bad and
+// hostile files").
 FileConfinement manifest_confinement(bool allow_external) {
   return {{},
           "the working folder",
@@ -324,7 +324,7 @@ int run_batch(const BatchArguments& arguments) {
     ~ForgetHandlers() { on_interrupt({}, {}); }
   } forget_handlers;
   // 8 MiB MSAA bands: measured on the built-in scene at 800x600, 100 jobs, 38.9 images/s against 34-35 with one
-  // render's 1.4 MiB bands and 36.3 with the whole frame at once (README, "Batch throughput").
+  // render's 1.4 MiB bands and 36.3 with the whole frame at once (docs/batch.md, "Batch throughput").
   constexpr std::size_t batch_band_bytes = std::size_t{8} << 20;
   JobRenderer renderer(4, batch_band_bytes);
   std::unordered_set<std::size_t> written;  // file_key of every file this batch writes
@@ -514,7 +514,8 @@ int run_batch(const BatchArguments& arguments) {
                  signal == SIGINT ? "SIGINT" : (signal == SIGTERM ? "SIGTERM" : "SIGHUP"), done, shard_jobs);
     code = 128 + signal;
   }
-  // As `glint render` does: the outputs are in place, the context is left to the kernel (README, "Speed").
+  // As `glint render` does: the outputs are in place, the context is left to the kernel (docs/dev/architecture.md,
+  // "Memory").
   std::fflush(nullptr);
   std::_Exit(code);
 }
@@ -523,8 +524,9 @@ int run_batch(const BatchArguments& arguments) {
 
 void add_batch_command(CLI::App& app, Action& run) {
   auto arguments = std::make_shared<BatchArguments>();
-  CLI::App* command = app.add_subcommand(
-      "batch", "render every job of a JSON-lines manifest in one process and one GL context (README, \"Batch\")");
+  CLI::App* command = app.add_subcommand("batch",
+                                         "render every job of a JSON-lines manifest in one process and one GL context "
+                                         "(docs/batch.md, \"Batch rendering\")");
   command->add_option("manifest", arguments->manifest, "the manifest: one JSON job a line; - reads standard input")
       ->required();
   command->add_option("--shard", arguments->shard,

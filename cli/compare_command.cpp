@@ -1,4 +1,4 @@
-// `glint compare ACTUAL EXPECTED`: the golden-image verdict for CI (README.md, "Comparing images: `glint compare`").
+// `glint compare ACTUAL EXPECTED`: the golden-image verdict for CI (docs/compare.md, "Comparing images").
 // Exit 0 pass (warnings printed), 1 the images differ, 2 usage, 3 an input could not be read, 5 an artefact could not
 // be written.
 #include <fmt/format.h>

@@ -62,7 +62,7 @@ std::string node_list(const std::vector<std::string>& nodes, std::string_view no
   return fmt::format("node{} {}", nodes.size() == 1 ? "" : "s", fmt::join(nodes, ", "));
 }
 
-// The glTF file's every scene, camera, animation and light (README, "glint info"), as text lines.
+// The glTF file's every scene, camera, animation and light (docs/cli.md, "glint info"), as text lines.
 void print_file_contents(const FileContents& contents, const std::optional<double>& time) {
   for (const FileItem& scene : contents.scenes) {
     std::printf("scene      %s: %s%s\n", item_label(scene).c_str(), node_list(scene.nodes, "no nodes").c_str(),

@@ -1,8 +1,8 @@
 #pragma once
-// SIGINT, SIGTERM and SIGHUP (README, "Interrupted commands"): one thread takes them, so that what an interrupt does
-// may lock, allocate and print as any code does. Unless a command asked otherwise, the first one ends the command at
-// once: every temporary of an output not yet in place is removed (abandon_unfinished_outputs), the outputs already in
-// place are kept, one line says so, and the exit status is 128 + the signal (130, 143, 129), as shells count.
+// SIGINT, SIGTERM and SIGHUP (docs/cli.md, "Interrupted commands"): one thread takes them, so that what an interrupt
+// does may lock, allocate and print as any code does. Unless a command asked otherwise, the first one ends the command
+// at once: every temporary of an output not yet in place is removed (abandon_unfinished_outputs), the outputs already
+// in place are kept, one line says so, and the exit status is 128 + the signal (130, 143, 129), as shells count.
 #include <functional>
 #include <string>
 #include <vector>

@@ -28,7 +28,7 @@ void print_error(const std::string& message, const std::string& hint) {
 
 int main(int argc, char** argv) {
   // The interrupting signals blocked first of all, before any other thread exists and before the exec below, which
-  // keeps them blocked (and pending) in the new image: one thread takes them once it starts (README, "Interrupted
+  // keeps them blocked (and pending) in the new image: one thread takes them once it starts (docs/cli.md, "Interrupted
   // commands"), and none that arrives meanwhile ends the process with its temporaries.
   glint::cli::block_interrupts();
   // First, before any allocation worth the name; only for the commands that allocate images (an exec costs ~12 ms).

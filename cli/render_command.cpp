@@ -33,7 +33,7 @@ struct RenderArguments {
   bool stats = false;
 };
 
-// The views one `glint render` makes (README, "Several images from one command"): one per scene, or per glTF
+// The views one `glint render` makes (docs/cli.md, "Several images from one command"): one per scene, or per glTF
 // camera with --camera all, or N around each scene with --orbit N; {index} counts them all, from 0.
 std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer& jobs) {
   const RenderOptions layer = arguments.options->layer();
@@ -155,7 +155,8 @@ int run_render(const RenderArguments& arguments) {
   if (arguments.json) std::printf("%s\n", json_text(reports.size() == 1 ? reports.front() : reports, 2).c_str());
   if (failed) std::fprintf(stderr, "glint: %d of %zu views failed\n", failed, views.size());
   // Every output is renamed into place and reported: the GL context, llvmpipe's threads and LLVM's static state
-  // are left to the kernel, which frees them at exit ~30 ms sooner than their destructors do (README, "Speed").
+  // are left to the kernel, which frees them at exit ~30 ms sooner than their destructors do (docs/dev/architecture.md,
+  // "Memory").
   std::fflush(nullptr);
   std::_Exit(failed ? static_cast<int>(ExitCode::differ) : 0);
 }

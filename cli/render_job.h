@@ -1,5 +1,5 @@
 #pragma once
-// One render job: what `glint render` does once and `glint batch` does for each of its jobs (README, "Batch
+// One render job: what `glint render` does once and `glint batch` does for each of its jobs (docs/batch.md, "Batch
 // rendering"). The scene is loaded or taken from a small cache, its settings resolved, the frame rendered by the GL
 // engine (one context for every job) or the reference engine, and every output encoded from the same pixels and
 // renamed into place together: a failed job leaves nothing behind and never clobbers a file.
@@ -32,8 +32,9 @@ struct JobRequest {
   std::vector<std::string> outputs;            // file names or output templates (batch/output_template.h)
   std::size_t index = 0;                       // {index}
   std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
-  // A batch's working folder: its scene and outputs are opened beneath it, no symbolic link followed out (README,
-  // "Bad and hostile files"), unless --allow-external. None for `glint render`, whose files are the user's own.
+  // A batch's working folder: its scene and outputs are opened beneath it, no symbolic link followed out
+  // (docs/robustness.md, "Bad and hostile files"), unless --allow-external. None for `glint render`, whose files are
+  // the user's own.
   std::optional<std::filesystem::path> confined_to;
 };
 
@@ -84,7 +85,7 @@ class JobRenderer {
  public:
   // `scenes_kept`: how many loaded scenes the cache holds (the least recently used goes first). `band_bytes`: the
   // MSAA band size (FrameSettings::multisample_band_bytes; 0, one render's: the cost model of docs/dev/architecture.md,
-  // "MSAA in bands"). Many frames fault the storage in once, so a batch takes larger bands (README, "Batch
+  // "MSAA in bands"). Many frames fault the storage in once, so a batch takes larger bands (docs/batch.md, "Batch
   // throughput").
   explicit JobRenderer(std::size_t scenes_kept = 4, std::size_t band_bytes = 0)
       : scenes_kept_(scenes_kept), band_bytes_(band_bytes) {}

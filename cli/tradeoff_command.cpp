@@ -1,7 +1,7 @@
-// `glint tradeoff [SCENE]`: the speed/accuracy table of every quality setting (README, "Speed against accuracy").
-// The scene is rendered by the reference engine (docs/dev/reference.md), then with each preset and each single-knob
-// variation of the GL engine's settings in one process; each row gets its cold first-frame time, its median frame
-// time, and its error against the reference.
+// `glint tradeoff [SCENE]`: the speed/accuracy table of every quality setting (docs/quality.md, "Speed against
+// accuracy"). The scene is rendered by the reference engine (docs/dev/reference.md), then with each preset and each
+// single-knob variation of the GL engine's settings in one process; each row gets its cold first-frame time, its median
+// frame time, and its error against the reference.
 #include <fmt/format.h>
 
 #include <algorithm>

@@ -83,6 +83,6 @@ target_link_libraries(glint_render PUBLIC glint_gl glint_shading glint_scene gli
 glint_wing(glint_reference reference)
 target_link_libraries(glint_reference PUBLIC glint_shading glint_scene glint_image PRIVATE Threads::Threads)
 
-# batch: manifests, output templates and shards (README, "Batch rendering"); no GL, no scene loading.
+# batch: manifests, output templates and shards (docs/batch.md, "Batch rendering"); no GL, no scene loading.
 glint_wing(glint_batch batch)
 target_link_libraries(glint_batch PUBLIC glint_base)

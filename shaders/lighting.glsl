@@ -1,8 +1,8 @@
 // The Phong model's per-light terms (docs/dev/shading.md, "The Phong model"), shared by both stages: the fragment stage
 // lights every fragment with sum_of_lights, the vertex stage every vertex with light_parts under
 // --lighting vertex. Written so that no input produces NaN or Inf: llvmpipe flushes denormals, returns NaN for pow
-// of negatives and 0 for pow(0, 0) (docs/dev/numerics.md, "Shader functions"), so every normalisation is pre-scaled, the
-// specular base is clamped, and x^0 is handled explicitly.
+// of negatives and 0 for pow(0, 0) (docs/dev/numerics.md, "Shader functions"), so every normalisation is pre-scaled,
+// the specular base is clamped, and x^0 is handled explicitly.
 // Writes the unit vector of v to `unit` and returns true, or returns false when v has no usable direction.
 // Dividing by the largest component first keeps tiny vectors clear of flush-to-zero and huge ones clear of
 // overflow; 1e-30 is a normal float, so the test itself survives flush-to-zero (and rejects NaN).

@@ -1,5 +1,5 @@
-// The tutorial's Phong model (docs/dev/shading.md, "The Phong model"), summed over lights per fragment (lighting.glsl), or
-// per vertex under --lighting vertex, where this stage only multiplies the interpolated parts by the surface colour.
+// The tutorial's Phong model (docs/dev/shading.md, "The Phong model"), summed over lights per fragment (lighting.glsl),
+// or per vertex under --lighting vertex, where this stage only multiplies the interpolated parts by the surface colour.
 in vec3 view_position;
 in vec3 view_normal;
 in vec2 uv;

@@ -17,7 +17,8 @@ add_test(NAME cli.help_defaults_match_the_readme
 set_tests_properties(cli.help_defaults_match_the_readme PROPERTIES LABELS cli)
 # Every citation of the docs in the source tree ("docs/dev/numerics.md" or "README" with a quoted section) names a
 # file and heading that exist, and every relative link and anchor of README.md and docs/ leads somewhere (issue 29).
-add_test(NAME cli.doc_citations COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/doc_citations_test.py ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.doc_citations
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/doc_citations_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.doc_citations PROPERTIES LABELS cli)
 glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 glint_cli_test(render_help 0 "--msaa" render --help)
@@ -66,8 +67,8 @@ glint_cli_test(render_osmesa 0 "wrote" render --backend osmesa -W 32 -H 24 -o ${
 glint_cli_test(render_egl_device 0 "wrote" render --backend egl-device -W 32 -H 24 -o ${GLINT_CLI_WORK}/device.png)
 glint_cli_test(missing_egl_device 4 "glint: error: .*--device 99 does not exist"
                render --backend egl-device --device 99 -W 32 -H 24 -o ${GLINT_CLI_WORK}/never.png)
-# The default display initialises only when EGL_PLATFORM names a platform (docs/dev/numerics.md, "Platform facts"); with it,
-# the pbuffer back-end works headless too.
+# The default display initialises only when EGL_PLATFORM names a platform (docs/dev/numerics.md, "Platform facts"); with
+# it, the pbuffer back-end works headless too.
 glint_cli_test(render_egl_pbuffer 0 "wrote" render --backend egl-pbuffer -W 32 -H 24 -o ${GLINT_CLI_WORK}/pbuffer.png)
 set_tests_properties(cli.render_egl_pbuffer PROPERTIES ENVIRONMENT EGL_PLATFORM=surfaceless)
 glint_cli_test(render_dither_off 0 "\"dither\": false" render -W 32 -H 24 --dither off --json -o ${GLINT_CLI_WORK}/undithered.png)
@@ -82,8 +83,8 @@ glint_cli_test(texture_lod_bias_reported 0 "\"texture_lod_bias\": -2.0"
                render -W 16 -H 16 --texture-lod-bias -2 --json -o ${GLINT_CLI_WORK}/bias.png)
 glint_cli_test(half_framebuffer_for_16_bit 2 "glint: error: --bit-depth 16 needs a float32 framebuffer"
                render --precision rgba16f --bit-depth 16 -o ${GLINT_CLI_WORK}/never.png)
-# OpenImageIO (libglint_oiio.so) is loaded only where needed (docs/dev/architecture.md, "image"): not for PNG and EXR of the
-# built-in scene (procedural texture), but for a TIFF output.
+# OpenImageIO (libglint_oiio.so) is loaded only where needed (docs/dev/architecture.md, "image"): not for PNG and EXR of
+# the built-in scene (procedural texture), but for a TIFF output.
 glint_cli_test(png_exr_without_openimageio 0 "\"openimageio_loaded\": false"
                render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/no-oiio.png -o ${GLINT_CLI_WORK}/no-oiio.exr)
 glint_cli_test(tiff_loads_openimageio 0 "\"openimageio_loaded\": true" render -W 32 -H 24 --json -o ${GLINT_CLI_WORK}/oiio.tif)
@@ -96,7 +97,7 @@ glint_cli_test(info_builtin 0 "variant +textured specular attenuation \\| 1 poin
 glint_cli_test(info_counts_emissive_textures 0 "\"decoded\": true" info ${GLINT_GLTF_FIXTURES_DIR}/emissive.gltf --json)
 glint_cli_test(info_names_unnamed_images 0 "texture +/images/0 \\(image/png\\): embedded"
                info ${GLINT_GLTF_FIXTURES_DIR}/images_data_uri.gltf)
-# info lists every scene, camera, animation and light of a glTF file, not only the chosen camera (README, "glint
+# info lists every scene, camera, animation and light of a glTF file, not only the chosen camera (docs/cli.md, "glint
 # info"); before, it printed one "camera" line for the camera rendered from.
 glint_cli_test(info_lists_every_camera 0 "camera +2 \"top\" perspective, node 2 \"top camera\""
                info ${GLINT_GLTF_FIXTURES_DIR}/cameras.gltf)
@@ -128,23 +129,25 @@ glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
 add_test(NAME cli.atomic_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/atomic)
 set_tests_properties(cli.atomic_outputs PROPERTIES LABELS cli)
-# File names that are not UTF-8 in every JSON report, JSON line and metadata block (README, "Bad and hostile files").
+# File names that are not UTF-8 in every JSON report, JSON line and metadata block (docs/robustness.md, "Bad and hostile
+# files").
 add_test(NAME cli.non_utf8_names
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/non_utf8_names_test.sh $<TARGET_FILE:glint>
                  ${PROJECT_SOURCE_DIR}/scenes ${GLINT_CLI_WORK}/non-utf8)
 set_tests_properties(cli.non_utf8_names PROPERTIES LABELS cli)
-# Hostile inputs (README, "Bad and hostile files"; issue 28): a NUL in a manifest's paths, FIFOs, read errors, bytes
-# after a JSON document, node chains of 10^5 and 10^6, megabyte strings in messages, non-UTF-8 bytes on stderr.
+# Hostile inputs (docs/robustness.md, "Bad and hostile files"; issue 28): a NUL in a manifest's paths, FIFOs, read
+# errors, bytes after a JSON document, node chains of 10^5 and 10^6, megabyte strings in messages, non-UTF-8 bytes on
+# stderr.
 add_test(NAME cli.hostile_inputs COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/hostile_inputs_test.py
                                          $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/hostile)
 set_tests_properties(cli.hostile_inputs PROPERTIES LABELS cli TIMEOUT 300)
-# SIGINT, SIGTERM and SIGHUP to a render, a reference render and a batch (README, "Interrupted commands"; issue 29):
-# nothing but whole outputs left, 128 + the signal, one line.
+# SIGINT, SIGTERM and SIGHUP to a render, a reference render and a batch (docs/cli.md, "Interrupted commands"; issue
+# 29): nothing but whole outputs left, 128 + the signal, one line.
 add_test(NAME cli.interrupts COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/interrupt_test.py
                                      $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/interrupts)
 set_tests_properties(cli.interrupts PROPERTIES LABELS cli TIMEOUT 300)
-# Faults on every write and read path (README, "Bad and hostile files"): real ones where the machine allows (a tmpfs
-# in a private mount namespace), and always the same through the LD_PRELOAD library tools/fault_shim.c.
+# Faults on every write and read path (docs/robustness.md, "Bad and hostile files"): real ones where the machine allows
+# (a tmpfs in a private mount namespace), and always the same through the LD_PRELOAD library tools/fault_shim.c.
 add_library(glint_fault_shim MODULE tools/fault_shim.c)
 target_link_libraries(glint_fault_shim PRIVATE ${CMAKE_DL_LIBS})
 add_test(NAME cli.fault_injection
@@ -152,13 +155,14 @@ add_test(NAME cli.fault_injection
                  $<TARGET_FILE:glint_fault_shim> ${GLINT_CLI_WORK}/faults)
 set_tests_properties(cli.fault_injection PROPERTIES LABELS cli TIMEOUT 300)
 
-# One alpha convention (README, "Alpha"): checked against oiiotool's reader, its --over and its own straight PNG.
+# One alpha convention (docs/cli.md, "Alpha"): checked against oiiotool's reader, its --over and its own straight PNG.
 add_test(NAME cli.alpha_convention
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/alpha_cli_test.sh $<TARGET_FILE:glint> ${GLINT_GLTF_FIXTURES_DIR}
                  ${GLINT_CLI_WORK}/alpha)
 set_tests_properties(cli.alpha_convention PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 
-# The heap in transparent huge pages (README, "Speed"): on by default, off on request, the same image.
+# The heap in transparent huge pages (docs/dev/architecture.md, "Memory"): on by default, off on request, the same
+# image.
 add_test(NAME cli.huge_pages COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/huge_pages_test.sh $<TARGET_FILE:glint>
                                      ${GLINT_CLI_WORK}/huge_pages)
 set_tests_properties(cli.huge_pages PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
@@ -191,7 +195,7 @@ glint_cli_test(attenuation_is_deprecated 0 "glint: warning: --attenuation is dep
 glint_cli_test(exposure_out_of_range 2 "glint: error: --exposure: must be between -64 and 64 EV"
                render --exposure 200 -o ${GLINT_CLI_WORK}/never.png)
 # User input never reaches "this is a bug" (exit 5): a background beyond float is refused where it is given, one
-# within it saturates under MSAA instead of summing to +Inf (README, "Numerical robustness").
+# within it saturates under MSAA instead of summing to +Inf (docs/robustness.md, "Numerical robustness").
 glint_cli_test(background_beyond_float 2 "glint: error: --background: colour components must be at most"
                render --background 1e39,0,0 -o ${GLINT_CLI_WORK}/never.exr)
 glint_cli_test(scene_background_beyond_float 3 "glint: error: builtin:crates: /image/background: .*at most"
@@ -202,7 +206,7 @@ glint_cli_test(exposure_64_is_finite 0 "wrote"
                render --background 1e38,0,0 --exposure 64 --exr-type float -W 16 -H 16 -o ${GLINT_CLI_WORK}/bright.exr)
 
 # Camera overrides go through the scene's camera checks, and an override the scene's camera cannot take is an error
-# (README, "Camera overrides"); these rendered only background with exit 0 before.
+# (docs/cli.md, "Camera overrides"); these rendered only background with exit 0 before.
 set(GLINT_SCENES ${PROJECT_SOURCE_DIR}/scenes)
 glint_cli_test(look_at_parallel_to_up 2 "glint: error: --look-at 0,10,7: the camera's up would be invalid: .*parallel"
                render ${GLINT_SCENES}/three_lights.json --look-at 0,10,7 -o ${GLINT_CLI_WORK}/never.png)
@@ -309,8 +313,8 @@ glint_cli_test(auto_quality_reports_its_choice 0 "glint: auto-quality psnr:30: -
 glint_cli_test(bad_auto_quality 2 "glint: error: --auto-quality: expected psnr:DB \\(above 0\\) or levels:N"
                render --auto-quality psnr -o ${GLINT_CLI_WORK}/never.png)
 
-# glint batch (README, "Batch rendering"): JSON lines, failures, a manifest refused whole, templates, resume, shards,
-# the job recorded in each image, SIGTERM, memory over thousands of jobs (tests/tools/batch_test.py).
+# glint batch (docs/batch.md, "Batch rendering"): JSON lines, failures, a manifest refused whole, templates, resume,
+# shards, the job recorded in each image, SIGTERM, memory over thousands of jobs (tests/tools/batch_test.py).
 add_test(NAME cli.batch COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_test.py
                                 $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/batch)
 set_tests_properties(cli.batch PROPERTIES LABELS cli TIMEOUT 300)

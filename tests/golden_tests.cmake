@@ -32,7 +32,7 @@ function(glint_golden_test name scene)
 endfunction()
 
 # Every case renders the preview preset (--quality preview): the settings the goldens were made with before the
-# presets existed, and the final preset less its sharper texture level of detail (README, "Quality presets").
+# presets existed, and the final preset less its sharper texture level of detail (docs/quality.md, "Quality presets").
 # The built-in crates scene at a small size, and the same through the rgba8 fast path.
 glint_golden_test(crates builtin ARGS --quality preview -W 200 -H 150)
 # rgba8 gives 8-bit sRGB outputs only, so PNG alone; same tolerance as the float path, since its own golden

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""plot_tradeoff.py CSV OUT [TITLE]: the plot of `glint tradeoff --plot` (README, "Speed against accuracy").
+"""plot_tradeoff.py CSV OUT [TITLE]: the plot of `glint tradeoff --plot` (docs/quality.md, "Speed against accuracy").
 
 Error against time: PSNR against the reference (8-bit sRGB, higher is better) over the median frame time on a
 log axis, each row a labelled point, the Pareto front drawn as a line. The format follows OUT's extension

@@ -97,7 +97,7 @@ int create_folders_beneath(int root_descriptor, const fs::path& relative, int& e
 }
 
 // The output folder `folder`, opened to be held, and made first where it does not exist (as Blender's `-o //out/`
-// and batch tools do; README, "Output files"): beneath `root` with no symbolic link followed out of it when
+// and batch tools do; docs/cli.md, "Output files"): beneath `root` with no symbolic link followed out of it when
 // confined, by its name otherwise. -1 with `why` set when it cannot be.
 int open_output_folder(const fs::path& folder, const std::optional<fs::path>& root, std::string& why) {
   constexpr int flags = O_PATH | O_DIRECTORY | O_CLOEXEC;
@@ -154,7 +154,7 @@ bool is_temporary_name(std::string_view name) {
 constexpr std::time_t stale_after_seconds = 10;
 
 // The temporaries of writers that are gone (a kill -9, a power cut) in the held folder `folder`, removed once per
-// folder and process before the first output is reserved there (README, "Interrupted commands"). Gone is proved by
+// folder and process before the first output is reserved there (docs/cli.md, "Interrupted commands"). Gone is proved by
 // the kernel: the writer holds a lock on its temporary while it lives, and the lock is granted here only once no
 // process holds the file open with it. Over NFS, flock is a whole-file lock its server arbitrates.
 void remove_stale_temporaries(int folder) {
@@ -220,7 +220,7 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<
     throw OutputError(final_path.string(), "cannot write: is a folder");
 
   // The folder is opened once and held: the temporary is made, written (through /proc/self/fd/N), renamed and
-  // removed in that folder, whatever its name comes to mean meanwhile (README, "Bad and hostile files").
+  // removed in that folder, whatever its name comes to mean meanwhile (docs/robustness.md, "Bad and hostile files").
   std::string why;
   const int folder = open_output_folder(folder_path, beneath, why);
   if (folder < 0) throw OutputError(final_path.string(), "cannot write: " + why);

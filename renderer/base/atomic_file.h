@@ -22,12 +22,12 @@ class AtomicOutputs {
   // Reserves a temporary file beside `final_path` and returns the path to write it by; throws OutputError when
   // the folder is missing or not writable (before any rendering work is wasted). The temporary is named
   // ".STEM.glint-XXXXXX.EXT": hidden, and keeping the extension so writers that choose a format by
-  // extension (OpenImageIO) still can. The folder is opened once and held until commit (README, "Bad and hostile
-  // files"): the temporary is created, renamed and removed relative to that descriptor, and is itself held open;
-  // the path returned, /proc/self/fd/N, reaches that file and no other, so swapping the folder for a symbolic link
-  // mid-render, or the temporary for a link, moves nothing elsewhere. `beneath`: the folder (a batch's working folder)
-  // that the output folder is opened beneath, with no symbolic link followed out of it; none for outputs the command
-  // line names.
+  // extension (OpenImageIO) still can. The folder is opened once and held until commit (docs/robustness.md, "Bad and
+  // hostile files"): the temporary is created, renamed and removed relative to that descriptor, and is itself held
+  // open; the path returned, /proc/self/fd/N, reaches that file and no other, so swapping the folder for a symbolic
+  // link mid-render, or the temporary for a link, moves nothing elsewhere. `beneath`: the folder (a batch's working
+  // folder) that the output folder is opened beneath, with no symbolic link followed out of it; none for outputs the
+  // command line names.
   std::filesystem::path reserve(const std::filesystem::path& final_path,
                                 const std::optional<std::filesystem::path>& beneath = std::nullopt);
 

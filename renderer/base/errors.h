@@ -59,9 +59,9 @@ struct OutputError : Error {
       : Error(ExitCode::output_failed, std::move(file), {}, std::move(message)) {}
 };
 
-// `text` as a message shows it (README, "Bad and hostile files"): whole when it has at most `max_bytes` bytes, else
-// its first and last bytes around "…[N bytes]…", cut between UTF-8 characters. A value quoted from a file can be
-// 200 MB long; the line that names it stays readable, and so does the memory that holds it.
+// `text` as a message shows it (docs/robustness.md, "Bad and hostile files"): whole when it has at most `max_bytes`
+// bytes, else its first and last bytes around "…[N bytes]…", cut between UTF-8 characters. A value quoted from a file
+// can be 200 MB long; the line that names it stays readable, and so does the memory that holds it.
 std::string shortened_for_message(std::string_view text, std::size_t max_bytes = 160);
 
 // `value` in single quotes, shortened as above: how a message quotes a name or a value taken from a file.

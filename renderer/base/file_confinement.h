@@ -1,6 +1,6 @@
 #pragma once
-// Where a file named by a scene or a manifest may lie (README, "Bad and hostile files"): inside one folder (a
-// JSON scene's own folder; for a batch manifest, the working folder its relative paths start from) unless
+// Where a file named by a scene or a manifest may lie (docs/robustness.md, "Bad and hostile files"): inside one folder
+// (a JSON scene's own folder; for a batch manifest, the working folder its relative paths start from) unless
 // --allow-external. The check is on the resolved path, symbolic links followed, so "..", an absolute path and a
 // link pointing out are all refused alike, and an absolute path that stays inside is not. glTF URIs have their
 // own rules on top (percent-decoding, schemes; loaders/gltf/container.h) and end in the same check.
@@ -25,7 +25,8 @@ struct FileConfinement {
 bool lies_inside(const std::filesystem::path& path, const std::filesystem::path& folder, const FileSource& files);
 
 // An InputError at (file, pointer) when `name` holds a NUL byte, which would end it early for the system's calls
-// (README, "Bad and hostile files"). Every path glint takes from a file passes here, --allow-external or not.
+// (docs/robustness.md, "Bad and hostile files"). Every path glint takes from a file passes here, --allow-external or
+// not.
 void refuse_nul(std::string_view name, const std::string& file, const std::string& pointer);
 
 // `name` (a path as the file wrote it, already decoded; refuse_nul first, --allow-external or not) joined to the folder

@@ -1,5 +1,5 @@
 #pragma once
-// Where the loaders read a scene's files from (README, "Bad and hostile files"): the filesystem for glint's
+// Where the loaders read a scene's files from (docs/robustness.md, "Bad and hostile files"): the filesystem for glint's
 // commands, or a folder held in memory, through the same calls. The fuzz targets load from an in-memory folder, so
 // a fuzzed glTF file reaches every check the loaders make on what they read (sizes, confinement, image headers)
 // without touching the disk, and a test can build a scene's folder without writing one.
@@ -42,9 +42,9 @@ class FileSource {
 // The filesystem, as the process sees it.
 const FileSource& disk_files();
 
-// Why the file at `path` cannot be read as a regular file, or nullopt when it can (README, "Bad and hostile
-// files"): it is opened once without blocking, so a FIFO with no writer cannot hang glint, and the descriptor itself
-// is checked with fstat, so what was checked is what would be read. The reason is "it is a directory", "it is not a
+// Why the file at `path` cannot be read as a regular file, or nullopt when it can (docs/robustness.md, "Bad and hostile
+// files"): it is opened once without blocking, so a FIFO with no writer cannot hang glint, and the descriptor itself is
+// checked with fstat, so what was checked is what would be read. The reason is "it is a directory", "it is not a
 // regular file (a FIFO)" or the system's ("No such file or directory").
 std::optional<std::string> not_a_readable_regular_file(const std::filesystem::path& path);
 
@@ -54,8 +54,8 @@ std::optional<std::string> not_a_readable_regular_file(const std::filesystem::pa
 std::vector<unsigned char> read_regular_file(const std::filesystem::path& path, const std::string& display_name,
                                              std::size_t limit = std::numeric_limits<std::size_t>::max());
 
-// The files one scene (or one glTF model) names, read beneath the folder they are confined to (README, "Bad and
-// hostile files"). The folder is opened once, when this is made, and held; each file is opened relative to that
+// The files one scene (or one glTF model) names, read beneath the folder they are confined to (docs/robustness.md, "Bad
+// and hostile files"). The folder is opened once, when this is made, and held; each file is opened relative to that
 // descriptor with openat2(RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS), so no symbolic link, however it changes while
 // glint runs, leads out of it (a link that stays inside is followed). Where the kernel has no openat2 (before Linux
 // 5.6, or a seccomp filter that hides it) the path is walked a component at a time with O_NOFOLLOW, and then no link

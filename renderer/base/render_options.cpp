@@ -512,8 +512,8 @@ const std::vector<OptionRow>& table() {
            .default_text = "the scene's, else 800x600"}),
       row<&O::quality, &S::frame, &FrameSettings::quality, Choice<Quality>>(
           {.name = "quality",
-           .help = "preset of the quality knobs below, chosen by measurement (README, \"Quality presets\"); a knob "
-                   "given as well overrides it",
+           .help = "preset of the quality knobs below, chosen by measurement (docs/quality.md, \"Quality presets\"); "
+                   "a knob given as well overrides it",
            .reported = true,
            .summarised_unless_default = true}),
       row<&O::auto_quality, &S::frame, &FrameSettings::auto_quality, Text, quality_target>(

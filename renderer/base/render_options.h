@@ -127,8 +127,8 @@ struct OptionProblem {
 // The first value out of range in the layer (in table order), or nothing when all are usable.
 std::optional<OptionProblem> find_option_problem(const RenderOptions& options);
 
-// The settings a preset starts from (README, "Quality presets"): final is RenderSettings{}; the others change the
-// frame's knobs only.
+// The settings a preset starts from (docs/quality.md, "Quality presets"): final is RenderSettings{}; the others change
+// the frame's knobs only.
 RenderSettings preset_settings(Quality quality);
 
 // Applies the layer to its preset's settings (final unless the layer sets `quality`); throws UsageError naming the

@@ -39,7 +39,7 @@ enum class Engine { gl, reference };
 enum class TextureFilter { nearest, bilinear, trilinear, anisotropic };
 // Where the GL engine evaluates the lights: per fragment (Phong shading), or per vertex (Gouraud).
 enum class Lighting { fragment, vertex };
-// The presets of the quality knobs (render_options.h, preset_settings; README, "Quality presets").
+// The presets of the quality knobs (render_options.h, preset_settings; docs/quality.md, "Quality presets").
 enum class Quality { draft, preview, final, reference };
 
 std::string_view to_string(Precision);
@@ -72,21 +72,21 @@ std::vector<std::string_view> spellings(TextureFilter);
 std::vector<std::string_view> spellings(Lighting);
 std::vector<std::string_view> spellings(Quality);
 
-// The most pixels a texture may have before it is refused, undecoded (README, "Bad and hostile files"): 8192 x 8192,
-// 256 MiB as RGBA8 and 341 MiB with its mip chain.
+// The most pixels a texture may have before it is refused, undecoded (docs/robustness.md, "Bad and hostile files"):
+// 8192 x 8192, 256 MiB as RGBA8 and 341 MiB with its mip chain.
 inline constexpr int default_max_texture_pixels = 8192 * 8192;
 inline constexpr int largest_max_texture_pixels = 1 << 30;
 
 // The most elements one glTF accessor may have, and the most instances a scene may place, before the file is refused
-// (README, "Bad and hostile files"): an accessor without a bufferView costs memory its file never paid for (a 1 KB
-// file declaring 2^26 elements took 6 GB), so its count is checked before anything is allocated. 2^24: 16.7 million
-// vertices, 400 MB as three floats each.
+// (docs/robustness.md, "Bad and hostile files"): an accessor without a bufferView costs memory its file never paid for
+// (a 1 KB file declaring 2^26 elements took 6 GB), so its count is checked before anything is allocated. 2^24: 16.7
+// million vertices, 400 MB as three floats each.
 inline constexpr int default_max_vertices = 1 << 24;
 inline constexpr int largest_max_vertices = std::numeric_limits<int>::max();
 
 // The longest string or number a JSON scene or a batch manifest line may hold, as written: their strings are names,
-// paths and keywords, and a longer token is refused before it is parsed (README, "Bad and hostile files"). glTF
-// files, whose data: URIs are legitimately hundreds of megabytes, have no such limit.
+// paths and keywords, and a longer token is refused before it is parsed (docs/robustness.md, "Bad and hostile files").
+// glTF files, whose data: URIs are legitimately hundreds of megabytes, have no such limit.
 inline constexpr std::size_t max_json_token_bytes = std::size_t{1} << 20;
 
 // What a scene file yields: given to the loaders before the scene (and so its render block) exists.
@@ -128,7 +128,7 @@ struct FrameSettings {
   Precision precision = Precision::rgba32f;
   Lighting lighting = Lighting::fragment;  // the GL engine's; the reference engine always lights every sample
   // Added to the level of detail of every minified texture lookup: -1 in the final preset, -0.5 in the others, by
-  // measurement against the reference engine (README, "Quality presets").
+  // measurement against the reference engine (docs/quality.md, "Quality presets").
   double texture_lod_bias = -1.0;
   // Unset: each texture is sampled as its sampler says (glTF's samplers; JSON scenes: trilinear).
   std::optional<TextureFilter> texture_filter;
@@ -151,9 +151,9 @@ struct OutputSettings {
   Transfer transfer = Transfer::srgb;
   double gamma = 2.2;
   int bit_depth = 8;
-  // PNG compression, 0 (stored) to 9: 1 is glint's run-length deflate, 2-9 zlib's levels; 1 by measurement (README,
-  // --png-level): the built-in scene's 800x600 PNG is 118 KB in ~7 ms at 1, 133 KB in ~26 ms at 6 and 130 KB in
-  // ~86 ms at 9 (the whole encode).
+  // PNG compression, 0 (stored) to 9: 1 is glint's run-length deflate, 2-9 zlib's levels; 1 by measurement
+  // (docs/speed.md, "PNG compression levels"): the built-in scene's 800x600 PNG is 118 KB in ~7 ms at 1, 133 KB in ~26
+  // ms at 6 and 130 KB in ~86 ms at 9 (the whole encode).
   int png_level = 1;
   bool dither = true;  // 8-bit outputs: a seeded, deterministic dither (docs/dev/numerics.md, "Dither")
   ExrType exr_type = ExrType::half;

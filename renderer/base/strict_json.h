@@ -29,8 +29,8 @@ using ElementSink = std::function<void(std::size_t index, nlohmann::json& elemen
 struct StrictJsonOptions {
   // Tokens (strings and numbers, as written) longer than this are refused before any parsing, naming their line and
   // column and `tokens_are` ("a JSON scene's strings are names and paths, of"): nlohmann's lexer keeps two growing
-  // copies of every token, so a 200 MB string would cost over a gigabyte to refuse once read (README, "Bad and
-  // hostile files"). 0: no limit (glTF, whose data: URIs are legitimately hundreds of megabytes).
+  // copies of every token, so a 200 MB string would cost over a gigabyte to refuse once read (docs/robustness.md, "Bad
+  // and hostile files"). 0: no limit (glTF, whose data: URIs are legitimately hundreds of megabytes).
   std::size_t max_token_bytes = 0;
   std::string_view tokens_are;
   // The array at the document's top-level key `streamed_key` goes to `sink` element by element and is left empty

@@ -1,5 +1,5 @@
 #pragma once
-// A batch manifest (SPEC §6, README "Batch rendering"): JSON lines, one job a line. A job is an object with
+// A batch manifest (SPEC §6, docs/batch.md, "Batch rendering"): JSON lines, one job a line. A job is an object with
 // "scene" (a scene file; omitted: the built-in crates scene), "outputs" (file names or output templates,
 // batch/output_template.h) and any render option under its name in the render options table ("width",
 // "look_from", "msaa", "set", ...). "scene" names the file, so the glTF scene number that `--scene N` chooses

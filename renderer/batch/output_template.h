@@ -1,5 +1,5 @@
 #pragma once
-// Output templates (README, "Batch rendering"): a file name in which {index}, {index:04} (zero-padded to 4
+// Output templates (docs/cli.md, "Output templates"): a file name in which {index}, {index:04} (zero-padded to 4
 // digits), {stem}, {scene} and {camera} are replaced per job or per view, and {{ and }} stand for { and }.
 #include <cstddef>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Shards (README, "Sharding"): which jobs of a batch one process takes, so that the same command runs as a GNU
+// Shards (docs/batch.md, "Sharding"): which jobs of a batch one process takes, so that the same command runs as a GNU
 // parallel task, a Slurm array task or a Kubernetes Indexed Job, and the shards together take every job once.
 #include <cstddef>
 #include <functional>

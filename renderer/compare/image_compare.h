@@ -1,10 +1,10 @@
 #pragma once
-// The judgement behind `glint compare` and the golden tests (README.md, "Comparing images: `glint compare`"): two
+// The judgement behind `glint compare` and the golden tests (docs/compare.md, "Comparing images"): two
 // images, each read once into linear float, compared in one pass with idiff's tolerance vocabulary but sound semantics.
 // The explicit checks come first and are verdicts of their own (sizes, colour channels, NaN/Inf, a blank image); then
 // every pixel, colour (premultiplied by alpha) and alpha separately. The traps of idiff 2.4 this avoids are listed in
-// the README's `glint compare` section; tests/compare/idiff_test.cpp runs the same pairs through both. The reports of a
-// comparison, JSON and text, are in compare_report.h.
+// docs/compare.md, "Where glint departs from idiff"; tests/compare/idiff_test.cpp runs the same pairs through both. The
+// reports of a comparison, JSON and text, are in compare_report.h.
 #include <array>
 #include <limits>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// Perceptual image metrics for `glint compare` (README.md, "Comparing images: `glint compare`"): SSIM and LDR-FLIP
+// Perceptual image metrics for `glint compare` (docs/compare.md, "Comparing images"): SSIM and LDR-FLIP
 // judge what a viewer sees, so both work on display-referred sRGB values rather than the linear floats that the
 // per-channel error statistics use. A golden test can then tolerate invisible differences (a changed rasteriser's
 // dithering) while still failing on a visible shift of an edge.

@@ -47,8 +47,8 @@ struct ImageView {
 };
 
 // The most pixels glint decodes from one image file. A header declaring more is refused before anything is
-// allocated, so that a small hostile file cannot make glint allocate gigabytes (README, "Bad and hostile files").
-// Textures (8-bit RGBA, PNG, JPEG, WebP): by default 8192 x 8192, 256 MiB decoded, and --max-texture-pixels
+// allocated, so that a small hostile file cannot make glint allocate gigabytes (docs/robustness.md, "Bad and hostile
+// files"). Textures (8-bit RGBA, PNG, JPEG, WebP): by default 8192 x 8192, 256 MiB decoded, and --max-texture-pixels
 // otherwise; llvmpipe's largest texture is 16384 x 16384, but one that size costs over 1 GiB to decode and mip-map.
 // Images read as linear float (glint compare's PNG and EXR
 // readers, 16 bytes a pixel): 2^25, 512 MiB, which holds an 8K UHD frame (7680 x 4320).

@@ -111,8 +111,8 @@ glm::dmat4 parse_trs(const Reader& reader, const json& value, const std::string&
 }
 
 // The "instances" section, read element by element. Streamed (parse_json_strictly's sink), each element is read as
-// soon as it is parsed and its JSON dropped, so that 10^6 instances never exist as a JSON document (README, "Bad
-// and hostile files"); the first problem is kept and reported when the section's turn comes, after the sections
+// soon as it is parsed and its JSON dropped, so that 10^6 instances never exist as a JSON document (docs/robustness.md,
+// "Bad and hostile files"); the first problem is kept and reported when the section's turn comes, after the sections
 // before it, as reading the whole document would have. Each read instance holds its transform and source path,
 // and in place of its mesh and material the ids of their names, resolved once the whole file is read (the sections
 // they name may come after it).
@@ -531,7 +531,8 @@ class SceneParser {
   }
 
   // A file the scene names: a path relative to the scene's folder, and confined to it unless --allow-external,
-  // as glTF URIs are (README, "Bad and hostile files"). Not a URI: no percent-decoding, and a file: URL only with
+  // as glTF URIs are (docs/robustness.md, "Bad and hostile files"). Not a URI: no percent-decoding, and a file: URL
+  // only with
   // --allow-external.
   std::filesystem::path scene_file(const std::string& name, const std::string& pointer) const {
     const FileConfinement confinement{base_dir_, "the scene's folder", allow_external_,
@@ -708,7 +709,7 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
     overridden.emplace_back(apply_override(doc, assignment, display_name), &assignment);
   }
   try {
-    // Every file the scene names is opened once, beneath its folder (README, "Bad and hostile files").
+    // Every file the scene names is opened once, beneath its folder (docs/robustness.md, "Bad and hostile files").
     const ConfinedFiles beneath(files, base_dir, allow_external);
     Scene scene = SceneParser(display_name, base_dir, allow_external, sphere_segments, beneath, max_vertices)
                       .parse(doc, instances, !sets_instances);

@@ -1,5 +1,5 @@
 #pragma once
-// The JSON scene loader (documented for users in scenes/README.md). The parser is strict: unknown
+// The JSON scene loader (documented for users in docs/scenes.md). The parser is strict: unknown
 // keys, wrong types, non-finite numbers, duplicate keys and dangling references are InputErrors naming the
 // JSON pointer of the offending value, so that a typo never passes silently. Every Scene it returns has also
 // passed validate_scene.

@@ -28,7 +28,7 @@ Scene load_scene(const std::optional<std::filesystem::path>& file, const RenderO
 
 // The settings of one render of `scene`: its render block with `command_line` over it, resolved and checked
 // against the scene, so that no option is silently ignored and no override leaves a camera the scene's own
-// checks would refuse (README, "Camera overrides"):
+// checks would refuse (docs/cli.md, "Camera overrides"):
 // - --fov on an orthographic camera, --up on a yaw/pitch camera without --look-at: an error;
 // - the overridden camera (effective_camera) passes validate_camera: up not parallel to the view, eye not on
 //   the target;

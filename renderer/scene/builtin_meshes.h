@@ -1,5 +1,5 @@
 #pragma once
-// The built-in meshes of JSON scenes (scenes/README.md, "`meshes`"). All are indexed triangle lists wound
+// The built-in meshes of JSON scenes (docs/scenes.md, "`meshes`"). All are indexed triangle lists wound
 // counter-clockwise seen from outside (OpenGL's default front face). Names and source paths are left empty: the loader
 // sets them.
 #include "renderer/scene/scene.h"

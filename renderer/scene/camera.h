@@ -60,7 +60,7 @@ bool flattens(const glm::dmat4& world);
 
 // Whether a column-major 4x4 matrix (a JSON instance's or a glTF node's) is affine: its last row 0, 0, 0, 1. A
 // projective one would move vertices off the affine space the normal matrix assumes, so both loaders refuse it, at
-// the matrix's pointer, with `not_affine_problem` (README, "Bad and hostile files").
+// the matrix's pointer, with `not_affine_problem` (docs/robustness.md, "Bad and hostile files").
 inline bool is_affine(std::span<const double, 16> column_major) {
   return column_major[3] == 0 && column_major[7] == 0 && column_major[11] == 0 && column_major[15] == 1;
 }
@@ -80,7 +80,7 @@ struct Bounds {
 };
 Bounds world_bounds(const Scene& scene);
 
-// `glint render --orbit N` (README, "Several images from one command"): N views of `camera` turned about the axis
+// `glint render --orbit N` (docs/cli.md, "Several images from one command"): N views of `camera` turned about the axis
 // along camera.up through the centre of what the scene draws (its bounding box's), at 360/N degrees apart, view 0
 // being the camera itself. Each keeps the camera's distance from the centre, its height along the axis, its roll
 // and where it aims relative to the centre (the point on its view ray as far from the eye as the centre is).

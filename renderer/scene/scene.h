@@ -68,9 +68,9 @@ struct Texture {
   bool builtin_crate = false;  // "builtin:crate": the procedural wooden crate
   std::filesystem::path file;  // resolved against the scene's folder when not built in or embedded
   // Encoded image bytes held in memory: a glTF data: URI or bufferView image (`file` is then empty and `mime_type`
-  // names the format), or the bytes of `file` as the loader read them, once, beneath the scene's folder (README,
-  // "Bad and hostile files"; the renderer never opens `file` again). Decoded only when a rendered material uses the
-  // texture.
+  // names the format), or the bytes of `file` as the loader read them, once, beneath the scene's folder
+  // (docs/robustness.md, "Bad and hostile files"; the renderer never opens `file` again). Decoded only when a rendered
+  // material uses the texture.
   std::vector<unsigned char> encoded;
   std::string mime_type;
   Sampler sampler;
@@ -223,7 +223,7 @@ struct Scene {
   // What the loader read and what it skipped, for `glint info` ("images: 4 in the file, 1 used, ...").
   std::vector<std::string> load_report;
   FileContents contents;  // glTF: everything the file holds; empty for JSON scenes
-  // Textures of more pixels are refused undecoded (--max-texture-pixels; README, "Bad and hostile files").
+  // Textures of more pixels are refused undecoded (--max-texture-pixels; docs/robustness.md, "Bad and hostile files").
   long long max_texture_pixels = default_max_texture_pixels;
 };
 

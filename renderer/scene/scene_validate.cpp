@@ -95,7 +95,7 @@ void validate_image(const Scene& scene) {
   if (background.w < 0 || background.w > 1) {
     check.fail("background", fmt::format("alpha must be between 0 and 1, got {}", background.w));
   }
-  // The clear colour is a float: beyond the float range it has no value (README, "Numerical robustness").
+  // The clear colour is a float: beyond the float range it has no value (docs/robustness.md, "Numerical robustness").
   constexpr double largest_float = std::numeric_limits<float>::max();
   if (std::max({background.x, background.y, background.z}) > largest_float) {
     check.fail("background", fmt::format("colour components must be at most {:g}, the largest float", largest_float));

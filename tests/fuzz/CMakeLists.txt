@@ -1,16 +1,16 @@
-# libFuzzer targets, one per entry point a stranger's bytes reach (README, "Bad and hostile files"), built only in a
-# GLINT_FUZZ tree (clang, -fsanitize=fuzzer,address,undefined). CTest (label fuzz) fuzzes each target for a bounded
-# number of executions from its seed corpora, and replays every input kept in regressions/TARGET/. A crash, a leak,
-# a timeout (-timeout=10 s an input), an input past -rss_limit_mb=2048 or one allocation past -malloc_limit_mb=1024
-# (the largest a valid input needs is a 2^25-pixel float image, 512 MiB) fails the test; libFuzzer writes the input
-# to build-fuzz/fuzz-artifacts/.
+# libFuzzer targets, one per entry point a stranger's bytes reach (docs/robustness.md, "Bad and hostile files"), built
+# only in a GLINT_FUZZ tree (clang, -fsanitize=fuzzer,address,undefined). CTest (label fuzz) fuzzes each target for a
+# bounded number of executions from its seed corpora, and replays every input kept in regressions/TARGET/. A crash, a
+# leak, a timeout (-timeout=10 s an input), an input past -rss_limit_mb=2048 or one allocation past
+# -malloc_limit_mb=1024 (the largest a valid input needs is a 2^25-pixel float image, 512 MiB) fails the test; libFuzzer
+# writes the input to build-fuzz/fuzz-artifacts/.
 # The bound is a number of executions (each target's RUNS, 3-40 s on the project's 2-core VM), not a time, with a
 # fixed seed and an empty corpus folder made afresh for each run, so that a run goes as far on a fast machine as on a
 # slow one and starts where the runs before the commit started (a timed run on a faster machine went further and
 # found a new out-of-memory EXR in its first CI run). Runs are not bit-for-bit repeatable (two runs of one build
 # reached edge coverage 2814 and 2718 for json_scene_fuzzer): they are a short, seeded slice of what the long runs by
-# hand (README, "Bad and hostile files") tried for hours; what those find is fixed and kept in regressions/. A run
-# that wanders into slow inputs could still take long (one with 300,000 texture executions passed 600 s where
+# hand (docs/robustness.md, "Bad and hostile files") tried for hours; what those find is fixed and kept in regressions/.
+# A run that wanders into slow inputs could still take long (one with 300,000 texture executions passed 600 s where
 # another took 84 s), so -max_total_time=240 stops any run that reaches it first.
 set(GLINT_FUZZ_SECONDS 0 CACHE STRING "N > 0: CTest fuzzes each target for N seconds instead of its execution budget")
 set(GLINT_FUZZ_SEEDS "" CACHE STRING "Further seed folders for every target (;-separated), e.g. the shared assets")
@@ -45,7 +45,7 @@ function(glint_fuzzer name source libraries dictionary)
   endif()
   add_dependencies(${name} glint_fuzz_seeds)
   add_dependencies(glint_fuzzers ${name})
-  # A corpus for runs by hand (README), which CTest does not touch.
+  # A corpus for runs by hand (docs/robustness.md, "Fuzzing"), which CTest does not touch.
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name})
   set(artifacts ${CMAKE_CURRENT_BINARY_DIR}/../../fuzz-artifacts)
   file(MAKE_DIRECTORY ${work} ${artifacts})

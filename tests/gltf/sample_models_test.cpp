@@ -85,9 +85,9 @@ TEST(SharedAssets, CamerasAreSelectableByIndexAndAFileWithoutCameraIsFramed) {
   EXPECT_TRUE(duck.lights.at(0).headlight) << "no light in the file: a headlight";
 }
 
-// Box.gltf has no camera: its auto-framed near and far must follow the eye that --look-from moves (README, "Camera
-// overrides"). At every distance the box (0.5 on a side around the origin) covers the pixel at the centre of the
-// view, and nothing is clipped; from inside its bounding sphere (radius 0.87), 0.25 in front of a face, too.
+// Box.gltf has no camera: its auto-framed near and far must follow the eye that --look-from moves (docs/cli.md, "Camera
+// overrides"). At every distance the box (0.5 on a side around the origin) covers the pixel at the centre of the view,
+// and nothing is clipped; from inside its bounding sphere (radius 0.87), 0.25 in front of a face, too.
 TEST(SharedAssets, ACameraOverrideNeverLosesTheModel) {
   SKIP_WITHOUT_ASSETS();
   const Scene box = load_scene(assets_dir() / "gltf" / "Box.gltf", LoadOptions{});

@@ -113,7 +113,7 @@ inline glm::dvec3 plane_point_at_pixel(const PlaneSetup& s, int width, int heigh
 
 // The analytic plane with a glTF-style occlusion-roughness-metallic texture (R occlusion, G roughness, B metallic;
 // data, not colour) of 2 x 2 texels, nearest-sampled: each texel's shininess, specular colour and ambient factor come
-// from the mapping of the constant factors (README, "From PBR to Phong"), written out below from its formulas.
+// from the mapping of the constant factors (docs/gltf.md, "From PBR to Phong"), written out below from its formulas.
 // Both engines' tests check against it (render/analytic_test.cpp, unit/reference/reference_renderer_test.cpp).
 struct OrmPlane {
   // Top row first, as 8-bit codes: (occlusion, roughness, metallic).

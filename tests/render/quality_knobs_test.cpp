@@ -2,7 +2,7 @@
 // sizes: supersampling lowers the error at edges, nearest filtering raises it inside textured faces, vertex lighting
 // and coarse spheres raise it, anisotropic filtering lowers it, and the presets are ordered by accuracy. Each claim
 // must hold by a margin of 1 dB of PSNR: a knob's effect, not a rounding's. Timings are the tradeoff benchmark's
-// (README, "Speed against accuracy"), never asserted here.
+// (docs/quality.md, "Speed against accuracy"), never asserted here.
 #include <gtest/gtest.h>
 
 #include "renderer/compare/quality_metrics.h"

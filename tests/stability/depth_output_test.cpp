@@ -157,10 +157,10 @@ TEST(Stability, HdrIntensitiesThroughPngAndHalfAndFloatExr) {
   }
 }
 
-// Case 12b: user input at the top of the float range never reaches "this is a bug" (README, "Numerical
-// robustness"). A background of 1e38 under 4x MSAA (the resolve sums four samples: 4e38 is beyond float), lights
-// of intensity 3e38 (three of them sum beyond float in the shader), and exposure +64 EV on all of it: every value
-// finite, saturated at the framebuffer's largest value (the float maximum / 16), through a float EXR.
+// Case 12b: user input at the top of the float range never reaches "this is a bug" (docs/robustness.md, "Numerical
+// robustness"). A background of 1e38 under 4x MSAA (the resolve sums four samples: 4e38 is beyond float), lights of
+// intensity 3e38 (three of them sum beyond float in the shader), and exposure +64 EV on all of it: every value finite,
+// saturated at the framebuffer's largest value (the float maximum / 16), through a float EXR.
 TEST(Stability, ValuesAtTheTopOfTheFloatRangeSaturateInsteadOfOverflowing) {
   constexpr int n = 16;
   constexpr double largest_output = std::numeric_limits<float>::max() / 16.0;

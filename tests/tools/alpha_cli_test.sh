@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One alpha convention through the pipeline (README, "Alpha"): the framebuffer is premultiplied, EXR stores it so,
+# One alpha convention through the pipeline (docs/cli.md, "Alpha"): the framebuffer is premultiplied, EXR stores it so,
 # PNG and TIFF store straight colour, and every reader premultiplies again. Checked against OpenImageIO's oiiotool
 # (its reader, its --over compositing and its own straight PNG made from glint's EXR), never against glint's
 # own writer alone. Usage: alpha_cli_test.sh GLINT FIXTURES_DIR WORK_DIR

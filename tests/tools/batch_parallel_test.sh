@@ -1,6 +1,6 @@
 #!/bin/sh
 # Issue 13.4a: GNU parallel runs 4 shards of a 40-job manifest, and the union of their outputs is the one-process
-# batch's, byte for byte (README, "Sharding"). Skips (77) where GNU parallel is not installed.
+# batch's, byte for byte (docs/batch.md, "Sharding"). Skips (77) where GNU parallel is not installed.
 # Usage: batch_parallel_test.sh GLINT WORK
 set -eu
 glint=$1
@@ -15,7 +15,7 @@ manifest="$work/jobs.jsonl"
 sh "$(dirname "$0")/batch_jobs_40.sh" > "$manifest"
 
 (cd "$work/whole" && "$glint" batch "$manifest" > whole.jsonl)
-# What the README shows: one glint batch a shard, 4 at a time.
+# What docs/batch.md shows: one glint batch a shard, 4 at a time.
 (cd "$work/sharded" && parallel --will-cite --halt now,fail=1 -j 4 \
   "$glint" batch "$manifest" --shard {}/4 '>' shard{}.jsonl ::: 0 1 2 3)
 

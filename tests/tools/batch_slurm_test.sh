@@ -1,7 +1,7 @@
 #!/bin/sh
 # Issue 13.4b: a real single-node Slurm cluster (munged, slurmctld, slurmd on loopback, no systemd), started here
 # and stopped afterwards, runs a 40-job manifest as a 4-task array job (`glint batch --shard auto`); the union of
-# the tasks' images is the one-process batch's, byte for byte (README, "Sharding", which describes the set-up).
+# the tasks' images is the one-process batch's, byte for byte (docs/batch.md, "Sharding", which describes the set-up).
 # Skips (77), saying why, where Slurm or munge is not installed or the daemons do not start.
 # Usage: batch_slurm_test.sh GLINT WORK
 set -u
@@ -101,7 +101,7 @@ until sinfo -h -o %T 2> /dev/null | grep -q idle; do
 done
 
 (cd "$work/whole" && "$glint" batch "$manifest" > whole.jsonl 2> whole.log) || { echo "FAIL: the one-process batch"; exit 1; }
-# The job script the README shows, with the manifest and glint passed as arguments (--export would fetch a login
+# The job script docs/batch.md shows, with the manifest and glint passed as arguments (--export would fetch a login
 # environment for every task).
 cat > "$work/render.sh" << 'SCRIPT'
 #!/bin/sh

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""`glint batch` through the real binary (README, "Batch rendering"): JSON lines, failures that do not stop the
+"""`glint batch` through the real binary (docs/batch.md, "Batch rendering"): JSON lines, failures that do not stop the
 batch, exit codes, a manifest refused whole before anything renders, templates, --skip-existing, shards, the job
 record in each image, standard input, SIGTERM, and memory that stays flat over thousands of jobs.
 

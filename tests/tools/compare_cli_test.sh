@@ -14,7 +14,7 @@ print(json.dumps(v) if not isinstance(v, str) else v)' "$1" "$2"; }
 "$glint" render -W 64 -H 48 -o "$work/good.png" >/dev/null || fail "render failed"
 "$glint" render -W 64 -H 48 --set 'lights[0].position=[-4,0.5,4]' -o "$work/moved.png" >/dev/null || fail "render failed"
 
-# The defaults catch what the README says they catch, against the repository's crates golden: a light moved by 0.2
+# The defaults catch what docs/compare.md says they catch, against the repository's crates golden: a light moved by 0.2
 # and a camera turned by 1 degree; the same render passes.
 "$glint" render --quality preview -W 200 -H 150 -o "$work/crates.png" >/dev/null
 "$glint" compare "$work/crates.png" "$repository_golden/crates.png" >/dev/null || fail "the crates render does not match its golden"

@@ -2,7 +2,8 @@
 # The shared sample models as users download them compressed: each re-encoded by glTF-Transform (npm's
 # @gltf-transform/cli, which scripts/setup.sh installs into the build tree) with Draco, meshopt, KHR_mesh_quantization
 # and WebP, rendered by glint, and compared with the same model re-written by glTF-Transform without compression
-# (`copy`, which also turns node matrices into TRS, so only the compression differs). Bounds (README, "glTF"):
+# (`copy`, which also turns node matrices into TRS, so only the compression differs). Bounds (docs/gltf.md, "Compressed
+# files"):
 #   webp --lossless            identical pixels (the texels are the PNG's)
 #   16-bit quantization        vertices move by at most half a step, 2^-17 of the model's extent: under 0.002 px
 #   (draco, meshopt, quantize)  here, so only pixels an edge passes within that distance may change coverage

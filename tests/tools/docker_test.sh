@@ -1,8 +1,8 @@
 #!/bin/sh
-# Issue 13.5: the Dockerfile builds an image that runs `glint batch` as the README's Kubernetes Indexed Job does
-# (README, "Installing"): four containers, each given its JOB_COMPLETION_INDEX, working in /data with the manifest
-# and outputs on a mounted volume, together make the 40 images one glint batch on the host makes, byte for byte.
-# The image holds the .deb and Debian's runtime packages only (no -dev package) and `glint probe` runs in it.
+# Issue 13.5: the Dockerfile builds an image that runs `glint batch` as docs/batch.md's Kubernetes Indexed Job does
+# (docs/install.md, "Installing"): four containers, each given its JOB_COMPLETION_INDEX, working in /data with the
+# manifest and outputs on a mounted volume, together make the 40 images one glint batch on the host makes, byte for
+# byte. The image holds the .deb and Debian's runtime packages only (no -dev package) and `glint probe` runs in it.
 #
 # Opt-in (it builds the image: ~15 minutes on 2 cores the first time): GLINT_DOCKER_TEST=1 and a Docker daemon;
 # otherwise it skips (77) and says why. The Dockerfile's `FROM debian:12` must be pullable or already local (on a
@@ -40,7 +40,7 @@ docker run --rm --network none "$image" probe > "$work/probe.txt" || {
   status=1
 }
 
-# The Kubernetes Indexed Job of README "Sharding": 4 completions, each `glint batch jobs.jsonl --shard auto
+# The Kubernetes Indexed Job of docs/batch.md, "Sharding": 4 completions, each `glint batch jobs.jsonl --shard auto
 # --shard-count 4 --skip-existing` in /data; here one after another, as a node short of cores would run them.
 sh "$(dirname "$0")/batch_jobs_40.sh" > "$work/data/jobs.jsonl"
 cp "$work/data/jobs.jsonl" "$work/whole/jobs.jsonl"

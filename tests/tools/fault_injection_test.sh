@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Faults on every write and read path (README, "Bad and hostile files"): each must end with its documented exit code,
-# one error line (and at most a hint), the previous outputs untouched and no partial or temporary file left; an
-# interrupted write leaves the old file or the new one, never a torn one. Real faults where this machine allows
+# Faults on every write and read path (docs/robustness.md, "Bad and hostile files"): each must end with its documented
+# exit code, one error line (and at most a hint), the previous outputs untouched and no partial or temporary file left;
+# an interrupted write leaves the old file or the new one, never a torn one. Real faults where this machine allows
 # them (a small or read-only tmpfs in a private mount namespace, a folder the user cannot write), and always the
 # same faults through the LD_PRELOAD library tests/tools/fault_shim.c, so that nothing is skipped silently.
 # Usage: fault_injection_test.sh GLINT FAULT_SHIM WORK_DIR
@@ -134,8 +134,8 @@ run 5 "$label_now" GLINT_FAULT_DISK_FULL="$folder/.b.glint-" -- render "${small[
 keep "$folder" a.png b.exr
 
 # --- A texture that vanishes or is truncated after glint read it; a corrupted one -----------------------------------
-# The loader opens a texture once, beneath the scene's folder, and the renderer decodes those bytes (README, "Bad and
-# hostile files"): a second open, which the shim would make find the file gone or cut in half, never comes.
+# The loader opens a texture once, beneath the scene's folder, and the renderer decodes those bytes (docs/robustness.md,
+# "Bad and hostile files"): a second open, which the shim would make find the file gone or cut in half, never comes.
 folder=$work/texture && mkdir -p "$folder/out"
 "$glint" render -W 64 -H 64 -o "$folder/wood.png" >/dev/null
 cat >"$folder/scene.json" <<'JSON'

@@ -1,7 +1,7 @@
 // An LD_PRELOAD library that injects faults into glint's file and GL calls, for tests/tools/fault_injection_test.sh
-// (README, "Bad and hostile files"): what a test cannot arrange on a machine where it may not mount a small or
-// read-only filesystem, or make a file change between two reads, or make Mesa lose a context. Each fault is chosen by
-// an environment variable naming a substring of the paths it applies to:
+// (docs/robustness.md, "Bad and hostile files"): what a test cannot arrange on a machine where it may not mount a small
+// or read-only filesystem, or make a file change between two reads, or make Mesa lose a context. Each fault is chosen
+// by an environment variable naming a substring of the paths it applies to:
 //
 //   GLINT_FAULT_DISK_FULL=S   a file whose path contains S, opened for writing (not the O_EXCL creation of an
 //                             atomic output's temporary, which stays real), writes to /dev/full: every write

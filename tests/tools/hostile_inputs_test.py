@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Hostile files through the real binary (README, "Bad and hostile files"; issue 28): each case is an input an
-attacker would hand glint, and the exit code and message it must get. Every case here failed on fc9935d: a NUL that
+"""Hostile files through the real binary (docs/robustness.md, "Bad and hostile files"; issue 28): each case is an input
+an attacker would hand glint, and the exit code and message it must get. Every case here failed on fc9935d: a NUL that
 escaped the working folder, a FIFO that hung, a read error called an internal error, a JSON document followed by
 garbage that was accepted, a node chain that crashed, an error line that repeated a 10 MB string, raw bytes on
 stderr.

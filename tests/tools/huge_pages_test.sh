@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# glint execs itself once with glibc.malloc.hugetlb=1 (cli/memory.h; README, "Speed"): its heap is then mapped in
-# transparent huge pages, the image is the same byte for byte, and GLINT_HUGE_PAGES=0 or the user's own
+# glint execs itself once with glibc.malloc.hugetlb=1 (cli/memory.h; docs/dev/architecture.md, "Memory"): its heap is
+# then mapped in transparent huge pages, the image is the same byte for byte, and GLINT_HUGE_PAGES=0 or the user's own
 # GLIBC_TUNABLES setting turns it off. Skipped where the kernel offers no transparent huge pages.
 # Usage: huge_pages_test.sh GLINT WORK_DIR
 set -eu

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Issue 13.5: `cmake --install` into a temporary prefix gives a glint that renders from there and finds its
 # OpenImageIO module and plot script relative to itself; `cpack -G DEB` gives a package whose dependencies are
-# Debian's runtime packages (README, "Installing").
+# Debian's runtime packages (docs/install.md, "Installing").
 # Usage: install_test.sh BUILD_DIR WORK
 set -eu
 build=$1

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Interrupted commands (README, "Interrupted commands"; issue 29): SIGINT, SIGTERM and SIGHUP sent to a render, a
+"""Interrupted commands (docs/cli.md, "Interrupted commands"; issue 29): SIGINT, SIGTERM and SIGHUP sent to a render, a
 reference render and a batch at several moments. Each must leave nothing but whole, finished outputs (an output that
 was there before is untouched unless it was rewritten whole), exit with 128 + the signal and say so in one line; a
 batch stops after the jobs in flight at the first signal and ends at once, its unfinished outputs removed, at the

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # File names need not be UTF-8 (a Latin-1 name from an old archive, a glTF URI percent-encoding any byte), but JSON
 # must be: every report, JSON line and metadata block that names such a file writes its bad bytes as U+FFFD, and no
-# command fails on it (README, "Bad and hostile files"). Usage: non_utf8_names_test.sh GLINT SCENES_DIR WORK_DIR
+# command fails on it (docs/robustness.md, "Bad and hostile files"). Usage: non_utf8_names_test.sh GLINT SCENES_DIR
+# WORK_DIR
 set -u
 glint=$1 scenes=$2 work=$3
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Several images from one `glint render` (README, "Several images from one command"): several scenes, --orbit N,
+"""Several images from one `glint render` (docs/cli.md, "Several images from one command"): several scenes, --orbit N,
 --camera all, output templates, two views writing one file refused before anything renders, and a failed scene that
 does not stop the others.
 

@@ -29,7 +29,7 @@ struct ElementLayout {
 // One accessor's elements where they are, in the buffer tinygltf holds: reading element e converts its
 // components without copying the accessor. A sparse accessor keeps only its substitutions beside that (a sorted
 // index list and their values), so an accessor of 2^24 elements with no bufferView costs what its file holds, not
-// 2^24 elements of doubles (README, "Bad and hostile files").
+// 2^24 elements of doubles (docs/robustness.md, "Bad and hostile files").
 class AccessorElements {
  public:
   std::size_t count = 0;

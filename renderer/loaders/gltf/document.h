@@ -37,7 +37,7 @@ struct GltfDocumentContext {
   const FileSource* files = &disk_files();           // where URIs are looked up
   std::int64_t max_vertices = default_max_vertices;  // --max-vertices: the most elements an accessor may have
   // Where given, the bytes of each buffer's data: URI as the check decoded them (by buffer index), so that a large
-  // one is decoded once, into the buffer it becomes (README, "Bad and hostile files").
+  // one is decoded once, into the buffer it becomes (docs/robustness.md, "Bad and hostile files").
   std::map<std::size_t, std::vector<unsigned char>>* decoded_data_buffers = nullptr;
 };
 

@@ -1,10 +1,10 @@
 #pragma once
-// The glTF 2.0 loader (README.md, "glTF 2.0 scenes"): .gltf (external or data: resources) and .glb into the same Scene
-// the JSON loader makes. tinygltf parses; everything it does not check is checked here first, in the order and with the
-// paths of the Khronos glTF-Validator: structure and references on the JSON, then every accessor's bytes (ranges,
-// alignment, strides, overflow, NaN/Inf, declared min/max), then the primitives' data (index ranges, primitive restart,
-// unit normals), then the node graph (loops, several parents). A file the validator reports with errors fails here with
-// exit 3 and one line "FILE: /glTF/path: message".
+// The glTF 2.0 loader (docs/gltf.md, "glTF 2.0 scenes"): .gltf (external or data: resources) and .glb into the same
+// Scene the JSON loader makes. tinygltf parses; everything it does not check is checked here first, in the order and
+// with the paths of the Khronos glTF-Validator: structure and references on the JSON, then every accessor's bytes
+// (ranges, alignment, strides, overflow, NaN/Inf, declared min/max), then the primitives' data (index ranges, primitive
+// restart, unit normals), then the node graph (loops, several parents). A file the validator reports with errors fails
+// here with exit 3 and one line "FILE: /glTF/path: message".
 //
 // Only what the chosen scene renders is built: meshes of its nodes, their materials, the textures those
 // use. Images are identified (format and size read from their headers) but decoded only by the renderer,

@@ -372,7 +372,7 @@ FileContents file_contents(const LoadedGltf& loaded, const gltf::AccessorReader&
 }  // namespace
 
 Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const FileSource& scene_files) {
-  // Every file the glTF file names is opened once, beneath its folder (README, "Bad and hostile files").
+  // Every file the glTF file names is opened once, beneath its folder (docs/robustness.md, "Bad and hostile files").
   const ConfinedFiles files(scene_files, folder_of(file), options.allow_external);
   const LoadedGltf loaded = load_checked(file, options.allow_external, scene_files, files, options.max_vertices);
   const gltf::AccessorReader reader(loaded.model, loaded.file);

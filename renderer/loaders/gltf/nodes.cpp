@@ -161,7 +161,7 @@ NodeGraph::NodeGraph(const tinygltf::Model& model, std::vector<NodePose> poses)
 
 const glm::dmat4& NodeGraph::world(std::size_t node) {
   // Up to the nearest node whose world is known (or past the root), then down again: no recursion, so a chain of a
-  // million nodes costs a million steps and no stack (README, "Bad and hostile files").
+  // million nodes costs a million steps and no stack (docs/robustness.md, "Bad and hostile files").
   std::vector<std::size_t>& path = unknown_ancestors_;
   path.clear();
   for (std::optional<std::size_t> at = node; at && !world_known_[*at]; at = parents_[*at]) path.push_back(*at);

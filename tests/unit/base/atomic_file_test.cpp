@@ -108,8 +108,9 @@ TEST_F(AtomicOutputsTest, TwoOutputsAreCommittedTogether) {
   EXPECT_EQ(listing(), (std::set<std::string>{"frame.exr", "frame.png"}));
 }
 
-// A missing output folder is made, as Blender's -o //out/ and batch tools make theirs (README, "Output files"), the
-// command line's by its name and a batch's beneath the working folder, one folder at a time with no link followed out.
+// A missing output folder is made, as Blender's -o //out/ and batch tools make theirs (docs/cli.md, "Output files"),
+// the command line's by its name and a batch's beneath the working folder, one folder at a time with no link followed
+// out.
 TEST_F(AtomicOutputsTest, AMissingFolderIsMadeAtReserve) {
   {
     AtomicOutputs outputs;

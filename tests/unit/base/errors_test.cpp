@@ -1,5 +1,5 @@
-// How errors show what they quote (README, "Bad and hostile files"): long values cut between UTF-8 characters with
-// their length, every part of an error bounded, and the bytes of stderr lines made valid UTF-8.
+// How errors show what they quote (docs/robustness.md, "Bad and hostile files"): long values cut between UTF-8
+// characters with their length, every part of an error bounded, and the bytes of stderr lines made valid UTF-8.
 #include "renderer/base/errors.h"
 
 #include <gtest/gtest.h>

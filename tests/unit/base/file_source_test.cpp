@@ -113,7 +113,7 @@ TEST_F(FileSourceTest, ConfinementAsksItsOwnSource) {
 }
 
 // A FIFO with no writer would block an open for reading until one came: it is refused at once, as every kind of file
-// that is not a regular file is, by the descriptor's own fstat (README, "Bad and hostile files").
+// that is not a regular file is, by the descriptor's own fstat (docs/robustness.md, "Bad and hostile files").
 TEST_F(FileSourceTest, OnlyRegularFilesAreReadAndAFifoNeverBlocks) {
   const fs::path fifo = disk_ / "pipe.png";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
@@ -162,7 +162,8 @@ TEST_F(FileSourceTest, APathWithANulIsRefusedBeforeAnythingElse) {
   }
 }
 
-// ConfinedFiles: a scene's files opened once, beneath the folder it holds (README, "Bad and hostile files").
+// ConfinedFiles: a scene's files opened once, beneath the folder it holds (docs/robustness.md, "Bad and hostile
+// files").
 class ConfinedFilesTest : public FileSourceTest {
  protected:
   void SetUp() override {

@@ -1,5 +1,5 @@
 // Strict JSON's refusals that nlohmann's reader alone does not make: a NUL byte ends its input early, so a document
-// followed by a NUL and anything at all would pass (README, "Bad and hostile files").
+// followed by a NUL and anything at all would pass (docs/robustness.md, "Bad and hostile files").
 #include "renderer/base/strict_json.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The comparator on generated images: each case says what verdict the semantics of
-// README.md, "Comparing images: `glint compare`" demand.
+// docs/compare.md, "Comparing images" demand.
 #include "renderer/compare/image_compare.h"
 
 #include <fmt/format.h>

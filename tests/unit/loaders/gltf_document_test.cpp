@@ -247,8 +247,8 @@ TEST(GltfDocumentTest, RejectsNonUnitRotationsAndMatrixWithTrs) {
   EXPECT_EQ(path_of(doc), "/nodes/0/matrix");
 }
 
-// The same rules for a node's transform as for a JSON instance's (README, "Bad and hostile files"): a projective
-// matrix is refused, a zero scale is not.
+// The same rules for a node's transform as for a JSON instance's (docs/robustness.md, "Bad and hostile files"): a
+// projective matrix is refused, a zero scale is not.
 TEST(GltfDocumentTest, RejectsAProjectiveMatrixButNotAZeroScale) {
   json doc = triangle();
   doc["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.5, 0, 0, 0, 1};

@@ -150,9 +150,9 @@ TEST(JsonSceneErrors, AnInstanceOfABuiltinMeshStillNeedsAMaterial) {
                          "missing required key \"material\"");
 }
 
-// The instances are read as they are parsed (README, "Bad and hostile files"): names resolve whatever the sections'
-// order in the file, the scene is the one --set (which reads the whole document) would load, and a problem in an
-// instance is reported in the section's turn, after an earlier section's, and after an earlier instance's unknown
+// The instances are read as they are parsed (docs/robustness.md, "Bad and hostile files"): names resolve whatever the
+// sections' order in the file, the scene is the one --set (which reads the whole document) would load, and a problem in
+// an instance is reported in the section's turn, after an earlier section's, and after an earlier instance's unknown
 // name.
 TEST(JsonScene, StreamedInstancesLoadWhatTheWholeDocumentWould) {
   const std::string instances_first = R"({"glint": 1, "instances": [

@@ -47,8 +47,8 @@ TEST(TextureLevels, BottomLeftOriginFlipsEveryLevelAfterTheChainIsBuilt) {
   EXPECT_EQ(decode_texture_levels(scene, crate, false).size(), 1u);
 }
 
-// A texture file is read once, by the loader, beneath the scene's folder (README, "Bad and hostile files"): what is
-// decoded is what was loaded, whatever happens to the file afterwards (it used to be opened again by its name).
+// A texture file is read once, by the loader, beneath the scene's folder (docs/robustness.md, "Bad and hostile files"):
+// what is decoded is what was loaded, whatever happens to the file afterwards (it used to be opened again by its name).
 TEST(TextureLevels, WhatIsDecodedIsWhatTheLoaderReadWhateverTheFileBecomes) {
   const std::filesystem::path folder =
       std::filesystem::temp_directory_path() / ("glint-texture-read-once-" + std::to_string(::getpid()));
