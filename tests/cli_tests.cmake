@@ -10,11 +10,12 @@ function(glint_cli_test name exit_code regex)
 endfunction()
 
 glint_cli_test(help 0 "render" --help)
-# --help's defaults are the README's (its options table).
-add_test(NAME cli.help_defaults_match_the_readme
+# Every option of every subcommand's --help has a row in docs/cli.md with the same default, every row there is an
+# option, and the man page names them all (docs/cli.md, "The command line").
+add_test(NAME cli.help_matches_the_docs
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/help_defaults_test.py $<TARGET_FILE:glint>
-                 ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(cli.help_defaults_match_the_readme PROPERTIES LABELS cli)
+                 ${PROJECT_SOURCE_DIR}/docs/cli.md ${PROJECT_SOURCE_DIR}/docs/glint.1)
+set_tests_properties(cli.help_matches_the_docs PROPERTIES LABELS cli)
 # Every citation of the docs in the source tree ("docs/dev/numerics.md" or "README" with a quoted section) names a
 # file and heading that exist, and every relative link and anchor of README.md and docs/ leads somewhere (issue 29).
 add_test(NAME cli.doc_citations
