@@ -241,6 +241,12 @@ if(EXISTS ${GLINT_SHARED_ASSETS}/glb/Duck.glb AND EXISTS ${GLINT_SHARED_ASSETS}/
   glint_cli_test(height_alone_keeps_orthographic_aspect 0 "wrote .* \\(240x240\\)"
                  render ${GLINT_SHARED_ASSETS}/gltf/Cameras.gltf --camera 1 -H 240 -o ${GLINT_CLI_WORK}/aspect.png)
 endif()
+# Every command of the README's sh code blocks runs and exits as its comment says (docs/dev/testing.md, "README
+# examples"): the models they name are copied from the shared assets (those commands skip, saying so, without them).
+add_test(NAME cli.readme_examples
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_examples_test.py $<TARGET_FILE:glint>
+                 ${PROJECT_SOURCE_DIR}/README.md ${GLINT_SHARED_ASSETS})
+set_tests_properties(cli.readme_examples PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
 glint_cli_test(both_sizes_win 0 "wrote .* \\(90x10\\)"
                render ${GLINT_GLTF_FIXTURES_DIR}/alpha_modes.gltf -W 90 -H 10 -o ${GLINT_CLI_WORK}/aspect.png)
 # An empty view is written, but never silently: a warning on stderr and under "warnings" in --json.
