@@ -24,7 +24,8 @@ SKIPPED_DIRS = {".git", "regressions", "seeds", "__pycache__"}
 # A line's comment marker, taken off when lines are joined so that a citation wrapped in a comment reads whole.
 CONTINUATION = re.compile(r"\n[ \t]*(?://+!?|#+'?|\*(?!\*)|--|;+)?[ \t]*")
 # A docs page or README, then a comma (or not) and a quoted section; quotes may be escaped inside a C++ string.
-CITATION = re.compile(r"(?P<path>(?:\bscenes/)?\bREADME(?:\.md)?|\bdocs/[\w./-]+\.md)`?\)?,?\s+\\?\"(?P<section>[^\"\\]{1,100})\\?\"")
+CITATION = re.compile(r"(?P<path>(?:\bscenes/)?\bREADME(?:\.md)?|\bdocs/[\w./-]+\.md)`?\)?,?\s+"
+                      r"\\?\"(?P<section>[^\"\\]{1,100})\\?\"")
 BARE_PATH = re.compile(r"\bdocs/[\w./-]+\.md\b")
 LINK = re.compile(r"!?\[(?P<text>[^\]]*)\]\((?P<target>[^)\s]+)\)")
 

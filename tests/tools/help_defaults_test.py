@@ -135,7 +135,8 @@ for line in exit_codes.split("\n"):
     if len(cells) > 2 and re.fullmatch(r"[\d, ]+", cells[1].strip()):
         for code in re.findall(r"\d+", cells[1]):
             if not re.search(r"(?<!\d)" + code + r"(?!\d)", man_status):
-                problems.append(f"exit code {code}: in {cli_md}'s 'Exit codes' table, not in the man page's EXIT STATUS")
+                problems.append(f"exit code {code}: in {cli_md}'s 'Exit codes' table, "
+                                f"not in the man page's EXIT STATUS")
 
 for problem in problems:
     print(problem)
