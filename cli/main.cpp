@@ -1,6 +1,6 @@
 // glint's entry point: builds the command line, runs the chosen subcommand, and turns every failure into
-// one line on stderr and the exit code of docs/coding-style.md, "Errors and exit codes". This is the only place that
-// catches.
+// one line on stderr and the exit code of docs/dev/coding-style.md, "Errors and exit codes". This is the only place
+// that catches.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -77,7 +77,7 @@ bool explain_unknown_option(const CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   // The interrupting signals blocked first of all, before any other thread exists and before the exec below, which
-  // keeps them blocked (and pending) in the new image: one thread takes them once it starts (README, "Interrupted
+  // keeps them blocked (and pending) in the new image: one thread takes them once it starts (docs/cli.md, "Interrupted
   // commands"), and none that arrives meanwhile ends the process with its temporaries.
   glint::cli::block_interrupts();
   // First, before any allocation worth the name; only for the commands that allocate images (an exec costs ~12 ms).

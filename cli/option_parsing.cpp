@@ -96,7 +96,7 @@ CLI::Validator positive_seconds() {
 
 void add_scene_argument(CLI::App& command, std::string& scene) {
   command.add_option("scene", scene,
-                     "scene file: .json (scenes/README.md), .gltf or .glb [default: the built-in crates scene]");
+                     "scene file: .json (docs/scenes.md), .gltf or .glb [default: the built-in crates scene]");
 }
 
 std::optional<std::filesystem::path> scene_path(const std::string& scene) {

@@ -34,7 +34,7 @@ struct RenderArguments {
   bool stats = false;
 };
 
-// The views one `glint render` makes (README, "Several images from one command"): one per scene, or per glTF
+// The views one `glint render` makes (docs/cli.md, "Several images from one command"): one per scene, or per glTF
 // camera with --camera all, or N around each scene with --orbit N; {index} counts them all, from 0.
 std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer& jobs) {
   const RenderOptions layer = arguments.options->layer();
@@ -160,7 +160,8 @@ int run_render(const RenderArguments& arguments) {
   if (arguments.json) std::printf("%s\n", json_text(reports.size() == 1 ? reports.front() : reports, 2).c_str());
   if (failed) std::fprintf(stderr, "glint: %d of %zu views failed\n", failed, views.size());
   // Every output is renamed into place and reported: the GL context, llvmpipe's threads and LLVM's static state
-  // are left to the kernel, which frees them at exit ~30 ms sooner than their destructors do (README, "Speed").
+  // are left to the kernel, which frees them at exit ~30 ms sooner than their destructors do (docs/dev/architecture.md,
+  // "Memory").
   std::fflush(nullptr);
   std::_Exit(failed ? static_cast<int>(ExitCode::differ) : 0);
 }
@@ -171,7 +172,7 @@ void add_render_command(CLI::App& app, Action& run) {
   auto arguments = std::make_shared<RenderArguments>();
   CLI::App* command = app.add_subcommand("render", "render images of scenes (no SCENE: the built-in crates scene)");
   command->add_option("scene", arguments->scenes,
-                      "scene files: .json (scenes/README.md), .gltf or .glb, one image each (or each view: --orbit, "
+                      "scene files: .json (docs/scenes.md), .gltf or .glb, one image each (or each view: --orbit, "
                       "--camera all) [default: the built-in crates scene]");
   command
       ->add_option("-o,--output", arguments->outputs,

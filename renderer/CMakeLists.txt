@@ -1,5 +1,5 @@
 # The renderer library, one static library per wing. Dependencies point one way only, and each wing links its
-# system libraries PRIVATE, so the linker (not review) keeps the layers apart (docs/architecture.md):
+# system libraries PRIVATE, so the linker (not review) keeps the layers apart (docs/dev/architecture.md):
 #
 #   cli -> render, reference, compare, loaders -> gl, shading, scene, image -> base
 #
@@ -79,10 +79,10 @@ target_link_libraries(glint_shading PUBLIC glint_scene glint_image)
 glint_wing(glint_render render)
 target_link_libraries(glint_render PUBLIC glint_gl glint_shading glint_scene glint_image PRIVATE Threads::Threads)
 
-# reference: the CPU reference engine, double precision, no GL (docs/reference.md).
+# reference: the CPU reference engine, double precision, no GL (docs/dev/reference.md).
 glint_wing(glint_reference reference)
 target_link_libraries(glint_reference PUBLIC glint_shading glint_scene glint_image PRIVATE Threads::Threads)
 
-# batch: manifests, output templates and shards (README, "Batch rendering"); no GL, no scene loading.
+# batch: manifests, output templates and shards (docs/batch.md, "Batch rendering"); no GL, no scene loading.
 glint_wing(glint_batch batch)
 target_link_libraries(glint_batch PUBLIC glint_base)

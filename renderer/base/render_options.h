@@ -4,7 +4,7 @@
 // applies to). Everything else is derived from the rows: the command line's bindings and --help defaults
 // (cli/option_parsing.cpp), a scene's or a batch job's render block, merging of layers, validation, the
 // --json "settings" object and the settings summary written into image metadata. Adding an option is one row
-// (render_options.cpp) plus its use. docs/architecture.md, "The render options table".
+// (render_options.cpp) plus its use. docs/dev/architecture.md, "The render options table".
 //
 // Names are the long option names with '-' written '_': "bit_depth" is --bit-depth on the command line and
 // "bit_depth" in a render block or batch job.
@@ -131,8 +131,8 @@ struct OptionProblem {
 // The first value out of range in the layer (in table order), or nothing when all are usable.
 std::optional<OptionProblem> find_option_problem(const RenderOptions& options);
 
-// The settings a preset starts from (README, "Quality presets"): final is RenderSettings{}; the others change the
-// frame's knobs only.
+// The settings a preset starts from (docs/quality.md, "Quality presets"): final is RenderSettings{}; the others change
+// the frame's knobs only.
 RenderSettings preset_settings(Quality quality);
 
 // Applies the layer to its preset's settings (final unless the layer sets `quality`); throws UsageError naming the

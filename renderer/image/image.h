@@ -1,5 +1,5 @@
 #pragma once
-// The single internal image type (docs/architecture.md, "image"): linear float RGBA, top row first. Every frame the
+// The single internal image type (docs/dev/architecture.md, "image"): linear float RGBA, top row first. Every frame the
 // renderer reads back becomes one; every encoder takes one.
 #include <cstddef>
 #include <string>
@@ -30,7 +30,7 @@ struct Image {
 };
 
 // An Image's pixels looked at through its buffer, not the Image object: a vector keeps its buffer when the Image is
-// moved, so an encoder working on rows while the frame is drawn (docs/architecture.md, "Encoding while drawing")
+// moved, so an encoder working on rows while the frame is drawn (docs/dev/architecture.md, "Encoding while drawing")
 // can hold one across the move that returns the frame.
 struct ImageView {
   int width = 0;
@@ -47,8 +47,8 @@ struct ImageView {
 };
 
 // The most pixels glint decodes from one image file. A header declaring more is refused before anything is
-// allocated, so that a small hostile file cannot make glint allocate gigabytes (README, "Bad and hostile files").
-// Textures (8-bit RGBA, PNG, JPEG, WebP): by default 8192 x 8192, 256 MiB decoded, and --max-texture-pixels
+// allocated, so that a small hostile file cannot make glint allocate gigabytes (docs/robustness.md, "Bad and hostile
+// files"). Textures (8-bit RGBA, PNG, JPEG, WebP): by default 8192 x 8192, 256 MiB decoded, and --max-texture-pixels
 // otherwise; llvmpipe's largest texture is 16384 x 16384, but one that size costs over 1 GiB to decode and mip-map.
 // Images read as linear float (glint compare's PNG and EXR
 // readers, 16 bytes a pixel): 2^25, 512 MiB, which holds an 8K UHD frame (7680 x 4320).

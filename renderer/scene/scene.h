@@ -1,8 +1,8 @@
 #pragma once
-// The engine-neutral Scene model (docs/architecture.md, "scene"). Every loader (JSON and glTF) produces one; the
+// The engine-neutral Scene model (docs/dev/architecture.md, "scene"). Every loader (JSON and glTF) produces one; the
 // renderer never sees a JSON or glTF object. Transforms and light/camera values are double precision: the renderer
-// composes model-view in double and only then rounds to float (docs/numerics.md, "Scale and position"). Every element
-// remembers the source path it came from so the validator and the renderer can name it.
+// composes model-view in double and only then rounds to float (docs/dev/numerics.md, "Scale and position"). Every
+// element remembers the source path it came from so the validator and the renderer can name it.
 #include <cstdint>
 #include <filesystem>
 #include <glm/glm.hpp>
@@ -68,14 +68,14 @@ struct Texture {
   bool builtin_crate = false;  // "builtin:crate": the procedural wooden crate
   std::filesystem::path file;  // resolved against the scene's folder when not built in or embedded
   // Encoded image bytes held in memory: a glTF data: URI or bufferView image (`file` is then empty and `mime_type`
-  // names the format), or the bytes of `file` as the loader read them, once, beneath the scene's folder (README,
-  // "Bad and hostile files"; the renderer never opens `file` again). Decoded only when a rendered material uses the
-  // texture.
+  // names the format), or the bytes of `file` as the loader read them, once, beneath the scene's folder
+  // (docs/robustness.md, "Bad and hostile files"; the renderer never opens `file` again). Decoded only when a rendered
+  // material uses the texture.
   std::vector<unsigned char> encoded;
   std::string mime_type;
   Sampler sampler;
-  // JSON scenes follow the tutorial (docs/shading.md, "The tutorial": UV (0,0) is the picture's bottom-left corner);
-  // glTF puts (0,0) at the top-left, so its images are uploaded without the vertical flip.
+  // JSON scenes follow the tutorial (docs/dev/shading.md, "The tutorial": UV (0,0) is the picture's bottom-left
+  // corner); glTF puts (0,0) at the top-left, so its images are uploaded without the vertical flip.
   bool uv_origin_bottom_left = true;
   // Colour (base colour, emissive: sRGB-encoded, decoded by the GPU) or data (metallic-roughness, occlusion:
   // the codes are the values). The glTF loader makes one Texture per use, so an image used both ways is two.
@@ -104,7 +104,8 @@ struct Material {
   glm::dvec3 emissive{0.0};        // linear RGB (glTF: emissiveFactor x KHR_materials_emissive_strength)
   std::optional<TextureBinding> emissive_texture;  // multiplies `emissive`
   // glTF's metallic-roughness texture (B: metallic, G: roughness, linear), times these factors, maps to shininess
-  // and specular colour per pixel by the same formulas as the constant factors (docs/shading.md, "glTF materials").
+  // and specular colour per pixel by the same formulas as the constant factors (docs/dev/shading.md, "From PBR to
+  // Phong").
   std::optional<TextureBinding> metallic_roughness_texture;
   double metallic_factor = 1.0;
   double roughness_factor = 1.0;
@@ -112,7 +113,7 @@ struct Material {
   std::optional<TextureBinding> occlusion_texture;
   double occlusion_strength = 1.0;
   // glTF's normal texture (RGB, linear): the tangent-space normal 2 x rgb - 1, its x and y times `normal_scale`,
-  // replaces the interpolated normal (docs/shading.md, "Normal maps").
+  // replaces the interpolated normal (docs/dev/shading.md, "Normal maps").
   std::optional<TextureBinding> normal_texture;
   double normal_scale = 1.0;
   AlphaMode alpha_mode = AlphaMode::opaque;
@@ -222,7 +223,7 @@ struct Scene {
   // What the loader read and what it skipped, for `glint info` ("images: 4 in the file, 1 used, ...").
   std::vector<std::string> load_report;
   FileContents contents;  // glTF: everything the file holds; empty for JSON scenes
-  // Textures of more pixels are refused undecoded (--max-texture-pixels; README, "Bad and hostile files").
+  // Textures of more pixels are refused undecoded (--max-texture-pixels; docs/robustness.md, "Bad and hostile files").
   long long max_texture_pixels = default_max_texture_pixels;
 };
 

@@ -1,5 +1,5 @@
 // Depth precision, output encodings and image sizes (cases 10-12, 14, 15 of the stability suite;
-// docs/numerics.md, "Testing at the edges").
+// docs/dev/numerics.md, "Testing at the edges").
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -59,8 +59,8 @@ int pixels_of(const Image& image, const glm::dvec3& colour) {
 // (depth ~ near / D), so g = 1e-6 (~16 float ulps of the view-space depth) must separate them everywhere.
 // Without clip control glint falls back to standard depth, where the window depth is ~1 - near / D: two
 // depths differ by near g / D against a spacing of 2^-24 near 1 (D32F and D24 alike), so they separate only
-// for g >= m 2^-24 D / near. docs/numerics.md, "Depth", measured 3% at D = 1000, i.e. m ~ 5 (the interpolation error of
-// depth across a triangle); the weaker expectation uses m = 10 (6e-6 at D = 0.1, 6% at 1000, 3 at 5e4).
+// for g >= m 2^-24 D / near. docs/dev/numerics.md, "Depth", measured 3% at D = 1000, i.e. m ~ 5 (the interpolation
+// error of depth across a triangle); the weaker expectation uses m = 10 (6e-6 at D = 0.1, 6% at 1000, 3 at 5e4).
 TEST(Stability, SurfacesARelativeGapApartDoNotZFight) {
   const GlInfo& info = shared_renderer().gl_info();
   const double near_plane = 0.01;
@@ -157,10 +157,10 @@ TEST(Stability, HdrIntensitiesThroughPngAndHalfAndFloatExr) {
   }
 }
 
-// Case 12b: user input at the top of the float range never reaches "this is a bug" (README, "Numerical
-// robustness"). A background of 1e38 under 4x MSAA (the resolve sums four samples: 4e38 is beyond float), lights
-// of intensity 3e38 (three of them sum beyond float in the shader), and exposure +64 EV on all of it: every value
-// finite, saturated at the framebuffer's largest value (the float maximum / 16), through a float EXR.
+// Case 12b: user input at the top of the float range never reaches "this is a bug" (docs/robustness.md, "Numerical
+// robustness"). A background of 1e38 under 4x MSAA (the resolve sums four samples: 4e38 is beyond float), lights of
+// intensity 3e38 (three of them sum beyond float in the shader), and exposure +64 EV on all of it: every value finite,
+// saturated at the framebuffer's largest value (the float maximum / 16), through a float EXR.
 TEST(Stability, ValuesAtTheTopOfTheFloatRangeSaturateInsteadOfOverflowing) {
   constexpr int n = 16;
   constexpr double largest_output = std::numeric_limits<float>::max() / 16.0;
@@ -270,7 +270,7 @@ TEST(Stability, TheGlSizeLimitIsEnforcedAndAStripAtTheLimitRenders) {
 }
 
 // Case 15: a slow ramp 0.200 -> 0.210 (linear) spans under 3 8-bit codes over 1024 pixels: without dither the
-// codes stay flat for ~400 pixels (banding, docs/numerics.md, "Dither"); the seeded dither must break it into runs
+// codes stay flat for ~400 pixels (banding, docs/dev/numerics.md, "Dither"); the seeded dither must break it into runs
 // under 64 along every row and channel, and be deterministic (the same bytes on every write). glint's first dither,
 // rectangular (uniform in +-0.49 level), failed this (longest run 90; every one of the 8 rows had a run >= 64): for
 // such a dither a ramp of slope 0.0027 level/pixel keeps its code over a run of L pixels centred on a code with

@@ -1,17 +1,17 @@
 #pragma once
-// The glTF 2.0 loader (README.md, "glTF 2.0 scenes"): .gltf (external or data: resources) and .glb into the same Scene
-// the JSON loader makes. tinygltf parses; everything it does not check is checked here first, in the order and with the
-// paths of the Khronos glTF-Validator: structure and references on the JSON, then every accessor's bytes (ranges,
-// alignment, strides, overflow, NaN/Inf, declared min/max), then the primitives' data (index ranges, primitive restart,
-// unit normals), then the node graph (loops, several parents). A file the validator reports with errors fails here with
-// exit 3 and one line "FILE: /glTF/path: message".
+// The glTF 2.0 loader (docs/gltf.md, "glTF 2.0 scenes"): .gltf (external or data: resources) and .glb into the same
+// Scene the JSON loader makes. tinygltf parses; everything it does not check is checked here first, in the order and
+// with the paths of the Khronos glTF-Validator: structure and references on the JSON, then every accessor's bytes
+// (ranges, alignment, strides, overflow, NaN/Inf, declared min/max), then the primitives' data (index ranges, primitive
+// restart, unit normals), then the node graph (loops, several parents). A file the validator reports with errors fails
+// here with exit 3 and one line "FILE: /glTF/path: message".
 //
 // Only what the chosen scene renders is built: meshes of its nodes, their materials, the textures those
 // use. Images are identified (format and size read from their headers) but decoded only by the renderer,
 // and only when a rendered material samples them.
 //
 // Lights (KHR_lights_punctual). glTF point and spot lights fall off with the inverse square of the distance
-// and have an optional `range`; the tutorial's model has 1/(1 + k d^2) (docs/shading.md, "glTF lights"). With
+// and have an optional `range`; the tutorial's model has 1/(1 + k d^2) (docs/dev/shading.md, "glTF lights"). With
 // --light-falloff gltf (the default) a light of intensity I is given k = 1/r0^2 and intensities I k, so that
 //     I k / (1 + k d^2) = I / (r0^2 + d^2),
 // the inverse-square law softened within r0 = 1 mm of the light (at 1 cm it is 1% below I/d^2, beyond 10 cm

@@ -1,5 +1,5 @@
-// The JSON scene loader: values of the tutorial scene (docs/shading.md, "The default scene"), defaults, every class of
-// error with its pointer and message, --set overrides and the render block.
+// The JSON scene loader: values of the tutorial scene (docs/dev/shading.md, "The default scene"), defaults, every class
+// of error with its pointer and message, --set overrides and the render block.
 #include "renderer/loaders/json_scene.h"
 
 #include <gtest/gtest.h>
@@ -150,9 +150,9 @@ TEST(JsonSceneErrors, AnInstanceOfABuiltinMeshStillNeedsAMaterial) {
                          "missing required key \"material\"");
 }
 
-// The instances are read as they are parsed (README, "Bad and hostile files"): names resolve whatever the sections'
-// order in the file, the scene is the one --set (which reads the whole document) would load, and a problem in an
-// instance is reported in the section's turn, after an earlier section's, and after an earlier instance's unknown
+// The instances are read as they are parsed (docs/robustness.md, "Bad and hostile files"): names resolve whatever the
+// sections' order in the file, the scene is the one --set (which reads the whole document) would load, and a problem in
+// an instance is reported in the section's turn, after an earlier section's, and after an earlier instance's unknown
 // name.
 TEST(JsonScene, StreamedInstancesLoadWhatTheWholeDocumentWould) {
   const std::string instances_first = R"({"glint": 1, "instances": [
@@ -780,7 +780,7 @@ TEST(JsonSceneErrors, Instances) {
 }
 
 // A zero scale component flattens an instance, as in glTF (where animations use it to hide parts): accepted, the
-// normals coming from the cofactor matrix (docs/numerics.md, "Normal matrix"; rendered in
+// normals coming from the cofactor matrix (docs/dev/numerics.md, "Normal matrix"; rendered in
 // tests/stability/transform_test.cpp).
 TEST(JsonScene, AZeroScaleComponentFlattensTheInstance) {
   json doc = crates_document();
