@@ -134,14 +134,22 @@ else:
                     if path in code:
                         included_by[path].add(f)
                         break
-    affected = changed & code
+    # A file whose change is comments alone (a moved document re-cited, a comment re-wrapped) cannot change what
+    # clang-tidy says: every changed line, removed or added, is blank or a // comment (a NOLINT counts as code).
+    def comments_only(f):
+        diff = subprocess.run(["git", "diff", "-U0", sys.argv[1], "--", f], capture_output=True, text=True,
+                              check=True).stdout.splitlines()
+        lines = [line[1:].strip() for line in diff
+                 if line[:1] in "+-" and not line.startswith(("+++", "---"))]
+        return all(not line or (line.startswith("//") and "NOLINT" not in line) for line in lines)
+    affected = {f for f in changed & code if not comments_only(f)}
     todo = list(affected)
     while todo:
         for user in included_by[todo.pop()] - affected:
             affected.add(user)
             todo.append(user)
 print("\n".join(sorted(f for f in affected if f.endswith(".cpp"))))
-')
+' "$since")
   fi
   # Only the files the build compiles: a file missing from the database (a back-end or the tests switched off
   # at configure time) would be checked with guessed flags. Such files are named, not silently dropped.
