@@ -3,10 +3,12 @@
 // that catches.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <optional>
 #include <string>
@@ -20,12 +22,27 @@
 #include "renderer/base/errors.h"
 #include "renderer/base/render_options.h"
 #include "renderer/base/strict_json.h"
+#include "renderer/base/threads.h"
 
 namespace {
 
 void print_error(const std::string& message, const std::string& hint) {
   glint::cli::print_message("error", message);
   if (!hint.empty()) glint::cli::print_message("hint", hint);
+}
+
+// llvmpipe sizes its rasteriser threads by the affinity mask but not by the cgroup's CPU quota: where the quota is
+// lower (a Kubernetes CPU limit), it gets the same count as glint's own work (docs/cli.md, "Threads"), unless the
+// user set LP_NUM_THREADS. Before any thread starts, as setenv must be.
+void follow_cpu_quota_in_llvmpipe() {
+  if (std::getenv("LP_NUM_THREADS") != nullptr) return;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return;
+  const unsigned cpus = glint::available_cpus();
+  if (cpus >= static_cast<unsigned>(CPU_COUNT(&set))) return;
+  // llvmpipe's own rule: one CPU rasterises on the calling thread (0 threads of its own).
+  setenv("LP_NUM_THREADS", std::to_string(cpus > 1 ? cpus : 0).c_str(), 0);
 }
 
 // CLI11 says only "The following argument was not expected: --msa". The first option on the command line that the
@@ -85,6 +102,7 @@ int main(int argc, char** argv) {
                    std::string_view(argv[1]) == "compare")) {
     glint::cli::reexec_with_huge_pages(argv);
   }
+  follow_cpu_quota_in_llvmpipe();
   glint::cli::watch_interrupts();
   // The set-up of the command line is inside the handlers below too: what it throws (CLI11's ConstructionError
   // for an option declared twice, std::bad_alloc) is a bug or out of memory, reported as such, not an abort.

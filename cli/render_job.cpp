@@ -13,6 +13,7 @@
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/base/stopwatch.h"
+#include "renderer/base/threads.h"
 #include "renderer/image/image_io.h"
 #include "renderer/loaders/json_scene.h"
 #include "renderer/loaders/scene_loader.h"
@@ -293,7 +294,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     std::shared_ptr<PreparedScene> prepared = loaded.prepared;
     if (!prepared) {
       prepared = std::make_shared<PreparedScene>(prepare_scene(scene));
-      decode_textures_ahead(*prepared, settings.frame.texture_filter);
+      decode_textures_ahead(*prepared, settings.frame.texture_filter, settings.backend.threads);
       loaded.prepared = prepared;
     }
     if (!renderer_) {
@@ -358,6 +359,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
 
 EncodeOptions JobRenderer::encode_options(const RenderSettings& settings, const Scene& scene) {
   EncodeOptions encode(settings.output);
+  encode.threads = worker_threads(settings.backend.threads);
   const glm::dvec4 background = settings.frame.background.value_or(scene.image.background);
   encode.write_alpha = settings.frame.transparent || background.w < 1.0;
   return encode;

@@ -66,3 +66,10 @@ foreach(subcommand render batch info compare probe tradeoff)
   set_tests_properties(cli.rule_${subcommand}_help_in_words PROPERTIES LABELS cli
                        FAIL_REGULAR_EXPRESSION "in \\[|INT:|FLOAT|[0-9]{12}|--camera NAME\\|INDEX ")
 endforeach()
+
+# Issue 29 §9: threads from the CPUs glint may run on (affinity mask, cgroup quota), --threads N over them, never a
+# change in the output (tests/tools/threads_test.sh).
+add_test(NAME cli.threads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/threads_test.sh $<TARGET_FILE:glint>
+                                  ${GLINT_RULES_WORK}/threads)
+set_tests_properties(cli.threads PROPERTIES LABELS cli TIMEOUT 120)
+glint_cli_test(rule_threads_out_of_range 2 "--threads: must be between 1 and 1024, got 0" render --threads 0)

@@ -358,6 +358,11 @@ Problem linear_color(const glm::dvec4& c, const RenderOptions&) {
   return std::nullopt;
 }
 
+Problem thread_count(const int& value, const RenderOptions&) {
+  if (value < 1 || value > 1024) return fmt::format("must be between 1 and 1024, got {}", value);
+  return std::nullopt;
+}
+
 Problem non_negative(const int& value, const RenderOptions&) {
   if (value < 0) return fmt::format("must be >= 0, got {}", value);
   return std::nullopt;
@@ -664,6 +669,12 @@ const std::vector<OptionRow>& table() {
            .help = "EGL device index: only that device is tried (with auto too), so one that does not exist is an "
                    "error",
            .default_text = "auto tries device 0, then the other back-ends",
+           .reported = true}),
+      row<&O::threads, &S::backend, &BackendSettings::threads, Integer, thread_count>(
+          {.name = "threads",
+           .help = "threads for the reference engine, PNG encoding and texture decoding (never changes the output); "
+                   "1 to 1024",
+           .default_text = "the CPUs glint may run on: its affinity mask and cgroup CPU quota",
            .reported = true}),
   };
   return rows;

@@ -59,6 +59,7 @@ struct RenderOptions {
   std::optional<bool> transparent;
   std::optional<BackendKind> backend;
   std::optional<int> device;
+  std::optional<int> threads;
 
   // Values set in `over` replace those here.
   void merge(const RenderOptions& over);

@@ -165,6 +165,9 @@ struct BackendSettings {
   // An explicit EGL device: only it is tried, so a --device that does not exist is an error rather than a quiet
   // fall back to software rendering (auto then means egl-device). Unset: device 0, and auto goes on to the others.
   std::optional<int> device;
+  // Threads for the parallel work (the reference engine, PNG encoding, texture decoding): unset, the CPUs this
+  // process may run on (base/threads.h). Never changes a pixel or a byte of an output.
+  std::optional<int> threads;
 };
 
 struct RenderSettings {

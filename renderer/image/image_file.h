@@ -21,6 +21,7 @@ struct EncodeOptions : OutputSettings {
   explicit EncodeOptions(const OutputSettings& output) : OutputSettings(output) {}
 
   bool write_alpha = false;  // add an alpha channel (transparent background); not for JPEG
+  unsigned threads = 0;      // PNG deflate workers; 0: every CPU glint may run on (base/threads.h)
   // Software, scene, settings, GL renderer. PNG: tEXt chunks (iTXt when the value is not ASCII); EXR: string
   // attributes; TIFF/JPEG: "Software" becomes the Software tag, the rest one JSON object in ImageDescription
   // (those formats have no arbitrary metadata; read_image_metadata unpacks it).

@@ -17,6 +17,7 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <cerrno>
@@ -27,6 +28,7 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <system_error>
 #include <thread>
@@ -34,6 +36,7 @@
 
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
+#include "renderer/base/threads.h"
 #include "renderer/image/color.h"
 #include "renderer/image/quantize.h"
 #include "renderer/image/run_length_deflate.h"
@@ -165,8 +168,9 @@ class PngDataWriter {
         level_(options.png_level),
         quantizer_(ColorQuantizer::shared(options.transfer, options.gamma, options.dither && !sixteen_bit_)),
         row_bytes_(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(channels) * (sixteen_bit_ ? 2 : 1)),
-        segment_count_(std::clamp(segments > 0 ? segments : segments_for(image.height), 1, std::max(1, image.height))) {
-  }
+        segment_count_(std::clamp(segments > 0 ? segments : segments_for(image.height), 1, std::max(1, image.height))),
+        threads_(worker_threads(options.threads > 0 ? std::optional<int>(static_cast<int>(options.threads))
+                                                    : std::nullopt)) {}
 
   // The segments of an image of `height` rows by default: a fixed number, not one per thread, so that a PNG has the
   // same bytes on every machine and whether it was made while drawing or after.
@@ -190,7 +194,7 @@ class PngDataWriter {
         for (std::size_t i; (i = next.fetch_add(1)) < segments.size();)
           deflate_segment(segments[i], i + 1 == segments.size());
       };
-      const auto threads = std::min<std::size_t>(segments.size(), std::max(1u, std::thread::hardware_concurrency()));
+      const auto threads = std::min<std::size_t>(segments.size(), threads_);
       std::vector<std::jthread> workers;  // joined at the end of this block
       workers.reserve(threads - 1);
       for (std::size_t i = 1; i < threads; ++i) workers.emplace_back(work);
@@ -317,6 +321,7 @@ class PngDataWriter {
   std::shared_ptr<const ColorQuantizer> quantizer_;
   std::size_t row_bytes_;
   int segment_count_;
+  std::size_t threads_;  // deflate workers; the segments, not the threads, decide the bytes
 };
 
 struct PngWriteJob {
@@ -438,14 +443,9 @@ void read_from_memory(png_structp png, png_bytep out, png_size_t length) {
   source->at += length;
 }
 
-// `file` or, when it is null, `memory`.
-bool run_png_read_info(png_structp png, png_infop info, FILE* file, MemorySource* memory, PngHeader* header) {
+bool run_png_read_info(png_structp png, png_infop info, MemorySource* memory, PngHeader* header) {
   if (setjmp(png_jmpbuf(png))) return false;
-  if (file) {
-    png_init_io(png, file);
-  } else {
-    png_set_read_fn(png, memory, read_from_memory);
-  }
+  png_set_read_fn(png, memory, read_from_memory);
   png_read_info(png, info);
   const png_byte color_type = png_get_color_type(png, info);
   const png_byte bit_depth = png_get_bit_depth(png, info);
@@ -483,8 +483,8 @@ bool run_png_read_rows(png_structp png, png_infop end_info, png_bytep* rows) {
 
 class PngReadHandle {
  public:
-  PngReadHandle(FILE* file, PngErrorState* state)
-      : file_(file), png_(png_create_read_struct(PNG_LIBPNG_VER_STRING, state, on_png_error, on_png_warning)) {
+  explicit PngReadHandle(PngErrorState* state)
+      : png_(png_create_read_struct(PNG_LIBPNG_VER_STRING, state, on_png_error, on_png_warning)) {
     if (png_) {
       info_ = png_create_info_struct(png_);
       end_info_ = png_create_info_struct(png_);
@@ -494,16 +494,13 @@ class PngReadHandle {
   PngReadHandle& operator=(const PngReadHandle&) = delete;
   ~PngReadHandle() {
     if (png_) png_destroy_read_struct(&png_, &info_, &end_info_);
-    if (file_) std::fclose(file_);
   }
   bool valid() const { return png_ && info_ && end_info_; }
   png_structp png() const { return png_; }
   png_infop info() const { return info_; }
   png_infop end_info() const { return end_info_; }
-  FILE* file() const { return file_; }
 
  private:
-  FILE* file_;
   png_structp png_;
   png_infop info_ = nullptr;
   png_infop end_info_ = nullptr;
@@ -525,7 +522,6 @@ void collect_text(png_structp png, png_infop info, std::map<std::string, std::st
   }
 }
 
-// From `stream` (owned: closed here) or, when it is null, from `memory`; `name` is what errors call the image.
 // Every chunk's declared length fits in the bytes after its header (the signature and lengths are libpng's to
 // judge; this only keeps it from allocating for a chunk that cannot be there).
 void check_chunk_lengths(std::span<const unsigned char> bytes, const std::string& name) {
@@ -545,17 +541,18 @@ void check_chunk_lengths(std::span<const unsigned char> bytes, const std::string
   }
 }
 
-DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& name, long long max_pixels) {
+// `name` is what errors call the image.
+DecodedPng decode_png(MemorySource& memory, const std::string& name, long long max_pixels) {
   PngErrorState state{};
-  PngReadHandle handle(stream, &state);
+  PngReadHandle handle(&state);
   if (!handle.valid()) throw InputError(name, "", "cannot read PNG: out of memory");
 
   DecodedPng decoded;
   // No chunk can be longer than the stream it is in, but libpng 1.6.39 allocates what a text chunk's header declares
   // before it reads the chunk (a 272-byte file declared 1.9 GB; the texture fuzzer found it): the chunk lengths are
   // checked against the bytes first.
-  if (memory) check_chunk_lengths(memory->bytes, name);
-  if (!run_png_read_info(handle.png(), handle.info(), handle.file(), memory, &decoded.header))
+  check_chunk_lengths(memory.bytes, name);
+  if (!run_png_read_info(handle.png(), handle.info(), &memory, &decoded.header))
     throw InputError(name, "", fmt::format("cannot read PNG: {}", state.message));
   const PngHeader& header = decoded.header;
   if (exceeds_pixel_budget(header.width, header.height, max_pixels)) {
@@ -575,10 +572,10 @@ DecodedPng decode_png(FILE* stream, MemorySource* memory, const std::string& nam
   return decoded;
 }
 
-DecodedPng decode_png(const fs::path& file) {
+// The whole file, so that its chunk lengths are checked against its size before libpng sees it.
+std::vector<unsigned char> read_png_file(const fs::path& file) {
   FILE* stream = std::fopen(file.c_str(), "rb");
   if (!stream) throw InputError(file.string(), "", "cannot open: " + errno_message(errno));
-  // Read whole, so that its chunk lengths are checked against its size before libpng sees it.
   std::vector<unsigned char> bytes;
   unsigned char block[1 << 16];
   for (std::size_t got; (got = std::fread(block, 1, sizeof block, stream)) > 0;)
@@ -586,8 +583,81 @@ DecodedPng decode_png(const fs::path& file) {
   const bool failed = std::ferror(stream) != 0;
   std::fclose(stream);
   if (failed) throw InputError(file.string(), "", "cannot read: " + errno_message(errno));
+  return bytes;
+}
+
+DecodedPng decode_png(const fs::path& file) {
+  const std::vector<unsigned char> bytes = read_png_file(file);
   MemorySource memory{bytes};
-  return decode_png(nullptr, &memory, file.string(), max_float_image_pixels);
+  return decode_png(memory, file.string(), max_float_image_pixels);
+}
+
+// The text of a zTXt or compressed iTXt chunk, at most `limit` bytes (a small chunk can inflate to gigabytes).
+std::optional<std::string> inflate_text(std::span<const unsigned char> compressed, std::size_t limit) {
+  z_stream stream{};
+  if (inflateInit(&stream) != Z_OK) return std::nullopt;
+  std::string text;
+  std::array<unsigned char, 1 << 14> block{};
+  stream.next_in = const_cast<unsigned char*>(compressed.data());  // zlib's API is not const-correct
+  stream.avail_in = static_cast<uInt>(compressed.size());
+  int status = Z_OK;
+  while (status == Z_OK && text.size() <= limit) {
+    stream.next_out = block.data();
+    stream.avail_out = static_cast<uInt>(block.size());
+    status = inflate(&stream, Z_NO_FLUSH);
+    text.append(reinterpret_cast<const char*>(block.data()), block.size() - stream.avail_out);
+  }
+  inflateEnd(&stream);
+  if (status != Z_STREAM_END || text.size() > limit) return std::nullopt;
+  return text;
+}
+
+// The tEXt, zTXt and iTXt chunks of a PNG, read by walking its chunks: the pixels are never decoded. Keys and
+// values are the bytes the chunks hold, as libpng returns them.
+std::map<std::string, std::string> png_text_chunks(std::span<const unsigned char> bytes, const std::string& name) {
+  static constexpr std::array<unsigned char, 8> signature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 8 || !std::equal(signature.begin(), signature.end(), bytes.begin()))
+    throw InputError(name, "", "cannot read PNG: not a PNG file (no PNG signature)");
+  check_chunk_lengths(bytes, name);
+  constexpr std::size_t text_limit = std::size_t{16} << 20;
+  std::map<std::string, std::string> text;
+  for (std::size_t offset = 8; offset + 12 <= bytes.size();) {
+    const std::uint32_t length = static_cast<std::uint32_t>(bytes[offset]) << 24 |
+                                 static_cast<std::uint32_t>(bytes[offset + 1]) << 16 |
+                                 static_cast<std::uint32_t>(bytes[offset + 2]) << 8 | bytes[offset + 3];
+    const std::string type(reinterpret_cast<const char*>(bytes.data() + offset + 4), 4);
+    const std::span<const unsigned char> body = bytes.subspan(offset + 8, length);
+    const std::uint32_t stored_crc = static_cast<std::uint32_t>(bytes[offset + 8 + length]) << 24 |
+                                     static_cast<std::uint32_t>(bytes[offset + 9 + length]) << 16 |
+                                     static_cast<std::uint32_t>(bytes[offset + 10 + length]) << 8 |
+                                     bytes[offset + 11 + length];
+    offset += 12 + static_cast<std::size_t>(length);
+    if (type == "IEND") break;
+    if (type != "tEXt" && type != "zTXt" && type != "iTXt") continue;
+    const uLong crc = crc32(crc32(0, bytes.data() + offset - 8 - length, 4), body.data(), length);
+    if (crc != stored_crc) throw InputError(name, "", fmt::format("cannot read PNG: chunk '{}' has a bad CRC", type));
+    const auto nul = std::find(body.begin(), body.end(), 0);
+    if (nul == body.end()) continue;  // no keyword: libpng skips such a chunk too
+    const std::string key(body.begin(), nul);
+    std::span<const unsigned char> rest = body.subspan(static_cast<std::size_t>(nul - body.begin()) + 1);
+    std::optional<std::string> value;
+    if (type == "tEXt") {
+      value = std::string(rest.begin(), rest.end());
+    } else if (type == "zTXt") {
+      if (!rest.empty() && rest[0] == 0) value = inflate_text(rest.subspan(1), text_limit);
+    } else if (rest.size() >= 2) {  // iTXt: compression flag, method, language, translated keyword, text
+      const bool compressed = rest[0] != 0;
+      rest = rest.subspan(2);
+      for (int skipped = 0; skipped < 2 && !rest.empty(); ++skipped) {
+        const auto end = std::find(rest.begin(), rest.end(), 0);
+        rest = end == rest.end() ? std::span<const unsigned char>()
+                                 : rest.subspan(static_cast<std::size_t>(end - rest.begin()) + 1);
+      }
+      value = compressed ? inflate_text(rest, text_limit) : std::string(rest.begin(), rest.end());
+    }
+    if (value) text[key] = std::move(*value);
+  }
+  return text;
 }
 
 }  // namespace
@@ -711,14 +781,14 @@ Image read_png(const fs::path& file, ImageFileInfo* info) {
 }
 
 std::map<std::string, std::string> read_png_metadata(const fs::path& file) {
-  return decode_png(file).text;
+  return png_text_chunks(read_png_file(file), file.string());
 }
 
 Rgba8Image read_png_texture(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
   MemorySource memory{bytes};
   DecodedPng decoded;
   try {
-    decoded = decode_png(nullptr, &memory, name, max_pixels);
+    decoded = decode_png(memory, name, max_pixels);
   } catch (const InputError& error) {
     throw InputError(name, "", "cannot decode image: " + error.message());  // as every texture decoder words it
   }

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "renderer/base/stopwatch.h"
+#include "renderer/base/threads.h"
 #include "renderer/reference/bvh.h"
 #include "renderer/reference/texture_sampler.h"
 #include "renderer/scene/camera.h"
@@ -528,7 +529,7 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
   const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
   image.pixels.resize(pixels);
   image.surfaces.resize(pixels);
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = worker_threads(settings.backend.threads);
   std::atomic<int> next_row{0}, rows_done{0};
   std::atomic<bool> failed{false};
   std::exception_ptr failure;

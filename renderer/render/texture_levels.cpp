@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <map>
 
+#include "renderer/base/threads.h"
+
 namespace glint {
 
 TexturesDecodedAhead::TexturesDecodedAhead(const PreparedScene& prepared, unsigned workers,
@@ -49,12 +51,11 @@ std::optional<std::vector<Rgba8Image>> TexturesDecodedAhead::take(std::uint64_t 
   return job->levels.get();
 }
 
-void decode_textures_ahead(PreparedScene& prepared, std::optional<TextureFilter> filter) {
+void decode_textures_ahead(PreparedScene& prepared, std::optional<TextureFilter> filter, std::optional<int> threads) {
   const bool samples_a_texture =
       std::any_of(prepared.texture_keys.begin(), prepared.texture_keys.end(), [](std::uint64_t key) { return key; });
   if (!samples_a_texture) return;
-  prepared.decoded_ahead =
-      std::make_shared<TexturesDecodedAhead>(prepared, std::thread::hardware_concurrency(), filter);
+  prepared.decoded_ahead = std::make_shared<TexturesDecodedAhead>(prepared, worker_threads(threads), filter);
 }
 
 }  // namespace glint

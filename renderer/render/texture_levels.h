@@ -47,8 +47,10 @@ class TexturesDecodedAhead {
   std::vector<std::thread> workers_;
 };
 
-// Starts TexturesDecodedAhead for `prepared` on as many threads as the machine has cores (at least one) and keeps
-// it in prepared.decoded_ahead, where Renderer::render looks first. A no-op for a scene that samples no texture.
-void decode_textures_ahead(PreparedScene& prepared, std::optional<TextureFilter> filter = {});
+// Starts TexturesDecodedAhead for `prepared` on `threads` threads (unset: every CPU glint may run on,
+// base/threads.h) and keeps it in prepared.decoded_ahead, where Renderer::render looks first. A no-op for a scene
+// that samples no texture.
+void decode_textures_ahead(PreparedScene& prepared, std::optional<TextureFilter> filter = {},
+                           std::optional<int> threads = {});
 
 }  // namespace glint

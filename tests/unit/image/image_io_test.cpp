@@ -507,6 +507,59 @@ TEST_F(ImageIoTest, MetadataIsStoredAsPngText) {
   EXPECT_EQ(read_back, options.metadata);
 }
 
+// A PNG made of chunks, each with its CRC: the signature, then type and data per chunk.
+std::string png_of_chunks(const std::vector<PngChunk>& chunks) {
+  std::string bytes = "\x89PNG\r\n\x1a\n";
+  for (const PngChunk& chunk : chunks) {
+    const auto length = static_cast<std::uint32_t>(chunk.data.size());
+    for (int shift = 24; shift >= 0; shift -= 8) bytes += static_cast<char>(length >> shift & 0xff);
+    const std::string typed = chunk.type + chunk.data;
+    bytes += typed;
+    const auto crc = static_cast<std::uint32_t>(
+        crc32(0, reinterpret_cast<const Bytef*>(typed.data()), static_cast<uInt>(typed.size())));
+    for (int shift = 24; shift >= 0; shift -= 8) bytes += static_cast<char>(crc >> shift & 0xff);
+  }
+  return bytes;
+}
+
+// Issue 29: reading a PNG's metadata reads its text chunks, never its pixels: a file whose image data is broken
+// still gives its text, a zTXt chunk after the image data is inflated, and a text chunk with a bad CRC is an error.
+TEST_F(ImageIoTest, PngMetadataIsReadWithoutDecodingThePixels) {
+  EncodeOptions options;
+  options.metadata = {{"Software", "glint 0.1.0"}, {"Comment", "caf\xc3\xa9"}};
+  write_image(ramp(4, 4, 1.0f), file("meta.png"), ImageFormat::png, options);
+  std::vector<PngChunk> chunks = png_chunks(file("meta.png"));
+  const std::string note = "a note after the image data";
+  std::string compressed(compressBound(note.size()), '\0');
+  uLongf compressed_size = compressed.size();
+  ASSERT_EQ(compress(reinterpret_cast<Bytef*>(compressed.data()), &compressed_size,
+                     reinterpret_cast<const Bytef*>(note.data()), note.size()),
+            Z_OK);
+  compressed.resize(compressed_size);
+  for (PngChunk& chunk : chunks) {
+    if (chunk.type == "IDAT") chunk.data.assign(chunk.data.size(), '\x55');  // no longer a zlib stream
+  }
+  chunks.insert(chunks.end() - 1, PngChunk{"zTXt", std::string("Note") + '\0' + '\0' + compressed});
+  {
+    std::ofstream out(file("broken.png"), std::ios::binary);
+    out << png_of_chunks(chunks);
+  }
+  EXPECT_THROW(read_image(file("broken.png")), InputError);
+  std::map<std::string, std::string> expected = options.metadata;
+  expected["Note"] = note;
+  EXPECT_EQ(read_image_metadata(file("broken.png")), expected);
+
+  std::string bad_crc = read_bytes(file("meta.png"));
+  const std::size_t text_at = bad_crc.find("tEXtSoftware");
+  ASSERT_NE(text_at, std::string::npos);
+  bad_crc[text_at + 13] ^= 1;  // a byte of the value: the chunk's CRC no longer matches
+  {
+    std::ofstream out(file("bad_crc.png"), std::ios::binary);
+    out << bad_crc;
+  }
+  EXPECT_THROW(read_image_metadata(file("bad_crc.png")), InputError);
+}
+
 TEST_F(ImageIoTest, InvalidMetadataKeyIsRefused) {
   EncodeOptions options;
   options.metadata = {{" leading space", "x"}};
