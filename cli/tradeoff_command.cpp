@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -162,19 +163,40 @@ nlohmann::json json_number(double value) {
   return value;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
+// The files a tradeoff writes, reserved before any measurement (issue 29: a folder that could not be made, or a plot
+// format the script does not draw, failed only after the whole run). Renamed into place together at the end.
+struct TradeoffOutputs {
   AtomicOutputs files;
-  const std::filesystem::path temporary = files.reserve(path);
+  std::filesystem::path csv, json, plot;  // the temporaries, empty where not asked for
+};
+
+void reserve_outputs(const TradeoffArguments& arguments, TradeoffOutputs& outputs) {
+  if (!arguments.plot.empty()) {
+    std::string extension = std::filesystem::path(arguments.plot).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".png" && extension != ".svg" && extension != ".pdf") {
+      throw UsageError(fmt::format("--plot {}: the plot is drawn as PNG, SVG or PDF, chosen by the extension, not '{}'",
+                                   arguments.plot, extension),
+                       "name the plot .png, .svg or .pdf");
+    }
+  }
+  if (!arguments.csv.empty()) outputs.csv = outputs.files.reserve(arguments.csv);
+  if (!arguments.json.empty()) outputs.json = outputs.files.reserve(arguments.json);
+  if (!arguments.plot.empty()) outputs.plot = outputs.files.reserve(arguments.plot);
+}
+
+void write_text_file(const std::filesystem::path& temporary, const std::string& path, const std::string& text) {
   std::ofstream out(temporary, std::ios::binary);
   out << text;
   out.close();
   if (!out) throw OutputError(path, "cannot write");
-  files.commit();
 }
 
 // tools/plot_tradeoff.py beside the executable (the build copies it there) or where `cmake --install` puts it
 // (GLINT_LIB_DIR_FROM_BIN, with the OpenImageIO module), run by python3 with matplotlib.
-void write_plot(const std::string& path, const std::string& csv, const std::string& title) {
+void write_plot(AtomicOutputs& files, const std::filesystem::path& reserved, const std::string& path,
+                const std::string& csv, const std::string& title) {
   std::error_code ignored;
   const std::filesystem::path folder = std::filesystem::read_symlink("/proc/self/exe", ignored).parent_path();
   std::filesystem::path script = folder / "plot_tradeoff.py";
@@ -184,9 +206,8 @@ void write_plot(const std::string& path, const std::string& csv, const std::stri
     throw OutputError(path, fmt::format("the plot script {} is missing (tools/plot_tradeoff.py belongs beside glint)",
                                         script.string()));
   }
-  AtomicOutputs files;
   // The script is another process: it reaches the temporary by its folder's name.
-  const std::filesystem::path temporary = files.named_path(files.reserve(path));
+  const std::filesystem::path temporary = files.named_path(reserved);
   const std::filesystem::path data = temporary.string() + ".csv";
   {
     std::ofstream out(data, std::ios::binary);
@@ -198,15 +219,15 @@ void write_plot(const std::string& path, const std::string& csv, const std::stri
   const int status = run_program({python, script.string(), data.string(), temporary.string(), title});
   std::filesystem::remove(data, ignored);
   if (status != 0) {
-    throw OutputError(path, fmt::format("the plot script failed (exit status {}); it needs python3 and matplotlib "
-                                        "(apt-get install python3-matplotlib)",
-                                        status));
+    throw OutputError(path, fmt::format("the plot script {} failed (exit status {}; what it said is above)",
+                                        script.string(), status));
   }
-  files.commit();
 }
 
 int run_tradeoff(const TradeoffArguments& arguments) {
   const RenderOptions command_line = arguments.options->layer();
+  TradeoffOutputs outputs;
+  reserve_outputs(arguments, outputs);
   const std::optional<std::filesystem::path> file = scene_path(arguments.scene);
   const Scene scene = load_scene(file, command_line);
   const RenderSettings settings = settings_for_scene(scene, command_line);
@@ -294,7 +315,7 @@ int run_tradeoff(const TradeoffArguments& arguments) {
   }
 
   const std::string csv = csv_text(rows);
-  if (!arguments.csv.empty()) write_text_file(arguments.csv, csv);
+  if (!arguments.csv.empty()) write_text_file(outputs.csv, arguments.csv, csv);
   if (!arguments.json.empty()) {
     nlohmann::json report = {{"scene", scene.file},
                              {"width", width},
@@ -331,11 +352,13 @@ int run_tradeoff(const TradeoffArguments& arguments) {
                            {"limited", row.limited}});
     }
     report["rows"] = list_json;
-    write_text_file(arguments.json, json_text(report, 2) + "\n");
+    write_text_file(outputs.json, arguments.json, json_text(report, 2) + "\n");
   }
   if (!arguments.plot.empty()) {
-    write_plot(arguments.plot, csv, fmt::format("{} at {}x{}, {}", scene.file, width, height, gl_renderer));
+    write_plot(outputs.files, outputs.plot, arguments.plot, csv,
+               fmt::format("{} at {}x{}, {}", scene.file, width, height, gl_renderer));
   }
+  outputs.files.commit();
   return 0;
 }
 

@@ -73,3 +73,12 @@ add_test(NAME cli.threads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/threads
                                   ${GLINT_RULES_WORK}/threads)
 set_tests_properties(cli.threads PROPERTIES LABELS cli TIMEOUT 120)
 glint_cli_test(rule_threads_out_of_range 2 "--threads: must be between 1 and 1024, got 0" render --threads 0)
+
+# Checks before work (issue 29 §5): glint tradeoff reserves its outputs and checks the plot's format before it
+# measures anything (its progress lines, "tradeoff: reference", must not appear).
+glint_cli_test(rule_tradeoff_checks_its_outputs_first 5 "/dev/null/x/t.csv: .*Not a directory"
+               tradeoff -W 16 -H 12 --frames 1 --csv /dev/null/x/t.csv)
+glint_cli_test(rule_tradeoff_checks_the_plot_format_first 2 "--plot .*t.bmp: the plot is drawn as PNG, SVG or PDF"
+               tradeoff -W 16 -H 12 --frames 1 --plot ${GLINT_RULES_WORK}/t.bmp)
+set_tests_properties(cli.rule_tradeoff_checks_its_outputs_first cli.rule_tradeoff_checks_the_plot_format_first
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "tradeoff: reference")

@@ -231,8 +231,20 @@ fs::path AtomicOutputs::reserve(const fs::path& final_path, const std::optional<
   }
 
   remove_stale_temporaries(folder);
-  const std::string stem = final_path.stem().string();
+  std::string stem = final_path.stem().string();
   const std::string extension = final_path.extension().string();
+  // The temporary's name must fit wherever the final name fits (issue 29: a legal 242-255-byte name failed with
+  // "File name too long"): the stem is shortened, at a UTF-8 character boundary, by what the marker and the random
+  // suffix add. Messages still name the final path, which the registry keeps.
+  const long name_max = ::fpathconf(folder, _PC_NAME_MAX);
+  const std::size_t longest = name_max > 0 ? static_cast<std::size_t>(name_max) : 255;
+  const std::size_t added = 1 + temporary_marker.size() + random_suffix_length + extension.size();
+  if (added + stem.size() > longest) {
+    stem.resize(longest > added ? longest - added : 0);
+    while (!stem.empty() && (static_cast<unsigned char>(stem.back()) & 0xC0) == 0x80) stem.pop_back();
+    if (!stem.empty() && static_cast<unsigned char>(stem.back()) >= 0xC0) stem.pop_back();  // a lead byte alone
+    if (stem.empty()) stem = "~";  // ".glint-..." alone would not read as a temporary
+  }
   // Not mkstemp: its files are mode 0600, and fixing that with fchmod means reading the umask, which can only
   // be done by changing it (racy in a threaded process). O_EXCL with 0666 lets the kernel apply the umask (and
   // a default ACL) exactly as for any new file.

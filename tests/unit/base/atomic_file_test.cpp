@@ -111,6 +111,27 @@ TEST_F(AtomicOutputsTest, TwoOutputsAreCommittedTogether) {
 // A missing output folder is made, as Blender's -o //out/ and batch tools make theirs (docs/cli.md, "Output files"),
 // the command line's by its name and a batch's beneath the working folder, one folder at a time with no link followed
 // out.
+// A final name of up to NAME_MAX bytes is written: the temporary's longer name is shortened to fit (issue 29).
+TEST_F(AtomicOutputsTest, ANameOfNameMaxBytesIsWritten) {
+  // ASCII, and a stem whose cut falls inside a two-byte character (é).
+  const std::string accents = "\xc3\xa9\xc3\xa9\xc3\xa9\xc3\xa9\xc3\xa9";
+  for (const std::string& stem : {std::string(251, 'n'), std::string(240, 'n') + accents + "a"}) {
+    const fs::path final_path = folder_ / (stem + ".png");
+    ASSERT_EQ(final_path.filename().string().size(), 255u);
+    {
+      AtomicOutputs outputs;
+      const fs::path temporary = outputs.reserve(final_path);
+      EXPECT_EQ(output_display_name(temporary), final_path.string());
+      write_text(temporary, "long");
+      outputs.commit();
+    }
+    EXPECT_EQ(read_text(final_path), "long");
+  }
+  for (const auto& entry : fs::directory_iterator(folder_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".glint-"), std::string::npos) << entry.path();
+  }
+}
+
 TEST_F(AtomicOutputsTest, AMissingFolderIsMadeAtReserve) {
   {
     AtomicOutputs outputs;
