@@ -409,11 +409,15 @@ int run_batch(const BatchArguments& arguments) {
     try {
       flight->written.get();
       const JobResult& result = flight->job.result;
+      // The schema of a `glint render --json` view (docs/batch.md, "What it prints"), less what is the same for
+      // every job of the batch.
       flight->line["status"] = "ok";
-      flight->line["gl_renderer"] = result.gl_info.renderer;
-      flight->line["settings"] = settings_summary(result.settings, result.frame);
+      flight->line["warnings"] = result.warnings;
+      flight->line["width"] = result.frame.width;
+      flight->line["height"] = result.frame.height;
+      flight->line["settings"] = settings_json(result.settings);
+      flight->line["gl"] = gl_info_json(result.gl_info);
       flight->line["timings_ms"] = timings_json(result.timings, elapsed_ms(flight->start));
-      if (!result.warnings.empty()) flight->line["warnings"] = result.warnings;
       ++rendered;
       report(flight->line, flight->location, nullptr);
     } catch (const Error& error) {
@@ -438,11 +442,13 @@ int run_batch(const BatchArguments& arguments) {
     request.index = job.index;
     const std::string location = manifest_location(name, job.line);
     request.metadata = {{"glint:job", fmt::format("{} (job {})", location, job.index)}};
+    request.location = fmt::format("{} (job {})", location, job.index);
     request.confined_to = std::filesystem::path();  // the working folder
 
     nlohmann::json line = {{"job", job.index},
                            {"line", job.line},
-                           {"scene", job.scene ? nlohmann::json(job.scene->string()) : nlohmann::json(nullptr)}};
+                           {"scene", job.scene ? nlohmann::json(job.scene->string()) : nlohmann::json(nullptr)},
+                           {"warnings", nlohmann::json::array()}};  // every line has them, skipped and failed too
     rendering.store(job.index);
     {
       const std::lock_guard lock(unreported_mutex);

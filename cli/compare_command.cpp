@@ -141,14 +141,16 @@ void write_unreadable_case(const CompareArguments& arguments, const InputError& 
   const std::string reason = missing ? "missing_input" : "unreadable_input";
   if (!arguments.junit.empty())
     write_junit_case(arguments, started, true, reason, error.what(), error.what() + std::string("\n"));
-  if (!arguments.report.empty()) {
-    const nlohmann::json report = {{"verdict", "fail"},
-                                   {"reason", reason},
-                                   {"message", error.what()},
-                                   {"actual", arguments.actual},
-                                   {"expected", arguments.expected}};
-    write_text_atomically(arguments.report, json_text(report, 2) + "\n");
-  }
+  const nlohmann::json report = {{"verdict", "fail"},
+                                 {"reason", reason},
+                                 {"message", error.what()},
+                                 {"exit_code", static_cast<int>(error.code())},
+                                 {"warnings", nlohmann::json::array()},
+                                 {"actual", arguments.actual},
+                                 {"expected", arguments.expected}};
+  if (!arguments.report.empty()) write_text_atomically(arguments.report, json_text(report, 2) + "\n");
+  // --json has its object too (issue 29: nothing on stdout), the same as --report's.
+  if (arguments.json) std::printf("%s\n", json_text(report, 2).c_str());
 }
 
 int run_compare(const CompareArguments& arguments) {

@@ -127,6 +127,7 @@ void print_view(const RenderArguments& arguments, const JobResult& result, doubl
   if (arguments.json) {
     nlohmann::json report = render_report(*result.scene, result.settings, result.gl_info, result.frame, timings,
                                           result.written, result.warnings);
+    report["status"] = "ok";
     if (result.reference) report["reference"] = reference_json(*result.reference);
     if (result.auto_quality) report["auto_quality"] = *result.auto_quality;
     reports.push_back(std::move(report));
@@ -142,9 +143,24 @@ int run_render(const RenderArguments& arguments) {
   const std::vector<JobRequest> views = plan_views(arguments, jobs);
   nlohmann::json reports = nlohmann::json::array();
   int failed = 0;
+  // A failed view has its entry in --json too, with its error, as a failed batch job has its line.
+  const auto failed_view = [&](const JobRequest& view, const Error& error) {
+    if (!arguments.json) return;
+    reports.push_back({{"scene", view.scene ? view.scene->string() : std::string(builtin_crates_name)},
+                       {"status", "failed"},
+                       {"error", error.what()},
+                       {"exit_code", static_cast<int>(error.code())},
+                       {"warnings", nlohmann::json::array()}});
+  };
   if (views.size() == 1) {
     // One image: its failure is the command's, with its own exit code.
-    print_view(arguments, jobs.run(views.front()), startup_ms, reports);
+    try {
+      print_view(arguments, jobs.run(views.front()), startup_ms, reports);
+    } catch (const Error& error) {
+      failed_view(views.front(), error);
+      if (arguments.json) std::printf("%s\n", json_text(reports.front(), 2).c_str());
+      throw;
+    }
   } else {
     // Several: a failed one is reported and the others go on; the exit code says that one failed.
     for (const JobRequest& view : views) {
@@ -152,6 +168,7 @@ int run_render(const RenderArguments& arguments) {
         print_view(arguments, jobs.run(view), startup_ms, reports);
       } catch (const Error& error) {
         ++failed;
+        failed_view(view, error);
         print_message("error", error.what());
         if (!error.hint().empty()) print_message("hint", error.hint());
       }

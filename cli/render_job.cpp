@@ -139,8 +139,9 @@ Image render_with_reference_engine(const Scene& scene, const RenderSettings& set
   return image;
 }
 
-void warn(std::vector<std::string>& warnings, std::string warning) {
-  print_message("warning", warning);
+// A warning on stderr, after the job's location where it has one, and in its result.
+void warn(std::vector<std::string>& warnings, const std::string& location, std::string warning) {
+  print_message("warning", location.empty() ? warning : location + ": " + warning);
   warnings.push_back(std::move(warning));
 }
 
@@ -234,7 +235,8 @@ JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, doub
   } else {
     loaded.scene = std::make_shared<const Scene>(load_scene(request.scene, request.options));
   }
-  for (const std::string& warning : loaded.scene->warnings) print_message("warning", warning);
+  for (const std::string& warning : loaded.scene->warnings)
+    print_message("warning", request.location.empty() ? warning : request.location + ": " + warning);
   scenes_.push_front(std::move(loaded));
   while (scenes_.size() > scenes_kept_) scenes_.pop_back();
   load_ms += elapsed_ms(start);
@@ -318,9 +320,10 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
         image = render_encoding_png(*prepared, settings, outputs, job);
         // A value the machine cannot give is a warning, not an error (docs/cli.md, "Options that cannot apply").
         if (settings.frame.msaa > 1 && frame.samples < settings.frame.msaa) {
-          warn(result.warnings, fmt::format("--msaa {}: this GL gives at most {} samples per pixel (GL_MAX_SAMPLES), "
-                                            "so the frame has {}",
-                                            settings.frame.msaa, result.gl_info.max_samples, frame.samples));
+          warn(result.warnings, request.location,
+               fmt::format("--msaa {}: this GL gives at most {} samples per pixel (GL_MAX_SAMPLES), "
+                           "so the frame has {}",
+                           settings.frame.msaa, result.gl_info.max_samples, frame.samples));
         }
       }
     } catch (const ContextLostError&) {
@@ -335,11 +338,11 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     result.gl_info = GlInfo{};
     result.gl_info.renderer = reference_engine_name(*result.reference);
     result.gl_info.vendor = "glint";
-    for (const std::string& warning : result.reference->warnings) warn(result.warnings, warning);
+    for (const std::string& warning : result.reference->warnings) warn(result.warnings, request.location, warning);
   }
   if (!frame.anything_drawn) {
     // An empty view can be intended (a background plate), so the image is still written; but never silently.
-    warn(result.warnings,
+    warn(result.warnings, request.location,
          "nothing was drawn: no geometry reaches the view (outside the frustum or culled), every pixel is the "
          "background; check the camera (glint info shows it)");
   }

@@ -35,6 +35,8 @@ struct JobRequest {
   std::vector<std::string> outputs;  // file names or output templates (batch/output_template.h)
   std::size_t index = 0;             // {index}
   std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
+  // What this job's warnings on stderr start with, as its errors do: a batch job's "jobs.jsonl:3 (job 2)".
+  std::string location;
   // A batch's working folder: its scene and outputs are opened beneath it, no symbolic link followed out
   // (docs/robustness.md, "Bad and hostile files"), unless --allow-external. None for `glint render`, whose files are
   // the user's own.

@@ -82,3 +82,7 @@ glint_cli_test(rule_tradeoff_checks_the_plot_format_first 2 "--plot .*t.bmp: the
                tradeoff -W 16 -H 12 --frames 1 --plot ${GLINT_RULES_WORK}/t.bmp)
 set_tests_properties(cli.rule_tradeoff_checks_its_outputs_first cli.rule_tradeoff_checks_the_plot_format_first
                      PROPERTIES FAIL_REGULAR_EXPRESSION "tradeoff: reference")
+
+# Every requested comparison has its --json object, an unreadable input's too (issue 29 §4: nothing on stdout).
+glint_cli_test(rule_compare_missing_input_has_its_json 3 "\"reason\": \"missing_input\""
+               compare ${PROJECT_SOURCE_DIR}/golden/crates.png ${GLINT_RULES_WORK}/no-such-image.png --json)

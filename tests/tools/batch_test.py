@@ -80,8 +80,11 @@ def test_jobs_failures_and_records():
     check(f"jobs.jsonl:2 (job 1): {folder}/no-such-scene.json: cannot read" in result.stderr,
           f"the failure on stderr names the manifest line: {result.stderr}")
     check(not os.path.exists(f"{folder}/missing.png"), "a failed job writes nothing")
-    check("llvmpipe" in lines[0].get("gl_renderer", "") or lines[0].get("gl_renderer"), "the GL renderer is named")
-    check("msaa=1" in lines[2]["settings"] and "msaa=4" in lines[0]["settings"], "each job's own settings")
+    check(lines[0].get("gl", {}).get("renderer"), "the GL renderer is named, as in glint render --json")
+    check(lines[2]["settings"]["msaa"] == 1 and lines[0]["settings"]["msaa"] == 4, "each job's own settings")
+    # One schema with glint render --json (issue 29): settings an object, warnings on every line, failed or not.
+    check(all(line.get("warnings") == [] for line in lines), f"every line has its (empty) warnings: {lines}")
+    check((lines[0]["width"], lines[0]["height"]) == (48, 36), f"the size, as render --json gives it: {lines[0]}")
     check(all(key in lines[0]["timings_ms"] for key in ("load", "draw", "encode", "total")), "timings per job")
     check("3 jobs: 2 rendered, 1 failed, 0 skipped" in result.stderr, f"the summary: {result.stderr}")
     text = png_text(f"{folder}/a_000.png")
@@ -97,8 +100,10 @@ def test_command_line_options_are_defaults():
     manifest = write_manifest(folder, [small([f"{folder}/a.png"]), small([f"{folder}/b.png"], width=20)])
     result, lines = batch(manifest, "--msaa", "1", "-H", "10")
     check(result.returncode == 0, f"exit 0: {result.stderr}")
-    check(lines[0]["settings"].startswith("48x36 msaa=1"), f"the command line's --msaa, the job's size: {lines[0]}")
-    check(lines[1]["settings"].startswith("20x36 msaa=1"), f"the job's width wins: {lines[1]}")
+    check((lines[0]["width"], lines[0]["settings"]["msaa"]) == (48, 1),
+          f"the command line's --msaa, the job's size: {lines[0]}")
+    check((lines[1]["width"], lines[1]["height"], lines[1]["settings"]["msaa"]) == (20, 36, 1),
+          f"the job's width wins: {lines[1]}")
 
 
 def test_a_job_option_that_cannot_apply_fails_the_job():
@@ -111,6 +116,18 @@ def test_a_job_option_that_cannot_apply_fails_the_job():
     check([line["status"] for line in lines] == ["failed", "ok"], f"statuses: {lines}")
     check(lines and lines[0].get("exit_code") == 2 and "--gamma applies to --transfer gamma only" in
           lines[0].get("error", ""), f"the job's error: {lines[:1]}")
+
+
+def test_warnings_name_their_job():
+    # Issue 29: a job's warnings carry its FILE:LINE (job N) on stderr, as its errors do, and are in its line.
+    folder = fresh("warnings")
+    manifest = write_manifest(folder, [small([f"{folder}/a.png"]),
+                                       small([f"{folder}/empty.png"], look_from=[0, 0, 17], look_at=[0, 0, 40])])
+    result, lines = batch(manifest)
+    check(result.returncode == 0, f"exit 0: {result.stderr}")
+    check("jobs.jsonl:2 (job 1): nothing was drawn" in result.stderr, f"the warning names its job: {result.stderr}")
+    check(len(lines) == 2 and any("nothing was drawn" in w for w in lines[1].get("warnings", [])),
+          f"and is in the job's line: {lines}")
 
 
 def test_manifest_refused_whole():

@@ -59,6 +59,12 @@ result = render(three_lights, f"{work}/no-such-scene.json", "-o", f"{work}/many_
 check(result.returncode == 1, f"a failed scene among several exits 1, got {result.returncode}")
 check(os.path.exists(f"{work}/many_three_lights.png"), "the good scene is written")
 check("no-such-scene.json: cannot read" in result.stderr and "1 of 2 views failed" in result.stderr, result.stderr)
+# --json has an entry for every view, the failed one with its error (issue 29: it was left out).
+result = render(three_lights, f"{work}/no-such-scene.json", "--json", "-o", f"{work}/many_{{stem}}.png")
+reports = json.loads(result.stdout) if result.stdout.strip() else []
+check([entry.get("status") for entry in reports] == ["ok", "failed"], f"--json entries: {result.stdout}")
+check(len(reports) == 2 and reports[1].get("exit_code") == 3 and "cannot read" in reports[1].get("error", ""),
+      f"the failed view's error: {reports}")
 
 # Two views, one file: refused before anything is written.
 result = render(three_lights, "--orbit", "2", "-o", f"{work}/clash.png")
