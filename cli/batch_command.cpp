@@ -409,7 +409,7 @@ int run_batch(const BatchArguments& arguments) {
     try {
       flight->written.get();
       const JobResult& result = flight->job.result;
-      // The schema of a `glint render --json` view (docs/batch.md, "What it prints"), less what is the same for
+      // The schema of a `glint render --json` view (docs/batch.md, "Batch rendering"), less what is the same for
       // every job of the batch.
       flight->line["status"] = "ok";
       flight->line["warnings"] = result.warnings;
