@@ -53,7 +53,8 @@ json every_option() {
           {"background", {0.1, 0.2, 0.3, 0.5}},
           {"transparent", true},
           {"backend", "egl-device"},
-          {"device", 2}};
+          {"device", 2},
+          {"threads", 3}};
 }
 
 TEST(RenderOptionsTable, EveryRowIsComplete) {
