@@ -91,6 +91,7 @@ QualityChoice choose_quality(Renderer& renderer, const Scene& scene, const Rende
     const std::string measured = fmt::format("{:.1f} dB, max {} levels", metrics.psnr, metrics.max_levels);
     if (met) {
       choice.settings = settings_for_scene(scene, options);
+      choice.options = options;
       choice.chosen = step.name;
       choice.met = true;
       choice.summary = fmt::format("auto-quality {}: {} ({} at {}x{}{})", text, step.name, measured, trial_width,
@@ -105,6 +106,7 @@ QualityChoice choose_quality(Renderer& renderer, const Scene& scene, const Rende
     options.engine = Engine::reference;
     options.auto_quality.reset();
     choice.settings = settings_for_scene(scene, options);
+    choice.options = options;
     choice.chosen = "--engine reference";
     choice.summary = fmt::format("auto-quality {}: no GL setting met it at {}x{} ({}): the reference engine renders",
                                  text, trial_width, trial_height, misses);

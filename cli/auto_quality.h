@@ -12,6 +12,7 @@ namespace glint::cli {
 
 struct QualityChoice {
   RenderSettings settings;  // what to render with
+  RenderOptions options;    // the layer those settings come from: the step under the command line's own knobs
   std::string chosen;       // the ladder step, e.g. "--ssaa 2 --msaa 1"
   bool met = false;         // false: no GL step met EPS and the reference engine renders instead
   std::string report;       // JSON: the target, the trial size and each step tried with its error

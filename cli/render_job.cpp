@@ -56,6 +56,38 @@ void check_outputs(const RenderSettings& settings, const JobOutputs& outputs) {
   }
 }
 
+// Which formats a job writes, for the encoding options that apply to some of them only.
+struct OutputKinds {
+  bool png = false, tiff = false, jpeg = false, exr = false;
+};
+
+OutputKinds output_kinds(const JobOutputs& outputs) {
+  OutputKinds kinds;
+  for (const auto& [path, format] : outputs) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const bool jpeg = format == ImageFormat::other && (extension == ".jpg" || extension == ".jpeg");
+    kinds.png = kinds.png || format == ImageFormat::png;
+    kinds.exr = kinds.exr || format == ImageFormat::exr;
+    kinds.jpeg = kinds.jpeg || jpeg;
+    kinds.tiff = kinds.tiff || (format == ImageFormat::other && !jpeg);
+  }
+  return kinds;
+}
+
+// The formats an encoding option applies to, where none of the job's outputs is one of them; nothing where it
+// applies (or is no encoding option). EXR is linear: no transfer curve, no quantisation to dither.
+std::optional<std::string_view> formats_it_needs(const OptionRow& row, const OutputKinds& kinds) {
+  const std::string_view name = row.name;
+  if (name == "bit_depth" && !(kinds.png || kinds.tiff)) return "PNG and TIFF";
+  if (name == "png_level" && !kinds.png) return "PNG";
+  if (name == "exr_type" && !kinds.exr) return "EXR";
+  if ((name == "transfer" || name == "gamma" || name == "dither") && !(kinds.png || kinds.tiff || kinds.jpeg))
+    return "PNG, TIFF and JPEG";
+  return std::nullopt;
+}
+
 // The rule of docs/cli.md, "Options that cannot apply": an option the user gave for this render that cannot change
 // its image or its files is an error naming the option and why, never silently ignored. (A value the machine
 // cannot give, such as more MSAA samples than the GL has, is a warning instead: render_options_warnings.)
@@ -67,48 +99,82 @@ void check_options_take_effect(const RenderOptions& given, const RenderSettings&
   if (frame.auto_quality) {
     if (given.engine) refuse("engine", "cannot be given with --auto-quality, which chooses the engine itself");
     if (given.quality) refuse("quality", "cannot be given with --auto-quality, which chooses the preset itself");
-  } else if (frame.engine == Engine::reference) {
-    const auto exact = [&](std::string_view option, bool is_given) {
-      if (is_given) {
-        refuse(option, "does nothing with --engine reference, which computes each sample exactly in double precision",
+  } else {
+    for (const OptionRow& row : render_option_table()) {
+      if (!row.is_set(given)) continue;
+      if (frame.engine == Engine::reference && row.gl_engine_only) {
+        refuse(row.name, "does nothing with --engine reference, which computes each sample exactly in double precision",
                "--reference-samples S sets its samples per pixel");
       }
-    };
-    exact("msaa", given.msaa.has_value());
-    exact("ssaa", given.ssaa.has_value());
-    exact("precision", given.precision.has_value());
-    exact("lighting", given.lighting.has_value());
-  } else {
-    const std::string why = "applies to the reference engine only, and this render uses the GL engine";
-    if (given.reference_samples) refuse("reference_samples", why, "add --engine reference");
-    if (given.reference_jitter) refuse("reference_jitter", why, "add --engine reference");
+      if (frame.engine == Engine::gl && row.reference_engine_only) {
+        refuse(row.name, "applies to the reference engine only, and this render uses the GL engine",
+               "add --engine reference");
+      }
+    }
   }
   if (given.gamma && settings.output.transfer != Transfer::gamma)
     refuse("gamma", "applies to --transfer gamma only, and the transfer is srgb", "add --transfer gamma");
 
-  bool png = false, tiff = false, jpeg = false, exr = false;
-  for (const auto& [path, format] : outputs) {
-    std::string extension = std::filesystem::path(path).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    png = png || format == ImageFormat::png;
-    exr = exr || format == ImageFormat::exr;
-    const bool is_jpeg = format == ImageFormat::other && (extension == ".jpg" || extension == ".jpeg");
-    jpeg = jpeg || is_jpeg;
-    tiff = tiff || (format == ImageFormat::other && !is_jpeg);
+  const OutputKinds kinds = output_kinds(outputs);
+  for (const OptionRow& row : render_option_table()) {
+    if (!row.is_set(given)) continue;
+    if (const std::optional<std::string_view> formats = formats_it_needs(row, kinds)) {
+      refuse(row.name, fmt::format("applies to {} outputs only, and this render writes none", *formats));
+    }
   }
-  const auto none_is = [&](std::string_view option, bool applies, std::string_view formats) {
-    if (!applies) refuse(option, fmt::format("applies to {} outputs only, and this render writes none", formats));
-  };
-  if (given.bit_depth) none_is("bit_depth", png || tiff, "PNG and TIFF");
-  if (given.png_level) none_is("png_level", png, "PNG");
-  if (given.exr_type) none_is("exr_type", exr, "EXR");
-  for (const auto& [option, is_given] :
-       {std::pair{"transfer", given.transfer.has_value()}, std::pair{"gamma", given.gamma.has_value()},
-        std::pair{"dither", given.dither.has_value()}}) {
-    // EXR is linear: no transfer curve, no quantisation to dither.
-    if (is_given) none_is(option, png || tiff || jpeg, "PNG, TIFF and JPEG");
+}
+
+// A word as a POSIX shell reads it back: as it is when it holds nothing the shell treats specially, else in single
+// quotes (a ' inside written '\'').
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && std::all_of(word.begin(), word.end(), [](unsigned char c) {
+    return std::isalnum(c) || std::string_view("_./,:=+-@%").find(static_cast<char>(c)) != std::string_view::npos;
+  });
+  if (plain) return word;
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// The command that makes this image again, byte for byte (docs/cli.md, "What an image records"): the scene, the
+// frame's size and every option of the job's layer in the command line's vocabulary (a batch job's keys, an orbit
+// view's camera, --camera all's camera, auto-quality's choice in place of --auto-quality). Left out: the outputs,
+// and what never changes them (--threads) or only names the machine (--backend, --device; glint:gl_renderer says
+// which GL drew it).
+std::string reproducing_command(const JobRequest& request, const RenderOptions& layer, const RenderSettings& settings,
+                                const JobOutputs& outputs, const FrameStats& frame) {
+  std::vector<std::string> words = {"glint", "render"};
+  if (request.scene) words.push_back(request.scene->string());
+  words.insert(words.end(), {"-W", std::to_string(frame.width), "-H", std::to_string(frame.height)});
+  RenderOptions shown = layer;
+  shown.width.reset();
+  shown.height.reset();
+  shown.threads.reset();
+  shown.backend.reset();
+  shown.device.reset();
+  shown.auto_quality.reset();
+  const RenderSettings resolved = resolve_settings(shown);
+  const OutputKinds kinds = output_kinds(outputs);
+  const bool reference = settings.frame.engine == Engine::reference;
+  for (const OptionRow& row : render_option_table()) {
+    if (!row.is_set(shown)) continue;
+    // What this render did not use (a batch's defaults, knobs auto-quality kept for an engine it did not choose)
+    // is left out, so that the command passes the rules of check_options_take_effect.
+    if ((reference && row.gl_engine_only) || (!reference && row.reference_engine_only)) continue;
+    if (formats_it_needs(row, kinds)) continue;
+    if (row.name == "gamma" && settings.output.transfer != Transfer::gamma) continue;
+    const std::string flag = option_flag(row.name);
+    if (row.name == "set") {
+      for (const std::string& value : *shown.set) words.insert(words.end(), {flag, value});
+    } else if (row.flag) {
+      if (row.text(resolved) == "on") words.push_back(flag);
+    } else {
+      words.insert(words.end(), {flag, row.text(resolved)});
+    }
   }
+  std::string command;
+  for (const std::string& word : words) command += (command.empty() ? "" : " ") + shell_word(word);
+  return command;
 }
 
 std::string reference_engine_name(const ReferenceStats& stats) {
@@ -290,6 +356,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
 
   double context_ms = 0.0;
   Image& image = job.image;
+  RenderOptions made_with = request.options;  // what glint:command records
   if (settings.frame.engine == Engine::gl) {
     // The textures decode on worker threads while this thread starts the context (docs/dev/architecture.md, "Textures
     // decoded ahead"); the renderer waits for each where it uploads it.
@@ -313,6 +380,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
       if (settings.frame.auto_quality) {
         const QualityChoice choice = choose_quality(*renderer_, scene, request.options);
         settings = choice.settings;  // the reference engine where no GL setting is good enough
+        made_with = choice.options;
         result.auto_quality = nlohmann::json::parse(choice.report);
         std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
       }
@@ -352,6 +420,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   encode.metadata = {{"Software", fmt::format("glint {}", GLINT_VERSION)},
                      {"glint:scene", scene.file},
                      {"glint:settings", settings_summary(settings, frame)},
+                     {"glint:command", reproducing_command(request, made_with, settings, outputs, frame)},
                      {"glint:gl_renderer", result.gl_info.renderer}};
   for (const auto& [key, value] : request.metadata) encode.metadata[key] = value;
   result.timings =

@@ -86,3 +86,9 @@ set_tests_properties(cli.rule_tradeoff_checks_its_outputs_first cli.rule_tradeof
 # Every requested comparison has its --json object, an unreadable input's too (issue 29 §4: nothing on stdout).
 glint_cli_test(rule_compare_missing_input_has_its_json 3 "\"reason\": \"missing_input\""
                compare ${PROJECT_SOURCE_DIR}/golden/crates.png ${GLINT_RULES_WORK}/no-such-image.png --json)
+
+# Issue 29 §4: an image's glint:command makes it again byte for byte; glint:settings names only what made the pixels.
+add_test(NAME cli.metadata_reproduces_the_image
+         COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/metadata_reproduces_test.py
+                 $<TARGET_FILE:glint> ${GLINT_RULES_WORK}/reproduce)
+set_tests_properties(cli.metadata_reproduces_the_image PROPERTIES LABELS cli TIMEOUT 120)

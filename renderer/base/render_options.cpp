@@ -566,11 +566,13 @@ const std::vector<OptionRow>& table() {
            .help = "--engine reference: S x S samples per pixel, at the centres of an S x S grid of sub-pixels "
                    "(1: the pixel centre); 1 to 64",
            .value_name = "S",
+           .reference_engine_only = true,
            .reported = true,
            .summarised_unless_default = true}),
       row<&O::reference_jitter, &S::frame, &FrameSettings::reference_jitter, Flag>(
           {.name = "reference_jitter",
            .help = "--engine reference: each sample at a seeded random point of its sub-pixel (stratified)",
+           .reference_engine_only = true,
            .flag = true,
            .reported = true,
            .summarised_unless_default = true}),
@@ -585,6 +587,7 @@ const std::vector<OptionRow>& table() {
       row<&O::msaa, &S::frame, &FrameSettings::msaa, Integer, sample_count>(
           {.name = "msaa",
            .help = "MSAA samples per pixel: 1 (off), 2, 4, 8, 16; more than the GL has gives its most, with a warning",
+           .gl_engine_only = true,
            .reported = true,
            .summarised = true}),
       row<&O::ssaa, &S::frame, &FrameSettings::ssaa, Integer, supersampling_factor>(
@@ -592,16 +595,19 @@ const std::vector<OptionRow>& table() {
            .help = "supersampling: render K times larger in each axis and box-filter down in linear light; 1 (off) "
                    "to 16",
            .value_name = "K",
+           .gl_engine_only = true,
            .reported = true,
            .summarised_unless_default = true}),
       row<&O::precision, &S::frame, &FrameSettings::precision, Choice<Precision>>(
           {.name = "precision",
            .help = "framebuffer: rgba32f, rgba16f, or rgba8 (GPU sRGB encoding, 8-bit outputs only)",
+           .gl_engine_only = true,
            .reported = true,
            .summarised = true}),
       row<&O::lighting, &S::frame, &FrameSettings::lighting, Choice<Lighting>>(
           {.name = "lighting",
            .help = "where the lights are evaluated: fragment (per pixel) or vertex (per vertex, interpolated)",
+           .gl_engine_only = true,
            .reported = true,
            .summarised_unless_default = true}),
       row<&O::texture_lod_bias, &S::frame, &FrameSettings::texture_lod_bias, Number, lod_bias_range>(
@@ -819,7 +825,11 @@ json settings_json(const RenderSettings& settings) {
 std::string settings_summary(const RenderSettings& settings) {
   static const RenderSettings defaults;
   std::string summary;
+  const bool reference = settings.frame.engine == Engine::reference;
   for (const OptionRow& option : table()) {
+    // Only what made the pixels (issue 29: the reference engine's images said msaa=4).
+    if ((reference && option.gl_engine_only) || (!reference && option.reference_engine_only)) continue;
+    if (option.name == "gamma" && settings.output.transfer != Transfer::gamma) continue;  // the sRGB curve has none
     const bool shown =
         option.summarised || (option.summarised_unless_default && option.text(settings) != option.text(defaults));
     if (shown) summary += fmt::format("{}{}={}", summary.empty() ? "" : " ", option.name, option.text(settings));

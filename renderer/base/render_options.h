@@ -83,6 +83,9 @@ struct OptionRow {
   // row's settings member): what `glint tradeoff` measures or never writes, so it has no such option.
   bool chooses_quality = false;
   bool encoding = false;
+  // A knob of one engine only: given with the other it is an error, and an image's settings leave it out.
+  bool gl_engine_only = false;
+  bool reference_engine_only = false;
   bool flag = false;        // takes no value on the command line (--transparent); true/false elsewhere
   bool repeatable = false;  // --set: every value given is kept, in order
   bool reported = false;    // in the --json "settings" object (when set, for options without a default)

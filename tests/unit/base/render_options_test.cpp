@@ -196,21 +196,27 @@ TEST(RenderOptionsTable, HelpDefaultsComeFromTheDefaultSettings) {
   EXPECT_EQ(option_default_text(*find_render_option("look_from")), "");
 }
 
-TEST(RenderOptionsTable, TheSummaryIsTheOneImageMetadataHasAlwaysCarried) {
+TEST(RenderOptionsTable, TheSummaryNamesWhatMadeThePixels) {
+  // Only what made the pixels (issue 29): no gamma under the sRGB curve, no GL knobs for the reference engine.
   EXPECT_EQ(settings_summary(RenderSettings{}),
-            "msaa=4 precision=rgba32f texture_lod_bias=-1 transfer=srgb gamma=2.2 bit_depth=8 dither=on exr_type=half "
+            "msaa=4 precision=rgba32f texture_lod_bias=-1 transfer=srgb bit_depth=8 dither=on exr_type=half "
             "exposure=0");
   RenderSettings supersampled;
   supersampled.frame.ssaa = 2;
   EXPECT_EQ(settings_summary(supersampled),
-            "msaa=4 ssaa=2 precision=rgba32f texture_lod_bias=-1 transfer=srgb gamma=2.2 bit_depth=8 dither=on "
+            "msaa=4 ssaa=2 precision=rgba32f texture_lod_bias=-1 transfer=srgb bit_depth=8 dither=on "
             "exr_type=half exposure=0");
   RenderSettings reference;
   reference.frame.engine = Engine::reference;
   reference.frame.reference_samples = 16;
   EXPECT_EQ(settings_summary(reference),
-            "engine=reference reference_samples=16 msaa=4 precision=rgba32f texture_lod_bias=-1 transfer=srgb "
-            "gamma=2.2 bit_depth=8 dither=on exr_type=half exposure=0");
+            "engine=reference reference_samples=16 texture_lod_bias=-1 transfer=srgb bit_depth=8 dither=on "
+            "exr_type=half exposure=0");
+  RenderSettings tutorial;
+  tutorial.output.transfer = Transfer::gamma;
+  EXPECT_EQ(settings_summary(tutorial),
+            "msaa=4 precision=rgba32f texture_lod_bias=-1 transfer=gamma gamma=2.2 bit_depth=8 dither=on "
+            "exr_type=half exposure=0");
 }
 
 TEST(RenderOptionsTable, AnOptionForAnotherKindOfSceneIsAnError) {
