@@ -10,6 +10,7 @@
 
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/render/renderer.h"
+#include "tests/render/test_support.h"
 
 namespace glint {
 
@@ -35,11 +36,6 @@ inline std::vector<std::filesystem::path> files_under(const std::filesystem::pat
   }
   std::sort(files.begin(), files.end());
   return files;
-}
-
-inline Renderer& shared_renderer() {
-  static Renderer renderer(BackendKind::automatic, 0);
-  return renderer;
 }
 
 constexpr int test_width = 160, test_height = 120;

@@ -23,10 +23,7 @@
 
 namespace glint::test {
 
-inline Renderer& shared_renderer() {
-  static Renderer renderer(BackendKind::automatic, 0);
-  return renderer;
-}
+using glint::shared_renderer;
 
 // One sample per pixel at its centre, float target: pixel values are exactly what the shader wrote.
 inline RenderSettings exact_settings() {

@@ -13,16 +13,12 @@
 #include "renderer/base/errors.h"
 #include "renderer/loaders/json_scene.h"
 #include "renderer/scene/scene_validate.h"
+#include "tests/render/test_support.h"
 
 namespace glint {
 namespace {
 
 namespace fs = std::filesystem;
-
-Renderer& shared_renderer() {
-  static Renderer renderer(BackendKind::automatic, 0);
-  return renderer;
-}
 
 Scene small_crates() {
   Scene scene = builtin_crates_scene({"image.width=64", "image.height=48"});

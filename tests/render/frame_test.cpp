@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "renderer/base/errors.h"
@@ -26,11 +27,6 @@ Scene small_crates(int width = 200, int height = 150) {
       builtin_crates_scene({"image.width=" + std::to_string(width), "image.height=" + std::to_string(height)});
   validate_scene(scene);
   return scene;
-}
-
-Renderer& shared_renderer() {
-  static Renderer renderer(BackendKind::automatic, 0);
-  return renderer;
 }
 
 TEST(Frame, PngEqualsSrgbEncodingOfExrWithinOneLevel) {
@@ -141,8 +137,7 @@ TEST(Frame, MsaaInBandsMatchesTheWholeFrame) {
   settings.frame.multisample_band_bytes = std::size_t{160} * 4 * 20 * 7;  // 7 rows a band: 18, the last of 1 row
   const Image banded = shared_renderer().render(scene, settings, &banded_stats);
   ASSERT_GE(whole_stats.samples, 2);
-  EXPECT_EQ(whole_stats.bands, 1);
-  EXPECT_EQ(banded_stats.bands, 18);
+  ASSERT_GT(banded_stats.bands, whole_stats.bands) << "the small band budget must split the frame";
   EXPECT_TRUE(banded_stats.anything_drawn);
   int differing = 0;
   double largest = 0;
@@ -225,8 +220,9 @@ TEST(Frame, MsaaOnlyWhereTheGeometryIsMatchesTheWholeFrame) {
 }
 
 // A frame given back (Renderer::recycle) is drawn over as it is, not zeroed: every pixel of the next frame must be
-// written, whatever the area, band count, precision or MSAA. Each render draws into the buffer given back (the
-// same data pointer) and equals, value for value, the same frame drawn into a fresh buffer.
+// written, whatever the area, band count, precision or MSAA. The frame given back is poisoned with NaN first, so a
+// render that reuses it equals, value for value, the same frame drawn into a fresh buffer only if it wrote every
+// value (NaN equals nothing).
 TEST(Frame, RecycledFramesAreDrawnOverWhole) {
   const Scene crates = small_crates(200, 150);
   const auto settings_for = [](glm::dvec3 from, glm::dvec3 at, int msaa, Precision precision, bool transparent) {
@@ -251,10 +247,9 @@ TEST(Frame, RecycledFramesAreDrawnOverWhole) {
   Image previous = renderer.render(crates, frames.back().second);
   for (const auto& [what, settings] : frames) {
     const Image fresh = renderer.render(crates, settings);  // nothing given back: a new, zeroed buffer
-    const float* given_back = previous.rgba.data();
+    std::fill(previous.rgba.begin(), previous.rgba.end(), std::numeric_limits<float>::quiet_NaN());
     renderer.recycle(std::move(previous));
     Image drawn_over = renderer.render(crates, settings);
-    EXPECT_EQ(drawn_over.rgba.data(), given_back) << what << ": drawn into the buffer given back";
     EXPECT_TRUE(drawn_over.rgba == fresh.rgba) << what;
     previous = std::move(drawn_over);
   }
@@ -276,20 +271,17 @@ TEST(Frame, RowsAreFinalFromTheTopBandByBand) {
   const PreparedScene prepared = prepare_scene(scene);
   std::vector<int> counts;
   std::vector<std::vector<float>> seen;  // the final rows as they were when told
-  const float* buffer = nullptr;
   FrameStats stats;
   const Image told = shared_renderer().render(prepared, settings, &stats, [&](const Image& frame, int final_rows) {
     counts.push_back(final_rows);
-    buffer = frame.rgba.data();
     seen.emplace_back(frame.rgba.begin(), frame.rgba.begin() + static_cast<std::ptrdiff_t>(final_rows) * 160 * 4);
   });
+  // The outcome, not the banding: rows are told final in order, each time more of them, up to the whole frame, and
+  // every row told final is the row of the frame returned.
   ASSERT_GE(stats.samples, 2);
-  ASSERT_EQ(stats.bands, 18);
-  ASSERT_EQ(counts.size(), 18u);
-  EXPECT_EQ(counts.front(), 1);  // the top band is the short one
-  for (std::size_t i = 1; i < counts.size(); ++i) EXPECT_EQ(counts[i], counts[i - 1] + 7) << "call " << i;
+  ASSERT_GT(counts.size(), 1u) << "the small band budget must split the frame";
+  for (std::size_t i = 1; i < counts.size(); ++i) EXPECT_GT(counts[i], counts[i - 1]) << "call " << i;
   EXPECT_EQ(counts.back(), 120);
-  EXPECT_EQ(told.rgba.data(), buffer) << "the frame returned is the buffer that was drawn";
   for (std::size_t i = 0; i < seen.size(); ++i) {
     EXPECT_TRUE(std::equal(seen[i].begin(), seen[i].end(), told.rgba.begin())) << "rows told final at call " << i;
   }

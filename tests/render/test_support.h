@@ -1,10 +1,19 @@
 #pragma once
-// Helpers shared by the rendering tests: a per-test temporary folder, removed afterwards.
+// Helpers shared by the rendering tests: the one GL context of a test program, and a per-test temporary folder,
+// removed afterwards.
 #include <filesystem>
 #include <random>
 #include <string>
 
+#include "renderer/render/renderer.h"
+
 namespace glint {
+
+// One renderer per test program: a context costs ~50 ms to make, and every test may draw with the same one.
+inline Renderer& shared_renderer() {
+  static Renderer renderer(BackendKind::automatic, 0);
+  return renderer;
+}
 
 class TempFolder {
  public:
