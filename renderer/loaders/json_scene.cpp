@@ -308,14 +308,42 @@ class SceneParser {
     }
   }
 
+  // glTF's sampler vocabulary in words (docs/scenes.md, "textures"): repeat, clamp or mirror per axis, and glTF's
+  // minification and magnification filters; the default is glTF's too, trilinear and repeating.
+  Sampler parse_sampler(const json& value, const std::string& pointer) {
+    static constexpr std::array<std::string_view, 3> wraps{"repeat", "clamp", "mirror"};  // the order of Wrap
+    static constexpr std::array<std::string_view, 6> min_filters{"nearest",
+                                                                 "linear",
+                                                                 "nearest_mipmap_nearest",
+                                                                 "linear_mipmap_nearest",
+                                                                 "nearest_mipmap_linear",
+                                                                 "linear_mipmap_linear"};
+    static constexpr std::array<std::string_view, 2> mag_filters{"nearest", "linear"};  // the order of Filter
+    Sampler sampler;
+    if (const json* wrap = Reader::find(value, "wrap_s"))
+      sampler.wrap_s = static_cast<Wrap>(reader_.choice_index(*wrap, child(pointer, "wrap_s"), wraps));
+    if (const json* wrap = Reader::find(value, "wrap_t"))
+      sampler.wrap_t = static_cast<Wrap>(reader_.choice_index(*wrap, child(pointer, "wrap_t"), wraps));
+    if (const json* mag = Reader::find(value, "mag_filter"))
+      sampler.mag = static_cast<Filter>(reader_.choice_index(*mag, child(pointer, "mag_filter"), mag_filters));
+    if (const json* min = Reader::find(value, "min_filter")) {
+      const std::size_t chosen = reader_.choice_index(*min, child(pointer, "min_filter"), min_filters);
+      sampler.mipmaps = chosen >= 2;
+      sampler.min = chosen % 2 == 0 ? Filter::nearest : Filter::linear;  // nearest_*, linear_* alternate
+      sampler.mip_filter = chosen >= 4 ? Filter::linear : Filter::nearest;
+    }
+    return sampler;
+  }
+
   void parse_textures(const json& section) {
     reader_.object(section, "/textures");
     for (const auto& [name, value] : section.items()) {
       const std::string pointer = child("/textures", name);
-      reader_.check_keys(value, pointer, {"file"}, "a texture");
+      reader_.check_keys(value, pointer, {"file", "wrap_s", "wrap_t", "min_filter", "mag_filter"}, "a texture");
       Texture texture;
       texture.name = name;
       texture.source_path = pointer;
+      texture.sampler = parse_sampler(value, pointer);
       const std::string file_pointer = child(pointer, "file");
       const std::string file = reader_.string(reader_.required(value, pointer, "file"), file_pointer);
       if (file == builtin_crate_texture) {

@@ -8,6 +8,8 @@
 
 #include "renderer/base/errors.h"
 #include "renderer/image/mipmap.h"
+#include "renderer/loaders/json_scene.h"
+#include "renderer/scene/scene_validate.h"
 #include "tests/render/feature_scenes.h"
 
 namespace glint::test {
@@ -181,6 +183,23 @@ TEST(Texture, WrapModesDecideTheTexelsOutsideTheUnitSquare) {
   }
   EXPECT_NE(images[0].rgba, images[1].rgba);
   EXPECT_NE(images[0].rgba, images[2].rgba);
+}
+
+// Issue 29: a JSON texture's sampler keys give the GL sampler the same Sampler set in code gives: the crates with
+// their texture clamped to the edge, as the tutorial's program samples it, are that render, and not the repeating one.
+TEST(Texture, JsonSamplerKeysSampleAsTheSamplerTheyName) {
+  const std::vector<std::string> size = {"image.width=160", "image.height=120"};
+  std::vector<std::string> clamped_keys = size;
+  clamped_keys.insert(clamped_keys.end(), {"textures.crate.wrap_s=clamp", "textures.crate.wrap_t=clamp"});
+  Scene from_json = builtin_crates_scene(clamped_keys);
+  Scene in_code = builtin_crates_scene(size);
+  in_code.textures.at(0).sampler.wrap_s = Wrap::clamp_to_edge;
+  in_code.textures.at(0).sampler.wrap_t = Wrap::clamp_to_edge;
+  Scene repeating = builtin_crates_scene(size);
+  for (Scene* scene : {&from_json, &in_code, &repeating}) validate_scene(*scene);
+  const Image json_image = shared_renderer().render(from_json, exact_settings());
+  EXPECT_EQ(json_image.rgba, shared_renderer().render(in_code, exact_settings()).rgba);
+  EXPECT_NE(json_image.rgba, shared_renderer().render(repeating, exact_settings()).rgba);
 }
 
 TEST(Texture, MagnificationFilterNearestKeepsTexelsAndLinearBlendsThem) {

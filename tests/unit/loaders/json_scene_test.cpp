@@ -213,6 +213,36 @@ TEST(JsonSceneErrors, InstancesBeyondTheVertexBudgetAreRefused) {
 
 // --- the tutorial scene --------------------------------------------------------------------------------
 
+// Issue 29: a JSON texture says how it is sampled, in glTF's vocabulary (docs/scenes.md, "textures").
+TEST(JsonScene, TexturesTakeGltfsSamplerVocabulary) {
+  json doc = crates_document();
+  const Sampler defaults = load_text(doc.dump()).textures.at(0).sampler;
+  EXPECT_EQ(defaults, Sampler{}) << "unset: trilinear and repeating, as glTF's default sampler";
+  doc["textures"]["crate"]["wrap_s"] = "clamp";
+  doc["textures"]["crate"]["wrap_t"] = "mirror";
+  doc["textures"]["crate"]["min_filter"] = "linear_mipmap_nearest";
+  doc["textures"]["crate"]["mag_filter"] = "nearest";
+  const Sampler sampler = load_text(doc.dump()).textures.at(0).sampler;
+  EXPECT_EQ(sampler.wrap_s, Wrap::clamp_to_edge);
+  EXPECT_EQ(sampler.wrap_t, Wrap::mirrored_repeat);
+  EXPECT_EQ(sampler.min, Filter::linear);
+  EXPECT_TRUE(sampler.mipmaps);
+  EXPECT_EQ(sampler.mip_filter, Filter::nearest);
+  EXPECT_EQ(sampler.mag, Filter::nearest);
+  doc["textures"]["crate"]["min_filter"] = "nearest";
+  const Sampler unmipmapped = load_text(doc.dump()).textures.at(0).sampler;
+  EXPECT_EQ(unmipmapped.min, Filter::nearest);
+  EXPECT_FALSE(unmipmapped.mipmaps);
+  doc["textures"]["crate"]["wrap_s"] = "clamp_to_edge";
+  try {
+    load_text(doc.dump());
+    FAIL() << "an unknown wrap mode was accepted";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), "/textures/crate/wrap_s");
+    EXPECT_NE(std::string(error.what()).find("did you mean \"clamp\""), std::string::npos) << error.what();
+  }
+}
+
 TEST(JsonScene, CratesSceneHasTheTutorialsValues) {
   const std::filesystem::path file = scenes_dir / "crates.json";
   const Scene scene = load_json_scene(file);
