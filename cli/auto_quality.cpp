@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "renderer/base/errors.h"
 #include "renderer/base/strict_json.h"
@@ -20,26 +21,39 @@ struct Step {
   RenderOptions knobs;
 };
 
-// The GL engine's settings from the cheapest to the most accurate, as `glint tradeoff` measured them on the
-// built-in scene and Duck (docs/quality.md, "Speed against accuracy"): the presets, then more supersampling and
-// filtering.
+// The GL engine's settings from the cheapest to the most accurate: the Pareto front `glint tradeoff` measures on
+// the built-in scene (docs/quality.md, "Speed against accuracy"; 800x600, llvmpipe on the project's 2-core machine,
+// two runs of the build of eee71b7: draft 8-11 ms 47.1 dB, --msaa 1 8-11 ms 50.1 dB, --ssaa 2 --msaa 1 25-44 ms
+// 56.0 dB, --ssaa 2 48-50 ms 57.3 dB, --ssaa 3 426-450 ms 61.2 dB, --ssaa 4 713-890 ms 62.3 dB; preview and final
+// are dominated by draft and --msaa 1). Issue 29: a fixed list of presets and --ssaa 3 skipped --ssaa 2 --msaa 1,
+// which met psnr:48 at a fraction of the cost. Last, for textured scenes, anisotropic filtering on the finest step.
 std::vector<Step> ladder() {
   std::vector<Step> steps;
-  for (Quality quality : {Quality::draft, Quality::preview, Quality::final}) {
-    Step step{fmt::format("--quality {}", to_string(quality)), {}};
-    step.knobs.quality = quality;
-    steps.push_back(step);
-  }
-  const auto add = [&](std::string name, int ssaa, int msaa, TextureFilter filter) {
-    Step step{std::move(name), {}};
-    step.knobs.ssaa = ssaa;
-    step.knobs.msaa = msaa;
-    step.knobs.texture_filter = filter;
+  Step draft{"--quality draft", {}};
+  draft.knobs.quality = Quality::draft;
+  steps.push_back(draft);
+  const auto add = [&](int ssaa, std::optional<int> msaa, std::optional<TextureFilter> filter) {
+    Step step;
+    if (ssaa > 1) {
+      step.name = fmt::format("--ssaa {}", ssaa);
+      step.knobs.ssaa = ssaa;
+    }
+    if (msaa) {
+      step.name += fmt::format("{}--msaa {}", step.name.empty() ? "" : " ", *msaa);
+      step.knobs.msaa = msaa;
+    }
+    if (filter) {
+      step.name += fmt::format(" --texture-filter {}", to_string(*filter));
+      step.knobs.texture_filter = filter;
+    }
     steps.push_back(step);
   };
-  add("--ssaa 3 --msaa 1 --texture-filter anisotropic", 3, 1, TextureFilter::anisotropic);
-  add("--ssaa 4 --msaa 1 --texture-filter anisotropic", 4, 1, TextureFilter::anisotropic);
-  add("--ssaa 4 --msaa 4 --texture-filter anisotropic", 4, 4, TextureFilter::anisotropic);
+  add(1, 1, std::nullopt);
+  add(2, 1, std::nullopt);
+  add(2, std::nullopt, std::nullopt);  // with the default --msaa 4
+  add(3, std::nullopt, std::nullopt);
+  add(4, std::nullopt, std::nullopt);
+  add(4, std::nullopt, TextureFilter::anisotropic);
   return steps;
 }
 

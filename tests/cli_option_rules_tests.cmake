@@ -92,3 +92,8 @@ add_test(NAME cli.metadata_reproduces_the_image
          COMMAND ${GLINT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/metadata_reproduces_test.py
                  $<TARGET_FILE:glint> ${GLINT_RULES_WORK}/reproduce)
 set_tests_properties(cli.metadata_reproduces_the_image PROPERTIES LABELS cli TIMEOUT 120)
+
+# The auto-quality ladder is the measured front (issue 29 §5): psnr:48 on the crates' trial is met by --ssaa 2
+# --msaa 1 (48.3 dB), which the old fixed ladder skipped for --ssaa 3.
+glint_cli_test(rule_auto_quality_ladder_is_the_front 0 "auto-quality psnr:48: --ssaa 2 --msaa 1 \\("
+               render --auto-quality psnr:48 -o ${GLINT_RULES_WORK}/auto48.png)
