@@ -34,6 +34,7 @@
 #include "cli/commands.h"
 #include "cli/interrupts.h"
 #include "cli/option_parsing.h"
+#include "cli/progress.h"
 #include "cli/render_job.h"
 #include "cli/report.h"
 #include "renderer/base/atomic_file.h"
@@ -54,6 +55,7 @@ struct BatchArguments {
   std::string shard;
   std::optional<int> shard_count;
   bool skip_existing = false;
+  ProgressFlags progress;
   std::optional<double> job_timeout;  // seconds
   // Set by the batch itself when it restarts past a job that timed out (see Watchdog): the first job to run, and
   // "done,failed,skipped,rendered,elapsed_ms" so far.
@@ -293,7 +295,8 @@ int run_batch(const BatchArguments& arguments) {
     if (!arguments.resume_at || line.index >= *arguments.resume_at) mine.push_back(&line);
   }
 
-  const bool progress = isatty(STDERR_FILENO) != 0;
+  set_progress_mode_from(arguments.progress);
+  const bool progress = progress_wanted();
   const bool json_lines = isatty(STDOUT_FILENO) == 0;
   // The jobs begun and not yet reported, by index: a second signal reports them "interrupted". Each line is printed
   // under the lock, so that a job is reported once, one way or the other.
@@ -554,6 +557,7 @@ void add_batch_command(CLI::App& app, Action& run) {
   command->add_option("--resume-state", arguments->resume_state)->group("");
   command->add_flag("--skip-existing", arguments->skip_existing,
                     "skip a job whose every output exists (resume an interrupted batch)");
+  add_progress_flags(*command, arguments->progress);
   arguments->options = std::make_unique<RenderOptionBindings>(*command, RenderOptionBindings::Rows::all);
   command->callback([arguments, &run] { run = [arguments] { return run_batch(*arguments); }; });
 }

@@ -32,6 +32,7 @@ struct RenderArguments {
   std::optional<int> orbit;
   bool json = false;
   bool stats = false;
+  ProgressFlags progress;
 };
 
 // The views one `glint render` makes (docs/cli.md, "Several images from one command"): one per scene, or per glTF
@@ -140,6 +141,9 @@ void print_view(const RenderArguments& arguments, const JobResult& result, doubl
 int run_render(const RenderArguments& arguments) {
   const double startup_ms = ms_since_process_start();
   JobRenderer jobs(std::max<std::size_t>(1, arguments.scenes.size()));  // never destroyed: see the end
+  set_progress_mode_from(arguments.progress);
+  std::optional<ProgressLine> progress(std::in_place);
+  jobs.show_progress_on(&*progress);
   const std::vector<JobRequest> views = plan_views(arguments, jobs);
   nlohmann::json reports = nlohmann::json::array();
   int failed = 0;
@@ -174,6 +178,7 @@ int run_render(const RenderArguments& arguments) {
       }
     }
   }
+  progress.reset();  // its line cleared before the last words
   if (arguments.json) std::printf("%s\n", json_text(reports.size() == 1 ? reports.front() : reports, 2).c_str());
   if (failed) std::fprintf(stderr, "glint: %d of %zu views failed\n", failed, views.size());
   // Every output is renamed into place and reported: the GL context, llvmpipe's threads and LLVM's static state
@@ -206,6 +211,7 @@ void add_render_command(CLI::App& app, Action& run) {
   command->add_flag("--json", arguments->json,
                     "print one JSON object: outputs, timings, back-end, settings (an array of them for several views)");
   command->add_flag("--stats", arguments->stats, "print the time of each phase on stderr");
+  add_progress_flags(*command, arguments->progress);
   command->callback([arguments, &run] { run = [arguments] { return run_render(*arguments); }; });
 }
 

@@ -182,19 +182,17 @@ std::string reference_engine_name(const ReferenceStats& stats) {
                      stats.samples_per_axis, stats.samples_per_axis, stats.jittered ? "jittered" : "centred");
 }
 
-// The reference engine (docs/dev/reference.md), with a progress bar on stderr when it is a terminal.
+// The reference engine (docs/dev/reference.md), its rows shown on `progress` where there is one.
 Image render_with_reference_engine(const Scene& scene, const RenderSettings& settings, FrameStats& frame,
-                                   ReferenceStats& stats) {
-  const bool terminal = isatty(STDERR_FILENO) != 0;
-  const auto bar = [](double done) {
-    constexpr int columns = 40;
-    const int filled = static_cast<int>(done * columns);
-    std::fprintf(stderr, "\rglint: reference [%s%s] %3d%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(columns - filled), ' ').c_str(), static_cast<int>(done * 100));
-    std::fflush(stderr);
-  };
-  Image image = render_reference(scene, settings, &stats, terminal ? std::function<void(double)>(bar) : nullptr);
-  if (terminal) std::fprintf(stderr, "\n");
+                                   ReferenceStats& stats, ProgressLine* progress) {
+  if (progress) {
+    progress->stage(fmt::format("reference engine, {}x{}", settings.frame.width.value_or(scene.image.width),
+                                settings.frame.height.value_or(scene.image.height)),
+                    0.0);
+  }
+  Image image = render_reference(
+      scene, settings, &stats,
+      progress ? std::function<void(double)>([progress](double done) { progress->fraction(done); }) : nullptr);
   frame.width = image.width;
   frame.height = image.height;
   frame.samples = stats.samples_per_axis * stats.samples_per_axis;
@@ -332,6 +330,7 @@ JobResult JobRenderer::run(const JobRequest& request) {
 
 RenderedJob JobRenderer::render(const JobRequest& request) {
   RenderedJob job;
+  job.progress = progress_;
   JobResult& result = job.result;
   FrameStats& frame = result.frame;
   double load_ms = 0.0;
@@ -385,6 +384,12 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
         std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
       }
       if (settings.frame.engine == Engine::gl) {
+        if (progress_) {
+          const int ssaa = std::max(1, settings.frame.ssaa);
+          progress_->stage(fmt::format("drawing {}x{}{}", settings.frame.width.value_or(scene.image.width),
+                                       settings.frame.height.value_or(scene.image.height),
+                                       ssaa > 1 ? fmt::format(" at {}x{} samples", ssaa, ssaa) : ""));
+        }
         image = render_encoding_png(*prepared, settings, outputs, job);
         // A value the machine cannot give is a warning, not an error (docs/cli.md, "Options that cannot apply").
         if (settings.frame.msaa > 1 && frame.samples < settings.frame.msaa) {
@@ -402,7 +407,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     prepared->decoded_ahead.reset();
   }
   if (settings.frame.engine == Engine::reference) {
-    image = render_with_reference_engine(scene, settings, frame, result.reference.emplace());
+    image = render_with_reference_engine(scene, settings, frame, result.reference.emplace(), progress_);
     result.gl_info = GlInfo{};
     result.gl_info.renderer = reference_engine_name(*result.reference);
     result.gl_info.vendor = "glint";
@@ -445,13 +450,16 @@ Image JobRenderer::render_encoding_png(const PreparedScene& prepared, const Rend
   const EncodeOptions encode = encode_options(settings, *prepared.scene);
   const bool png_wanted =
       std::any_of(outputs.begin(), outputs.end(), [](const auto& output) { return output.second == ImageFormat::png; });
-  if (!png_wanted || !StreamedPngData::can_serve(encode)) return renderer_->render(prepared, settings, &frame);
+  const bool streamed = png_wanted && StreamedPngData::can_serve(encode);
+  if (!streamed && !progress_) return renderer_->render(prepared, settings, &frame);
   std::unique_ptr<StreamedPngData>& made = job.png_made_while_drawn;
   return renderer_->render(prepared, settings, &frame, [&](const Image& partial, int final_rows) {
     if (final_rows == Renderer::frame_abandoned) {
       if (made) made->abandon();
       return;
     }
+    if (progress_ && partial.height > 0) progress_->fraction(static_cast<double>(final_rows) / partial.height);
+    if (!streamed) return;
     if (!made) made = std::make_unique<StreamedPngData>(partial, encode);
     made->rows_final(final_rows);
   });
@@ -465,6 +473,7 @@ void JobRenderer::recycle(RenderedJob&& job) {
 void JobRenderer::write_outputs(RenderedJob& job) {
   const auto encode_start = Clock::now();
   for (std::size_t i = 0; i < job.outputs.size(); ++i) {
+    if (job.progress) job.progress->stage(fmt::format("encoding {}", job.outputs[i].first));
     write_image(job.image, job.temporaries[i], job.outputs[i].second, job.encode, job.png_made_while_drawn.get());
   }
   job.png_made_while_drawn.reset();

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/progress.h"
 #include "cli/report.h"
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/render_options.h"
@@ -84,6 +85,7 @@ struct RenderedJob {
   // The PNG image data made while the frame was drawn (docs/dev/architecture.md, "Encoding while drawing"); after
   // `image`, so that its threads stop before the frame's buffer goes.
   std::unique_ptr<StreamedPngData> png_made_while_drawn;
+  ProgressLine* progress = nullptr;  // the renderer's, told the encoding stage
 };
 
 class JobRenderer {
@@ -112,6 +114,9 @@ class JobRenderer {
   // it. Throws as run does.
   std::vector<std::string> outputs_of(const JobRequest& request);
 
+  // Where `glint render` shows its stages (cli/progress.h); none for a batch, which shows its own.
+  void show_progress_on(ProgressLine* progress) { progress_ = progress; }
+
   // The GL context's renderer once a GL job has created it.
   const Renderer* renderer() const { return renderer_ ? &*renderer_ : nullptr; }
 
@@ -131,6 +136,7 @@ class JobRenderer {
 
   std::size_t scenes_kept_;
   std::size_t band_bytes_;
+  ProgressLine* progress_ = nullptr;
   std::list<LoadedScene> scenes_;  // the most recently used first
   std::optional<Renderer> renderer_;
   BackendSettings backend_;  // the context's, fixed by the first GL job

@@ -97,3 +97,17 @@ set_tests_properties(cli.metadata_reproduces_the_image PROPERTIES LABELS cli TIM
 # --msaa 1 (48.3 dB), which the old fixed ladder skipped for --ssaa 3.
 glint_cli_test(rule_auto_quality_ladder_is_the_front 0 "auto-quality psnr:48: --ssaa 2 --msaa 1 \\("
                render --auto-quality psnr:48 -o ${GLINT_RULES_WORK}/auto48.png)
+
+# Progress on long work (issue 29 §6; docs/cli.md, "Progress"): --progress shows each stage even into a log, and
+# without it a pipe sees no progress (the default shows it on a terminal only, after a second).
+glint_cli_test(rule_progress_names_the_drawing 0 "^glint: drawing 64x48, "
+               render --progress -W 64 -H 48 -o ${GLINT_RULES_WORK}/progress.png)
+glint_cli_test(rule_progress_names_the_encoding 0 "^glint: encoding .*progress_encoding.png, "
+               render --progress -W 64 -H 48 -o ${GLINT_RULES_WORK}/progress_encoding.png)
+glint_cli_test(rule_progress_names_the_reference_engine 0 "glint: reference engine, 16x12"
+               render --progress --engine reference --reference-samples 1 -W 16 -H 12
+               -o ${GLINT_RULES_WORK}/progress_reference.png)
+add_test(NAME cli.rule_no_progress_into_a_pipe COMMAND $<TARGET_FILE:glint> render --engine reference
+                                                       --reference-samples 1 -W 16 -H 12 -o ${GLINT_RULES_WORK}/quiet.png)
+set_tests_properties(cli.rule_no_progress_into_a_pipe PROPERTIES LABELS cli
+                     FAIL_REGULAR_EXPRESSION "glint: drawing|glint: reference engine|glint: encoding")
