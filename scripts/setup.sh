@@ -37,6 +37,13 @@ if ((${#missing[@]})); then
   "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# Each stage of the test says how long it took (issue 29 §8: what CI costs, stage by stage, on the machine it ran on).
+stage_started=$SECONDS
+stage_done() {
+  echo "glint setup: stage '$1' took $((SECONDS - stage_started)) s"
+  stage_started=$SECONDS
+}
+
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DGLINT_WERROR=ON \
@@ -45,7 +52,10 @@ cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DGLIN
 case "$mode" in
   # The demo builds only what it runs: glint and its OpenImageIO module, none of the tests.
   demo) cmake --build "$build" --parallel "$(nproc)" --target glint ;;
-  *) cmake --build "$build" --parallel "$(nproc)" ;;
+  *)
+    cmake --build "$build" --parallel "$(nproc)"
+    stage_done "packages, configure and build"
+    ;;
 esac
 
 case "$mode" in
@@ -74,6 +84,7 @@ case "$mode" in
       npm install --prefix "$transform" --no-audit --no-fund --loglevel=error "@gltf-transform/cli@$transform_version" \
         >/dev/null || echo "glint setup: could not install @gltf-transform/cli, its test will be skipped" >&2
     fi
+    stage_done "npm tools"
     # clang-tidy (.clang-tidy) on the code changed since the commit .ci/tidy-verified names, the last whose whole
     # tree passed it (a whole run takes ~7 minutes on two cores); everything when that commit is not in this
     # history. clang-format is checked by CTest (style.clang_format), over every file.
@@ -83,9 +94,11 @@ case "$mode" in
     else
       bash "$here/scripts/check-style.sh" --tidy-only "$build"
     fi
+    stage_done clang-tidy
     # JUnit XML of every test for CI systems to show (each golden case also writes its own through glint compare
     # --junit, in build/tests/golden/junit/).
     (cd "$build" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600 --output-junit "$build/ctest-junit.xml")
+    stage_done ctest
     # The loaders again under AddressSanitizer and UndefinedBehaviorSanitizer, on every malformed input
     # (unit tests, the shared invalid glTF files, corruptions, the generated fixtures). Mesa's own allocations
     # are not glint's: no leak check.
@@ -97,6 +110,7 @@ case "$mode" in
     cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
     (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit|Webp')
+    stage_done sanitizers
     # The libFuzzer targets (tests/fuzz), in a clang tree of their own: each fuzzes a bounded number of executions
     # from its seeds, and every input once kept in tests/fuzz/regressions is replayed (CTest label fuzz;
     # -DGLINT_FUZZ_SECONDS=N fuzzes N seconds instead).
@@ -108,6 +122,7 @@ case "$mode" in
       >/dev/null
     cmake --build "$fuzz" --parallel "$(nproc)" --target glint_fuzzers
     (cd "$fuzz" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L fuzz)
+    stage_done fuzz
     ;;
   *)
     echo "usage: scripts/setup.sh demo|test" >&2
