@@ -61,9 +61,13 @@ bool explain_unknown_option(const CLI::App& app, int argc, char** argv) {
     if (arg == "--") break;
     // A value such as -1,0,0 or -.5 is not an option.
     if (arg.size() < 2 || arg[0] != '-' || std::isdigit(static_cast<unsigned char>(arg[1])) || arg[1] == '.') continue;
-    const std::string name(arg.substr(0, arg.find('=')));
+    // -W800 is -W with its value; --msaa=4 is --msaa with its.
+    const bool long_form = arg.starts_with("--");
+    const std::string name(long_form ? arg.substr(0, arg.find('=')) : arg.substr(0, 2));
     if (command->get_option_no_throw(name) != nullptr) continue;
-    const std::string bare = name.substr(name.find_first_not_of('-'));
+    const std::size_t letters = name.find_first_not_of('-');
+    if (letters == std::string::npos) continue;  // "---" or "-=": CLI11's own message names it
+    const std::string bare = name.substr(letters);
     std::vector<std::string> known;
     for (const CLI::Option* option : command->get_options()) {
       if (option->get_group().empty()) continue;  // hidden: the batch's own restart options
@@ -72,7 +76,8 @@ bool explain_unknown_option(const CLI::App& app, int argc, char** argv) {
     std::string why;
     std::string row_name = bare;  // --bit-depth is the row "bit_depth"
     std::replace(row_name.begin(), row_name.end(), '-', '_');
-    if (const glint::OptionRow* row = glint::find_render_option(row_name); row != nullptr) {
+    const glint::OptionRow* row = glint::find_render_option(row_name);
+    if (command->get_name() == "tradeoff" && row != nullptr) {
       if (row->chooses_quality) why = "it measures every preset and engine itself";
       if (row->encoding) why = "it writes no images, so nothing is encoded";
     }

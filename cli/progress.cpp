@@ -9,6 +9,7 @@ namespace glint::cli {
 namespace {
 
 std::atomic<ProgressMode> chosen_mode{ProgressMode::automatic};
+std::atomic<ProgressLine*> alive_line{nullptr};  // one at a time: glint render's
 
 // Shown only once the work has taken this long (unless forced), so that a quick render prints nothing extra.
 constexpr auto quiet_for = std::chrono::seconds(1);
@@ -48,8 +49,13 @@ bool progress_wanted() {
   return isatty(STDERR_FILENO) != 0;
 }
 
+void clear_progress_line() {
+  if (ProgressLine* line = alive_line.load()) line->clear();
+}
+
 ProgressLine::ProgressLine() : active_(progress_wanted()), terminal_(isatty(STDERR_FILENO) != 0) {
-  if (!active_ || !terminal_) return;  // a log (--progress without a terminal) gets a line per stage instead
+  if (!active_ || !terminal_) return;
+  alive_line = this;  // a log (--progress without a terminal) gets a line per stage instead
   drawer_ = std::thread([this] {
     std::unique_lock lock(mutex_);
     while (!stopping_) {
@@ -67,6 +73,8 @@ ProgressLine::~ProgressLine() {
   }
   wake_.notify_all();
   if (drawer_.joinable()) drawer_.join();
+  ProgressLine* self = this;
+  alive_line.compare_exchange_strong(self, nullptr);
   if (drawn_) {
     std::fputs("\r\033[K", stderr);  // cleared for what follows ("wrote ...")
     std::fflush(stderr);
@@ -85,6 +93,17 @@ void ProgressLine::fraction(double done) {
   if (!active_) return;
   const std::lock_guard lock(mutex_);
   fraction_ = done;
+}
+
+void ProgressLine::clear() {
+  if (!active_) return;
+  const std::lock_guard lock(mutex_);
+  if (drawn_) {
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+    drawn_ = false;
+  }
+  stage_.clear();  // not drawn again until the next stage
 }
 
 void ProgressLine::draw_locked() {

@@ -28,6 +28,10 @@ void set_progress_mode_from(const ProgressFlags& flags);
 bool progress_wanted();
 bool progress_forced();
 
+// Clears the line of the ProgressLine alive, if any, before other text goes to stderr or stdout (print_message
+// calls it), so that "wrote ..." or a warning never lands on the end of it; the line comes back at its next stage.
+void clear_progress_line();
+
 class ProgressLine {
  public:
   // Starts the redrawing thread when progress is wanted; otherwise every call is a no-op.
@@ -38,6 +42,7 @@ class ProgressLine {
 
   void stage(std::string name, std::optional<double> fraction = std::nullopt);
   void fraction(double done);
+  void clear();
 
  private:
   void draw_locked();

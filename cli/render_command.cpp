@@ -124,6 +124,7 @@ void print_view(const RenderArguments& arguments, const JobResult& result, doubl
   Timings timings = result.timings;
   timings.startup_ms = startup_ms;
   timings.teardown_ms = 0.0;  // the context is never released: see the end of run_render
+  clear_progress_line();
   if (arguments.stats) print_stats(stderr, timings, result.frame);
   if (arguments.json) {
     nlohmann::json report = render_report(*result.scene, result.settings, result.gl_info, result.frame, timings,

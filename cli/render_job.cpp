@@ -381,6 +381,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
         settings = choice.settings;  // the reference engine where no GL setting is good enough
         made_with = choice.options;
         result.auto_quality = nlohmann::json::parse(choice.report);
+        clear_progress_line();
         std::fprintf(stderr, "glint: %s\n", choice.summary.c_str());
       }
       if (settings.frame.engine == Engine::gl) {

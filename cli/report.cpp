@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/memory.h"
+#include "cli/progress.h"
 #include "renderer/base/errors.h"
 #include "renderer/image/image_io.h"
 
@@ -20,6 +21,7 @@ std::string settings_summary(const RenderSettings& settings, const FrameStats& f
 }
 
 void print_message(const char* kind, const std::string& text) {
+  clear_progress_line();
   std::fprintf(stderr, "glint: %s: %s\n", kind, valid_utf8_for_message(text).c_str());
 }
 

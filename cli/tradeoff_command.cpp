@@ -3,6 +3,7 @@
 // single-knob variation of the GL engine's settings in one process; each row gets its cold first-frame time, its median
 // frame time, and its error against the reference.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -163,10 +164,28 @@ nlohmann::json json_number(double value) {
   return value;
 }
 
+// tools/plot_tradeoff.py beside the executable (the build copies it there) or where `cmake --install` puts it
+// (GLINT_LIB_DIR_FROM_BIN, with the OpenImageIO module), run by python3 with matplotlib; looked for before any
+// measurement.
+std::filesystem::path plot_script(const std::string& path) {
+  std::error_code ignored;
+  const std::filesystem::path folder = std::filesystem::read_symlink("/proc/self/exe", ignored).parent_path();
+  std::filesystem::path script = folder / "plot_tradeoff.py";
+  if (!std::filesystem::exists(script))
+    script = (folder / GLINT_LIB_DIR_FROM_BIN / "plot_tradeoff.py").lexically_normal();
+  if (!std::filesystem::exists(script)) {
+    throw OutputError(path, fmt::format("the plot script {} is missing (tools/plot_tradeoff.py belongs beside glint)",
+                                        script.string()));
+  }
+  return script;
+}
+
 // The files a tradeoff writes, reserved before any measurement (issue 29: a folder that could not be made, or a plot
-// format the script does not draw, failed only after the whole run). Renamed into place together at the end.
+// format the script does not draw, failed only after the whole run). The table's files are renamed into place at
+// the end, then the plot is drawn: a plot that fails keeps the table.
 struct TradeoffOutputs {
-  AtomicOutputs files;
+  AtomicOutputs files;  // the table: committed before the plot is drawn, so a failed plot keeps it
+  AtomicOutputs plot_file;
   std::filesystem::path csv, json, plot;  // the temporaries, empty where not asked for
 };
 
@@ -183,7 +202,10 @@ void reserve_outputs(const TradeoffArguments& arguments, TradeoffOutputs& output
   }
   if (!arguments.csv.empty()) outputs.csv = outputs.files.reserve(arguments.csv);
   if (!arguments.json.empty()) outputs.json = outputs.files.reserve(arguments.json);
-  if (!arguments.plot.empty()) outputs.plot = outputs.files.reserve(arguments.plot);
+  if (!arguments.plot.empty()) {
+    plot_script(arguments.plot);
+    outputs.plot = outputs.plot_file.reserve(arguments.plot);
+  }
 }
 
 void write_text_file(const std::filesystem::path& temporary, const std::string& path, const std::string& text) {
@@ -193,22 +215,15 @@ void write_text_file(const std::filesystem::path& temporary, const std::string& 
   if (!out) throw OutputError(path, "cannot write");
 }
 
-// tools/plot_tradeoff.py beside the executable (the build copies it there) or where `cmake --install` puts it
-// (GLINT_LIB_DIR_FROM_BIN, with the OpenImageIO module), run by python3 with matplotlib.
 void write_plot(AtomicOutputs& files, const std::filesystem::path& reserved, const std::string& path,
                 const std::string& csv, const std::string& title) {
   std::error_code ignored;
-  const std::filesystem::path folder = std::filesystem::read_symlink("/proc/self/exe", ignored).parent_path();
-  std::filesystem::path script = folder / "plot_tradeoff.py";
-  if (!std::filesystem::exists(script))
-    script = (folder / GLINT_LIB_DIR_FROM_BIN / "plot_tradeoff.py").lexically_normal();
-  if (!std::filesystem::exists(script)) {
-    throw OutputError(path, fmt::format("the plot script {} is missing (tools/plot_tradeoff.py belongs beside glint)",
-                                        script.string()));
-  }
-  // The script is another process: it reaches the temporary by its folder's name.
+  const std::filesystem::path script = plot_script(path);
+  // The script is another process: it reaches the temporary by its folder's name. Its data goes to the system's
+  // temporary folder, as a name beside a temporary already as long as the folder allows would not fit.
   const std::filesystem::path temporary = files.named_path(reserved);
-  const std::filesystem::path data = temporary.string() + ".csv";
+  const std::filesystem::path data =
+      std::filesystem::temp_directory_path() / fmt::format("glint-tradeoff-{}.csv", ::getpid());
   {
     std::ofstream out(data, std::ios::binary);
     out << csv;
@@ -354,11 +369,12 @@ int run_tradeoff(const TradeoffArguments& arguments) {
     report["rows"] = list_json;
     write_text_file(outputs.json, arguments.json, json_text(report, 2) + "\n");
   }
+  outputs.files.commit();  // the table is in place whatever becomes of the plot
   if (!arguments.plot.empty()) {
-    write_plot(outputs.files, outputs.plot, arguments.plot, csv,
+    write_plot(outputs.plot_file, outputs.plot, arguments.plot, csv,
                fmt::format("{} at {}x{}, {}", scene.file, width, height, gl_renderer));
+    outputs.plot_file.commit();
   }
-  outputs.files.commit();
   return 0;
 }
 

@@ -38,7 +38,7 @@ if ((${#missing[@]})); then
 fi
 
 # Each stage of the test says how long it took (issue 29 §8: what CI costs, stage by stage, on the machine it ran on).
-stage_started=$SECONDS
+stage_started=0  # from the start of the script: the packages too
 stage_done() {
   echo "glint setup: stage '$1' took $((SECONDS - stage_started)) s"
   stage_started=$SECONDS
@@ -109,7 +109,7 @@ case "$mode" in
       -DGLINT_WERROR=OFF -DGLINT_SANITIZE=ON >/dev/null
     cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
     (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit|Webp')
+      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit|Webp|PngMetadata')
     stage_done sanitizers
     # The libFuzzer targets (tests/fuzz), in a clang tree of their own: each fuzzes a bounded number of executions
     # from its seeds, and every input once kept in tests/fuzz/regressions is replayed (CTest label fuzz;

@@ -111,3 +111,8 @@ add_test(NAME cli.rule_no_progress_into_a_pipe COMMAND $<TARGET_FILE:glint> rend
                                                        --reference-samples 1 -W 16 -H 12 -o ${GLINT_RULES_WORK}/quiet.png)
 set_tests_properties(cli.rule_no_progress_into_a_pipe PROPERTIES LABELS cli
                      FAIL_REGULAR_EXPRESSION "glint: drawing|glint: reference engine|glint: encoding")
+# An option CLI11 took with its value attached (-W800) is not blamed for the unknown one after it; dashes alone are
+# a usage error, not an internal one.
+glint_cli_test(rule_unknown_option_after_an_attached_value 2 "glint render: unknown option --bogus"
+               render -W800 --bogus)
+glint_cli_test(rule_dashes_alone_are_a_usage_error 2 "glint: error: .*---" probe ---)

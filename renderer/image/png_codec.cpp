@@ -619,12 +619,18 @@ std::map<std::string, std::string> png_text_chunks(std::span<const unsigned char
   if (bytes.size() < 8 || !std::equal(signature.begin(), signature.end(), bytes.begin()))
     throw InputError(name, "", "cannot read PNG: not a PNG file (no PNG signature)");
   check_chunk_lengths(bytes, name);
-  constexpr std::size_t text_limit = std::size_t{16} << 20;
+  // One budget for all the text a file inflates to, however many chunks hold it (a small zTXt can inflate to
+  // gigabytes, and a thousand of them to a thousand times that).
+  std::size_t text_budget = std::size_t{16} << 20;
   std::map<std::string, std::string> text;
   for (std::size_t offset = 8; offset + 12 <= bytes.size();) {
     const std::uint32_t length = static_cast<std::uint32_t>(bytes[offset]) << 24 |
                                  static_cast<std::uint32_t>(bytes[offset + 1]) << 16 |
                                  static_cast<std::uint32_t>(bytes[offset + 2]) << 8 | bytes[offset + 3];
+    if (length > bytes.size() - offset - 12) {  // its data and its CRC must both be in the file
+      throw InputError(name, "",
+                       fmt::format("cannot read PNG: a chunk declares {} bytes, more than the file holds", length));
+    }
     const std::string type(reinterpret_cast<const char*>(bytes.data() + offset + 4), 4);
     const std::span<const unsigned char> body = bytes.subspan(offset + 8, length);
     const std::uint32_t stored_crc = static_cast<std::uint32_t>(bytes[offset + 8 + length]) << 24 |
@@ -644,7 +650,7 @@ std::map<std::string, std::string> png_text_chunks(std::span<const unsigned char
     if (type == "tEXt") {
       value = std::string(rest.begin(), rest.end());
     } else if (type == "zTXt") {
-      if (!rest.empty() && rest[0] == 0) value = inflate_text(rest.subspan(1), text_limit);
+      if (!rest.empty() && rest[0] == 0) value = inflate_text(rest.subspan(1), text_budget);
     } else if (rest.size() >= 2) {  // iTXt: compression flag, method, language, translated keyword, text
       const bool compressed = rest[0] != 0;
       rest = rest.subspan(2);
@@ -653,9 +659,13 @@ std::map<std::string, std::string> png_text_chunks(std::span<const unsigned char
         rest = end == rest.end() ? std::span<const unsigned char>()
                                  : rest.subspan(static_cast<std::size_t>(end - rest.begin()) + 1);
       }
-      value = compressed ? inflate_text(rest, text_limit) : std::string(rest.begin(), rest.end());
+      value = compressed ? inflate_text(rest, text_budget) : std::string(rest.begin(), rest.end());
     }
-    if (value) text[key] = std::move(*value);
+    if (!value) continue;
+    if (value->size() > text_budget)
+      throw InputError(name, "", "cannot read PNG: its text chunks hold more than 16 MiB");
+    text_budget -= value->size();
+    text[key] = std::move(*value);
   }
   return text;
 }

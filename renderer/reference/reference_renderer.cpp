@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <system_error>
 #include <thread>
 
 #include "renderer/base/stopwatch.h"
@@ -550,9 +551,16 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
       if (!failed.exchange(true)) failure = std::current_exception();
     }
   };
-  std::vector<std::thread> workers;
+  std::vector<std::jthread> workers;  // joined however this scope ends
   workers.reserve(threads);
-  for (unsigned i = 0; i < threads; ++i) workers.emplace_back(work);
+  for (unsigned i = 0; i < threads; ++i) {
+    try {
+      workers.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // no more threads to be had (a pids limit): the rows go to those that started
+    }
+  }
+  if (workers.empty()) work();
   if (progress) {
     while (rows_done < image.height && !failed) {
       progress(static_cast<double>(rows_done) / image.height);
@@ -560,14 +568,14 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
     }
     progress(1.0);
   }
-  for (std::thread& worker : workers) worker.join();
+  for (std::jthread& worker : workers) worker.join();
   if (failure) std::rethrow_exception(failure);
   out.trace_ms = elapsed_ms(trace_start);
   out.width = image.width;
   out.height = image.height;
   out.samples_per_axis = settings.frame.reference_samples;
   out.jittered = settings.frame.reference_jitter;
-  out.threads = threads;
+  out.threads = std::max<unsigned>(1, static_cast<unsigned>(workers.size()));  // those that started
   out.anything_drawn = std::any_of(image.surfaces.begin(), image.surfaces.end(),
                                    [](const ReferenceSurface& s) { return s.instance != ReferenceSurface::none; });
   return image;

@@ -558,6 +558,14 @@ TEST_F(ImageIoTest, PngMetadataIsReadWithoutDecodingThePixels) {
     out << bad_crc;
   }
   EXPECT_THROW(read_image_metadata(file("bad_crc.png")), InputError);
+  // A file cut inside its last chunk's CRC is an error, never a read past its end (ASan sees that one).
+  std::string cut = png_of_chunks({PngChunk{"tEXt", std::string("a") + '\0' + "bc"}});
+  cut.resize(cut.size() - 4);
+  {
+    std::ofstream out(file("cut.png"), std::ios::binary);
+    out << cut;
+  }
+  EXPECT_THROW(read_image_metadata(file("cut.png")), InputError);
 }
 
 TEST_F(ImageIoTest, InvalidMetadataKeyIsRefused) {
