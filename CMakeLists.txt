@@ -14,13 +14,16 @@ option(GLINT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" ON)
 # AddressSanitizer + UndefinedBehaviorSanitizer for everything built here (the test command builds such a
 # tree to run the loaders' tests on malformed input: no crash, no out-of-bounds read, no UB).
 option(GLINT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+set(GLINT_GLTF_FIXTURES_FROM "" CACHE PATH
+    "A folder of glTF fixtures another tree generated (its gltf-fixtures/), used instead of building the generator")
 if(GLINT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# libFuzzer targets (tests/fuzz/, issue 15): a tree of its own, built with clang, every library instrumented for
-# coverage and the sanitizers; the test command builds it and CTest runs each target for a bounded time.
+# libFuzzer targets (tests/fuzz/, issue 15): a clang tree, every library instrumented for coverage and the
+# sanitizers; the test command builds them in its sanitized tree beside the loaders' tests and CTest runs each target
+# for a bounded number of executions.
 option(GLINT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 if(GLINT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

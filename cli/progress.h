@@ -4,13 +4,18 @@
 // engine's rows) and the time so far. By default it appears only when stderr is a terminal and the work has taken
 // a second already, so short renders and pipelines see nothing; --progress shows it from the start anywhere,
 // --quiet never.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+
+// Declared, not included: CLI11 costs ~4 s of compile time in every file that includes it, and the files that
+// report progress (render_job.cpp, report.cpp) build no command line.
+namespace CLI {
+class App;
+}
 
 namespace glint::cli {
 

@@ -99,30 +99,29 @@ case "$mode" in
     # --junit, in build/tests/golden/junit/).
     (cd "$build" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600 --output-junit "$build/ctest-junit.xml")
     stage_done ctest
-    # The loaders again under AddressSanitizer and UndefinedBehaviorSanitizer, on every malformed input
-    # (unit tests, the shared invalid glTF files, corruptions, the generated fixtures). Mesa's own allocations
-    # are not glint's: no leak check.
-    # Without -Werror: GCC 12's -Wmaybe-uninitialized misfires inside libstdc++ when sanitizers instrument it.
+    # One clang tree for the sanitizers and the fuzzers, with OSS-Fuzz's flags (-O1, line tables, assertions on):
+    # the wings a stranger's bytes reach (base, image, loaders, compare) and the glTF tests again under
+    # AddressSanitizer and UndefinedBehaviorSanitizer, on every malformed input (unit tests, the shared invalid glTF
+    # files, corruptions, the generated fixtures), and the libFuzzer targets (tests/fuzz), each fuzzing a bounded
+    # number of executions from its seeds and replaying every input once kept in tests/fuzz/regressions
+    # (-DGLINT_FUZZ_SECONDS=N fuzzes N seconds instead). Only the libraries those tests link are built, once for
+    # both; the glTF fixtures are the release tree's. Mesa's own allocations are not glint's: no leak check in
+    # the unit tests (the fuzzers check leaks).
     sanitized=${SANITIZE_BUILD_DIR:-$build-sanitize}
-    # -O1 -g1: line numbers in the reports at a fraction of a full debug build's compile time.
-    cmake -S "$here" -B "$sanitized" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-      -DGLINT_WERROR=OFF -DGLINT_SANITIZE=ON >/dev/null
-    cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_tests glint_gltf_tests
-    (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf' -R 'Gltf|Uri|ImageIdent|Json|SharedAssets|Fixture|ImageCompare|Flip|Ssim|ToDisplay|Junit|Webp|PngMetadata')
-    stage_done sanitizers
-    # The libFuzzer targets (tests/fuzz), in a clang tree of their own: each fuzzes a bounded number of executions
-    # from its seeds, and every input once kept in tests/fuzz/regressions is replayed (CTest label fuzz;
-    # -DGLINT_FUZZ_SECONDS=N fuzzes N seconds instead).
-    fuzz=${FUZZ_BUILD_DIR:-$build-fuzz}
     seeds=()
     [[ -d $here/../shared/assets ]] && seeds=(-DGLINT_FUZZ_SEEDS="$here/../shared/assets")
-    cmake -S "$here" -B "$fuzz" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
-      -DCMAKE_C_COMPILER=clang-14 -DGLINT_FUZZ=ON -DGLINT_BUILD_TESTS=OFF -DGLINT_BUILD_BENCHMARKS=OFF "${seeds[@]}" \
-      >/dev/null
-    cmake --build "$fuzz" --parallel "$(nproc)" --target glint_fuzzers
-    (cd "$fuzz" && ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L fuzz)
-    stage_done fuzz
+    cmake -S "$here" -B "$sanitized" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug \
+      -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" -DCMAKE_C_FLAGS_DEBUG="-O1 -gline-tables-only" \
+      -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DGLINT_FUZZ=ON -DGLINT_BUILD_BENCHMARKS=OFF \
+      -DGLINT_GLTF_FIXTURES_FROM="$build/gltf-fixtures" "${seeds[@]}" >/dev/null
+    cmake --build "$sanitized" --parallel "$(nproc)" --target glint_unit_base_tests glint_unit_image_tests \
+      glint_unit_loaders_tests glint_unit_compare_tests glint_gltf_tests glint_fuzzers
+    # The other wings' tests are not built here (CTest lists them as NOT_BUILT); the validator test is the release
+    # tree's.
+    (cd "$sanitized" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --output-on-failure --parallel "$(nproc)" --timeout 600 -L 'unit|gltf|fuzz' \
+        -E 'NOT_BUILT|fixtures_pass_gltf_validator')
+    stage_done "sanitizers and fuzzers"
     ;;
   *)
     echo "usage: scripts/setup.sh demo|test" >&2

@@ -1,5 +1,12 @@
 include(GoogleTest)
 
+# Test code is compiled at -O1 in an optimized tree, where the libraries it tests keep the build type's flags (-O3 in
+# Release): the test bodies and the fixture generator compile a third faster (unit/loaders/json_scene_test.cpp:
+# 16 s -> 11 s; all test code 412 s -> 272 s of CPU) and CTest takes no longer (docs/dev/testing.md, "What the test
+# command costs"). The sanitized tree is left as it is: -O0 there cut its test code's compile time by 40 % but doubled
+# the unit tests' run time, whose inner loops inline the libraries' header code.
+set(GLINT_TEST_CODE_OPTIMIZATION $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+
 # One GoogleTest executable per folder of *_test.cpp files, its tests discovered into CTest under LABEL, linked
 # with only the wings named after LIBRARIES: a test of the image wing that needed GL would not link.
 function(glint_test_executable name folder label)
@@ -7,6 +14,7 @@ function(glint_test_executable name folder label)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} glint_warnings GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${GLINT_TEST_CODE_OPTIMIZATION})
   target_compile_definitions(${name} PRIVATE
     GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GLINT_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
@@ -47,20 +55,36 @@ set_tests_properties(stability.softpipe PROPERTIES LABELS stability SKIP_RETURN_
 # The generated glTF fixtures: a generator that links nothing of glint (its expectations must not share the
 # code they check) writes them at build time; glint_gltf_tests renders them (gltf/fixtures_test.cpp, one
 # test per fixture, discovered from the folder's index.json) and the Khronos glTF-Validator checks them.
-set(GLINT_GLTF_FIXTURES_DIR ${PROJECT_BINARY_DIR}/gltf-fixtures)
-add_executable(glint_gltf_fixture_generator
-               gltf/fixtures/main.cpp gltf/fixtures/fixture_builder.cpp gltf/fixtures/containers_fixtures.cpp
-               gltf/fixtures/accessors_fixtures.cpp gltf/fixtures/primitives_fixtures.cpp
-               gltf/fixtures/nodes_fixtures.cpp gltf/fixtures/scenes_cameras_fixtures.cpp
-               gltf/fixtures/materials_fixtures.cpp gltf/fixtures/textures_fixtures.cpp
-               gltf/fixtures/lights_fixtures.cpp gltf/fixtures/deformation_fixtures.cpp)
-target_link_libraries(glint_gltf_fixture_generator PRIVATE glm::glm nlohmann_json::nlohmann_json fmt::fmt glint_warnings)
-target_include_directories(glint_gltf_fixture_generator PRIVATE ${PROJECT_SOURCE_DIR})
-add_custom_command(OUTPUT ${GLINT_GLTF_FIXTURES_DIR}/index.json
-                   COMMAND glint_gltf_fixture_generator ${GLINT_GLTF_FIXTURES_DIR}
-                   DEPENDS glint_gltf_fixture_generator
-                   COMMENT "Generating the glTF fixtures in ${GLINT_GLTF_FIXTURES_DIR}")
-add_custom_target(glint_gltf_fixtures DEPENDS ${GLINT_GLTF_FIXTURES_DIR}/index.json)
+# GLINT_GLTF_FIXTURES_FROM names a folder another tree generated (the sanitized tree of scripts/setup.sh takes the
+# release tree's): the fixtures are the same bytes wherever they are made, so the generator is not built twice.
+if(GLINT_GLTF_FIXTURES_FROM)
+  if(NOT EXISTS ${GLINT_GLTF_FIXTURES_FROM}/index.json)
+    message(FATAL_ERROR "glint: GLINT_GLTF_FIXTURES_FROM=${GLINT_GLTF_FIXTURES_FROM} holds no index.json "
+                        "(build the target glint_gltf_fixtures in the tree it comes from first)")
+  endif()
+  set(GLINT_GLTF_FIXTURES_DIR ${GLINT_GLTF_FIXTURES_FROM})
+  add_custom_target(glint_gltf_fixtures)
+else()
+  set(GLINT_GLTF_FIXTURES_DIR ${PROJECT_BINARY_DIR}/gltf-fixtures)
+  add_executable(glint_gltf_fixture_generator
+                 gltf/fixtures/main.cpp gltf/fixtures/fixture_builder.cpp gltf/fixtures/containers_fixtures.cpp
+                 gltf/fixtures/accessors_fixtures.cpp gltf/fixtures/primitives_fixtures.cpp
+                 gltf/fixtures/nodes_fixtures.cpp gltf/fixtures/scenes_cameras_fixtures.cpp
+                 gltf/fixtures/materials_fixtures.cpp gltf/fixtures/textures_fixtures.cpp
+                 gltf/fixtures/lights_fixtures.cpp gltf/fixtures/deformation_fixtures.cpp)
+  target_link_libraries(glint_gltf_fixture_generator PRIVATE glm::glm nlohmann_json::nlohmann_json fmt::fmt
+                                                             glint_warnings)
+  target_include_directories(glint_gltf_fixture_generator PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(glint_gltf_fixture_generator PRIVATE ${GLINT_TEST_CODE_OPTIMIZATION})
+  # Built with a tree's sanitizers, the generator's own allocations (nlohmann::ordered_json's, at exit) would stop
+  # the build on LeakSanitizer's report: it is test code making fixtures, not code under test.
+  add_custom_command(OUTPUT ${GLINT_GLTF_FIXTURES_DIR}/index.json
+                     COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+                             $<TARGET_FILE:glint_gltf_fixture_generator> ${GLINT_GLTF_FIXTURES_DIR}
+                     DEPENDS glint_gltf_fixture_generator
+                     COMMENT "Generating the glTF fixtures in ${GLINT_GLTF_FIXTURES_DIR}")
+  add_custom_target(glint_gltf_fixtures DEPENDS ${GLINT_GLTF_FIXTURES_DIR}/index.json)
+endif()
 add_dependencies(glint_gltf_tests glint_gltf_fixtures)
 # A changed fixture list relinks the tests, so that gtest_discover_tests lists the new set.
 set_property(TARGET glint_gltf_tests APPEND PROPERTY LINK_DEPENDS ${GLINT_GLTF_FIXTURES_DIR}/index.json)
@@ -134,3 +158,13 @@ add_test(NAME bench.alternate_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/alternate.py --rounds 1 --cwd ${CMAKE_CURRENT_BINARY_DIR}
                  "glint=$<TARGET_FILE:glint> render -W 40 -H 30 -o alternate_smoke.png")
 set_tests_properties(bench.speed_smoke bench.aa_quality_smoke bench.alternate_smoke PROPERTIES LABELS bench)
+
+# The longest tests (5-25 s each on the project's 2-core VM) start first: CTest runs a higher COST first, and a
+# fresh tree has no timings of its own yet, so one of them could otherwise be left running alone at the end.
+foreach(long_test cli.hostile_inputs cli.compare_artefacts_and_golden_workflow cli.gltf_compressed_variants
+                  cli.interrupts cli.batch cli.fault_injection cli.alpha_convention cli.batch_slurm_array
+                  cli.readme_examples cli.install)
+  if(TEST ${long_test})
+    set_tests_properties(${long_test} PROPERTIES COST 20)
+  endif()
+endforeach()

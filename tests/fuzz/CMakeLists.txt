@@ -3,7 +3,7 @@
 # bounded number of executions from its seed corpora, and replays every input kept in regressions/TARGET/. A crash, a
 # leak, a timeout (-timeout=10 s an input), an input past -rss_limit_mb=2048 or one allocation past
 # -malloc_limit_mb=1024 (the largest a valid input needs is a 2^25-pixel float image, 512 MiB) fails the test; libFuzzer
-# writes the input to build-fuzz/fuzz-artifacts/.
+# writes the input to fuzz-artifacts/ of the tree (build-sanitize/ for the test command's).
 # The bound is a number of executions (each target's RUNS, 3-40 s on the project's 2-core VM), not a time, with a
 # fixed seed and an empty corpus folder made afresh for each run, so that a run goes as far on a fast machine as on a
 # slow one and starts where the runs before the commit started (a timed run on a faster machine went further and
@@ -15,23 +15,34 @@
 set(GLINT_FUZZ_SECONDS 0 CACHE STRING "N > 0: CTest fuzzes each target for N seconds instead of its execution budget")
 set(GLINT_FUZZ_SEEDS "" CACHE STRING "Further seed folders for every target (;-separated), e.g. the shared assets")
 
-# The glTF fixture generator (it links nothing of glint) makes seeds for the glTF, GLB and texture targets.
-set(fixtures ${CMAKE_CURRENT_BINARY_DIR}/seeds/gltf-fixtures)
-add_executable(glint_fuzz_fixture_generator
-               ../gltf/fixtures/main.cpp ../gltf/fixtures/fixture_builder.cpp ../gltf/fixtures/containers_fixtures.cpp
-               ../gltf/fixtures/accessors_fixtures.cpp ../gltf/fixtures/primitives_fixtures.cpp
-               ../gltf/fixtures/nodes_fixtures.cpp ../gltf/fixtures/scenes_cameras_fixtures.cpp
-               ../gltf/fixtures/materials_fixtures.cpp ../gltf/fixtures/textures_fixtures.cpp
-               ../gltf/fixtures/lights_fixtures.cpp ../gltf/fixtures/deformation_fixtures.cpp)
-target_link_libraries(glint_fuzz_fixture_generator PRIVATE glm::glm nlohmann_json::nlohmann_json fmt::fmt)
-target_include_directories(glint_fuzz_fixture_generator PRIVATE ${PROJECT_SOURCE_DIR})
-# Built with the tree's sanitizers, the generator's own allocations (nlohmann::ordered_json's, at exit) would stop
-# the build on LeakSanitizer's report: it is test code making seeds, not a target, so leaks are not checked there.
-add_custom_command(OUTPUT ${fixtures}/index.json
-                   COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0 $<TARGET_FILE:glint_fuzz_fixture_generator>
-                           ${fixtures}
-                   DEPENDS glint_fuzz_fixture_generator COMMENT "Generating glTF fixtures as fuzz seeds")
-add_custom_target(glint_fuzz_seeds DEPENDS ${fixtures}/index.json)
+# The glTF fixtures (tests/gltf/fixtures, a generator that links nothing of glint) are seeds for the glTF, GLB and
+# texture targets: the test suite's own where this tree builds it too (scripts/setup.sh's sanitized tree, whose
+# fixtures come from the release tree: GLINT_GLTF_FIXTURES_FROM), else a generator of this folder's.
+if(TARGET glint_gltf_fixtures)
+  set(fixtures ${GLINT_GLTF_FIXTURES_DIR})
+  add_custom_target(glint_fuzz_seeds)
+  add_dependencies(glint_fuzz_seeds glint_gltf_fixtures)
+elseif(GLINT_GLTF_FIXTURES_FROM)
+  set(fixtures ${GLINT_GLTF_FIXTURES_FROM})
+  add_custom_target(glint_fuzz_seeds)
+else()
+  set(fixtures ${CMAKE_CURRENT_BINARY_DIR}/seeds/gltf-fixtures)
+  add_executable(glint_fuzz_fixture_generator
+                 ../gltf/fixtures/main.cpp ../gltf/fixtures/fixture_builder.cpp ../gltf/fixtures/containers_fixtures.cpp
+                 ../gltf/fixtures/accessors_fixtures.cpp ../gltf/fixtures/primitives_fixtures.cpp
+                 ../gltf/fixtures/nodes_fixtures.cpp ../gltf/fixtures/scenes_cameras_fixtures.cpp
+                 ../gltf/fixtures/materials_fixtures.cpp ../gltf/fixtures/textures_fixtures.cpp
+                 ../gltf/fixtures/lights_fixtures.cpp ../gltf/fixtures/deformation_fixtures.cpp)
+  target_link_libraries(glint_fuzz_fixture_generator PRIVATE glm::glm nlohmann_json::nlohmann_json fmt::fmt)
+  target_include_directories(glint_fuzz_fixture_generator PRIVATE ${PROJECT_SOURCE_DIR})
+  # Built with the tree's sanitizers, the generator's own allocations (nlohmann::ordered_json's, at exit) would stop
+  # the build on LeakSanitizer's report: it is test code making seeds, not a target, so leaks are not checked there.
+  add_custom_command(OUTPUT ${fixtures}/index.json
+                     COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+                             $<TARGET_FILE:glint_fuzz_fixture_generator> ${fixtures}
+                     DEPENDS glint_fuzz_fixture_generator COMMENT "Generating glTF fixtures as fuzz seeds")
+  add_custom_target(glint_fuzz_seeds DEPENDS ${fixtures}/index.json)
+endif()
 
 add_custom_target(glint_fuzzers)
 # glint_fuzzer(NAME SOURCE LIBRARIES DICTIONARY RUNS executions [DEFINES values...] SEEDS folders...)
@@ -67,7 +78,9 @@ function(glint_fuzzer name source libraries dictionary)
                    $<$<NOT:$<BOOL:${GLINT_FUZZ_SECONDS}>>:-max_total_time=240>
                    -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 -artifact_prefix=${artifacts}/${name}-
                    ${dictionary_option} -print_final_stats=1 ${fresh} ${seeds})
-  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
+  # COST: the fuzz runs (7-57 s each) start before the tests of the same tree (each under a second).
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1"
+                                               COST 50)
   # Every input that ever made a target fail, replayed once each.
   set(kept ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   if(EXISTS ${kept})

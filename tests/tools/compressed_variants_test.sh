@@ -38,28 +38,45 @@ variants=(
   "webp|webp|--fail 16/255 --failpercent 5 --hardfail 1"
 )
 
-encode() {  # encode OUT COMMAND ARGS... ; glTF-Transform's own failure is the test's failure
-  local out=$1
-  shift
-  local command=$1
-  shift
-  "$transform" "$command" "$source" "$out" "$@" >"$out.log" 2>&1 || fail "gltf-transform $command $source: $(tail -3 "$out.log")"
+# Every file glTF-Transform makes, in one Node process (gltf_transform_each.mjs runs the CLI's own command line once
+# per line: the same bytes as one `gltf-transform` a file, without loading the CLI 80 times); glTF-Transform's own
+# failure is the test's failure.
+package=$(cd "$(dirname "$(readlink -f "$transform")")/.." && pwd)
+commands=$work/commands.tsv
+: >"$commands"
+encoding() {  # encoding OUT COMMAND ARGS...: one line of the commands file
+  local out=$1 command=$2
+  shift 2
+  local IFS=$'\t'
+  echo "$command"$'\t'"$source"$'\t'"$out${*:+$'\t'$*}" >>"$commands"
 }
-
-compared=0
+scenes=()
 for model in "${models[@]}"; do
   source=$assets/$model
   [[ -f $source ]] || fail "missing sample model $source"
   name=$(basename "${model%.*}")
-  encode "$work/$name.copy.glb" copy
-  "$glint" render "$work/$name.copy.glb" -W 320 -H 240 -o "$work/$name.copy.png" >/dev/null 2>"$work/$name.copy.err" ||
-    fail "$name: the uncompressed copy does not render: $(cat "$work/$name.copy.err")"
+  encoding "$work/$name.copy.glb" copy
+  scenes+=("$work/$name.copy.glb")
   for variant in "${variants[@]}"; do
-    IFS='|' read -r label command thresholds <<<"$variant"
+    IFS='|' read -r label command _ <<<"$variant"
     # shellcheck disable=SC2086  # the command and its options are words
-    encode "$work/$name.$label.glb" $command
-    "$glint" render "$work/$name.$label.glb" -W 320 -H 240 -o "$work/$name.$label.png" >/dev/null 2>"$work/$name.$label.err" ||
-      fail "$name $label: glint cannot render it: $(cat "$work/$name.$label.err")"
+    encoding "$work/$name.$label.glb" $command
+    scenes+=("$work/$name.$label.glb")
+  done
+done
+node "$(dirname "$0")/gltf_transform_each.mjs" "$package" "$commands" >"$work/gltf-transform.log" 2>&1 ||
+  fail "$(tail -3 "$work/gltf-transform.log")"
+
+# Every file rendered by one glint process, each to its own image (NAME.LABEL.png); a file glint cannot render is
+# named in glint's error.
+"$glint" render "${scenes[@]}" -W 320 -H 240 -o "$work/{stem}.png" >/dev/null 2>"$work/render.err" ||
+  fail "glint cannot render every file: $(grep -v 'views failed' "$work/render.err" | head -3)"
+
+compared=0
+for model in "${models[@]}"; do
+  name=$(basename "${model%.*}")
+  for variant in "${variants[@]}"; do
+    IFS='|' read -r label _ thresholds <<<"$variant"
     # shellcheck disable=SC2086
     if ! report=$("$glint" compare "$work/$name.$label.png" "$work/$name.copy.png" $thresholds --no-perceptual 2>&1); then
       fail "$name $label: differs from the uncompressed copy beyond $thresholds: $report"

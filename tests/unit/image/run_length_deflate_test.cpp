@@ -27,7 +27,7 @@ std::vector<unsigned char> inflate_raw(const std::vector<unsigned char>& stream,
   z.next_out = out.data();
   z.avail_out = static_cast<uInt>(out.size());
   status = inflate(&z, Z_FINISH);
-  out.resize(out.size() - z.avail_out);
+  out.erase(out.end() - static_cast<std::ptrdiff_t>(z.avail_out), out.end());  // shrinks only: never fills
   const bool used_all = z.avail_in == 0;
   inflateEnd(&z);
   if (!used_all) status = Z_DATA_ERROR;
