@@ -253,20 +253,62 @@ bool all_exist(const std::vector<std::string>& files) {
   });
 }
 
-// The progress bar on a terminal: done/total, rate, ETA, failures.
-void draw_progress(std::size_t done, std::size_t total, std::size_t failed, double seconds) {
-  constexpr int columns = 30;
-  const double fraction = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-  const int filled = static_cast<int>(fraction * columns);
-  const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
-  const std::string eta =
-      rate > 0 && done < total ? fmt::format(", ETA {:.0f} s", static_cast<double>(total - done) / rate) : "";
-  std::fprintf(stderr, "\rglint: batch [%s%s] %zu/%zu jobs, %.1f images/s%s%s\033[K",
-               std::string(static_cast<std::size_t>(filled), '#').c_str(),
-               std::string(static_cast<std::size_t>(columns - filled), '.').c_str(), done, total, rate, eta.c_str(),
-               failed ? fmt::format(", {} failed", failed).c_str() : "");
-  std::fflush(stderr);
-}
+// The batch's progress (docs/cli.md, "Progress"): done/total, rate, ETA, failures. On a terminal, a bar redrawn in
+// place after each job; into a log (--progress without a terminal), the same words as a line of their own every
+// few seconds and at the end, with no carriage returns or escape codes for the log to keep.
+class BatchProgress {
+ public:
+  explicit BatchProgress(bool wanted) : wanted_(wanted), terminal_(isatty(STDERR_FILENO) != 0) {}
+
+  // Before other text goes to stderr: the bar's line is cleared so that the text starts a line of its own.
+  void clear() const {
+    if (wanted_ && terminal_) std::fputs("\r\033[K", stderr);
+  }
+
+  void draw(std::size_t done, std::size_t total, std::size_t failed, double seconds) {
+    if (!wanted_) return;
+    if (!terminal_) {
+      if (done < total && last_logged_ && seconds - *last_logged_ < log_every_seconds) return;
+      last_logged_ = seconds;
+      last_logged_done_ = done;
+    }
+    constexpr int columns = 30;
+    const double fraction = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+    const int filled = static_cast<int>(fraction * columns);
+    const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
+    const std::string eta =
+        rate > 0 && done < total ? fmt::format(", ETA {:.0f} s", static_cast<double>(total - done) / rate) : "";
+    const std::string failures = failed ? fmt::format(", {} failed", failed) : "";
+    if (terminal_) {
+      std::fprintf(stderr, "\rglint: batch [%s%s] %zu/%zu jobs, %.1f images/s%s%s\033[K",
+                   std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                   std::string(static_cast<std::size_t>(columns - filled), '.').c_str(), done, total, rate, eta.c_str(),
+                   failures.c_str());
+    } else {
+      std::fprintf(stderr, "glint: batch %zu/%zu jobs, %.1f images/s%s%s, %.1f s\n", done, total, rate, eta.c_str(),
+                   failures.c_str(), seconds);
+    }
+    std::fflush(stderr);
+  }
+
+  // The end of the batch: the bar's line ended; a log has its last count.
+  void finish(std::size_t done, std::size_t total, std::size_t failed, double seconds) {
+    if (!wanted_) return;
+    if (terminal_) {
+      std::fputs("\n", stderr);
+    } else if (last_logged_done_ != done) {
+      last_logged_.reset();
+      draw(done, total, failed, seconds);
+    }
+  }
+
+ private:
+  static constexpr double log_every_seconds = 5.0;
+  bool wanted_;
+  bool terminal_;
+  std::optional<double> last_logged_;  // a log's last line, in seconds since the batch began
+  std::optional<std::size_t> last_logged_done_;
+};
 
 nlohmann::json timings_json(const Timings& t, double total_ms) {
   return {{"load", t.load_ms}, {"context", t.context_ms},   {"compile", t.compile_ms}, {"upload", t.upload_ms},
@@ -296,7 +338,7 @@ int run_batch(const BatchArguments& arguments) {
   }
 
   set_progress_mode_from(arguments.progress);
-  const bool progress = progress_wanted();
+  BatchProgress progress(progress_wanted());
   const bool json_lines = isatty(STDOUT_FILENO) == 0;
   // The jobs begun and not yet reported, by index: a second signal reports them "interrupted". Each line is printed
   // under the lock, so that a job is reported once, one way or the other.
@@ -306,7 +348,7 @@ int run_batch(const BatchArguments& arguments) {
   on_interrupt(
       [&](int signal) {
         stop_signal.store(signal);
-        if (progress) std::fprintf(stderr, "\r\033[K");
+        progress.clear();
         print_message("note", fmt::format("stopping after job {} (the jobs in flight finish); send the signal again "
                                           "(press Ctrl-C again) to abort",
                                           rendering.load()));
@@ -349,7 +391,7 @@ int run_batch(const BatchArguments& arguments) {
       line["status"] = "failed";
       line["error"] = error->what();
       line["exit_code"] = static_cast<int>(error->code());
-      if (progress) std::fprintf(stderr, "\r\033[K");
+      progress.clear();
       print_message("error", fmt::format("{} (job {}): {}", location, line["job"].get<std::size_t>(), error->what()));
     }
     ++done;
@@ -359,7 +401,7 @@ int run_batch(const BatchArguments& arguments) {
       std::printf("%s\n", json_text(line).c_str());
       std::fflush(stdout);
     }
-    if (progress) draw_progress(done, shard_jobs, failed, batch_ms() / 1000.0);
+    progress.draw(done, shard_jobs, failed, batch_ms() / 1000.0);
   };
 
   std::optional<Watchdog> watchdog;
@@ -369,7 +411,7 @@ int run_batch(const BatchArguments& arguments) {
       line["status"] = "failed";
       line["error"] = fmt::format("timed out after {} s", limit);
       line["exit_code"] = static_cast<int>(ExitCode::no_backend);
-      if (progress) std::fprintf(stderr, "\r\033[K");
+      progress.clear();
       print_message("error", fmt::format("{} (job {}): timed out after {} s; the batch restarts itself to go on",
                                          job.location, job.index, limit));
       if (json_lines) std::printf("%s\n", json_text(line).c_str());
@@ -508,7 +550,7 @@ int run_batch(const BatchArguments& arguments) {
     }
   }
   land();
-  if (progress) std::fprintf(stderr, "\n");
+  progress.finish(done, shard_jobs, failed, batch_ms() / 1000.0);
 
   const double seconds = batch_ms() / 1000.0;
   const std::string shard_text =

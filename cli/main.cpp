@@ -3,7 +3,6 @@
 // that catches.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <cctype>
@@ -36,11 +35,8 @@ void print_error(const std::string& message, const std::string& hint) {
 // user set LP_NUM_THREADS. Before any thread starts, as setenv must be.
 void follow_cpu_quota_in_llvmpipe() {
   if (std::getenv("LP_NUM_THREADS") != nullptr) return;
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) return;
   const unsigned cpus = glint::available_cpus();
-  if (cpus >= static_cast<unsigned>(CPU_COUNT(&set))) return;
+  if (cpus >= glint::affinity_cpus()) return;
   // llvmpipe's own rule: one CPU rasterises on the calling thread (0 threads of its own).
   setenv("LP_NUM_THREADS", std::to_string(cpus > 1 ? cpus : 0).c_str(), 0);
 }

@@ -145,17 +145,34 @@ int run_render(const RenderArguments& arguments) {
   set_progress_mode_from(arguments.progress);
   std::optional<ProgressLine> progress(std::in_place);
   jobs.show_progress_on(&*progress);
-  const std::vector<JobRequest> views = plan_views(arguments, jobs);
+  // A failure has its entry in --json too, with its error, as a failed batch job has its line: a failed view's names
+  // its scene; one before any view is planned (two views writing one file, --camera all on a file without cameras,
+  // an output folder that cannot be made) is the command's, and names its scene only where it has one.
+  const auto failure_entry = [](const Error& error) {
+    return nlohmann::json{{"status", "failed"},
+                          {"error", error.what()},
+                          {"exit_code", static_cast<int>(error.code())},
+                          {"warnings", nlohmann::json::array()}};
+  };
+  std::vector<JobRequest> views;
+  try {
+    views = plan_views(arguments, jobs);
+  } catch (const Error& error) {
+    if (arguments.json) {
+      nlohmann::json entry = failure_entry(error);
+      if (arguments.scenes.size() <= 1)
+        entry["scene"] = arguments.scenes.empty() ? std::string(builtin_crates_name) : arguments.scenes.front();
+      std::printf("%s\n", json_text(entry, 2).c_str());
+    }
+    throw;
+  }
   nlohmann::json reports = nlohmann::json::array();
   int failed = 0;
-  // A failed view has its entry in --json too, with its error, as a failed batch job has its line.
   const auto failed_view = [&](const JobRequest& view, const Error& error) {
     if (!arguments.json) return;
-    reports.push_back({{"scene", view.scene ? view.scene->string() : std::string(builtin_crates_name)},
-                       {"status", "failed"},
-                       {"error", error.what()},
-                       {"exit_code", static_cast<int>(error.code())},
-                       {"warnings", nlohmann::json::array()}});
+    nlohmann::json entry = {{"scene", view.scene ? view.scene->string() : std::string(builtin_crates_name)}};
+    entry.update(failure_entry(error));
+    reports.push_back(std::move(entry));
   };
   if (views.size() == 1) {
     // One image: its failure is the command's, with its own exit code.

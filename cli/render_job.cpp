@@ -64,14 +64,10 @@ struct OutputKinds {
 OutputKinds output_kinds(const JobOutputs& outputs) {
   OutputKinds kinds;
   for (const auto& [path, format] : outputs) {
-    std::string extension = std::filesystem::path(path).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    const bool jpeg = format == ImageFormat::other && (extension == ".jpg" || extension == ".jpeg");
     kinds.png = kinds.png || format == ImageFormat::png;
     kinds.exr = kinds.exr || format == ImageFormat::exr;
-    kinds.jpeg = kinds.jpeg || jpeg;
-    kinds.tiff = kinds.tiff || (format == ImageFormat::other && !jpeg);
+    kinds.jpeg = kinds.jpeg || format == ImageFormat::jpeg;
+    kinds.tiff = kinds.tiff || format == ImageFormat::tiff;
   }
   return kinds;
 }
@@ -88,39 +84,47 @@ std::optional<std::string_view> formats_it_needs(const OptionRow& row, const Out
   return std::nullopt;
 }
 
+// Why option `row` cannot change this render's image or files (docs/cli.md, "Options that cannot apply"), with a
+// hint; nothing where it can. The one predicate behind both the refusal of such an option and its absence from the
+// command an image records.
+struct Inapplicable {
+  std::string why;
+  std::string hint;
+};
+std::optional<Inapplicable> why_it_cannot_apply(const OptionRow& row, const RenderSettings& settings,
+                                                const OutputKinds& kinds) {
+  const Engine engine = settings.frame.engine;
+  if (engine == Engine::reference && row.gl_engine_only) {
+    return Inapplicable{"does nothing with --engine reference, which computes each sample exactly in double precision",
+                        "--reference-samples S sets its samples per pixel"};
+  }
+  if (engine == Engine::gl && row.reference_engine_only)
+    return Inapplicable{"applies to the reference engine only, and this render uses the GL engine",
+                        "add --engine reference"};
+  if (row.name == "gamma" && settings.output.transfer != Transfer::gamma)
+    return Inapplicable{"applies to --transfer gamma only, and the transfer is srgb", "add --transfer gamma"};
+  if (const std::optional<std::string_view> formats = formats_it_needs(row, kinds))
+    return Inapplicable{fmt::format("applies to {} outputs only, and this render writes none", *formats), ""};
+  return std::nullopt;
+}
+
 // The rule of docs/cli.md, "Options that cannot apply": an option the user gave for this render that cannot change
 // its image or its files is an error naming the option and why, never silently ignored. (A value the machine
 // cannot give, such as more MSAA samples than the GL has, is a warning instead: render_options_warnings.)
 void check_options_take_effect(const RenderOptions& given, const RenderSettings& settings, const JobOutputs& outputs) {
-  const auto refuse = [](std::string_view option, const std::string& why, const std::string& hint = "") {
-    throw UsageError(fmt::format("{} {}", option_flag(option), why), hint);
-  };
-  const FrameSettings& frame = settings.frame;
-  if (frame.auto_quality) {
-    if (given.engine) refuse("engine", "cannot be given with --auto-quality, which chooses the engine itself");
-    if (given.quality) refuse("quality", "cannot be given with --auto-quality, which chooses the preset itself");
-  } else {
-    for (const OptionRow& row : render_option_table()) {
-      if (!row.is_set(given)) continue;
-      if (frame.engine == Engine::reference && row.gl_engine_only) {
-        refuse(row.name, "does nothing with --engine reference, which computes each sample exactly in double precision",
-               "--reference-samples S sets its samples per pixel");
-      }
-      if (frame.engine == Engine::gl && row.reference_engine_only) {
-        refuse(row.name, "applies to the reference engine only, and this render uses the GL engine",
-               "add --engine reference");
-      }
-    }
-  }
-  if (given.gamma && settings.output.transfer != Transfer::gamma)
-    refuse("gamma", "applies to --transfer gamma only, and the transfer is srgb", "add --transfer gamma");
-
   const OutputKinds kinds = output_kinds(outputs);
   for (const OptionRow& row : render_option_table()) {
     if (!row.is_set(given)) continue;
-    if (const std::optional<std::string_view> formats = formats_it_needs(row, kinds)) {
-      refuse(row.name, fmt::format("applies to {} outputs only, and this render writes none", *formats));
+    if (settings.frame.auto_quality) {
+      if (row.name == "engine" || row.name == "quality") {
+        throw UsageError(fmt::format("{} cannot be given with --auto-quality, which chooses the {} itself",
+                                     option_flag(row.name), row.name == "engine" ? "engine" : "preset"));
+      }
+      // --auto-quality chooses the engine: the knobs of either may be the ones it uses.
+      if (row.gl_engine_only || row.reference_engine_only) continue;
     }
+    if (const std::optional<Inapplicable> inapplicable = why_it_cannot_apply(row, settings, kinds))
+      throw UsageError(fmt::format("{} {}", option_flag(row.name), inapplicable->why), inapplicable->hint);
   }
 }
 
@@ -155,14 +159,11 @@ std::string reproducing_command(const JobRequest& request, const RenderOptions& 
   shown.auto_quality.reset();
   const RenderSettings resolved = resolve_settings(shown);
   const OutputKinds kinds = output_kinds(outputs);
-  const bool reference = settings.frame.engine == Engine::reference;
   for (const OptionRow& row : render_option_table()) {
     if (!row.is_set(shown)) continue;
     // What this render did not use (a batch's defaults, knobs auto-quality kept for an engine it did not choose)
     // is left out, so that the command passes the rules of check_options_take_effect.
-    if ((reference && row.gl_engine_only) || (!reference && row.reference_engine_only)) continue;
-    if (formats_it_needs(row, kinds)) continue;
-    if (row.name == "gamma" && settings.output.transfer != Transfer::gamma) continue;
+    if (why_it_cannot_apply(row, settings, kinds)) continue;
     const std::string flag = option_flag(row.name);
     if (row.name == "set") {
       for (const std::string& value : *shown.set) words.insert(words.end(), {flag, value});

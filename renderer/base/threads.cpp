@@ -27,13 +27,6 @@ std::optional<long long> whole_number(std::string_view text) {
   return value;
 }
 
-unsigned affinity_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) return std::max(1u, std::thread::hardware_concurrency());
-  return static_cast<unsigned>(std::max(1, CPU_COUNT(&set)));
-}
-
 // The lowest quota of the process's cgroup and those above it: a limit set on a parent holds for its children.
 std::optional<unsigned> cgroup_quota_cpus() {
   std::ifstream memberships("/proc/self/cgroup");
@@ -87,6 +80,13 @@ std::optional<unsigned> cpus_from_cpu_max(std::string_view cpu_max) {
   const auto quota_us = whole_number(quota), period_us = whole_number(period);
   if (!quota_us || !period_us) return std::nullopt;
   return cpus_from_cfs_quota(*quota_us, *period_us);
+}
+
+unsigned affinity_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(std::max(1, CPU_COUNT(&set)));
 }
 
 unsigned available_cpus() {

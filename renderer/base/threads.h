@@ -11,6 +11,8 @@ namespace glint {
 // cpusets), lowered to its cgroup's CPU quota rounded up (cgroup v2 cpu.max, or v1 cpu.cfs_quota_us, of its
 // cgroup and each one above it: Kubernetes' CPU limits, docker --cpus); at least 1.
 unsigned available_cpus();
+// The affinity mask's CPUs alone (hardware_concurrency where the mask cannot be read), at least 1.
+unsigned affinity_cpus();
 
 // The threads for parallel work: `requested` (--threads N) where given, else available_cpus().
 unsigned worker_threads(std::optional<int> requested);

@@ -8,7 +8,7 @@
 
 namespace glint {
 
-enum class ImageFormat { png, exr, other };  // other: written by OpenImageIO (.tif, .jpg, ...)
+enum class ImageFormat { png, exr, tiff, jpeg };  // tiff and jpeg: written by OpenImageIO
 
 // How write_image encodes an image: the output settings of a render (transfer curve, bit depth, dither, EXR
 // type, exposure) plus what the file carries besides pixels. Exposure (2^EV on the colour channels) is applied by

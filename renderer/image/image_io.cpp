@@ -85,8 +85,8 @@ ImageFormat output_format(const std::filesystem::path& path) {
   const std::string extension = image_io_detail::lowercase_extension(path);
   if (extension == ".png") return ImageFormat::png;
   if (extension == ".exr") return ImageFormat::exr;
-  if (extension == ".tif" || extension == ".tiff" || extension == ".jpg" || extension == ".jpeg")
-    return ImageFormat::other;
+  if (extension == ".tif" || extension == ".tiff") return ImageFormat::tiff;
+  if (extension == ".jpg" || extension == ".jpeg") return ImageFormat::jpeg;
   if (extension.empty())
     throw UsageError(fmt::format("output '{}' has no extension to choose its format by (use .png, .exr, .tif or .jpg)",
                                  path.string()));
@@ -137,7 +137,8 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
     case ImageFormat::exr:
       image_io_detail::write_exr(encoded, file, options);
       return;
-    case ImageFormat::other:
+    case ImageFormat::tiff:
+    case ImageFormat::jpeg:
       image_io_detail::write_oiio(encoded, file, options);
       return;
   }

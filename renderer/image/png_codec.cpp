@@ -522,14 +522,18 @@ void collect_text(png_structp png, png_infop info, std::map<std::string, std::st
   }
 }
 
+// The big-endian 32-bit number at `at` (a chunk's length or CRC); the caller has checked that its 4 bytes are there.
+std::uint32_t read_be32(std::span<const unsigned char> bytes, std::size_t at) {
+  return static_cast<std::uint32_t>(bytes[at]) << 24 | static_cast<std::uint32_t>(bytes[at + 1]) << 16 |
+         static_cast<std::uint32_t>(bytes[at + 2]) << 8 | bytes[at + 3];
+}
+
 // Every chunk's declared length fits in the bytes after its header (the signature and lengths are libpng's to
 // judge; this only keeps it from allocating for a chunk that cannot be there).
 void check_chunk_lengths(std::span<const unsigned char> bytes, const std::string& name) {
   std::size_t offset = 8;
   while (offset + 8 <= bytes.size()) {
-    const std::uint32_t length = static_cast<std::uint32_t>(bytes[offset]) << 24 |
-                                 static_cast<std::uint32_t>(bytes[offset + 1]) << 16 |
-                                 static_cast<std::uint32_t>(bytes[offset + 2]) << 8 | bytes[offset + 3];
+    const std::uint32_t length = read_be32(bytes, offset);
     const std::string_view type(reinterpret_cast<const char*>(bytes.data() + offset + 4), 4);
     if (length > bytes.size() - offset - 8) {
       throw InputError(
@@ -624,19 +628,14 @@ std::map<std::string, std::string> png_text_chunks(std::span<const unsigned char
   std::size_t text_budget = std::size_t{16} << 20;
   std::map<std::string, std::string> text;
   for (std::size_t offset = 8; offset + 12 <= bytes.size();) {
-    const std::uint32_t length = static_cast<std::uint32_t>(bytes[offset]) << 24 |
-                                 static_cast<std::uint32_t>(bytes[offset + 1]) << 16 |
-                                 static_cast<std::uint32_t>(bytes[offset + 2]) << 8 | bytes[offset + 3];
+    const std::uint32_t length = read_be32(bytes, offset);
     if (length > bytes.size() - offset - 12) {  // its data and its CRC must both be in the file
       throw InputError(name, "",
                        fmt::format("cannot read PNG: a chunk declares {} bytes, more than the file holds", length));
     }
     const std::string type(reinterpret_cast<const char*>(bytes.data() + offset + 4), 4);
     const std::span<const unsigned char> body = bytes.subspan(offset + 8, length);
-    const std::uint32_t stored_crc = static_cast<std::uint32_t>(bytes[offset + 8 + length]) << 24 |
-                                     static_cast<std::uint32_t>(bytes[offset + 9 + length]) << 16 |
-                                     static_cast<std::uint32_t>(bytes[offset + 10 + length]) << 8 |
-                                     bytes[offset + 11 + length];
+    const std::uint32_t stored_crc = read_be32(bytes, offset + 8 + length);
     offset += 12 + static_cast<std::size_t>(length);
     if (type == "IEND") break;
     if (type != "tEXt" && type != "zTXt" && type != "iTXt") continue;

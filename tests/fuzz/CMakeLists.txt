@@ -4,7 +4,7 @@
 # leak, a timeout (-timeout=10 s an input), an input past -rss_limit_mb=2048 or one allocation past
 # -malloc_limit_mb=1024 (the largest a valid input needs is a 2^25-pixel float image, 512 MiB) fails the test; libFuzzer
 # writes the input to fuzz-artifacts/ of the tree (build-sanitize/ for the test command's).
-# The bound is a number of executions (each target's RUNS, 3-40 s on the project's 2-core VM), not a time, with a
+# The bound is a number of executions (each target's RUNS, 7-53 s on the project's 2-core VM at -O1), not a time, with a
 # fixed seed and an empty corpus folder made afresh for each run, so that a run goes as far on a fast machine as on a
 # slow one and starts where the runs before the commit started (a timed run on a faster machine went further and
 # found a new out-of-memory EXR in its first CI run). Runs are not bit-for-bit repeatable (two runs of one build
@@ -78,7 +78,7 @@ function(glint_fuzzer name source libraries dictionary)
                    $<$<NOT:$<BOOL:${GLINT_FUZZ_SECONDS}>>:-max_total_time=240>
                    -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 -artifact_prefix=${artifacts}/${name}-
                    ${dictionary_option} -print_final_stats=1 ${fresh} ${seeds})
-  # COST: the fuzz runs (7-57 s each) start before the tests of the same tree (each under a second).
+  # COST: the fuzz runs (7-53 s each) start before the tests of the same tree (each under a second).
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1"
                                                COST 50)
   # Every input that ever made a target fail, replayed once each.

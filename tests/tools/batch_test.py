@@ -130,6 +130,22 @@ def test_warnings_name_their_job():
           f"and is in the job's line: {lines}")
 
 
+def test_progress_into_a_log_is_plain_lines():
+    # Issue 29: --progress into a log wrote the terminal's bar, a carriage return and escape codes per job.
+    folder = fresh("progress_log")
+    manifest = write_manifest(folder, [small([f"{folder}/{{index}}.png"]) for _ in range(4)])
+    result, lines = batch(manifest, "--progress")
+    check(result.returncode == 0 and len(lines) == 4, f"exit 0, four lines: {result.stderr}")
+    check("\r" not in result.stderr and "\033" not in result.stderr,
+          f"no carriage return or escape code in the log: {result.stderr!r}")
+    counts = [line for line in result.stderr.splitlines() if line.startswith("glint: batch ")]
+    check(counts and counts[0].startswith("glint: batch 1/4 jobs") and counts[-1].startswith("glint: batch 4/4 jobs"),
+          f"the count as lines, the first job's and the last: {counts}")
+    result, _ = batch(manifest)
+    check(not any(line.startswith("glint: batch ") for line in result.stderr.splitlines()),
+          f"no progress without --progress when stderr is not a terminal: {result.stderr!r}")
+
+
 def test_manifest_refused_whole():
     folder = fresh("refused")
     cases = [

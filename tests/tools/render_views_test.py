@@ -70,6 +70,17 @@ check(len(reports) == 2 and reports[1].get("exit_code") == 3 and "cannot read" i
 result = render(three_lights, "--orbit", "2", "-o", f"{work}/clash.png")
 check(result.returncode == 2 and "views 0 and 1 would both write" in result.stderr, f"clash: {result.stderr}")
 check(not os.path.exists(f"{work}/clash.png"), "nothing written for a clash")
+# --json: a failure before any view is planned is the command's entry, with its error (issue 29: stdout was empty).
+result = render(three_lights, "--orbit", "2", "--json", "-o", f"{work}/clash.png")
+entry = json.loads(result.stdout) if result.stdout.strip() else {}
+check(result.returncode == 2 and entry.get("status") == "failed" and entry.get("exit_code") == 2
+      and "would both write" in entry.get("error", "") and entry.get("warnings") == []
+      and entry.get("scene") == three_lights,
+      f"--json of a clash: {result.stdout!r}")
+result = render(three_lights, three_lights, "--json", "-o", f"{work}/clash.png")
+entry = json.loads(result.stdout) if result.stdout.strip() else {}
+check(result.returncode == 2 and entry.get("status") == "failed" and "scene" not in entry,
+      f"--json of a clash between two scenes names neither: {result.stdout!r}")
 result = render("--orbit", "2", "--camera", "all", "-o", f"{work}/x{{index}}.png")
 check(result.returncode == 2, "--orbit with --camera all is a usage error")
 result = render("--camera", "all", "-o", f"{work}/x{{index}}.png")

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""`glint tradeoff` at a small size: the CSV parses with every column, the JSON agrees with it, and --plot draws.
+"""`glint tradeoff` at a small size: the CSV parses with every column, the JSON agrees with it, --plot draws, and a
+plot that fails keeps the table.
 
 Usage: tradeoff_test.py GLINT WORK. Checks what the table must say, never how fast anything was: the times are
 only required to be positive numbers.
@@ -83,5 +84,29 @@ if plotting:
     with open(plot, "rb") as handle:
         if handle.read(8) != b"\x89PNG\r\n\x1a\n":
             sys.exit("--plot did not write a PNG")
+
+# A plot that fails keeps the table (issue 29): the plot is drawn after the table's files are in place. Here the
+# plot script's matplotlib is one that cannot be imported.
+fake = os.path.join(work, "failing-matplotlib")
+os.makedirs(os.path.join(fake, "matplotlib"), exist_ok=True)
+with open(os.path.join(fake, "matplotlib", "__init__.py"), "w", encoding="utf-8") as handle:
+    handle.write('raise ImportError("a matplotlib made to fail by tradeoff_test.py")\n')
+kept, failed_plot = os.path.join(work, "kept.csv"), os.path.join(work, "failed.png")
+for path in (kept, failed_plot):
+    if os.path.exists(path):
+        os.remove(path)
+result = subprocess.run([glint, "tradeoff", "-W", "32", "-H", "24", "--frames", "1", "--reference-samples", "2",
+                         "--csv", kept, "--plot", failed_plot], capture_output=True, text=True,
+                        env={**os.environ, "PYTHONPATH": fake})
+if result.returncode != 5 or "the plot script" not in result.stderr:
+    sys.exit(f"a failed plot: exit {result.returncode}, expected 5 naming the script:\n{result.stderr}")
+if os.path.exists(failed_plot):
+    sys.exit("a failed plot left a file")
+with open(kept, newline="", encoding="utf-8") as handle:
+    if csv.DictReader(handle).fieldnames != columns:
+        sys.exit("a failed plot did not keep the table")
+leftovers = [name for name in os.listdir(work) if ".glint-" in name]
+if leftovers:
+    sys.exit(f"temporaries left by the failed plot: {leftovers}")
 print(f"tradeoff_test: {len(rows)} rows, every column parses" + (", plot drawn" if plotting else
       ", no matplotlib here: the plot was not tried"))

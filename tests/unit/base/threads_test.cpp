@@ -28,6 +28,7 @@ TEST(WorkerThreads, DefaultIsTheAffinityMaskAtMost) {
   const unsigned cpus = available_cpus();
   EXPECT_GE(cpus, 1u);
   EXPECT_LE(cpus, static_cast<unsigned>(CPU_COUNT(&set)));
+  EXPECT_EQ(affinity_cpus(), static_cast<unsigned>(CPU_COUNT(&set)));
   EXPECT_EQ(worker_threads(std::nullopt), cpus);
 }
 

@@ -169,10 +169,10 @@ TEST(ImageIoFormat, ChoosesByExtension) {
   EXPECT_EQ(output_format("a/b.png"), ImageFormat::png);
   EXPECT_EQ(output_format("B.PNG"), ImageFormat::png);
   EXPECT_EQ(output_format("x.exr"), ImageFormat::exr);
-  EXPECT_EQ(output_format("x.tif"), ImageFormat::other);
-  EXPECT_EQ(output_format("x.tiff"), ImageFormat::other);
-  EXPECT_EQ(output_format("x.jpg"), ImageFormat::other);
-  EXPECT_EQ(output_format("x.JPEG"), ImageFormat::other);
+  EXPECT_EQ(output_format("x.tif"), ImageFormat::tiff);
+  EXPECT_EQ(output_format("x.tiff"), ImageFormat::tiff);
+  EXPECT_EQ(output_format("x.jpg"), ImageFormat::jpeg);
+  EXPECT_EQ(output_format("x.JPEG"), ImageFormat::jpeg);
 }
 
 TEST(ImageIoFormat, UnknownExtensionIsAUsageError) {
@@ -940,7 +940,7 @@ TEST_F(ImageIoTest, TiffRoundTripsLikePng) {
     options.write_alpha = true;
     options.metadata = {{"Software", "glint 0.1.0"}, {"scene", "crates.json"}};
     const fs::path target = file("probe" + std::to_string(bits) + ".tif");
-    write_image(original, target, ImageFormat::other, options);
+    write_image(original, target, ImageFormat::tiff, options);
     const Image back = read_image(target);
     ASSERT_EQ(back.width, original.width);
     const int max_code = (1 << bits) - 1;
@@ -957,7 +957,7 @@ TEST_F(ImageIoTest, TiffRoundTripsLikePng) {
     EXPECT_EQ(metadata.at("scene"), "crates.json");
     // Alpha is stored straight (marked unassociated) and read back premultiplied, like PNG's.
     const Image translucent = premultiplied_probe(40, 10);
-    write_image(translucent, target, ImageFormat::other, options);
+    write_image(translucent, target, ImageFormat::tiff, options);
     ImageFileInfo info;
     expect_straight_round_trip(translucent, read_image(target, &info), max_code, std::to_string(bits) + "-bit TIFF");
     EXPECT_FALSE(info.associated_alpha);
@@ -966,7 +966,7 @@ TEST_F(ImageIoTest, TiffRoundTripsLikePng) {
 
 TEST_F(ImageIoTest, JpegIsWrittenAndReadBackApproximately) {
   const Image image = ramp(64, 64, 1.0f);
-  write_image(image, file("ramp.jpg"), ImageFormat::other, {});
+  write_image(image, file("ramp.jpg"), ImageFormat::jpeg, {});
   const Image back = read_image(file("ramp.jpg"));
   ASSERT_EQ(back.width, 64);
   double worst = 0.0;
@@ -978,7 +978,7 @@ TEST_F(ImageIoTest, JpegIsWrittenAndReadBackApproximately) {
 
   EncodeOptions with_alpha;
   with_alpha.write_alpha = true;
-  EXPECT_THROW(write_image(image, file("alpha.jpg"), ImageFormat::other, with_alpha), UsageError);
+  EXPECT_THROW(write_image(image, file("alpha.jpg"), ImageFormat::jpeg, with_alpha), UsageError);
 }
 
 // Every input the image fuzzers ever failed on (tests/fuzz/regressions/), replayed through the same entry point in the

@@ -243,10 +243,10 @@ TEST_F(MadeHere, JpegsWrittenByOpenImageIO) {
       p[3] = 1.0f;
     }
   }
-  write_image(image, folder_ / "colour.jpg", ImageFormat::other, {});
+  write_image(image, folder_ / "colour.jpg", ImageFormat::jpeg, {});
   expect_same_pixels(folder_ / "colour.jpg");
   for (std::size_t i = 0; i < image.rgba.size(); i += 4) image.rgba[i + 1] = image.rgba[i + 2] = image.rgba[i];
-  write_image(image, folder_ / "gray.jpg", ImageFormat::other, {});
+  write_image(image, folder_ / "gray.jpg", ImageFormat::jpeg, {});
   expect_same_pixels(folder_ / "gray.jpg");
 }
 
