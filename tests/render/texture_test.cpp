@@ -188,14 +188,17 @@ TEST(Texture, WrapModesDecideTheTexelsOutsideTheUnitSquare) {
 // Issue 29: a JSON texture's sampler keys give the GL sampler the same Sampler set in code gives: the crates with
 // their texture clamped to the edge, as the tutorial's program samples it, are that render, and not the repeating one.
 TEST(Texture, JsonSamplerKeysSampleAsTheSamplerTheyName) {
+  // The built-in crates clamp (as the tutorial does); the keys set every mode here, and the scene in code starts
+  // from repeating ones.
   const std::vector<std::string> size = {"image.width=160", "image.height=120"};
-  std::vector<std::string> clamped_keys = size;
+  std::vector<std::string> clamped_keys = size, repeating_keys = size;
   clamped_keys.insert(clamped_keys.end(), {"textures.crate.wrap_s=clamp", "textures.crate.wrap_t=clamp"});
+  repeating_keys.insert(repeating_keys.end(), {"textures.crate.wrap_s=repeat", "textures.crate.wrap_t=repeat"});
   Scene from_json = builtin_crates_scene(clamped_keys);
-  Scene in_code = builtin_crates_scene(size);
+  Scene in_code = builtin_crates_scene(repeating_keys);
   in_code.textures.at(0).sampler.wrap_s = Wrap::clamp_to_edge;
   in_code.textures.at(0).sampler.wrap_t = Wrap::clamp_to_edge;
-  Scene repeating = builtin_crates_scene(size);
+  Scene repeating = builtin_crates_scene(repeating_keys);
   for (Scene* scene : {&from_json, &in_code, &repeating}) validate_scene(*scene);
   const Image json_image = shared_renderer().render(from_json, exact_settings());
   EXPECT_EQ(json_image.rgba, shared_renderer().render(in_code, exact_settings()).rgba);

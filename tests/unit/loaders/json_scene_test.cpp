@@ -216,6 +216,8 @@ TEST(JsonSceneErrors, InstancesBeyondTheVertexBudgetAreRefused) {
 // Issue 29: a JSON texture says how it is sampled, in glTF's vocabulary (docs/scenes.md, "textures").
 TEST(JsonScene, TexturesTakeGltfsSamplerVocabulary) {
   json doc = crates_document();
+  doc["textures"]["crate"].erase("wrap_s");  // crates.json clamps, as the tutorial does
+  doc["textures"]["crate"].erase("wrap_t");
   const Sampler defaults = load_text(doc.dump()).textures.at(0).sampler;
   EXPECT_EQ(defaults, Sampler{}) << "unset: trilinear and repeating, as glTF's default sampler";
   doc["textures"]["crate"]["wrap_s"] = "clamp";
@@ -264,6 +266,9 @@ TEST(JsonScene, CratesSceneHasTheTutorialsValues) {
   EXPECT_EQ(scene.textures[0].name, "crate");
   EXPECT_EQ(scene.textures[0].source_path, "/textures/crate");
   EXPECT_TRUE(scene.textures[0].builtin_crate);
+  // The tutorial's Texture clamps to the edge (GL_CLAMP_TO_EDGE on both axes).
+  EXPECT_EQ(scene.textures[0].sampler.wrap_s, Wrap::clamp_to_edge);
+  EXPECT_EQ(scene.textures[0].sampler.wrap_t, Wrap::clamp_to_edge);
 
   ASSERT_EQ(scene.materials.size(), 1u);
   const Material& crate = scene.materials[0];
