@@ -25,9 +25,10 @@
 #include "renderer/image/color.h"
 #include "renderer/image/resample.h"
 #include "renderer/render/covered_pixels.h"
+#include "renderer/render/gpu_caches.h"
+#include "renderer/render/render_target.h"
 #include "renderer/render/shader_key.h"
 #include "renderer/render/texture_footprint.h"
-#include "renderer/render/texture_levels.h"
 #include "renderer/scene/camera.h"
 #include "renderer/scene/phong_mapping.h"
 #include "renderer/shading/texture_decode.h"
@@ -35,53 +36,6 @@
 
 namespace glint {
 namespace {
-
-struct GpuMesh {
-  gl::VertexArray vertex_array;
-  gl::Buffer vertices, indices;
-  gl::Buffer tangents;  // glTF's TANGENT, attribute 5, where the mesh has them
-  GLsizei count = 0;
-  bool indexed = false;
-  GLenum mode = GL_TRIANGLES;
-  glm::dvec3 box_low{0.0}, box_high{0.0};  // the vertices' bounding box
-  bool empty = true;                       // no vertices
-  glm::dvec3 box_centre() const { return 0.5 * (box_low + box_high); }
-};
-
-struct GpuTexture {
-  gl::Texture texture;
-  bool mipmapped = false;     // the chain is built only once a use samples with mipmaps
-  int first_level = 0;        // the chain level uploaded as GL level 0 (docs/dev/architecture.md, "Texture footprint")
-  int width = 0, height = 0;  // of the chain's level 0
-};
-
-// The finest chain levels no pixel of the frame samples (docs/dev/architecture.md, "Texture footprint"): those below
-// floor(lambda) - 1, lambda the least biased level of detail the footprint allows. Only for power-of-two sizes,
-// where the remaining levels uploaded as a texture 2^k times smaller give the GL a level of detail smaller by
-// exactly k (a power-of-two scale of the derivatives, an exponent shift in the logarithm): the same levels and
-// weights are sampled, and the image does not change.
-int skippable_levels(double least_uv_lod, float lod_bias, int width, int height, std::size_t levels) {
-  const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
-  if (!power_of_two(width) || !power_of_two(height) || levels < 2) return 0;
-  // Levels stop halving both ways past the smaller side's 1.
-  const double exact_levels = std::log2(static_cast<double>(std::min(width, height)));
-  const double least_lod = least_uv_lod + exact_levels + lod_bias;
-  if (!(least_lod >= 2.0)) return 0;  // and -infinity: no bound
-  return static_cast<int>(std::min({std::floor(least_lod) - 1.0, exact_levels, static_cast<double>(levels - 1)}));
-}
-
-// How a frame samples its textures: the level-of-detail bias and --texture-filter.
-struct TextureSampling {
-  float lod_bias = 0.0f;  // added to every minified texture's level of detail
-  std::optional<TextureFilter> filter;
-};
-
-// A texture as one draw samples it.
-struct BoundTexture {
-  GLuint texture = 0;
-  GLuint sampler = 0;
-  bool operator==(const BoundTexture&) const = default;
-};
 
 // One instanced draw: consecutive instances (in drawing order) of one mesh, material and GL state, whose
 // transforms are `count` consecutive InstanceTransforms of the instance buffer from `first`. Prepared per instance,
@@ -109,21 +63,6 @@ struct Draw {
   }
 };
 
-// The off-screen framebuffer of one size, precision and sample count. With MSAA, `multisampled` is drawn
-// into band by band, each band resolved into `resolved`, which holds one band too, and read back from there;
-// without it `resolved` is the whole frame, drawn into directly, and no MSAA storage exists at all.
-struct RenderTarget {
-  int width = 0, height = 0;
-  int requested_samples = 1;  // the cache key
-  int samples = 1;            // what the GL allocated (GL_TEXTURE_SAMPLES)
-  int band_rows = 0;          // rows of the multisample storage: the frame is drawn in bands of this height
-  int storage_width = 0;      // columns of the multisample storage: those of the pixels the geometry reaches
-  Precision precision = Precision::rgba32f;
-  gl::Framebuffer multisampled, resolved;
-  gl::Texture multisampled_color;  // a texture, so that glint's own resolve program reads its samples
-  gl::Renderbuffer multisampled_depth, resolved_color, resolved_depth;
-};
-
 // MSAA in bands (docs/dev/architecture.md, "MSAA in bands"): multisample colour and depth are allocated for a band of
 // rows of at most FrameSettings::multisample_band_bytes, and the frame is drawn and resolved band by band, each
 // band drawing every instance again. Above this many triangles, drawing the geometry again costs more than the
@@ -136,10 +75,6 @@ constexpr GLsizei draw_piece_vertices = 3 * 65536;
 // triangles. Measured (docs/dev/architecture.md, "Instanced draws"): finishing every 65536 triangles of 10^6 cubes cost
 // 0.6 s of a 2.6 s draw, finishing never held 1.35 GB of bins.
 constexpr GLsizei instanced_piece_vertices = 3 * 262144;
-
-// The per-instance vertex attributes (shaders/phong.vert): a mat4 then a mat3, a location per column.
-constexpr GLuint first_instance_location = 6;
-constexpr GLuint end_instance_location = first_instance_location + 4 + 3;
 
 std::size_t color_bytes(Precision precision) {
   switch (precision) {
@@ -195,32 +130,6 @@ struct BandLayout {
   int bands = 0;
 };
 
-GLenum color_format(Precision precision) {
-  switch (precision) {
-    case Precision::rgba8:
-      return GL_SRGB8_ALPHA8;
-    case Precision::rgba16f:
-      return GL_RGBA16F;
-    case Precision::rgba32f:
-      return GL_RGBA32F;
-  }
-  return GL_RGBA32F;
-}
-
-// Points are one pixel and lines one pixel wide: GL's default sizes, which nothing changes (and
-// GL_PROGRAM_POINT_SIZE stays off, so no shader sets its own).
-GLenum gl_mode(PrimitiveMode mode) {
-  switch (mode) {
-    case PrimitiveMode::triangles:
-      return GL_TRIANGLES;
-    case PrimitiveMode::lines:
-      return GL_LINES;
-    case PrimitiveMode::points:
-      return GL_POINTS;
-  }
-  return GL_TRIANGLES;
-}
-
 // double -> float for a uniform: values below the smallest normal float become 0 (llvmpipe flushes float
 // denormals in shaders, softpipe does not: flushing here gives every back-end the same input), and values
 // beyond the float range saturate instead of becoming Inf.
@@ -233,48 +142,6 @@ float to_gpu_float(double value) {
 
 glm::vec4 to_vec4(const glm::dvec3& v, double w = 0.0) {
   return {to_gpu_float(v.x), to_gpu_float(v.y), to_gpu_float(v.z), to_gpu_float(w)};
-}
-
-void bound_box(const Mesh& mesh, GpuMesh& gpu) {
-  gpu.empty = mesh.vertices.empty();
-  if (gpu.empty) return;
-  glm::dvec3 low(mesh.vertices.front().position), high = low;
-  for (const Vertex& vertex : mesh.vertices) {
-    low = glm::min(low, glm::dvec3(vertex.position));
-    high = glm::max(high, glm::dvec3(vertex.position));
-  }
-  gpu.box_low = low;
-  gpu.box_high = high;
-}
-
-GLenum gl_wrap(Wrap wrap) {
-  switch (wrap) {
-    case Wrap::repeat:
-      return GL_REPEAT;
-    case Wrap::clamp_to_edge:
-      return GL_CLAMP_TO_EDGE;
-    case Wrap::mirrored_repeat:
-      return GL_MIRRORED_REPEAT;
-  }
-  return GL_REPEAT;
-}
-
-GLenum gl_filter(Filter filter) {
-  return filter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
-}
-
-GLenum gl_min_filter(const Sampler& sampler) {
-  if (!sampler.mipmaps) return gl_filter(sampler.min);
-  if (sampler.min == Filter::nearest) {
-    return sampler.mip_filter == Filter::nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_NEAREST_MIPMAP_LINEAR;
-  }
-  return sampler.mip_filter == Filter::nearest ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_LINEAR;
-}
-
-std::uint32_t sampler_key(const Sampler& sampler) {
-  const auto field = [](auto value, int position) { return static_cast<std::uint32_t>(value) << position; };
-  return field(sampler.wrap_s, 0) | field(sampler.wrap_t, 4) | field(sampler.mag, 8) | field(sampler.min, 12) |
-         field(sampler.mipmaps, 16) | field(sampler.mip_filter, 20) | field(sampler.max_anisotropy > 1.0, 24);
 }
 
 UvTransform uv_transform_columns(const glm::dmat3& transform) {
@@ -319,7 +186,11 @@ void order_for_blending(std::vector<Draw>& blended) {
 
 struct Renderer::Impl {
   Impl(BackendKind backend, int device)
-      : context(gl::create_context(backend, device)), api(context->api()), state(api) {
+      : context(gl::create_context(backend, device)),
+        api(context->api()),
+        state(api),
+        caches(api, state, context->info()),
+        targets(api, state) {
     if (context->info().clip_control) api.ClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     GLint alignment = 256;
     api.GetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &alignment);
@@ -366,20 +237,9 @@ struct Renderer::Impl {
                   const FrameView& view, const RenderTarget& render_target, const BandLayout& layout, Image& image,
                   double& readback_ms, const RowsFinal* rows_final);
 
-  const gl::Program& program_for(const ShaderKey& key, FrameStats& stats);
-  const GpuMesh& mesh_for(const Mesh& mesh, std::uint64_t key, FrameStats& stats);
-  BoundTexture bound_texture(const PreparedScene& prepared, std::size_t texture, double least_uv_lod,
-                             const TextureSampling& sampling, FrameStats& stats);
-  GLuint texture_for(const PreparedScene& prepared, const Texture& texture, const Sampler& sampler, std::uint64_t key,
-                     double least_uv_lod, float lod_bias, FrameStats& stats);
   std::vector<double> least_uv_lods(const PreparedScene& prepared, const FrameView& view, bool skip_levels) const;
-  void upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level, std::size_t first_gl_level,
-                             bool srgb);
-  GLuint sampler_for(const Sampler& sampler, float lod_bias);
-  gl::Sampler make_sampler(const Sampler& sampler);
   Draw prepare_draw(const PreparedScene& prepared, std::size_t instance, const glm::dmat4& model_view,
                     const FrameView& view, const std::vector<double>& least_lods, FrameStats& stats);
-  RenderTarget& target_for(int width, int height, Precision precision, int samples, int band_rows, int storage_width);
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
   void execute(const Draw& draw);
@@ -390,15 +250,8 @@ struct Renderer::Impl {
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
   gl::State state;
-  std::unordered_map<std::uint64_t, gl::Program> programs;
-  std::unordered_map<std::uint64_t, GpuMesh> meshes;
-  std::unordered_map<std::uint64_t, GpuTexture> textures;
-  struct GpuSampler {
-    gl::Sampler sampler;
-    float lod_bias = 0.0f;  // GL's initial GL_TEXTURE_LOD_BIAS
-  };
-  std::unordered_map<std::uint32_t, GpuSampler> samplers;
-  std::unique_ptr<RenderTarget> target;
+  GpuCaches caches;  // programs, meshes, textures, samplers: kept from frame to frame
+  RenderTargets targets;
   gl::Buffer frame_buffer, material_buffer, light_buffer;
   gl::Buffer instance_buffer;  // the frame's InstanceTransforms, in drawing order: per-instance vertex attributes
   std::vector<gl::Query> drawn_queries;  // per band, GL_ANY_SAMPLES_PASSED over its draws: was anything drawn
@@ -409,243 +262,6 @@ struct Renderer::Impl {
   gl::VertexArray resolve_vertex_array;
   std::size_t material_stride = 256;
 };
-
-const gl::Program& Renderer::Impl::program_for(const ShaderKey& key, FrameStats& stats) {
-  auto found = programs.find(key.packed());
-  if (found != programs.end()) {
-    ++stats.programs_reused;
-    return found->second;
-  }
-  const auto start = Clock::now();
-  gl::Program program =
-      gl::build_program(api, state, shader_source(key, false), shader_source(key, true), key.describe());
-  stats.compile_ms += elapsed_ms(start);
-  ++stats.programs_compiled;
-  return programs.emplace(key.packed(), std::move(program)).first->second;
-}
-
-const GpuMesh& Renderer::Impl::mesh_for(const Mesh& mesh, std::uint64_t key, FrameStats& stats) {
-  auto found = meshes.find(key);
-  if (found != meshes.end()) {
-    ++stats.meshes_reused;
-    return found->second;
-  }
-  const auto start = Clock::now();
-  GpuMesh gpu;
-  gpu.vertex_array = gl::VertexArray(api);
-  gpu.vertices = gl::Buffer(api);
-  state.bind_vertex_array(gpu.vertex_array.id());
-  state.bind_buffer(GL_ARRAY_BUFFER, gpu.vertices.id());
-  api.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(Vertex)), mesh.vertices.data(),
-                 GL_STATIC_DRAW);
-  const auto attribute = [this](GLuint location, GLint components, std::size_t offset) {
-    api.EnableVertexAttribArray(location);
-    // GL takes an offset into the bound buffer as a pointer.
-    api.VertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                            reinterpret_cast<const void*>(offset));  // NOLINT(performance-no-int-to-ptr)
-  };
-  attribute(0, 3, offsetof(Vertex, position));
-  attribute(1, 3, offsetof(Vertex, normal));
-  attribute(2, 2, offsetof(Vertex, uv));
-  attribute(3, 2, offsetof(Vertex, uv1));
-  attribute(4, 4, offsetof(Vertex, color));
-  if (!mesh.tangents.empty()) {
-    gpu.tangents = gl::Buffer(api);
-    state.bind_buffer(GL_ARRAY_BUFFER, gpu.tangents.id());
-    api.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.tangents.size() * sizeof(glm::vec4)),
-                   mesh.tangents.data(), GL_STATIC_DRAW);
-    api.EnableVertexAttribArray(5);
-    api.VertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(glm::vec4), nullptr);
-  }
-  // The instance transforms, one per instance; where in the instance buffer each draw's begin is set as it draws.
-  for (GLuint location = first_instance_location; location < end_instance_location; ++location) {
-    api.EnableVertexAttribArray(location);
-    api.VertexAttribDivisor(location, 1);
-  }
-  gpu.indexed = !mesh.indices.empty();
-  if (gpu.indexed) {
-    gpu.indices = gl::Buffer(api);
-    state.bind_element_buffer(gpu.indices.id());  // part of the vertex array's state, bound while it is
-    api.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
-                   mesh.indices.data(), GL_STATIC_DRAW);
-  }
-  state.bind_vertex_array(0);
-  gpu.count = static_cast<GLsizei>(gpu.indexed ? mesh.indices.size() : mesh.vertices.size());
-  gpu.mode = gl_mode(mesh.mode);
-  bound_box(mesh, gpu);
-  stats.upload_ms += elapsed_ms(start);
-  ++stats.meshes_uploaded;
-  return meshes.emplace(key, std::move(gpu)).first->second;
-}
-
-BoundTexture Renderer::Impl::bound_texture(const PreparedScene& prepared, std::size_t index, double least_uv_lod,
-                                           const TextureSampling& sampling, FrameStats& stats) {
-  const Texture& texture = prepared.scene->textures.at(index);
-  const Sampler sampler = effective_sampler(texture.sampler, sampling.filter);
-  return {
-      texture_for(prepared, texture, sampler, prepared.texture_keys.at(index), least_uv_lod, sampling.lod_bias, stats),
-      sampler_for(sampler, sampling.lod_bias)};
-}
-
-GLuint Renderer::Impl::texture_for(const PreparedScene& prepared, const Texture& texture, const Sampler& sampler,
-                                   std::uint64_t key, double least_uv_lod, float lod_bias, FrameStats& stats) {
-  const auto start = Clock::now();
-  const Scene& scene = *prepared.scene;
-  const bool needs_mipmaps = sampler.mipmaps;
-  auto found = textures.find(key);
-  if (found != textures.end()) {
-    const GpuTexture& gpu = found->second;
-    // A texture uploaded from a coarser level than this frame may sample is uploaded again; a sampler without
-    // mipmaps samples level 0 only.
-    const bool fine_enough =
-        gpu.first_level == 0 ||
-        (needs_mipmaps && skippable_levels(least_uv_lod, lod_bias, gpu.width, gpu.height,
-                                           static_cast<std::size_t>(gpu.first_level) + 1) >= gpu.first_level);
-    if ((gpu.mipmapped || !needs_mipmaps) && fine_enough) {
-      ++stats.textures_reused;
-      return gpu.texture.id();
-    }
-  }
-  // Decoded ahead with a chain when any of the key's samplers uses mipmaps; so without one only when none does.
-  std::optional<std::vector<Rgba8Image>> ahead;
-  if (prepared.decoded_ahead) ahead = prepared.decoded_ahead->take(key);
-  // Decoded ahead for other settings (a --texture-filter that asks for mipmaps the file's samplers do not): again.
-  if (ahead && needs_mipmaps && ahead->size() == 1 && (ahead->front().width > 1 || ahead->front().height > 1))
-    ahead.reset();
-  const std::vector<Rgba8Image> levels =
-      ahead ? std::move(*ahead) : decode_texture_levels(scene, texture, needs_mipmaps);
-  const Rgba8Image& base = levels.front();
-  const GlInfo& info = context->info();
-  if (base.width > info.max_texture_size || base.height > info.max_texture_size) {
-    throw BackendError(fmt::format("{}: {}: texture {}x{} exceeds GL_MAX_TEXTURE_SIZE {}", scene.file,
-                                   texture.source_path, base.width, base.height, info.max_texture_size));
-  }
-  const int first_level =
-      needs_mipmaps ? skippable_levels(least_uv_lod, lod_bias, base.width, base.height, levels.size()) : 0;
-  // A texture first drawn without mipmaps keeps its level 0 and gets the rest of the chain added.
-  const bool upgrade = found != textures.end() && found->second.first_level == 0 && first_level == 0;
-  if (!upgrade) {
-    found =
-        textures.insert_or_assign(key, GpuTexture{gl::Texture(api), false, first_level, base.width, base.height}).first;
-  }
-  GpuTexture& gpu = found->second;
-  state.bind_texture_2d(0, gpu.texture.id());
-  upload_texture_levels(levels, static_cast<std::size_t>(first_level), upgrade ? 1 : 0, texture.srgb);
-  api.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()) - 1 - first_level);
-  gpu.mipmapped = levels.size() > 1 || (base.width == 1 && base.height == 1);
-  stats.texture_levels_skipped += first_level;
-  stats.upload_ms += elapsed_ms(start);
-  ++stats.textures_uploaded;
-  return gpu.texture.id();
-}
-
-// Chain level first_level + k becomes GL level k, from GL level first_gl_level on.
-void Renderer::Impl::upload_texture_levels(const std::vector<Rgba8Image>& levels, std::size_t first_level,
-                                           std::size_t first_gl_level, bool srgb) {
-  api.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  for (std::size_t gl_level = first_gl_level; first_level + gl_level < levels.size(); ++gl_level) {
-    const Rgba8Image& image = levels[first_level + gl_level];
-    // Colour textures are decoded from sRGB by the GPU; data textures (metallic-roughness, occlusion) are not.
-    api.TexImage2D(GL_TEXTURE_2D, static_cast<GLint>(gl_level), srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, image.width,
-                   image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
-  }
-}
-
-GLuint Renderer::Impl::sampler_for(const Sampler& sampler, float lod_bias) {
-  const std::uint32_t key = sampler_key(sampler);
-  auto found = samplers.find(key);
-  if (found == samplers.end()) found = samplers.emplace(key, GpuSampler{make_sampler(sampler), 0.0f}).first;
-  GpuSampler& gpu = found->second;
-  if (gpu.lod_bias != lod_bias) {
-    api.SamplerParameterf(gpu.sampler.id(), GL_TEXTURE_LOD_BIAS, lod_bias);
-    gpu.lod_bias = lod_bias;
-  }
-  return gpu.sampler.id();
-}
-
-gl::Sampler Renderer::Impl::make_sampler(const Sampler& sampler) {
-  gl::Sampler gpu(api);
-  api.SamplerParameteri(gpu.id(), GL_TEXTURE_WRAP_S, static_cast<GLint>(gl_wrap(sampler.wrap_s)));
-  api.SamplerParameteri(gpu.id(), GL_TEXTURE_WRAP_T, static_cast<GLint>(gl_wrap(sampler.wrap_t)));
-  api.SamplerParameteri(gpu.id(), GL_TEXTURE_MAG_FILTER, static_cast<GLint>(gl_filter(sampler.mag)));
-  api.SamplerParameteri(gpu.id(), GL_TEXTURE_MIN_FILTER, static_cast<GLint>(gl_min_filter(sampler)));
-  // GL_TEXTURE_MAX_ANISOTROPY (GL 4.6, EXT/ARB_texture_filter_anisotropic), where the GL has it.
-  const int max_anisotropy = context->info().max_anisotropy;
-  if (sampler.max_anisotropy > 1.0 && max_anisotropy > 1) {
-    api.SamplerParameterf(gpu.id(), GL_TEXTURE_MAX_ANISOTROPY,
-                          static_cast<float>(std::min<double>(sampler.max_anisotropy, max_anisotropy)));
-  }
-  return gpu;
-}
-
-RenderTarget& Renderer::Impl::target_for(int width, int height, Precision precision, int samples, int band_rows,
-                                         int storage_width) {
-  if (samples <= 1) {
-    band_rows = height;
-    storage_width = width;
-  }
-  if (target && target->width == width && target->height == height && target->precision == precision &&
-      target->requested_samples == samples && target->band_rows == band_rows &&
-      target->storage_width == storage_width) {
-    return *target;
-  }
-  target.reset();  // frees the old storage before allocating the new
-  auto made = std::make_unique<RenderTarget>();
-  made->width = width;
-  made->height = height;
-  made->band_rows = band_rows;
-  made->storage_width = storage_width;
-  made->precision = precision;
-  const GLenum format = color_format(precision);
-  const auto storage = [this](gl::Renderbuffer& buffer, GLenum internal_format, int sample_count, int w, int h) {
-    buffer = gl::Renderbuffer(api);
-    state.bind_renderbuffer(buffer.id());
-    if (sample_count > 1) {
-      api.RenderbufferStorageMultisample(GL_RENDERBUFFER, sample_count, internal_format, w, h);
-    } else {
-      api.RenderbufferStorage(GL_RENDERBUFFER, internal_format, w, h);
-    }
-  };
-  const auto check_complete = [this] {
-    const GLenum status = api.CheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-      throw BackendError(fmt::format("framebuffer incomplete (status 0x{:x})", status));
-    }
-  };
-  const auto attach = [this, &check_complete](gl::Framebuffer& framebuffer, const gl::Renderbuffer& color,
-                                              const gl::Renderbuffer* depth) {
-    framebuffer = gl::Framebuffer(api);
-    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, framebuffer.id());
-    api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color.id());
-    if (depth) api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
-    check_complete();
-  };
-  if (samples > 1) {
-    made->multisampled_color = gl::Texture(api);
-    state.bind_texture_2d_multisample(gl::texture_unit_base, made->multisampled_color.id());
-    api.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, storage_width, made->band_rows, GL_TRUE);
-    GLint allocated = samples;
-    api.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
-    made->samples = std::max(1, static_cast<int>(allocated));
-    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
-    made->multisampled = gl::Framebuffer(api);
-    state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->multisampled.id());
-    api.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE,
-                             made->multisampled_color.id(), 0);
-    api.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                                made->multisampled_depth.id());
-    check_complete();
-    storage(made->resolved_color, format, 1, width, made->band_rows);
-    attach(made->resolved, made->resolved_color, nullptr);
-  } else {
-    storage(made->resolved_color, format, 1, width, height);
-    storage(made->resolved_depth, GL_DEPTH_COMPONENT32F, 1, width, height);
-    attach(made->resolved, made->resolved_color, &made->resolved_depth);
-  }
-  made->requested_samples = samples;
-  target = std::move(made);
-  return *target;
-}
 
 void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit) {
   std::vector<LightUniform> ordered;
@@ -745,22 +361,24 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   if (std::find(stats.variants.begin(), stats.variants.end(), key) == stats.variants.end())
     stats.variants.push_back(key);
   Draw draw;
-  draw.program = &program_for(key, stats);
-  draw.mesh = &mesh_for(scene.meshes.at(instance.mesh), prepared.mesh_keys.at(instance.mesh), stats);
+  draw.program = &caches.program_for(key, stats);
+  draw.mesh = &caches.mesh_for(scene.meshes.at(instance.mesh), prepared.mesh_keys.at(instance.mesh), stats);
   const MaterialTextures sampled = sampled_textures(material, key);
-  if (sampled.base) draw.base = bound_texture(prepared, *sampled.base, least_lods[*sampled.base], sampling, stats);
+  if (sampled.base)
+    draw.base = caches.bound_texture(prepared, *sampled.base, least_lods[*sampled.base], sampling, stats);
   if (sampled.emissive) {
-    draw.emissive = bound_texture(prepared, *sampled.emissive, least_lods[*sampled.emissive], sampling, stats);
+    draw.emissive = caches.bound_texture(prepared, *sampled.emissive, least_lods[*sampled.emissive], sampling, stats);
   }
   if (sampled.metallic_roughness) {
-    draw.metallic_roughness =
-        bound_texture(prepared, *sampled.metallic_roughness, least_lods[*sampled.metallic_roughness], sampling, stats);
+    draw.metallic_roughness = caches.bound_texture(prepared, *sampled.metallic_roughness,
+                                                   least_lods[*sampled.metallic_roughness], sampling, stats);
   }
   if (sampled.occlusion) {
-    draw.occlusion = bound_texture(prepared, *sampled.occlusion, least_lods[*sampled.occlusion], sampling, stats);
+    draw.occlusion =
+        caches.bound_texture(prepared, *sampled.occlusion, least_lods[*sampled.occlusion], sampling, stats);
   }
   if (sampled.normal) {
-    draw.normal = bound_texture(prepared, *sampled.normal, least_lods[*sampled.normal], sampling, stats);
+    draw.normal = caches.bound_texture(prepared, *sampled.normal, least_lods[*sampled.normal], sampling, stats);
   }
   draw.material = instance.material;
   draw.instance = index;
@@ -1133,8 +751,8 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   std::size_t triangles = 0;
   for (const Draw& draw : draws) triangles += static_cast<std::size_t>(draw.mesh->count) / 3 * draw.count;
   const BandLayout layout = band_layout(draws, view, settings.frame, triangles);
-  RenderTarget& render_target = target_for(view.width, view.height, settings.frame.precision, view.samples,
-                                           layout.band_rows, std::max(1, layout.area.width()));
+  RenderTarget& render_target = targets.target_for(view.width, view.height, settings.frame.precision, view.samples,
+                                                   layout.band_rows, std::max(1, layout.area.width()));
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;
 
   const auto draw_start = Clock::now();
