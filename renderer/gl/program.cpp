@@ -63,15 +63,13 @@ Program build_program(const Api& api, State& state, const std::string& vertex_so
   // The only plain uniforms, the texture units: set once here (GL 3.3 has no glProgramUniform), so the program is
   // bound through the state cache, which the next draw's use_program then finds current or changes.
   state.use_program(program.id());
-  for (const auto& [name, unit] : {std::pair<const char*, GLint>{"base_texture", texture_unit_base},
-                                   {"emissive_texture", texture_unit_emissive},
-                                   {"metallic_roughness_texture", texture_unit_metallic_roughness},
-                                   {"occlusion_texture", texture_unit_occlusion},
-                                   {"normal_texture", texture_unit_normal},
-                                   {"multisampled_color", texture_unit_base}}) {
+  const auto bind_sampler = [&](const char* name, GLint unit) {
     const GLint sampler = api.GetUniformLocation(program.id(), name);
     if (sampler >= 0) api.Uniform1i(sampler, unit);
-  }
+  };
+  for (const TextureSlot slot : texture_slots)
+    bind_sampler(texture_slot_samplers[slot_index(slot)], texture_unit(slot));
+  bind_sampler("multisampled_color", texture_unit_resolve);
   return program;
 }
 

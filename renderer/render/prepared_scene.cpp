@@ -65,8 +65,8 @@ PreparedScene prepare_scene(const Scene& scene) {
     const ShaderKey& shader = prepared.shader_keys.emplace_back(
         shader_key(scene, material, scene.meshes[instance.mesh], scene.camera.projection, flattens(instance.world)));
     const MaterialTextures textures = sampled_textures(material, shader);
-    for (const auto& texture : textures.all()) {
-      if (texture) sampled.insert(*texture);
+    for (const auto& binding : textures.slots) {
+      if (binding) sampled.insert(binding->texture);
     }
   }
   // In index order, so that of several unreadable files the first is the one named.

@@ -66,7 +66,7 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
   };
   if (samples > 1) {
     made->multisampled_color = gl::Texture(api_);
-    state_.bind_texture_2d_multisample(gl::texture_unit_base, made->multisampled_color.id());
+    state_.bind_texture_2d_multisample(gl::texture_unit_resolve, made->multisampled_color.id());
     api_.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, storage_width, made->band_rows, GL_TRUE);
     GLint allocated = samples;
     api_.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);

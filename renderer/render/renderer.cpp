@@ -44,8 +44,8 @@ namespace {
 struct Draw {
   const gl::Program* program = nullptr;
   const GpuMesh* mesh = nullptr;
-  BoundTexture base, emissive, metallic_roughness, occlusion, normal;
-  std::size_t material = 0;  // the MaterialBlock in the material buffer: the scene's material index
+  gl::PerTextureSlot<BoundTexture> textures;  // by gl::TextureSlot; none (0) where the draw samples nothing there
+  std::size_t material = 0;                   // the MaterialBlock in the material buffer: the scene's material index
   bool cull_back_faces = false;
   bool mirrored = false;  // negative determinant: its front faces wind clockwise on screen
   bool blended = false;
@@ -56,10 +56,8 @@ struct Draw {
 
   // Everything but the transform is the same: one instanced draw draws both.
   bool draws_like(const Draw& other) const {
-    return program == other.program && mesh == other.mesh && base == other.base && emissive == other.emissive &&
-           metallic_roughness == other.metallic_roughness && occlusion == other.occlusion && normal == other.normal &&
-           material == other.material && cull_back_faces == other.cull_back_faces && mirrored == other.mirrored &&
-           blended == other.blended;
+    return program == other.program && mesh == other.mesh && textures == other.textures && material == other.material &&
+           cull_back_faces == other.cull_back_faces && mirrored == other.mirrored && blended == other.blended;
   }
 };
 
@@ -304,8 +302,8 @@ void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int fi
   state.enable(GL_DEPTH_TEST, false);
   state.use_program(found->second.id());
   api.Uniform2i(api.GetUniformLocation(found->second.id(), "storage_origin"), first_column, 0);
-  state.bind_texture_2d_multisample(gl::texture_unit_base, render_target.multisampled_color.id());
-  state.bind_sampler(gl::texture_unit_base, 0);
+  state.bind_texture_2d_multisample(gl::texture_unit_resolve, render_target.multisampled_color.id());
+  state.bind_sampler(gl::texture_unit_resolve, 0);
   state.bind_vertex_array(resolve_vertex_array.id());
   api.DrawArrays(GL_TRIANGLES, 0, 3);
 }
@@ -364,21 +362,11 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
   draw.program = &caches.program_for(key, stats);
   draw.mesh = &caches.mesh_for(scene.meshes.at(instance.mesh), prepared.mesh_keys.at(instance.mesh), stats);
   const MaterialTextures sampled = sampled_textures(material, key);
-  if (sampled.base)
-    draw.base = caches.bound_texture(prepared, *sampled.base, least_lods[*sampled.base], sampling, stats);
-  if (sampled.emissive) {
-    draw.emissive = caches.bound_texture(prepared, *sampled.emissive, least_lods[*sampled.emissive], sampling, stats);
-  }
-  if (sampled.metallic_roughness) {
-    draw.metallic_roughness = caches.bound_texture(prepared, *sampled.metallic_roughness,
-                                                   least_lods[*sampled.metallic_roughness], sampling, stats);
-  }
-  if (sampled.occlusion) {
-    draw.occlusion =
-        caches.bound_texture(prepared, *sampled.occlusion, least_lods[*sampled.occlusion], sampling, stats);
-  }
-  if (sampled.normal) {
-    draw.normal = caches.bound_texture(prepared, *sampled.normal, least_lods[*sampled.normal], sampling, stats);
+  for (const gl::TextureSlot slot : gl::texture_slots) {
+    if (const std::optional<TextureBinding>& binding = sampled[slot]) {
+      draw.textures[gl::slot_index(slot)] =
+          caches.bound_texture(prepared, binding->texture, least_lods[binding->texture], sampling, stats);
+    }
   }
   draw.material = instance.material;
   draw.instance = index;
@@ -413,15 +401,12 @@ void Renderer::Impl::execute(const Draw& draw) {
   state.use_program(draw.program->id());
   state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::material), material_buffer.id(),
                           static_cast<GLintptr>(draw.material * material_stride), sizeof(MaterialBlock));
-  const std::pair<const BoundTexture&, GLint> units[] = {{draw.base, gl::texture_unit_base},
-                                                         {draw.emissive, gl::texture_unit_emissive},
-                                                         {draw.metallic_roughness, gl::texture_unit_metallic_roughness},
-                                                         {draw.occlusion, gl::texture_unit_occlusion},
-                                                         {draw.normal, gl::texture_unit_normal}};
-  for (const auto& [bound, unit] : units) {
+  for (const gl::TextureSlot slot : gl::texture_slots) {
+    const BoundTexture& bound = draw.textures[gl::slot_index(slot)];
     if (!bound.texture) continue;
-    state.bind_texture_2d(static_cast<GLuint>(unit), bound.texture);
-    state.bind_sampler(static_cast<GLuint>(unit), bound.sampler);
+    const auto unit = static_cast<GLuint>(gl::texture_unit(slot));
+    state.bind_texture_2d(unit, bound.texture);
+    state.bind_sampler(unit, bound.sampler);
   }
   state.bind_vertex_array(draw.mesh->vertex_array.id());
   const GLsizei corners = draw.mesh->count;
@@ -530,21 +515,14 @@ std::vector<double> Renderer::Impl::least_uv_lods(const PreparedScene& prepared,
     textured_triangles += scene.meshes.at(instance.mesh).corner_count() / 3;
     if (textured_triangles > footprint_triangle_limit) return none;
     const glm::dmat4 clip_from_model = view.projection * view.view * instance.world;
-    const auto bound = [&](std::optional<std::size_t> texture, int uv_set, const glm::dmat3& uv_transform) {
-      if (!texture) return;
-      const double least = effective_sampler(scene.textures.at(*texture).sampler, view.sampling.filter).mipmaps
+    for (const std::optional<TextureBinding>& binding : sampled.slots) {
+      if (!binding) continue;
+      const double least = effective_sampler(scene.textures.at(binding->texture).sampler, view.sampling.filter).mipmaps
                                ? least_uv_lod(scene.meshes.at(instance.mesh), clip_from_model, view.width, view.height,
-                                              uv_set, uv_transform)
+                                              binding->uv_set, binding->uv_transform)
                                : no_bound;
-      const auto [found, added] = least_of_key.emplace(prepared.texture_keys.at(*texture), least);
+      const auto [found, added] = least_of_key.emplace(prepared.texture_keys.at(binding->texture), least);
       if (!added) found->second = std::min(found->second, least);
-    };
-    bound(sampled.base, material.texture_uv_set, material.texture_uv_transform);
-    for (const auto& [texture, binding] : {std::pair{sampled.emissive, &material.emissive_texture},
-                                           std::pair{sampled.metallic_roughness, &material.metallic_roughness_texture},
-                                           std::pair{sampled.occlusion, &material.occlusion_texture},
-                                           std::pair{sampled.normal, &material.normal_texture}}) {
-      if (*binding) bound(texture, (*binding)->uv_set, (*binding)->uv_transform);
     }
   }
   std::vector<double> least = none;

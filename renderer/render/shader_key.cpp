@@ -93,13 +93,16 @@ std::vector<ShaderKey> required_shader_keys(const Scene& scene, Projection proje
 }
 
 MaterialTextures sampled_textures(const Material& material, const ShaderKey& key) {
+  using gl::TextureSlot;
   MaterialTextures textures;
-  if (key.has(ShaderFeature::textured)) textures.base = *material.texture;
-  if (key.has(ShaderFeature::emissive_textured)) textures.emissive = material.emissive_texture->texture;
+  if (key.has(ShaderFeature::textured))
+    textures[TextureSlot::base] =
+        TextureBinding{*material.texture, material.texture_uv_set, material.texture_uv_transform};
+  if (key.has(ShaderFeature::emissive_textured)) textures[TextureSlot::emissive] = material.emissive_texture;
   if (key.has(ShaderFeature::metallic_roughness_textured))
-    textures.metallic_roughness = material.metallic_roughness_texture->texture;
-  if (key.has(ShaderFeature::occlusion_textured)) textures.occlusion = material.occlusion_texture->texture;
-  if (key.has(ShaderFeature::normal_textured)) textures.normal = material.normal_texture->texture;
+    textures[TextureSlot::metallic_roughness] = material.metallic_roughness_texture;
+  if (key.has(ShaderFeature::occlusion_textured)) textures[TextureSlot::occlusion] = material.occlusion_texture;
+  if (key.has(ShaderFeature::normal_textured)) textures[TextureSlot::normal] = material.normal_texture;
   return textures;
 }
 
@@ -109,8 +112,8 @@ std::vector<std::size_t> sampled_textures(const Scene& scene, Projection project
     const Material& material = scene.materials.at(instance.material);
     const MaterialTextures textures =
         sampled_textures(material, shader_key(scene, material, scene.meshes.at(instance.mesh), projection));
-    for (const auto& texture : textures.all()) {
-      if (texture) sampled.insert(*texture);
+    for (const auto& binding : textures.slots) {
+      if (binding) sampled.insert(binding->texture);
     }
   }
   return {sampled.begin(), sampled.end()};

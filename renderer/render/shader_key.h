@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "renderer/gl/shader_features.h"
+#include "renderer/gl/texture_slots.h"
 #include "renderer/scene/scene.h"
 
 namespace glint {
@@ -20,17 +21,15 @@ ShaderKey shader_key(const Scene& scene, const Material& material, const Mesh& m
 // The distinct keys the rendered instances need, in first-use order.
 std::vector<ShaderKey> required_shader_keys(const Scene& scene, Projection projection);
 
-// The textures (indices into Scene::textures) a draw of `material` under `key` samples: the base colour texture
-// where the key is textured, the emissive one where it is emissive-textured.
+// The textures a draw of `material` under `key` samples, by slot (gl/texture_slots.h), each with the UV set and
+// transform it is sampled through: only those the key samples (a black emissive colour never reads its emissive
+// texture), the base colour texture as a binding of the material's own UV set and transform.
 struct MaterialTextures {
-  std::optional<std::size_t> base, emissive, metallic_roughness, occlusion, normal;
-  // Every one of them, for what is done to each alike (their content keys, their footprints).
-  std::array<std::optional<std::size_t>, 5> all() const {
-    return {base, emissive, metallic_roughness, occlusion, normal};
-  }
+  gl::PerTextureSlot<std::optional<TextureBinding>> slots;
+  const std::optional<TextureBinding>& operator[](gl::TextureSlot slot) const { return slots[gl::slot_index(slot)]; }
+  std::optional<TextureBinding>& operator[](gl::TextureSlot slot) { return slots[gl::slot_index(slot)]; }
   bool any() const {
-    const auto uses = all();
-    return std::any_of(uses.begin(), uses.end(), [](const auto& texture) { return texture.has_value(); });
+    return std::any_of(slots.begin(), slots.end(), [](const auto& texture) { return texture.has_value(); });
   }
 };
 MaterialTextures sampled_textures(const Material& material, const ShaderKey& key);

@@ -140,8 +140,12 @@ TEST(ShaderVariant, DataTexturesAreVariantBitsOnlyTheirMaterialsGet) {
   EXPECT_TRUE(key.has(ShaderFeature::specular)) << "the texture's specular colour is black only at roughness 1";
   EXPECT_FALSE(key.has(ShaderFeature::occlusion_textured)) << "strength 0 occludes nothing: never sampled";
   const MaterialTextures sampled = sampled_textures(material, key);
-  EXPECT_EQ(sampled.metallic_roughness, std::optional<std::size_t>(0));
-  EXPECT_FALSE(sampled.occlusion);
+  const std::optional<TextureBinding>& metallic_roughness = sampled[gl::TextureSlot::metallic_roughness];
+  ASSERT_TRUE(metallic_roughness);
+  EXPECT_EQ(metallic_roughness->texture, 0u);
+  EXPECT_EQ(metallic_roughness->uv_set, 1) << "sampled through the binding's own UV set";
+  EXPECT_FALSE(sampled[gl::TextureSlot::occlusion]);
+  EXPECT_FALSE(sampled[gl::TextureSlot::base]) << "the material has no base colour texture";
   material.occlusion_strength = 1.0;
   EXPECT_TRUE(plain.key().has(ShaderFeature::occlusion_textured));
   material.normal_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
