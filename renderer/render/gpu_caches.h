@@ -16,6 +16,7 @@
 #include "renderer/gl/program.h"
 #include "renderer/gl/state.h"
 #include "renderer/image/image.h"
+#include "renderer/render/frame_plan.h"
 #include "renderer/render/frame_stats.h"
 #include "renderer/render/prepared_scene.h"
 #include "renderer/render/shader_key.h"
@@ -37,12 +38,6 @@ struct GpuMesh {
   glm::dvec3 box_low{0.0}, box_high{0.0};  // the vertices' bounding box
   bool empty = true;                       // no vertices
   glm::dvec3 box_centre() const { return 0.5 * (box_low + box_high); }
-};
-
-// How a frame samples its textures: the level-of-detail bias and --texture-filter.
-struct TextureSampling {
-  float lod_bias = 0.0f;  // added to every minified texture's level of detail
-  std::optional<TextureFilter> filter;
 };
 
 // A texture as one draw samples it.

@@ -25,6 +25,7 @@
 #include "renderer/image/color.h"
 #include "renderer/image/resample.h"
 #include "renderer/render/covered_pixels.h"
+#include "renderer/render/frame_plan.h"
 #include "renderer/render/gpu_caches.h"
 #include "renderer/render/render_target.h"
 #include "renderer/render/shader_key.h"
@@ -61,72 +62,12 @@ struct Draw {
   }
 };
 
-// MSAA in bands (docs/dev/architecture.md, "MSAA in bands"): multisample colour and depth are allocated for a band of
-// rows of at most FrameSettings::multisample_band_bytes, and the frame is drawn and resolved band by band, each
-// band drawing every instance again. Above this many triangles, drawing the geometry again costs more than the
-// memory saves.
-constexpr std::size_t banding_triangle_limit = 200000;
-
 // Vertices (indices) of one piece of a large draw: 65536 triangles, and a whole number of lines too.
 constexpr GLsizei draw_piece_vertices = 3 * 65536;
 // Vertices of one piece of an instanced draw of a mesh no larger than a piece: whole instances, up to 2^18
 // triangles. Measured (docs/dev/architecture.md, "Instanced draws"): finishing every 65536 triangles of 10^6 cubes cost
 // 0.6 s of a 2.6 s draw, finishing never held 1.35 GB of bins.
 constexpr GLsizei instanced_piece_vertices = 3 * 262144;
-
-std::size_t color_bytes(Precision precision) {
-  switch (precision) {
-    case Precision::rgba8:
-      return 4;
-    case Precision::rgba16f:
-      return 8;
-    case Precision::rgba32f:
-      return 16;
-  }
-  return 16;
-}
-
-// The band size trades two costs measured on llvmpipe (docs/dev/architecture.md, "MSAA in bands"): fresh multisample
-// storage costs ~2 ms per MiB to fault in; each band draws every instance again, ~43 ns a triangle plus ~0.1 ms.
-// For M MiB of storage in all and T triangles, f b + (M / b)(c T + o) is least at b = sqrt(M (c T + o) / f):
-// 1.4 MiB for a few triangles at 800x600 4x RGBA32F, 5 MiB at 30k, 9 MiB at 100k.
-constexpr double fault_ms_per_mib = 2.0;
-constexpr double redraw_ms_per_triangle = 43e-6;
-constexpr double ms_per_band = 0.1;
-constexpr double smallest_band_mib = 1.0;
-constexpr double largest_band_mib = 6.0;  // a bound on the memory, whatever the model says
-
-std::size_t cheapest_band_bytes(std::size_t frame_bytes, std::size_t triangles) {
-  const double frame_mib = static_cast<double>(frame_bytes) / (1 << 20);
-  const double redraw_ms = redraw_ms_per_triangle * static_cast<double>(triangles) + ms_per_band;
-  const double band_mib =
-      std::clamp(std::sqrt(frame_mib * redraw_ms / fault_ms_per_mib), smallest_band_mib, largest_band_mib);
-  return static_cast<std::size_t>(band_mib * (1 << 20));
-}
-
-// Equal bands of at most band_bytes each (0: the cheapest size), or the whole height, over `height` rows of
-// `width` columns.
-int band_rows_for(int width, int height, int samples, Precision precision, std::size_t triangles,
-                  std::size_t band_bytes) {
-  if (samples <= 1 || triangles > banding_triangle_limit) return height;
-  const std::size_t row_bytes =
-      static_cast<std::size_t>(width) * static_cast<std::size_t>(samples) * (color_bytes(precision) + 4);
-  const std::size_t chosen =
-      band_bytes ? band_bytes : cheapest_band_bytes(row_bytes * static_cast<std::size_t>(height), triangles);
-  const auto rows_that_fit = static_cast<int>(std::max<std::size_t>(1, chosen / row_bytes));
-  if (rows_that_fit >= height) return height;
-  const int bands = (height + rows_that_fit - 1) / rows_that_fit;
-  return (height + bands - 1) / bands;
-}
-
-// Where a frame's multisample bands go (docs/dev/architecture.md, "MSAA only where the geometry is"): over `area`
-// only, the pixels the geometry can reach, in `bands` bands of `band_rows` rows from its bottom row up; every
-// other pixel is the background. Without MSAA, one band over the whole frame.
-struct BandLayout {
-  PixelRect area;
-  int band_rows = 0;
-  int bands = 0;
-};
 
 // double -> float for a uniform: values below the smallest normal float become 0 (llvmpipe flushes float
 // denormals in shaders, softpipe does not: flushing here gives every back-end the same input), and values
@@ -211,26 +152,11 @@ struct Renderer::Impl {
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
-  struct FrameView {
-    int width = 0, height = 0;
-    int samples = 1;  // MSAA samples to ask for: the settings' within the GL's maximum
-    DepthConvention depth = DepthConvention::standard;
-    double unit = 1.0;  // view_space_unit of the camera
-    int ssaa = 1;       // the final image is width / ssaa x height / ssaa
-    TextureSampling sampling;
-    bool vertex_lighting = false;     // --lighting vertex: every lit variant gets ShaderFeature::vertex_lighting
-    bool skip_texture_levels = true;  // FrameSettings::skip_unsampled_texture_levels
-    glm::dmat4 view{1.0}, projection{1.0};
-  };
-
   Image render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats,
                const RowsFinal* rows_final);
 
-  FrameView frame_view(const Scene& scene, const RenderSettings& settings) const;
   std::vector<Draw> prepare_draws(const PreparedScene& prepared, const FrameView& view, FrameStats& stats);
   void upload_frame_blocks(const Scene& scene, const FrameView& view);
-  static BandLayout band_layout(const std::vector<Draw>& draws, const FrameView& view, const FrameSettings& frame,
-                                std::size_t triangles);
   bool draw_frame(const std::vector<Draw>& draws, const Scene& scene, const RenderSettings& settings,
                   const FrameView& view, const RenderTarget& render_target, const BandLayout& layout, Image& image,
                   double& readback_ms, const RowsFinal* rows_final);
@@ -458,42 +384,6 @@ void Renderer::Impl::point_instance_attributes(std::size_t first_instance) {
 
 // The frame's size and camera: image size within the GL's limits, the MSAA samples it can give, and the
 // camera-relative view and projection in double.
-Renderer::Impl::FrameView Renderer::Impl::frame_view(const Scene& scene, const RenderSettings& settings) const {
-  const GlInfo& info = context->info();
-  FrameView view;
-  view.ssaa = settings.frame.ssaa;
-  const int width = settings.frame.width.value_or(scene.image.width);
-  const int height = settings.frame.height.value_or(scene.image.height);
-  const int limit = std::min({info.max_renderbuffer_size, info.max_viewport_width, info.max_viewport_height});
-  if (static_cast<long long>(width) * view.ssaa > limit || static_cast<long long>(height) * view.ssaa > limit) {
-    throw BackendError(fmt::format("image {}x{}{} exceeds this GL's limit of {} pixels per side ({})", width, height,
-                                   view.ssaa > 1 ? fmt::format(" at --ssaa {}", view.ssaa) : "", limit, info.renderer),
-                       view.ssaa > 1 ? "lower --ssaa, or render smaller" : "render smaller, or tile the image");
-  }
-  // Supersampled, the GL renders the frame ssaa times larger; the camera and its aspect are the same.
-  view.width = width * view.ssaa;
-  view.height = height * view.ssaa;
-  for (LightType type : {LightType::point, LightType::directional, LightType::spot}) {
-    const auto count = std::count_if(scene.lights.begin(), scene.lights.end(),
-                                     [type](const Light& light) { return light.type == type; });
-    if (count > max_lights_per_type) {
-      throw InputError(scene.file, "/lights",
-                       fmt::format("{} lights of one type; glint supports at most {}", count, max_lights_per_type));
-    }
-  }
-  view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, std::max(1, info.max_samples)) : 1;
-  view.sampling.lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
-  view.sampling.filter = settings.frame.texture_filter;
-  view.vertex_lighting = settings.frame.lighting == Lighting::vertex;
-  view.skip_texture_levels = settings.frame.skip_unsampled_texture_levels;
-  view.depth = info.clip_control ? DepthConvention::reversed_zero_to_one : DepthConvention::standard;
-  const FrameCamera camera = frame_camera(scene, settings.camera, static_cast<double>(view.width) / view.height);
-  view.unit = camera.unit;
-  view.view = camera.view;
-  view.projection = projection_matrix(camera.camera, camera.aspect, view.depth);
-  return view;
-}
-
 // Per texture, texture_footprint.h's bound over every use of its content in the frame. All uses of one content key
 // must agree on the first level uploaded, or a later use would replace the texture that an earlier draw of the same
 // frame holds: the least bound over the key's uses, and none (-infinity) where one samples it without mipmaps.
@@ -690,35 +580,12 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
 
 // Without MSAA one band over the whole frame. With it, the bands cover only the pixels the draws can reach
 // (FrameSettings::multisample_only_where_drawn), or the whole frame.
-BandLayout Renderer::Impl::band_layout(const std::vector<Draw>& draws, const FrameView& view,
-                                       const FrameSettings& frame, std::size_t triangles) {
-  BandLayout layout;
-  layout.area = PixelRect{0, 0, view.width, view.height};
-  if (view.samples <= 1) {
-    layout.band_rows = view.height;
-    layout.bands = 1;
-    return layout;
-  }
-  if (frame.multisample_only_where_drawn) {
-    layout.area = PixelRect{};
-    for (const Draw& draw : draws) layout.area = united(layout.area, draw.reached);
-  }
-  if (layout.area.empty()) {
-    layout.band_rows = 1;  // storage of one row; nothing is drawn
-    return layout;
-  }
-  layout.band_rows = band_rows_for(layout.area.width(), layout.area.height(), view.samples, frame.precision, triangles,
-                                   frame.multisample_band_bytes);
-  layout.bands = (layout.area.height() + layout.band_rows - 1) / layout.band_rows;
-  return layout;
-}
-
 Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats,
                              const RowsFinal* rows_final) {
   const Scene& scene = *prepared.scene;
   context->make_current();
   state.invalidate();
-  const FrameView view = frame_view(scene, settings);
+  const FrameView view = frame_view(scene, settings, context->info());
 
   const auto upload_start = Clock::now();
   const double nested_before = stats.compile_ms + stats.upload_ms;
@@ -728,7 +595,9 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   upload_frame_blocks(scene, view);
   std::size_t triangles = 0;
   for (const Draw& draw : draws) triangles += static_cast<std::size_t>(draw.mesh->count) / 3 * draw.count;
-  const BandLayout layout = band_layout(draws, view, settings.frame, triangles);
+  PixelRect reached;
+  for (const Draw& draw : draws) reached = united(reached, draw.reached);
+  const BandLayout layout = band_layout(reached, view, settings.frame, triangles);
   RenderTarget& render_target = targets.target_for(view.width, view.height, settings.frame.precision, view.samples,
                                                    layout.band_rows, std::max(1, layout.area.width()));
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;

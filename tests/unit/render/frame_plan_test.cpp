@@ -1,0 +1,121 @@
+// render/frame_plan.h: the frame a render asks for is planned without a GL context, from the scene, the settings
+// and what the GL offers (its limits arrive as a GlInfo).
+#include "renderer/render/frame_plan.h"
+
+#include <gtest/gtest.h>
+
+#include "renderer/base/errors.h"
+#include "renderer/gl/shader_features.h"
+#include "renderer/loaders/json_scene.h"
+
+namespace glint {
+namespace {
+
+GlInfo gl_offering(int max_size, int max_samples, bool clip_control) {
+  GlInfo info;
+  info.max_renderbuffer_size = info.max_viewport_width = info.max_viewport_height = max_size;
+  info.max_samples = max_samples;
+  info.clip_control = clip_control;
+  return info;
+}
+
+TEST(FramePlan, SizeIsTheScenesOrTheSettingsTimesTheSupersampling) {
+  const Scene crates = builtin_crates_scene();
+  RenderSettings settings;
+  FrameView view = frame_view(crates, settings, gl_offering(16384, 4, true));
+  EXPECT_EQ(view.width, 800);
+  EXPECT_EQ(view.height, 600);
+  settings.frame.width = 320;
+  settings.frame.height = 200;
+  settings.frame.ssaa = 3;
+  view = frame_view(crates, settings, gl_offering(16384, 4, true));
+  EXPECT_EQ(view.width, 960);
+  EXPECT_EQ(view.height, 600);
+  EXPECT_EQ(view.ssaa, 3);
+}
+
+TEST(FramePlan, AnImageLargerThanTheGlDrawsIsABackendErrorSayingWhatToLower) {
+  const Scene crates = builtin_crates_scene();
+  RenderSettings settings;
+  settings.frame.width = 5000;
+  settings.frame.height = 100;
+  EXPECT_NO_THROW(frame_view(crates, settings, gl_offering(8192, 4, true)));
+  settings.frame.ssaa = 2;
+  try {
+    frame_view(crates, settings, gl_offering(8192, 4, true));
+    FAIL() << "10000 pixels wide was planned on a GL that draws 8192";
+  } catch (const BackendError& error) {
+    EXPECT_NE(std::string(error.what()).find("at --ssaa 2"), std::string::npos) << error.what();
+    EXPECT_EQ(error.hint(), "lower --ssaa, or render smaller");
+  }
+}
+
+TEST(FramePlan, SamplesAreTheSettingsWithinTheGlsMaximum) {
+  const Scene crates = builtin_crates_scene();
+  RenderSettings settings;
+  settings.frame.msaa = 16;
+  EXPECT_EQ(frame_view(crates, settings, gl_offering(16384, 4, true)).samples, 4);
+  EXPECT_EQ(frame_view(crates, settings, gl_offering(16384, 32, true)).samples, 16);
+  EXPECT_EQ(frame_view(crates, settings, gl_offering(16384, 0, true)).samples, 1) << "a GL without MSAA";
+  settings.frame.msaa = 1;
+  EXPECT_EQ(frame_view(crates, settings, gl_offering(16384, 4, true)).samples, 1);
+}
+
+TEST(FramePlan, DepthIsReversedWhereTheGlHasClipControl) {
+  const Scene crates = builtin_crates_scene();
+  EXPECT_EQ(frame_view(crates, RenderSettings{}, gl_offering(16384, 4, true)).depth,
+            DepthConvention::reversed_zero_to_one);
+  EXPECT_EQ(frame_view(crates, RenderSettings{}, gl_offering(16384, 4, false)).depth, DepthConvention::standard);
+}
+
+TEST(FramePlan, MoreLightsOfOneTypeThanAProgramHoldsIsTheScenesError) {
+  Scene crates = builtin_crates_scene();
+  const Light light = crates.lights.front();
+  crates.lights.assign(max_lights_per_type, light);
+  EXPECT_NO_THROW(frame_view(crates, RenderSettings{}, gl_offering(16384, 4, true)));
+  crates.lights.push_back(light);
+  try {
+    frame_view(crates, RenderSettings{}, gl_offering(16384, 4, true));
+    FAIL() << "65 point lights were planned";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.path(), "/lights");
+  }
+}
+
+TEST(FramePlan, BandsAreEqualAndHoldAtMostTheBytesAsked) {
+  // 4 samples of RGBA32F colour and 32-bit depth: 80 bytes a pixel, 64,000 a row of 800.
+  const int rows = band_rows_for(800, 600, 4, Precision::rgba32f, 12, 1 << 20);
+  EXPECT_LE(static_cast<std::size_t>(rows) * 800 * 4 * (color_bytes(Precision::rgba32f) + 4), std::size_t{1} << 20);
+  const int bands = (600 + rows - 1) / rows;
+  EXPECT_LT(bands * rows - 600, bands) << "the bands are as equal as whole rows allow";
+  EXPECT_EQ(band_rows_for(800, 600, 1, Precision::rgba32f, 12, 1 << 20), 600) << "no MSAA: one band";
+  EXPECT_EQ(band_rows_for(800, 600, 4, Precision::rgba32f, banding_triangle_limit + 1, 1 << 20), 600)
+      << "too many triangles to draw again per band";
+}
+
+TEST(FramePlan, MultisampleBandsCoverWhatTheDrawsReachOnly) {
+  const Scene crates = builtin_crates_scene();
+  FrameSettings frame;
+  frame.multisample_band_bytes = 1 << 20;
+  RenderSettings settings;
+  settings.frame = frame;
+  const FrameView view = frame_view(crates, settings, gl_offering(16384, 4, true));
+  const PixelRect reached{100, 50, 300, 450};
+  BandLayout layout = band_layout(reached, view, frame, 12);
+  EXPECT_EQ(layout.area.x0, 100);
+  EXPECT_EQ(layout.area.y1, 450);
+  EXPECT_GE(layout.bands * layout.band_rows, reached.height());
+  EXPECT_LT((layout.bands - 1) * layout.band_rows, reached.height());
+  EXPECT_EQ(band_layout(PixelRect{}, view, frame, 12).bands, 0) << "nothing reached: nothing drawn";
+  frame.multisample_only_where_drawn = false;
+  layout = band_layout(reached, view, frame, 12);
+  EXPECT_EQ(layout.area.width(), 800);
+  EXPECT_EQ(layout.area.height(), 600);
+  settings.frame.msaa = 1;
+  layout = band_layout(reached, frame_view(crates, settings, gl_offering(16384, 4, true)), frame, 12);
+  EXPECT_EQ(layout.bands, 1) << "without MSAA the frame is one band";
+  EXPECT_EQ(layout.band_rows, 600);
+}
+
+}  // namespace
+}  // namespace glint
