@@ -25,6 +25,13 @@ inline constexpr PerTextureSlot<const char*> texture_slot_samplers = {
 inline constexpr std::size_t slot_index(TextureSlot slot) {
   return static_cast<std::size_t>(slot);
 }
+// texture_slots lists the slots in the enum's order, so that a slot's index, its unit and its sampler agree.
+static_assert([] {
+  for (std::size_t i = 0; i < texture_slot_count; ++i) {
+    if (slot_index(texture_slots[i]) != i) return false;
+  }
+  return true;
+}());
 inline constexpr GLint texture_unit(TextureSlot slot) {
   return static_cast<GLint>(slot);
 }

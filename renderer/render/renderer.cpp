@@ -382,8 +382,6 @@ void Renderer::Impl::point_instance_attributes(std::size_t first_instance) {
   }
 }
 
-// The frame's size and camera: image size within the GL's limits, the MSAA samples it can give, and the
-// camera-relative view and projection in double.
 // Per texture, texture_footprint.h's bound over every use of its content in the frame. All uses of one content key
 // must agree on the first level uploaded, or a later use would replace the texture that an earlier draw of the same
 // frame holds: the least bound over the key's uses, and none (-infinity) where one samples it without mipmaps.
@@ -578,8 +576,6 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
   return anything_drawn;
 }
 
-// Without MSAA one band over the whole frame. With it, the bands cover only the pixels the draws can reach
-// (FrameSettings::multisample_only_where_drawn), or the whole frame.
 Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings& settings, FrameStats& stats,
                              const RowsFinal* rows_final) {
   const Scene& scene = *prepared.scene;

@@ -86,8 +86,10 @@ TEST(FramePlan, BandsAreEqualAndHoldAtMostTheBytesAsked) {
   // 4 samples of RGBA32F colour and 32-bit depth: 80 bytes a pixel, 64,000 a row of 800.
   const int rows = band_rows_for(800, 600, 4, Precision::rgba32f, 12, 1 << 20);
   EXPECT_LE(static_cast<std::size_t>(rows) * 800 * 4 * (color_bytes(Precision::rgba32f) + 4), std::size_t{1} << 20);
-  const int bands = (600 + rows - 1) / rows;
-  EXPECT_LT(bands * rows - 600, bands) << "the bands are as equal as whole rows allow";
+  EXPECT_GT(rows, 1);
+  // 400 rows' bytes fit, but two bands of 400 and 200 would leave half the storage idle in the second: two of 300.
+  EXPECT_EQ(band_rows_for(800, 600, 4, Precision::rgba32f, 12, std::size_t{400} * 800 * 4 * 20), 300)
+      << "the bands are as equal as whole rows allow";
   EXPECT_EQ(band_rows_for(800, 600, 1, Precision::rgba32f, 12, 1 << 20), 600) << "no MSAA: one band";
   EXPECT_EQ(band_rows_for(800, 600, 4, Precision::rgba32f, banding_triangle_limit + 1, 1 << 20), 600)
       << "too many triangles to draw again per band";
@@ -106,6 +108,9 @@ TEST(FramePlan, MultisampleBandsCoverWhatTheDrawsReachOnly) {
   EXPECT_EQ(layout.area.y1, 450);
   EXPECT_GE(layout.bands * layout.band_rows, reached.height());
   EXPECT_LT((layout.bands - 1) * layout.band_rows, reached.height());
+  // Sized by the reached area's 200 columns, not the frame's 800: 1 MiB holds 65 rows of 200 x 4 x 20 bytes, so 7
+  // bands of 58 rows over its 400.
+  EXPECT_EQ(layout.band_rows, 58);
   EXPECT_EQ(band_layout(PixelRect{}, view, frame, 12).bands, 0) << "nothing reached: nothing drawn";
   frame.multisample_only_where_drawn = false;
   layout = band_layout(reached, view, frame, 12);

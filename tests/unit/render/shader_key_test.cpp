@@ -146,6 +146,14 @@ TEST(ShaderVariant, DataTexturesAreVariantBitsOnlyTheirMaterialsGet) {
   EXPECT_EQ(metallic_roughness->uv_set, 1) << "sampled through the binding's own UV set";
   EXPECT_FALSE(sampled[gl::TextureSlot::occlusion]);
   EXPECT_FALSE(sampled[gl::TextureSlot::base]) << "the material has no base colour texture";
+  // The base colour texture is sampled through the material's own UV set and transform.
+  material.texture = 0;
+  material.texture_uv_set = 1;
+  material.texture_uv_transform = glm::dmat3(2.0);
+  const std::optional<TextureBinding> base = sampled_textures(material, plain.key())[gl::TextureSlot::base];
+  ASSERT_TRUE(base);
+  EXPECT_EQ(base->uv_set, 1);
+  EXPECT_EQ(base->uv_transform, glm::dmat3(2.0));
   material.occlusion_strength = 1.0;
   EXPECT_TRUE(plain.key().has(ShaderFeature::occlusion_textured));
   material.normal_texture = TextureBinding{0, 0, glm::dmat3(1.0)};
