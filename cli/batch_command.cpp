@@ -272,18 +272,14 @@ class BatchProgress {
       last_logged_ = seconds;
       last_logged_done_ = done;
     }
-    constexpr int columns = 30;
     const double fraction = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-    const int filled = static_cast<int>(fraction * columns);
     const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
     const std::string eta =
         rate > 0 && done < total ? fmt::format(", ETA {:.0f} s", static_cast<double>(total - done) / rate) : "";
     const std::string failures = failed ? fmt::format(", {} failed", failed) : "";
     if (terminal_) {
-      std::fprintf(stderr, "\rglint: batch [%s%s] %zu/%zu jobs, %.1f images/s%s%s\033[K",
-                   std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                   std::string(static_cast<std::size_t>(columns - filled), '.').c_str(), done, total, rate, eta.c_str(),
-                   failures.c_str());
+      std::fprintf(stderr, "\rglint: batch %s %zu/%zu jobs, %.1f images/s%s%s\033[K",
+                   progress_bar(fraction, '.').c_str(), done, total, rate, eta.c_str(), failures.c_str());
     } else {
       std::fprintf(stderr, "glint: batch %zu/%zu jobs, %.1f images/s%s%s, %.1f s\n", done, total, rate, eta.c_str(),
                    failures.c_str(), seconds);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 
@@ -48,6 +49,12 @@ bool progress_wanted() {
       break;
   }
   return isatty(STDERR_FILENO) != 0;
+}
+
+std::string progress_bar(double fraction, char empty, int columns) {
+  const int filled = std::clamp(static_cast<int>(fraction * columns), 0, columns);
+  return "[" + std::string(static_cast<std::size_t>(filled), '#') +
+         std::string(static_cast<std::size_t>(columns - filled), empty) + "]";
 }
 
 void clear_progress_line() {
@@ -111,13 +118,8 @@ void ProgressLine::draw_locked() {
   if (stage_.empty()) return;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string bar;
-  if (fraction_) {
-    constexpr int columns = 30;
-    const int filled = static_cast<int>(*fraction_ * columns);
-    bar = " [" + std::string(static_cast<std::size_t>(filled), '#') +
-          std::string(static_cast<std::size_t>(columns - filled), ' ') + "] " +
-          std::to_string(static_cast<int>(*fraction_ * 100)) + "%";
-  }
+  if (fraction_)
+    bar = " " + progress_bar(*fraction_, ' ') + " " + std::to_string(static_cast<int>(*fraction_ * 100)) + "%";
   std::fprintf(stderr, "%sglint: %s%s, %.1f s%s", terminal_ ? "\r\033[K" : "", stage_.c_str(), bar.c_str(), seconds,
                terminal_ ? "" : "\n");
   std::fflush(stderr);

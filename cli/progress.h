@@ -33,6 +33,9 @@ void set_progress_mode_from(const ProgressFlags& flags);
 bool progress_wanted();
 bool progress_forced();
 
+// A bar of `columns` characters, `fraction` of them '#' and the rest `empty`, between brackets: "[####....]".
+std::string progress_bar(double fraction, char empty, int columns = 30);
+
 // Clears the line of the ProgressLine alive, if any, before other text goes to stderr or stdout (print_message
 // calls it), so that "wrote ..." or a warning never lands on the end of it; the line comes back at its next stage.
 void clear_progress_line();

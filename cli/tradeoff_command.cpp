@@ -187,6 +187,7 @@ struct TradeoffOutputs {
   AtomicOutputs files;  // the table: committed before the plot is drawn, so a failed plot keeps it
   AtomicOutputs plot_file;
   std::filesystem::path csv, json, plot;  // the temporaries, empty where not asked for
+  std::filesystem::path plot_script;      // found at reserve, where a plot is asked for
 };
 
 void reserve_outputs(const TradeoffArguments& arguments, TradeoffOutputs& outputs) {
@@ -203,7 +204,7 @@ void reserve_outputs(const TradeoffArguments& arguments, TradeoffOutputs& output
   if (!arguments.csv.empty()) outputs.csv = outputs.files.reserve(arguments.csv);
   if (!arguments.json.empty()) outputs.json = outputs.files.reserve(arguments.json);
   if (!arguments.plot.empty()) {
-    plot_script(arguments.plot);
+    outputs.plot_script = plot_script(arguments.plot);
     outputs.plot = outputs.plot_file.reserve(arguments.plot);
   }
 }
@@ -215,10 +216,9 @@ void write_text_file(const std::filesystem::path& temporary, const std::string& 
   if (!out) throw OutputError(path, "cannot write");
 }
 
-void write_plot(AtomicOutputs& files, const std::filesystem::path& reserved, const std::string& path,
-                const std::string& csv, const std::string& title) {
+void write_plot(AtomicOutputs& files, const std::filesystem::path& script, const std::filesystem::path& reserved,
+                const std::string& path, const std::string& csv, const std::string& title) {
   std::error_code ignored;
-  const std::filesystem::path script = plot_script(path);
   // The script is another process: it reaches the temporary by its folder's name. Its data goes to the system's
   // temporary folder, as a name beside a temporary already as long as the folder allows would not fit.
   const std::filesystem::path temporary = files.named_path(reserved);
@@ -371,7 +371,7 @@ int run_tradeoff(const TradeoffArguments& arguments) {
   }
   outputs.files.commit();  // the table is in place whatever becomes of the plot
   if (!arguments.plot.empty()) {
-    write_plot(outputs.plot_file, outputs.plot, arguments.plot, csv,
+    write_plot(outputs.plot_file, outputs.plot_script, outputs.plot, arguments.plot, csv,
                fmt::format("{} at {}x{}, {}", scene.file, width, height, gl_renderer));
     outputs.plot_file.commit();
   }

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <glm/gtc/matrix_transform.hpp>
 #include <limits>
 #include <optional>
 #include <unordered_map>
