@@ -231,7 +231,8 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
       }
       // {scene} and {camera} are known only once the scene is loaded; a stand-in checks the rest of the path here,
       // and run_batch checks the real names (a folder of that name may be a symbolic link pointing out).
-      const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_')};
+      const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_'),
+                                    std::string(1, '_')};
       const std::string written = expand_output_template(job.outputs[i], stand_in);
       confine(written, pointer);
       if (fields.scene || fields.camera) continue;

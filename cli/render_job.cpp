@@ -18,6 +18,7 @@
 #include "renderer/loaders/json_scene.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/render/texture_levels.h"
+#include "renderer/shading/pass_samples.h"
 
 namespace glint::cli {
 namespace {
@@ -54,6 +55,38 @@ void check_outputs(const RenderSettings& settings, const JobOutputs& outputs) {
                                    : "use --precision rgba16f or rgba32f (the default) for EXR or gamma outputs");
     }
   }
+}
+
+// Where the passes asked for go (docs/passes.md, "Files"): every output holds them unless a {pass} template splits
+// them into files of their own, and only an EXR holds more than colour.
+void check_pass_outputs(const RenderSettings& settings, const JobOutputs& outputs,
+                        const std::vector<OutputContent>& contents) {
+  const bool passes = !settings.frame.passes.empty();
+  bool some_hold_them = false;
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [path, format] = outputs[i];
+    switch (contents[i].kind) {
+      case OutputContent::Kind::everything:
+        if (passes && format != ImageFormat::exr) {
+          throw UsageError(fmt::format("-o {} cannot hold the passes asked for (--pass {}): only an EXR holds layers",
+                                       path, to_string(settings.frame.passes.front())),
+                           "write an .exr, or put {pass} in the name for one file per pass");
+        }
+        some_hold_them = some_hold_them || passes;
+        break;
+      case OutputContent::Kind::color:
+        break;
+      case OutputContent::Kind::pass:
+        if (format != ImageFormat::exr) {
+          throw UsageError(fmt::format("-o {}: the {} pass is written as float or UINT channels, which only EXR holds",
+                                       path, to_string(contents[i].pass)),
+                           "name the {pass} files .exr");
+        }
+        some_hold_them = true;
+        break;
+    }
+  }
+  GLINT_CHECK(!passes || some_hold_them || outputs.empty());
 }
 
 // Which formats a job writes, for the encoding options that apply to some of them only.
@@ -101,6 +134,13 @@ std::optional<Inapplicable> why_it_cannot_apply(const OptionRow& row, const Rend
   if (engine == Engine::gl && row.reference_engine_only)
     return Inapplicable{"applies to the reference engine only, and this render uses the GL engine",
                         "add --engine reference"};
+  const FrameSettings& frame = settings.frame;
+  if (row.name == "normal_space" && !frame.wants(PassKind::normal) && !frame.wants(PassKind::geometric_normal))
+    return Inapplicable{"applies to the normal and geometric-normal passes only, and this render writes neither",
+                        "add --pass normal"};
+  if (row.name == "depth_background" && !frame.wants(PassKind::depth) && !frame.wants(PassKind::distance))
+    return Inapplicable{"applies to the depth and distance passes only, and this render writes neither",
+                        "add --pass depth"};
   if (row.name == "gamma" && settings.output.transfer != Transfer::gamma)
     return Inapplicable{"applies to --transfer gamma only, and the transfer is srgb", "add --transfer gamma"};
   if (const std::optional<std::string_view> formats = formats_it_needs(row, kinds))
@@ -185,15 +225,17 @@ std::string reference_engine_name(const ReferenceStats& stats) {
 
 // The reference engine (docs/dev/reference.md), its rows shown on `progress` where there is one.
 Image render_with_reference_engine(const Scene& scene, const RenderSettings& settings, FrameStats& frame,
-                                   ReferenceStats& stats, ProgressLine* progress) {
+                                   ReferenceStats& stats, ProgressLine* progress, FramePasses& passes) {
   if (progress) {
     progress->stage(fmt::format("reference engine, {}x{}", settings.frame.width.value_or(scene.image.width),
                                 settings.frame.height.value_or(scene.image.height)),
                     0.0);
   }
-  Image image = render_reference(
+  ReferenceImage exact = render_reference_exact(
       scene, settings, &stats,
       progress ? std::function<void(double)>([progress](double done) { progress->fraction(done); }) : nullptr);
+  Image image = rounded_image(exact);
+  passes = std::move(exact.passes);
   frame.width = image.width;
   frame.height = image.height;
   frame.samples = stats.samples_per_axis * stats.samples_per_axis;
@@ -202,6 +244,25 @@ Image render_with_reference_engine(const Scene& scene, const RenderSettings& set
   frame.draw_ms = stats.trace_ms;
   frame.anything_drawn = stats.anything_drawn;
   return image;
+}
+
+// What the ID passes' values stand for (docs/passes.md, "The passes"): each instance's, material's and mesh's ID
+// with where the scene file defines it.
+nlohmann::json id_mapping(const Scene& scene) {
+  nlohmann::json instances = nlohmann::json::array(), materials = nlohmann::json::array(),
+                 meshes = nlohmann::json::array();
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const InstanceIds ids = instance_ids(scene, i);
+    instances.push_back({{"id", ids.instance},
+                         {"path", scene.instances[i].source_path},
+                         {"material_id", ids.material},
+                         {"mesh_id", ids.mesh}});
+  }
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    materials.push_back({{"id", i + 1}, {"name", scene.materials[i].name}, {"path", scene.materials[i].source_path}});
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i)
+    meshes.push_back({{"id", i + 1}, {"name", scene.meshes[i].name}, {"path", scene.meshes[i].source_path}});
+  return {{"instances", instances}, {"materials", materials}, {"meshes", meshes}};
 }
 
 // A warning on stderr, after the job's location where it has one, and in its result.
@@ -237,11 +298,34 @@ TemplateValues file_template_values(const std::optional<std::filesystem::path>& 
   return values;
 }
 
-std::vector<std::string> expand_output_templates(const std::vector<std::string>& patterns,
-                                                 const TemplateValues& values) {
+std::vector<std::string> pass_template_names(const std::vector<PassKind>& passes) {
+  std::vector<std::string> names{"color"};
+  for (const PassKind pass : passes) names.emplace_back(to_string(pass));
+  return names;
+}
+
+std::vector<std::string> expand_output_templates(const std::vector<std::string>& patterns, const TemplateValues& values,
+                                                 const std::vector<PassKind>& passes,
+                                                 std::vector<OutputContent>* contents) {
   std::vector<std::string> expanded;
   expanded.reserve(patterns.size());
-  for (const std::string& pattern : patterns) expanded.push_back(expand_output_template(pattern, values));
+  for (const std::string& pattern : patterns) {
+    if (!template_fields(pattern).pass) {
+      expanded.push_back(expand_output_template(pattern, values));
+      if (contents) contents->push_back(OutputContent{});
+      continue;
+    }
+    TemplateValues one = values;
+    const std::vector<std::string> names = pass_template_names(passes);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      one.pass = names[i];
+      expanded.push_back(expand_output_template(pattern, one));
+      if (contents) {
+        contents->push_back(i == 0 ? OutputContent{OutputContent::Kind::color}
+                                   : OutputContent{OutputContent::Kind::pass, passes[i - 1]});
+      }
+    }
+  }
   return expanded;
 }
 
@@ -273,9 +357,10 @@ std::optional<std::filesystem::path> confinement_folder(const JobRequest& reques
   return request.confined_to;
 }
 
-std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene) {
-  return expand_output_templates(request.outputs,
-                                 template_values(request.scene, scene, request.options, request.index));
+std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene,
+                                        const std::vector<PassKind>& passes, std::vector<OutputContent>* contents) {
+  return expand_output_templates(request.outputs, template_values(request.scene, scene, request.options, request.index),
+                                 passes, contents);
 }
 
 JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, double& load_ms) {
@@ -319,8 +404,10 @@ std::vector<std::string> JobRenderer::outputs_of(const JobRequest& request) {
     const TemplateFields fields = template_fields(pattern);
     needs_scene = needs_scene || fields.scene || fields.camera;
   }
-  if (needs_scene) return expand_outputs(request, scene(request));
-  return expand_output_templates(request.outputs, file_template_values(request.scene, request.index));
+  // The passes of the request's own options: a scene's render block may add more, known once it is loaded.
+  const std::vector<PassKind> passes = request.options.passes.value_or(std::vector<PassKind>{});
+  if (needs_scene) return expand_outputs(request, scene(request), passes);
+  return expand_output_templates(request.outputs, file_template_values(request.scene, request.index), passes);
 }
 
 JobResult JobRenderer::run(const JobRequest& request) {
@@ -346,8 +433,10 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   load_ms += elapsed_ms(settings_start);
 
   JobOutputs& outputs = job.outputs;
-  for (const std::string& path : expand_outputs(request, scene)) outputs.emplace_back(path, output_format(path));
+  for (const std::string& path : expand_outputs(request, scene, settings.frame.passes, &job.contents))
+    outputs.emplace_back(path, output_format(path));
   check_outputs(settings, outputs);
+  check_pass_outputs(settings, outputs, job.contents);
   check_options_take_effect(request.must_take_effect, settings, outputs);
   job.files = std::make_unique<AtomicOutputs>();
   job.temporaries.reserve(outputs.size());
@@ -393,6 +482,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
                                        ssaa > 1 ? fmt::format(" at {}x{} samples", ssaa, ssaa) : ""));
         }
         image = render_encoding_png(*prepared, settings, outputs, job);
+        job.passes = renderer_->take_passes();
         // A value the machine cannot give is a warning, not an error (docs/cli.md, "Options that cannot apply").
         if (settings.frame.msaa > 1 && frame.samples < settings.frame.msaa) {
           warn(result.warnings, request.location,
@@ -409,7 +499,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     prepared->decoded_ahead.reset();
   }
   if (settings.frame.engine == Engine::reference) {
-    image = render_with_reference_engine(scene, settings, frame, result.reference.emplace(), progress_);
+    image = render_with_reference_engine(scene, settings, frame, result.reference.emplace(), progress_, job.passes);
     result.gl_info = GlInfo{};
     result.gl_info.renderer = reference_engine_name(*result.reference);
     result.gl_info.vendor = "glint";
@@ -429,6 +519,10 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
                      {"glint:settings", settings_summary(settings, frame)},
                      {"glint:command", reproducing_command(request, made_with, settings, outputs, frame)},
                      {"glint:gl_renderer", result.gl_info.renderer}};
+  const FrameSettings& frame_settings = settings.frame;
+  if (frame_settings.wants(PassKind::instance_id) || frame_settings.wants(PassKind::material_id) ||
+      frame_settings.wants(PassKind::mesh_id))
+    encode.metadata["glint:ids"] = id_mapping(scene).dump();
   for (const auto& [key, value] : request.metadata) encode.metadata[key] = value;
   result.timings =
       Timings{0.0, context_ms, load_ms, frame.compile_ms, frame.upload_ms, frame.draw_ms, frame.readback_ms, 0.0, 0.0};
@@ -476,13 +570,21 @@ void JobRenderer::write_outputs(RenderedJob& job) {
   const auto encode_start = Clock::now();
   for (std::size_t i = 0; i < job.outputs.size(); ++i) {
     if (job.progress) job.progress->stage(fmt::format("encoding {}", job.outputs[i].first));
-    write_image(job.image, job.temporaries[i], job.outputs[i].second, job.encode, job.png_made_while_drawn.get());
+    const OutputContent& content = job.contents[i];
+    if (content.kind == OutputContent::Kind::pass) {
+      write_pass_image(job.passes, content.pass, job.temporaries[i], job.encode);
+    } else {
+      const bool with_passes = content.kind == OutputContent::Kind::everything && !job.passes.empty();
+      write_image(job.image, job.temporaries[i], job.outputs[i].second, job.encode, job.png_made_while_drawn.get(),
+                  with_passes ? &job.passes : nullptr);
+    }
   }
   job.png_made_while_drawn.reset();
   job.files->commit();
   job.result.timings.encode_ms = elapsed_ms(encode_start);
   for (const auto& output : job.outputs) job.result.written.push_back(output.first);
   job.image = Image();  // the frame's memory goes back now, not when the job's record does
+  job.passes = FramePasses();
 }
 
 }  // namespace glint::cli

@@ -58,13 +58,28 @@ struct JobResult {
 
 // The folder `request`'s files are opened beneath: its confined_to, unless --allow-external.
 std::optional<std::filesystem::path> confinement_folder(const JobRequest& request);
-// What the outputs of `request` are called once its scene is known.
-std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene);
+// What one output file holds (docs/passes.md, "Files"): the colour and, in an EXR, every pass asked for; or, named
+// by a {pass} template, the colour alone or one pass.
+struct OutputContent {
+  enum class Kind { everything, color, pass };
+  Kind kind = Kind::everything;
+  PassKind pass = PassKind::depth;  // Kind::pass
+};
+// The names {pass} takes for `passes`: "color", then each pass's.
+std::vector<std::string> pass_template_names(const std::vector<PassKind>& passes);
+
+// What the outputs of `request` are called once its scene is known, a {pass} template once per name of
+// pass_template_names(passes); `contents`, where given, gets what each holds.
+std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene,
+                                        const std::vector<PassKind>& passes = {},
+                                        std::vector<OutputContent>* contents = nullptr);
 // The values output templates take without loading the scene: {index} and {stem}.
+// (A {pass} template is expanded once per pass by expand_output_templates.)
 TemplateValues file_template_values(const std::optional<std::filesystem::path>& file, std::size_t index);
 // Every pattern expanded with `values`.
-std::vector<std::string> expand_output_templates(const std::vector<std::string>& patterns,
-                                                 const TemplateValues& values);
+std::vector<std::string> expand_output_templates(const std::vector<std::string>& patterns, const TemplateValues& values,
+                                                 const std::vector<PassKind>& passes = {},
+                                                 std::vector<OutputContent>* contents = nullptr);
 // The values output templates take for a job of `scene` ({stem}, {scene}, {camera}).
 TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
                                const RenderOptions& options, std::size_t index);
@@ -80,6 +95,8 @@ struct RenderedJob {
   Image image;
   EncodeOptions encode;
   JobOutputs outputs;
+  std::vector<OutputContent> contents;  // what each output holds
+  FramePasses passes;                   // the frame's ground-truth passes (docs/passes.md), where asked for
   std::vector<std::filesystem::path> temporaries;
   std::unique_ptr<AtomicOutputs> files;  // owns the temporaries: removed unless committed
   // The PNG image data made while the frame was drawn (docs/dev/architecture.md, "Encoding while drawing"); after

@@ -49,7 +49,28 @@ uniform sampler2D occlusion_texture;  // unit 3: R occlusion
 uniform sampler2D normal_texture;  // unit 4: the tangent-space normal as 0.5 + 0.5 n
 #endif
 
-out vec4 frag_color;
+layout(location = 0) out vec4 frag_color;
+// The ground-truth passes (docs/passes.md), each at the location of its attachment (render/render_target.h).
+#ifdef GLINT_PASS_GEOMETRY
+layout(location = 1) out vec4 pass_geometry;  // the view-space position, and 1: a surface is here
+#endif
+#ifdef GLINT_PASS_NORMAL
+layout(location = 2) out vec4 pass_normal;
+#endif
+#ifdef GLINT_PASS_GEOMETRIC_NORMAL
+layout(location = 3) out vec4 pass_geometric_normal;
+#endif
+#ifdef GLINT_PASS_UV
+in vec2 pass_uv;
+layout(location = 4) out vec2 pass_uv_output;
+#endif
+#ifdef GLINT_PASS_IDS
+flat in uvec3 pass_ids;
+layout(location = 5) out uvec4 pass_ids_output;
+#endif
+#ifdef GLINT_PASS_ALBEDO
+layout(location = 6) out vec4 pass_albedo;  // the unlit surface colour, and alpha: composited as the colour is
+#endif
 
 #ifdef GLINT_NORMAL_TEXTURE
 // The normal texture's normal about the unit `normal` (docs/dev/shading.md, "Normal maps"). The tangent is the file's,
@@ -100,10 +121,20 @@ vec3 surface_normal(vec3 dp_dx, vec3 dp_dy, vec3 texel, vec2 duv_dx, vec2 duv_dy
   return normal;
 }
 
+// The shading normal is needed where the lights are evaluated here, and for the normal pass.
+#if !defined(GLINT_UNLIT) && (!defined(GLINT_VERTEX_LIGHTING) || defined(GLINT_PASS_NORMAL))
+#define GLINT_SHADING_NORMAL
+#endif
+
 void main() {
   // Everything that takes screen-space derivatives (the face normal, texture lookups) comes before the
   // alpha mask's discard: derivatives are undefined once neighbouring fragments may have left.
-#if !defined(GLINT_UNLIT) && !defined(GLINT_VERTEX_LIGHTING)
+#ifdef GLINT_PASS_GEOMETRIC_NORMAL
+  // The face's normal, towards the eye: the position's derivatives along the window's x and y lie in its plane.
+  vec3 face_normal;
+  if (!safe_normalize(cross(dFdx(view_position), dFdy(view_position)), face_normal)) face_normal = vec3(0.0);
+#endif
+#ifdef GLINT_SHADING_NORMAL
   vec3 dp_dx = dFdx(view_position), dp_dy = dFdy(view_position);
   vec3 normal_texel = vec3(0.5, 0.5, 1.0);
   vec2 duv_dx = vec2(0.0), duv_dy = vec2(0.0);
@@ -113,6 +144,8 @@ void main() {
   duv_dy = dFdy(normal_uv);
 #endif
   vec3 normal = surface_normal(dp_dx, dp_dy, normal_texel, duv_dx, duv_dy);
+#endif
+#if !defined(GLINT_UNLIT) && !defined(GLINT_VERTEX_LIGHTING)
   vec3 to_camera = direction_to_camera(view_position);
 #endif
   vec4 surface = base_color;
@@ -171,5 +204,31 @@ void main() {
   frag_color = vec4(linear_color, surface.a);
 #else
   frag_color = vec4(linear_color, 1.0);  // opaque and mask: alpha is coverage, never translucency
+#endif
+#ifdef GLINT_PASS_GEOMETRY
+  pass_geometry = vec4(view_position, 1.0);
+#endif
+#ifdef GLINT_PASS_NORMAL
+#ifdef GLINT_SHADING_NORMAL
+  pass_normal = vec4(normal, 0.0);
+#else
+  pass_normal = vec4(0.0);  // points and lines without normals
+#endif
+#endif
+#ifdef GLINT_PASS_GEOMETRIC_NORMAL
+  pass_geometric_normal = vec4(face_normal, 0.0);
+#endif
+#ifdef GLINT_PASS_UV
+  pass_uv_output = pass_uv;
+#endif
+#ifdef GLINT_PASS_IDS
+  pass_ids_output = uvec4(pass_ids, 0u);
+#endif
+#ifdef GLINT_PASS_ALBEDO
+#ifdef GLINT_ALPHA_BLEND
+  pass_albedo = vec4(surface.rgb, surface.a);
+#else
+  pass_albedo = vec4(surface.rgb, 1.0);
+#endif
 #endif
 }

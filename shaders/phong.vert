@@ -18,6 +18,13 @@ layout(location = 4) in vec4 in_color;
 // (docs/dev/numerics.md, "Scale and position", "Normal matrix").
 layout(location = 6) in mat4 model_view;      // locations 6 to 9
 layout(location = 10) in mat3 normal_matrix;  // locations 10 to 12
+#ifdef GLINT_PASS_IDS
+layout(location = 13) in uvec3 in_ids;  // per instance: instance, material and mesh, each index + 1 (docs/passes.md)
+flat out uvec3 pass_ids;
+#endif
+#ifdef GLINT_PASS_UV
+out vec2 pass_uv;  // TEXCOORD_0 as the mesh has it, whatever the textures read
+#endif
 
 out vec3 view_position;
 out vec3 view_normal;
@@ -60,6 +67,12 @@ vec2 transform_uv(vec4 columns[3], vec2 st) {
 #endif
 
 void main() {
+#ifdef GLINT_PASS_IDS
+  pass_ids = in_ids;
+#endif
+#ifdef GLINT_PASS_UV
+  pass_uv = in_uv;
+#endif
   vec4 position = model_view * vec4(in_position, 1.0);
   view_position = position.xyz;
   view_normal = normal_matrix * in_normal;

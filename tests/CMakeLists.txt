@@ -34,7 +34,8 @@ glint_test_executable(glint_unit_render_tests unit/render unit LIBRARIES glint_r
 # The reference engine: the built-in scene comes through the loaders.
 glint_test_executable(glint_unit_reference_tests unit/reference unit LIBRARIES glint_reference glint_loaders)
 glint_test_executable(glint_unit_batch_tests unit/batch unit LIBRARIES glint_batch)
-add_custom_target(glint_unit_tests DEPENDS glint_unit_batch_tests glint_unit_base_tests glint_unit_image_tests glint_unit_scene_tests
+glint_test_executable(glint_unit_shading_tests unit/shading unit LIBRARIES glint_shading)
+add_custom_target(glint_unit_tests DEPENDS glint_unit_batch_tests glint_unit_shading_tests glint_unit_base_tests glint_unit_image_tests glint_unit_scene_tests
                                            glint_unit_loaders_tests glint_unit_compare_tests glint_unit_render_tests
                                            glint_unit_reference_tests)
 

@@ -162,6 +162,20 @@ add_test(NAME cli.alpha_convention
                  ${GLINT_CLI_WORK}/alpha)
 set_tests_properties(cli.alpha_convention PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 
+# The ground-truth passes through the command line (docs/passes.md): EXR layers as oiiotool reads them, {pass} files,
+# batch jobs and orbits, the refused outputs.
+add_test(NAME cli.passes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/passes_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/passes)
+set_tests_properties(cli.passes PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+glint_cli_test(pass_unknown 2 "glint: error: --pass: unknown value 'dpeth' \\(did you mean 'depth'\\?\\)"
+               render --pass dpeth -o ${GLINT_CLI_WORK}/never.exr)
+glint_cli_test(pass_twice 2 "glint: error: --pass: depth is asked for twice"
+               render --pass depth,uv --pass depth -o ${GLINT_CLI_WORK}/never.exr)
+glint_cli_test(normal_space_without_normals 2 "--normal-space applies to the normal and geometric-normal passes only"
+               render --pass depth --normal-space view -o ${GLINT_CLI_WORK}/never.exr)
+glint_cli_test(depth_background_without_depth 2 "--depth-background applies to the depth and distance passes only"
+               render --depth-background 0 -o ${GLINT_CLI_WORK}/never.exr)
+
 # The heap in transparent huge pages (docs/dev/architecture.md, "Memory"): on by default, off on request, the same
 # image.
 add_test(NAME cli.huge_pages COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/huge_pages_test.sh $<TARGET_FILE:glint>

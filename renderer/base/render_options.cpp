@@ -211,6 +211,44 @@ struct TextList {
   }
 };
 
+// Repeatable: one of an enum's spellings per value, or several separated by commas ("depth,normal"), every one kept
+// in order; in JSON a string or an array of strings. The command line spells the whole list with commas.
+template <typename Enum>
+struct ChoiceList {
+  using type = std::vector<Enum>;
+  static std::string_view names() { return Choice<Enum>::names(); }
+  static std::vector<Enum> parse_all(const std::string& flag, const std::vector<std::string>& values) {
+    std::vector<Enum> out;
+    for (const std::string& value : values) {
+      std::size_t start = 0;
+      while (start <= value.size()) {
+        const std::size_t comma = std::min(value.find(',', start), value.size());
+        out.push_back(Choice<Enum>::parse(flag, value.substr(start, comma - start)));
+        start = comma + 1;
+      }
+    }
+    return out;
+  }
+  static std::vector<Enum> read(const Reader& reader, const json& value, const std::string& pointer) {
+    if (value.is_string()) return {Choice<Enum>::read(reader, value, pointer)};
+    reader.array(value, pointer, 1, std::numeric_limits<std::size_t>::max(), "strings");
+    std::vector<Enum> out;
+    for (std::size_t i = 0; i < value.size(); ++i)
+      out.push_back(Choice<Enum>::read(reader, value[i], strict_json::child(pointer, i)));
+    return out;
+  }
+  static json to_json(const std::vector<Enum>& value) {
+    json list = json::array();
+    for (Enum item : value) list.push_back(to_string(item));
+    return list;
+  }
+  static std::string to_text(const std::vector<Enum>& value) {
+    std::string text;
+    for (Enum item : value) text += fmt::format("{}{}", text.empty() ? "" : ",", to_string(item));
+    return text;
+  }
+};
+
 // ---------------------------------------------------------------------------------------------------------
 // Range checks. Each returns the message for a value the renderer cannot use.
 
@@ -363,6 +401,20 @@ Problem thread_count(const int& value, const RenderOptions&) {
   return std::nullopt;
 }
 
+Problem distinct_passes(const std::vector<PassKind>& passes, const RenderOptions&) {
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    if (std::find(passes.begin(), passes.begin() + static_cast<std::ptrdiff_t>(i), passes[i]) !=
+        passes.begin() + static_cast<std::ptrdiff_t>(i))
+      return fmt::format("{} is asked for twice", to_string(passes[i]));
+  }
+  return std::nullopt;
+}
+
+Problem not_a_number(const double& value, const RenderOptions&) {
+  if (std::isnan(value)) return "must be a number (or inf), not NaN";
+  return std::nullopt;
+}
+
 Problem non_negative(const int& value, const RenderOptions&) {
   if (value < 0) return fmt::format("must be >= 0, got {}", value);
   return std::nullopt;
@@ -406,6 +458,8 @@ OptionRow row(OptionRow row) {
     if (values.empty()) return;
     if constexpr (std::is_same_v<Kind, TextList>) {
       layer.*Member = values;
+    } else if constexpr (requires { Kind::parse_all(flag, values); }) {
+      layer.*Member = Kind::parse_all(flag, values);
     } else if constexpr (std::is_same_v<Kind, Integer>) {
       try {
         layer.*Member = Kind::parse(flag, values.back());
@@ -664,6 +718,24 @@ const std::vector<OptionRow>& table() {
           {.name = "transparent",
            .help = "transparent background (alpha 0; adds an alpha channel)",
            .flag = true,
+           .reported = true}),
+      // The ground-truth passes (docs/passes.md).
+      row<&O::passes, &S::frame, &FrameSettings::passes, ChoiceList<PassKind>, distinct_passes>(
+          {.name = "pass",
+           .help = "a ground-truth pass written beside the colour, repeatable or comma-separated (docs/passes.md)",
+           .repeatable = true,
+           .reported = true,
+           .summarised_unless_default = true}),
+      row<&O::normal_space, &S::frame, &FrameSettings::normal_space, Choice<NormalSpace>>(
+          {.name = "normal_space",
+           .help = "the space of the normal and geometric-normal passes",
+           .reported = true,
+           .summarised_unless_default = true}),
+      row<&O::depth_background, &S::frame, &FrameSettings::depth_background, Number, not_a_number>(
+          {.name = "depth_background",
+           .help = "the depth and distance passes' value where no surface is",
+           .value_name = "V",
+           .default_text = "inf",
            .reported = true}),
       // The back-end.
       row<&O::backend, &S::backend, &BackendSettings::kind, Choice<BackendKind>>(

@@ -57,6 +57,9 @@ struct RenderOptions {
   std::optional<double> exposure;
   std::optional<glm::dvec4> background;
   std::optional<bool> transparent;
+  std::optional<std::vector<PassKind>> passes;
+  std::optional<NormalSpace> normal_space;
+  std::optional<double> depth_background;
   std::optional<BackendKind> backend;
   std::optional<int> device;
   std::optional<int> threads;

@@ -36,6 +36,19 @@ constexpr SpellingTable<TextureFilter, 4> texture_filter_spellings{{{TextureFilt
                                                                     {TextureFilter::bilinear, "bilinear"},
                                                                     {TextureFilter::trilinear, "trilinear"},
                                                                     {TextureFilter::anisotropic, "anisotropic"}}};
+constexpr SpellingTable<PassKind, 11> pass_spellings{{{PassKind::depth, "depth"},
+                                                      {PassKind::distance, "distance"},
+                                                      {PassKind::normal, "normal"},
+                                                      {PassKind::geometric_normal, "geometric-normal"},
+                                                      {PassKind::position, "position"},
+                                                      {PassKind::uv, "uv"},
+                                                      {PassKind::instance_id, "instance_id"},
+                                                      {PassKind::material_id, "material_id"},
+                                                      {PassKind::mesh_id, "mesh_id"},
+                                                      {PassKind::albedo, "albedo"},
+                                                      {PassKind::coverage, "coverage"}}};
+constexpr SpellingTable<NormalSpace, 2> normal_space_spellings{
+    {{NormalSpace::world, "world"}, {NormalSpace::view, "view"}}};
 
 template <typename Enum, std::size_t N>
 std::string_view spell(const SpellingTable<Enum, N>& table, Enum value) {
@@ -160,6 +173,18 @@ std::vector<std::string_view> spellings(Lighting) {
 }
 std::vector<std::string_view> spellings(Quality) {
   return all(quality_spellings);
+}
+std::string_view to_string(PassKind value) {
+  return spell(pass_spellings, value);
+}
+std::string_view to_string(NormalSpace value) {
+  return spell(normal_space_spellings, value);
+}
+std::vector<std::string_view> spellings(PassKind) {
+  return all(pass_spellings);
+}
+std::vector<std::string_view> spellings(NormalSpace) {
+  return all(normal_space_spellings);
 }
 std::vector<std::string_view> spellings(TextureFilter) {
   return all(texture_filter_spellings);

@@ -4,6 +4,7 @@
 // consumes them: LoadOptions (the loaders), CameraSettings (camera maths), FrameSettings (the GL frame),
 // OutputSettings (the encoders) and BackendSettings (context creation). In-class defaults are glint's defaults;
 // the --help texts are derived from them.
+#include <algorithm>
 #include <cstddef>
 #include <glm/glm.hpp>
 #include <limits>
@@ -41,6 +42,23 @@ enum class TextureFilter { nearest, bilinear, trilinear, anisotropic };
 enum class Lighting { fragment, vertex };
 // The presets of the quality knobs (render_options.h, preset_settings; docs/quality.md, "Quality presets").
 enum class Quality { draft, preview, final, reference };
+// The ground-truth passes a frame can hold beside its colour (docs/passes.md): drawn in the same frame, aligned pixel
+// for pixel, computed only where asked for.
+enum class PassKind {
+  depth,
+  distance,
+  normal,
+  geometric_normal,
+  position,
+  uv,
+  instance_id,
+  material_id,
+  mesh_id,
+  albedo,
+  coverage
+};
+// The space the normal passes are written in.
+enum class NormalSpace { world, view };
 
 std::string_view to_string(Precision);
 std::string_view to_string(Transfer);
@@ -51,6 +69,8 @@ std::string_view to_string(Engine);
 std::string_view to_string(TextureFilter);
 std::string_view to_string(Lighting);
 std::string_view to_string(Quality);
+std::string_view to_string(PassKind);
+std::string_view to_string(NormalSpace);
 std::optional<Precision> parse_precision(std::string_view);
 std::optional<Transfer> parse_transfer(std::string_view);
 std::optional<ExrType> parse_exr_type(std::string_view);
@@ -71,6 +91,8 @@ std::vector<std::string_view> spellings(Engine);
 std::vector<std::string_view> spellings(TextureFilter);
 std::vector<std::string_view> spellings(Lighting);
 std::vector<std::string_view> spellings(Quality);
+std::vector<std::string_view> spellings(PassKind);
+std::vector<std::string_view> spellings(NormalSpace);
 
 // The most pixels a texture may have before it is refused, undecoded (docs/robustness.md, "Bad and hostile files"):
 // 8192 x 8192, 256 MiB as RGBA8 and 341 MiB with its mip chain.
@@ -144,6 +166,17 @@ struct FrameSettings {
   bool multisample_only_where_drawn = true;
   std::optional<glm::dvec4> background;  // unset: the scene's
   bool transparent = false;
+  // The passes beside the colour (docs/passes.md), each once, in the order asked for.
+  std::vector<PassKind> passes;
+  NormalSpace normal_space = NormalSpace::world;
+  // The depth and distance passes' value where no surface is: unset, +infinity.
+  std::optional<double> depth_background;
+  // The reference engine's point in each pixel for the unfiltered passes, GL's window coordinates (x right, y up, 0
+  // to 1): unset, the centre. A library setting, no render option: a test sets the GL engine's pass sample
+  // (FrameStats::pass_sample_x) here to compare the two at the same point.
+  std::optional<glm::dvec2> pass_sample_offset;
+
+  bool wants(PassKind pass) const { return std::find(passes.begin(), passes.end(), pass) != passes.end(); }
 };
 
 // How the linear frame becomes file contents (image/image_io.h applies them).

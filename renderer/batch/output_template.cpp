@@ -11,7 +11,7 @@
 namespace glint {
 namespace {
 
-enum class Field { index, stem, scene, camera };
+enum class Field { index, stem, scene, camera, pass };
 
 struct Piece {
   std::string literal;         // text before the field, braces unescaped
@@ -21,7 +21,7 @@ struct Piece {
 
 [[noreturn]] void bad_template(std::string_view pattern, const std::string& why) {
   throw UsageError(fmt::format("output template {}: {}", quoted_for_message(pattern), why),
-                   "fields are {index}, {index:04}, {stem}, {scene} and {camera}; {{ and }} are braces");
+                   "fields are {index}, {index:04}, {stem}, {scene}, {camera} and {pass}; {{ and }} are braces");
 }
 
 std::vector<Piece> parse_template(std::string_view pattern) {
@@ -58,6 +58,8 @@ std::vector<Piece> parse_template(std::string_view pattern) {
       piece.field = Field::scene;
     } else if (name == "camera") {
       piece.field = Field::camera;
+    } else if (name == "pass") {
+      piece.field = Field::pass;
     } else {
       bad_template(pattern, fmt::format("unknown field {{{}}}", inside));
     }
@@ -105,6 +107,9 @@ TemplateFields template_fields(std::string_view pattern) {
       case Field::camera:
         fields.camera = true;
         break;
+      case Field::pass:
+        fields.pass = true;
+        break;
     }
   }
   return fields;
@@ -127,6 +132,9 @@ std::string expand_output_template(std::string_view pattern, const TemplateValue
         break;
       case Field::camera:
         out += as_component(values.camera);
+        break;
+      case Field::pass:
+        out += as_component(values.pass);
         break;
     }
   }

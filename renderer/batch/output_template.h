@@ -1,6 +1,6 @@
 #pragma once
 // Output templates (docs/cli.md, "Output templates"): a file name in which {index}, {index:04} (zero-padded to 4
-// digits), {stem}, {scene} and {camera} are replaced per job or per view, and {{ and }} stand for { and }.
+// digits), {stem}, {scene}, {camera} and {pass} are replaced per job or per view, and {{ and }} stand for { and }.
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -12,12 +12,13 @@ struct TemplateValues {
   std::string stem;       // the scene file's name without its folder and extension; "crates" for the built-in
   std::string scene;      // the scene's name (a glTF scene's "name"), else the stem
   std::string camera;     // the camera's name, else its index, else "auto"
+  std::string pass;       // one file per pass (docs/passes.md, "Files"): "color", "depth", ...
 };
 
 // The fields a template uses.
 struct TemplateFields {
-  bool index = false, stem = false, scene = false, camera = false;
-  bool any() const { return index || stem || scene || camera; }
+  bool index = false, stem = false, scene = false, camera = false, pass = false;
+  bool any() const { return index || stem || scene || camera || pass; }
 };
 
 // The fields of `pattern`; a UsageError for an unknown field, a bad width or an unmatched brace, naming the

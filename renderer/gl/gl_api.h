@@ -19,6 +19,8 @@ namespace glint::gl {
   X(Disable, PFNGLDISABLEPROC)                                               \
   X(Viewport, PFNGLVIEWPORTPROC)                                             \
   X(ClearBufferfv, PFNGLCLEARBUFFERFVPROC)                                   \
+  X(ClearBufferuiv, PFNGLCLEARBUFFERUIVPROC)                                 \
+  X(ColorMaski, PFNGLCOLORMASKIPROC)                                         \
   X(DepthFunc, PFNGLDEPTHFUNCPROC)                                           \
   X(DepthMask, PFNGLDEPTHMASKPROC)                                           \
   X(BlendFuncSeparate, PFNGLBLENDFUNCSEPARATEPROC)                           \
@@ -35,6 +37,7 @@ namespace glint::gl {
   X(BindVertexArray, PFNGLBINDVERTEXARRAYPROC)                               \
   X(EnableVertexAttribArray, PFNGLENABLEVERTEXATTRIBARRAYPROC)               \
   X(VertexAttribPointer, PFNGLVERTEXATTRIBPOINTERPROC)                       \
+  X(VertexAttribIPointer, PFNGLVERTEXATTRIBIPOINTERPROC)                     \
   X(GenTextures, PFNGLGENTEXTURESPROC)                                       \
   X(DeleteTextures, PFNGLDELETETEXTURESPROC)                                 \
   X(BindTexture, PFNGLBINDTEXTUREPROC)                                       \
@@ -97,7 +100,8 @@ namespace glint::gl {
   X(ClipControl, PFNGLCLIPCONTROLPROC)                 \
   X(GetInternalformativ, PFNGLGETINTERNALFORMATIVPROC) \
   X(GenerateMipmap, PFNGLGENERATEMIPMAPPROC)           \
-  X(GetTexImage, PFNGLGETTEXIMAGEPROC)
+  X(GetTexImage, PFNGLGETTEXIMAGEPROC)                 \
+  X(GetMultisamplefv, PFNGLGETMULTISAMPLEFVPROC)
 
 struct Api {
 #define GLINT_DECLARE(name, type) type name = nullptr;

@@ -20,6 +20,10 @@ std::uint64_t ShaderKey::packed() const {
          static_cast<std::uint64_t>(directional_lights) << 40 | static_cast<std::uint64_t>(spot_lights) << 48;
 }
 
+bool is_pass_feature(ShaderFeature feature) {
+  return feature >= ShaderFeature::pass_geometry && feature <= ShaderFeature::pass_albedo;
+}
+
 std::vector<std::string_view> ShaderKey::feature_names() const {
   std::vector<std::string_view> names;
   for (const ShaderFeatureRow& row : shader_features) {
@@ -60,8 +64,13 @@ std::string shader_source(const ShaderKey& key, bool fragment_stage) {
   return source;
 }
 
-std::string resolve_shader_source(int samples, bool fragment_stage) {
-  std::string source = fmt::format("#version 330 core\n#define GLINT_SAMPLES {}\n#line 1 1\n", samples);
+std::string resolve_shader_source(int samples, bool fragment_stage, const ShaderKey& passes, int pass_sample) {
+  std::string source =
+      fmt::format("#version 330 core\n#define GLINT_SAMPLES {}\n#define GLINT_PASS_SAMPLE {}\n", samples, pass_sample);
+  for (const ShaderFeatureRow& row : shader_features) {
+    if (is_pass_feature(row.feature) && passes.has(row.feature)) source += fmt::format("#define {}\n", row.define);
+  }
+  source += "#line 1 1\n";
   source += fragment_stage ? shaders::resolve_frag : shaders::resolve_vert;
   return source;
 }

@@ -35,6 +35,12 @@ enum class ShaderFeature : std::uint8_t {
   normal_textured,
   normal_uv1,
   normal_tangents,
+  pass_geometry,
+  pass_normal,
+  pass_geometric_normal,
+  pass_uv,
+  pass_ids,
+  pass_albedo,
 };
 
 struct ShaderFeatureRow {
@@ -45,7 +51,7 @@ struct ShaderFeatureRow {
 };
 
 // In the order descriptions list them and the defines are written.
-inline constexpr std::array<ShaderFeatureRow, 22> shader_features{{
+inline constexpr std::array<ShaderFeatureRow, 28> shader_features{{
     {ShaderFeature::textured, "textured", "GLINT_TEXTURED", "base colour x an sRGB texture on unit 0"},
     {ShaderFeature::specular, "specular", "GLINT_SPECULAR", "a non-black specular colour: the Phong lobe"},
     {ShaderFeature::attenuation, "attenuation", "GLINT_ATTENUATION", "a point or spot light has k > 0"},
@@ -78,6 +84,17 @@ inline constexpr std::array<ShaderFeatureRow, 22> shader_features{{
     {ShaderFeature::normal_uv1, "normal-uv1", "GLINT_NORMAL_UV1", "the normal texture reads TEXCOORD_1"},
     {ShaderFeature::normal_tangents, "normal-tangents", "GLINT_NORMAL_TANGENTS",
      "the normal texture's frame from the mesh's TANGENT (else from screen-space derivatives)"},
+    // The ground-truth passes (docs/passes.md): each an output at a fixed location, the attachment of that index.
+    {ShaderFeature::pass_geometry, "pass-geometry", "GLINT_PASS_GEOMETRY",
+     "writes the view-space position (depth, distance and position passes) to attachment 1"},
+    {ShaderFeature::pass_normal, "pass-normal", "GLINT_PASS_NORMAL", "writes the shading normal to attachment 2"},
+    {ShaderFeature::pass_geometric_normal, "pass-geometric-normal", "GLINT_PASS_GEOMETRIC_NORMAL",
+     "writes the face normal to attachment 3"},
+    {ShaderFeature::pass_uv, "pass-uv", "GLINT_PASS_UV", "writes TEXCOORD_0 to attachment 4"},
+    {ShaderFeature::pass_ids, "pass-ids", "GLINT_PASS_IDS",
+     "writes the instance, material and mesh IDs to attachment 5"},
+    {ShaderFeature::pass_albedo, "pass-albedo", "GLINT_PASS_ALBEDO",
+     "writes the unlit surface colour and coverage to attachment 6"},
 }};
 
 constexpr int max_lights_per_type = 64;  // 3 x 64 lights x 64 bytes fits the 16 KiB minimum block size
@@ -106,7 +123,11 @@ struct ShaderKey {
 // The full source of one stage: "#version 330 core", the defines, common.glsl, then the stage's file.
 std::string shader_source(const ShaderKey& key, bool fragment_stage);
 
-// The MSAA resolve program's stages (shaders/resolve.*) for `samples` samples per pixel.
-std::string resolve_shader_source(int samples, bool fragment_stage);
+// The features that write a ground-truth pass (pass_geometry ... pass_albedo).
+bool is_pass_feature(ShaderFeature feature);
+
+// The MSAA resolve program's stages (shaders/resolve.*) for `samples` samples per pixel, resolving the passes whose
+// features `passes` has too, the unfiltered ones as sample `pass_sample`.
+std::string resolve_shader_source(int samples, bool fragment_stage, const ShaderKey& passes = {}, int pass_sample = 0);
 
 }  // namespace glint

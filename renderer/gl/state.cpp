@@ -8,6 +8,7 @@ void State::invalidate() {
   capabilities_.clear();
   depth_func_ = front_face_ = 0;
   depth_mask_ = -1;
+  color_masks_.fill(-1);
   blend_func_.fill(unknown);
   viewport_ = {-1, -1, -1, -1};
   program_ = vertex_array_ = draw_framebuffer_ = read_framebuffer_ = renderbuffer_ = unknown;
@@ -39,6 +40,14 @@ void State::depth_mask(bool write) {
   if (depth_mask_ == static_cast<int>(write)) return;
   api_.DepthMask(write ? GL_TRUE : GL_FALSE);
   depth_mask_ = static_cast<int>(write);
+}
+
+void State::color_mask(GLuint draw_buffer, bool write) {
+  int& known = color_masks_.at(draw_buffer);
+  if (known == static_cast<int>(write)) return;
+  const GLboolean on = write ? GL_TRUE : GL_FALSE;
+  api_.ColorMaski(draw_buffer, on, on, on, on);
+  known = static_cast<int>(write);
 }
 
 void State::blend_func_separate(GLenum source_rgb, GLenum destination_rgb, GLenum source_alpha,

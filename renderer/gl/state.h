@@ -17,6 +17,9 @@ class State {
   void enable(GLenum capability, bool on);
   void depth_func(GLenum function);
   void depth_mask(bool write);  // also decides whether a depth clear writes
+  // Whether draw buffer `draw_buffer` (0 to 7) is written, all four channels alike; also decides whether its clear
+  // writes.
+  void color_mask(GLuint draw_buffer, bool write);
   void blend_func_separate(GLenum source_rgb, GLenum destination_rgb, GLenum source_alpha, GLenum destination_alpha);
   void front_face(GLenum winding);
   void viewport(int width, int height) { viewport(0, 0, width, height); }
@@ -41,6 +44,7 @@ class State {
   std::map<GLenum, bool> capabilities_;
   GLenum depth_func_ = 0, front_face_ = 0;
   int depth_mask_ = -1;  // -1: unknown
+  std::array<int, 8> color_masks_{-1, -1, -1, -1, -1, -1, -1, -1};
   // Not zeros for "unknown": GL_ZERO is 0, a valid factor.
   std::array<GLenum, 4> blend_func_{unknown, unknown, unknown, unknown};
   std::array<int, 4> viewport_{-1, -1, -1, -1};

@@ -204,41 +204,65 @@ Image read_exr_pixels(const fs::path& file, ImageFileInfo* info) {
 }  // namespace
 
 void write_exr(const Image& image, const fs::path& file, const EncodeOptions& options) {
+  write_exr_layers(&image, FramePasses{}, file, options);
+}
+
+void write_exr_layers(const Image* color, const FramePasses& passes, const fs::path& file,
+                      const EncodeOptions& options) {
   const std::string name = output_display_name(file);
+  const int width = color ? color->width : passes.width;
+  const int height = color ? color->height : passes.height;
   const int channels = options.write_alpha ? 4 : 3;
   const bool half = options.exr_type == ExrType::half;
   const Imf::PixelType pixel_type = half ? Imf::HALF : Imf::FLOAT;
   try {
-    Imf::Header header(image.width, image.height);
+    Imf::Header header(width, height);
     header.compression() = Imf::ZIP_COMPRESSION;
     header.zipCompressionLevel() = exr_zip_level;
     header.lineOrder() = Imf::INCREASING_Y;  // top row first, as Image stores it
-    for (int c = 0; c < channels; ++c) header.channels().insert(channel_name[c], Imf::Channel(pixel_type));
     for (const auto& [key, value] : options.metadata) header.insert(key, Imf::StringAttribute(value));
+    Imf::FrameBuffer frame;
 
     std::vector<Imath::half> halves;
-    char* base = nullptr;
-    std::size_t x_stride = 0;
-    if (half) {
-      halves.resize(image.rgba.size());
-      std::transform(image.rgba.begin(), image.rgba.end(), halves.begin(), to_half);
-      base = reinterpret_cast<char*>(halves.data());
-      x_stride = 4 * sizeof(Imath::half);
-    } else {
-      // OpenEXR only reads through a FrameBuffer's pointers when writing; the cast does not lead to a write.
-      base = const_cast<char*>(reinterpret_cast<const char*>(image.rgba.data()));
-      x_stride = 4 * sizeof(float);
+    if (color) {
+      for (int c = 0; c < channels; ++c) header.channels().insert(channel_name[c], Imf::Channel(pixel_type));
+      char* base = nullptr;
+      std::size_t x_stride = 0;
+      if (half) {
+        halves.resize(color->rgba.size());
+        std::transform(color->rgba.begin(), color->rgba.end(), halves.begin(), to_half);
+        base = reinterpret_cast<char*>(halves.data());
+        x_stride = 4 * sizeof(Imath::half);
+      } else {
+        // OpenEXR only reads through a FrameBuffer's pointers when writing; the cast does not lead to a write.
+        base = const_cast<char*>(reinterpret_cast<const char*>(color->rgba.data()));
+        x_stride = 4 * sizeof(float);
+      }
+      const std::size_t y_stride = x_stride * static_cast<std::size_t>(width);
+      const std::size_t sample_size = half ? sizeof(Imath::half) : sizeof(float);
+      for (int c = 0; c < channels; ++c)
+        frame.insert(channel_name[c],
+                     Imf::Slice(pixel_type, base + static_cast<std::size_t>(c) * sample_size, x_stride, y_stride));
     }
-    const std::size_t y_stride = x_stride * static_cast<std::size_t>(image.width);
-    const std::size_t sample_size = half ? sizeof(Imath::half) : sizeof(float);
-    Imf::FrameBuffer frame;
-    for (int c = 0; c < channels; ++c)
-      frame.insert(channel_name[c],
-                   Imf::Slice(pixel_type, base + static_cast<std::size_t>(c) * sample_size, x_stride, y_stride));
+    // The passes in float32 whatever --exr-type says (a half depth holds 11 bits), the IDs as UINT (docs/passes.md).
+    for (const PassLayer& layer : passes.layers) {
+      const std::span<const std::string_view> names = pass_channels(layer.pass);
+      const bool integer = is_integer_pass(layer.pass);
+      const auto components = static_cast<std::size_t>(layer.components);
+      char* base = integer ? const_cast<char*>(reinterpret_cast<const char*>(layer.ids.data()))
+                           : const_cast<char*>(reinterpret_cast<const char*>(layer.values.data()));
+      const std::size_t x_stride = components * (integer ? sizeof(std::uint32_t) : sizeof(float));
+      const std::size_t y_stride = x_stride * static_cast<std::size_t>(width);
+      for (std::size_t c = 0; c < names.size(); ++c) {
+        const std::string channel(names[c]);
+        header.channels().insert(channel, Imf::Channel(integer ? Imf::UINT : Imf::FLOAT));
+        frame.insert(channel, Imf::Slice(integer ? Imf::UINT : Imf::FLOAT, base + c * 4, x_stride, y_stride));
+      }
+    }
 
     Imf::OutputFile output(file.c_str(), header);
     output.setFrameBuffer(frame);
-    output.writePixels(image.height);
+    output.writePixels(height);
   } catch (const Error&) {
     throw;
   } catch (const std::exception& error) {

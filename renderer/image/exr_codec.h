@@ -7,11 +7,15 @@
 
 #include "renderer/image/image.h"
 #include "renderer/image/image_file.h"
+#include "renderer/image/pass_layers.h"
 
 namespace glint::image_io_detail {
 
 // Writers get a validated, finite image; readers throw InputError and fill `info` when it is given.
 void write_exr(const Image& image, const std::filesystem::path& file, const EncodeOptions& options);
+// One file of the colour (none: nullptr), as write_exr writes it, and every layer of `passes`, float32 or UINT.
+void write_exr_layers(const Image* color, const FramePasses& passes, const std::filesystem::path& file,
+                      const EncodeOptions& options);
 Image read_exr(const std::filesystem::path& file, ImageFileInfo* info);
 
 // OpenEXRCore's strict header check and glint's bounds on the window and chunks (exr_codec.cpp): an InputError for a

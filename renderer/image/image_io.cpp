@@ -101,6 +101,23 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
 
 void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
                  const EncodeOptions& options, StreamedPngData* made_while_drawn) {
+  write_image(image, file, format, options, made_while_drawn, nullptr);
+}
+
+void write_pass_image(const FramePasses& passes, PassKind pass, const std::filesystem::path& file,
+                      const EncodeOptions& options) {
+  const PassLayer* layer = passes.find(pass);
+  GLINT_CHECK(layer != nullptr);
+  FramePasses one;
+  one.width = passes.width;
+  one.height = passes.height;
+  one.layers.push_back(*layer);
+  if (passes.width == 0 || passes.height == 0) throw OutputError(output_display_name(file), "the image is empty");
+  image_io_detail::write_exr_layers(nullptr, one, file, options);
+}
+
+void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
+                 const EncodeOptions& options, StreamedPngData* made_while_drawn, const FramePasses* passes) {
   GLINT_CHECK(image.width >= 0 && image.height >= 0);
   GLINT_CHECK(image.rgba.size() == static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4);
   if (image.empty()) throw OutputError(output_display_name(file), "the image is empty");
@@ -135,7 +152,7 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
       image_io_detail::write_png(encoded, file, options, 0, streamed ? &made_while_drawn->image_data() : nullptr);
       return;
     case ImageFormat::exr:
-      image_io_detail::write_exr(encoded, file, options);
+      image_io_detail::write_exr_layers(&encoded, passes ? *passes : FramePasses{}, file, options);
       return;
     case ImageFormat::tiff:
     case ImageFormat::jpeg:

@@ -11,6 +11,7 @@
 
 #include "renderer/image/image.h"
 #include "renderer/image/image_file.h"
+#include "renderer/image/pass_layers.h"
 #include "renderer/image/streamed_png.h"
 
 namespace glint {
@@ -24,6 +25,13 @@ ImageFormat output_format(const std::filesystem::path& path);
 // format cannot honour (bit depth other than 8/16, alpha in a JPEG).
 void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
                  const EncodeOptions& options);
+
+// write_image, an EXR holding the layers of `passes` too, where they are given (docs/passes.md, "Files").
+void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
+                 const EncodeOptions& options, StreamedPngData* made_while_drawn, const FramePasses* passes);
+// One pass of `passes` as an EXR of its own (float32; the IDs UINT), with the options' metadata.
+void write_pass_image(const FramePasses& passes, PassKind pass, const std::filesystem::path& file,
+                      const EncodeOptions& options);
 
 // write_image, taking a PNG's image data from `made_while_drawn` where it serves the image and the options.
 void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,

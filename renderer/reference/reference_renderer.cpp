@@ -20,6 +20,7 @@
 #include "renderer/reference/texture_sampler.h"
 #include "renderer/scene/camera.h"
 #include "renderer/scene/phong_mapping.h"
+#include "renderer/shading/pass_samples.h"
 #include "renderer/shading/texture_decode.h"
 #include "renderer/shading/view_space.h"
 
@@ -40,11 +41,12 @@ constexpr double largest_output = static_cast<double>(std::numeric_limits<float>
 struct ReferenceDraw {
   const Mesh* mesh = nullptr;
   const Material* material = nullptr;
-  std::size_t instance = 0;           // index into Scene::instances
-  std::vector<glm::dvec3> positions;  // per vertex, in view space
-  std::vector<glm::dvec3> normals;    // per vertex: the normal matrix times the vertex normal (not unit)
-  bool mirrored = false;              // det(model-view) < 0: the GL flips its front face
-  bool flattened = false;             // scene/camera.h, flattens: back faces light with the normal reversed
+  std::size_t instance = 0;                        // index into Scene::instances
+  std::size_t material_index = 0, mesh_index = 0;  // into Scene::materials and Scene::meshes
+  std::vector<glm::dvec3> positions;               // per vertex, in view space
+  std::vector<glm::dvec3> normals;                 // per vertex: the normal matrix times the vertex normal (not unit)
+  bool mirrored = false;                           // det(model-view) < 0: the GL flips its front face
+  bool flattened = false;  // scene/camera.h, flattens: back faces light with the normal reversed
   const TextureSampler* base = nullptr;
   const TextureSampler* emissive = nullptr;
   const TextureSampler* metallic_roughness = nullptr;
@@ -89,6 +91,7 @@ struct SurfacePoint {
   bool mapped = false;
   glm::dvec3 normal_texel{0.5, 0.5, 1.0};
   glm::dvec3 along_u{0.0}, bitangent_side{0.0};
+  glm::dvec2 uv0{0.0};  // TEXCOORD_0 as the mesh has it (the uv pass)
 };
 
 // Writes the unit vector of v and returns true, or false when v has no usable direction (zero, NaN or Inf).
@@ -116,10 +119,18 @@ class Tracer {
  public:
   Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStats& stats);
   // The premultiplied linear RGBA of pixel (x, y), y counted from the top as the image stores it.
-  glm::dvec4 pixel(int x, int y, ReferenceSurface& first) const;
+  // `albedo_coverage`, where given, gets the pixel's albedo and coverage, filtered as its colour is.
+  glm::dvec4 pixel(int x, int y, ReferenceSurface& first, glm::dvec4* albedo_coverage = nullptr) const;
+  // The pixel's surface for the unfiltered passes (shading/pass_samples.h), at its pass sample.
+  PassSample pass_sample(int x, int y) const;
+  const FrameCamera& camera() const { return camera_; }
 
  private:
-  glm::dvec4 sample(double window_x, double window_y, ReferenceSurface* first) const;  // window coordinates: GL's, y up
+  // Window coordinates: GL's, y up. `albedo_coverage`, where given, gets the sample's (premultiplied, composited as
+  // the colour is).
+  glm::dvec4 sample(double window_x, double window_y, ReferenceSurface* first,
+                    glm::dvec4* albedo_coverage = nullptr) const;
+  glm::dvec3 shading_normal(const SurfacePoint& point, const Material& material) const;
   Ray camera_ray(double window_x, double window_y, RayDifferentials& differentials) const;
   SurfacePoint surface(const Ray& ray, const RayDifferentials& differentials, const Hit& hit) const;
   glm::dvec3 shade(const SurfacePoint& point, const Material& material) const;
@@ -127,6 +138,7 @@ class Tracer {
   int width_ = 0, height_ = 0;
   int samples_ = 1;
   bool jitter_ = false;
+  glm::dvec2 pass_sample_offset_{0.5, 0.5};
   FrameCamera camera_;
   std::vector<ViewSpaceLight> lights_;
   std::vector<std::unique_ptr<TextureSampler>> samplers_;  // per Scene::textures; null where nothing samples it
@@ -142,6 +154,7 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
   height_ = frame.height.value_or(scene.image.height);
   samples_ = frame.reference_samples;
   jitter_ = frame.reference_jitter;
+  pass_sample_offset_ = frame.pass_sample_offset.value_or(glm::dvec2(0.5));
   camera_ = frame_camera(scene, settings.camera, static_cast<double>(width_) / height_);
   lights_ = view_space_lights(scene, camera_.view, camera_.unit);
 
@@ -182,6 +195,8 @@ Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStat
     draw.mesh = &mesh;
     draw.material = &material;
     draw.instance = instance_index;
+    draw.material_index = instance.material;
+    draw.mesh_index = instance.mesh;
     const glm::dmat4 model_view = camera_.view * instance.world;  // in double, as the GL engine composes it
     const glm::dmat3 normals = normal_matrix(glm::dmat3(model_view));
     draw.mirrored = glm::determinant(glm::dmat3(model_view)) < 0.0;
@@ -308,6 +323,7 @@ SurfacePoint Tracer::surface(const Ray& ray, const RayDifferentials& differentia
     return sampler.sample(transformed, linear * (db_dx.x * du1 + db_dx.y * du2),
                           linear * (db_dy.x * du1 + db_dy.y * du2));
   };
+  for (int k = 0; k < 3; ++k) point.uv0 += weight[k] * glm::dvec2(mesh.vertices[vertex[k]].uv);
   point.color = glm::dvec4(material.color, material.alpha);
   if (draw.base) point.color *= lookup(*draw.base, material.texture_uv_set, material.texture_uv_transform);
   if (mesh.has_vertex_colors) {
@@ -410,7 +426,7 @@ glm::dvec3 mapped_normal(const SurfacePoint& point, const glm::dvec3& normal, do
 
 // docs/dev/shading.md, "The Phong model": the sum over lights plus emissive, with the GL engine's fallbacks (a zero
 // normal lights with the face normal, a light on the surface adds its ambient term only).
-glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) const {
+glm::dvec3 Tracer::shading_normal(const SurfacePoint& point, const Material& material) const {
   glm::dvec3 normal;
   if (safe_normalize(point.interpolated_normal, normal)) {
     if (point.mapped) normal = mapped_normal(point, normal, material.normal_scale);
@@ -418,6 +434,11 @@ glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) co
   } else if (!safe_normalize(point.face_normal, normal)) {
     normal = {0.0, 0.0, 1.0};
   }
+  return normal;
+}
+
+glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) const {
+  const glm::dvec3 normal = shading_normal(point, material);
   glm::dvec3 to_camera(0.0, 0.0, 1.0);
   if (camera_.camera.projection != Projection::orthographic && !safe_normalize(-point.position, to_camera))
     to_camera = {0.0, 0.0, 1.0};
@@ -442,13 +463,16 @@ glm::dvec3 Tracer::shade(const SurfacePoint& point, const Material& material) co
   return glm::min(linear + point.emitted, glm::dvec3(largest_output));
 }
 
-glm::dvec4 Tracer::sample(double window_x, double window_y, ReferenceSurface* first) const {
+glm::dvec4 Tracer::sample(double window_x, double window_y, ReferenceSurface* first,
+                          glm::dvec4* albedo_coverage) const {
   RayDifferentials differentials;
   const Ray ray = camera_ray(window_x, window_y, differentials);
   // Surfaces along the ray, nearest first: masked ones below their cutoff are passed through, blended ones are
   // kept, and the first opaque one ends the walk.
   std::vector<glm::dvec4> blended;  // straight colour and alpha, nearest first
+  std::vector<glm::dvec4> blended_albedo;
   glm::dvec4 behind = background_;
+  glm::dvec4 albedo_behind(0.0);  // nothing: no albedo, no coverage
   const auto accept = [&](const Hit& hit) {
     const ReferenceDraw& draw = draws_[sources_[hit.triangle].draw];
     if (!draw.material->double_sided && hit.front_facing == draw.mirrored) return false;  // a culled back face
@@ -468,18 +492,53 @@ glm::dvec4 Tracer::sample(double window_x, double window_y, ReferenceSurface* fi
       // discarded
     } else if (mode == AlphaMode::blend) {
       blended.emplace_back(shade(point, *draw.material), point.color.w);
+      blended_albedo.push_back(point.color);
     } else {
       behind = glm::dvec4(shade(point, *draw.material), 1.0);
+      albedo_behind = glm::dvec4(glm::dvec3(point.color), 1.0);
       break;
     }
     hit = bvh_->next_hit(ray, &*hit, accept);
   }
   // Composited "over", farthest first, in premultiplied colour as the GL's blend equation writes it.
-  for (auto layer = blended.rbegin(); layer != blended.rend(); ++layer) {
-    const double a = layer->w;
-    behind = glm::dvec4(glm::dvec3(*layer) * a + glm::dvec3(behind) * (1.0 - a), a + behind.w * (1.0 - a));
+  const auto over = [](const glm::dvec4& layer, const glm::dvec4& under) {
+    const double a = layer.w;
+    return glm::dvec4(glm::dvec3(layer) * a + glm::dvec3(under) * (1.0 - a), a + under.w * (1.0 - a));
+  };
+  for (auto layer = blended.rbegin(); layer != blended.rend(); ++layer) behind = over(*layer, behind);
+  if (albedo_coverage) {
+    for (auto layer = blended_albedo.rbegin(); layer != blended_albedo.rend(); ++layer)
+      albedo_behind = over(*layer, albedo_behind);
+    *albedo_coverage = albedo_behind;
   }
   return behind;
+}
+
+PassSample Tracer::pass_sample(int x, int y) const {
+  RayDifferentials differentials;
+  const Ray ray = camera_ray(x + pass_sample_offset_.x, (height_ - 1 - y) + pass_sample_offset_.y, differentials);
+  const auto accept = [&](const Hit& hit) {
+    const ReferenceDraw& draw = draws_[sources_[hit.triangle].draw];
+    return draw.material->double_sided || hit.front_facing != draw.mirrored;  // not a culled back face
+  };
+  PassSample pass;
+  // The first surface that is neither discarded by its mask nor blended: blended surfaces hide nothing here.
+  for (std::optional<Hit> hit = bvh_->next_hit(ray, nullptr, accept); hit; hit = bvh_->next_hit(ray, &*hit, accept)) {
+    const ReferenceDraw& draw = draws_[sources_[hit->triangle].draw];
+    const SurfacePoint point = surface(ray, differentials, *hit);
+    const AlphaMode mode = draw.material->alpha_mode;
+    if (mode == AlphaMode::blend || (mode == AlphaMode::mask && point.color.w < draw.material->alpha_cutoff)) continue;
+    pass.covered = true;
+    pass.view_position = point.position;
+    pass.normal = shading_normal(point, *draw.material);
+    safe_normalize(point.face_normal, pass.geometric_normal);
+    pass.uv = point.uv0;
+    pass.instance_id = static_cast<std::uint32_t>(draw.instance + 1);
+    pass.material_id = static_cast<std::uint32_t>(draw.material_index + 1);
+    pass.mesh_id = static_cast<std::uint32_t>(draw.mesh_index + 1);
+    break;
+  }
+  return pass;
 }
 
 // A fixed hash of the sample's integer coordinates (splitmix64's finaliser), for jitter that is the same on
@@ -492,9 +551,9 @@ double unit_hash(std::uint64_t x) {
   return static_cast<double>(x >> 11) * 0x1.0p-53;
 }
 
-glm::dvec4 Tracer::pixel(int x, int y, ReferenceSurface& first) const {
+glm::dvec4 Tracer::pixel(int x, int y, ReferenceSurface& first, glm::dvec4* albedo_coverage) const {
   const int gl_row = height_ - 1 - y;
-  glm::dvec4 sum(0.0);
+  glm::dvec4 sum(0.0), albedo_sum(0.0);
   for (int b = 0; b < samples_; ++b) {
     for (int a = 0; a < samples_; ++a) {
       double offset_x = 0.5, offset_y = 0.5;
@@ -507,10 +566,13 @@ glm::dvec4 Tracer::pixel(int x, int y, ReferenceSurface& first) const {
         offset_x = unit_hash(key);
         offset_y = unit_hash(key + 1);
       }
+      glm::dvec4 albedo(0.0);
       sum += sample(x + (a + offset_x) / samples_, gl_row + (b + offset_y) / samples_,
-                    a == 0 && b == 0 ? &first : nullptr);
+                    a == 0 && b == 0 ? &first : nullptr, albedo_coverage ? &albedo : nullptr);
+      albedo_sum += albedo;
     }
   }
+  if (albedo_coverage) *albedo_coverage = albedo_sum / static_cast<double>(samples_ * samples_);
   return sum / static_cast<double>(samples_ * samples_);
 }
 
@@ -530,6 +592,10 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
   const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
   image.pixels.resize(pixels);
   image.surfaces.resize(pixels);
+  image.passes = FramePasses(image.width, image.height, settings.frame.passes,
+                             settings.frame.depth_background.value_or(std::numeric_limits<double>::infinity()));
+  // Each row writes its own pixels of the passes: the writer holds no state of its own per pixel.
+  const PassWriter pass_writer(image.passes, tracer.camera().view, tracer.camera().unit, settings.frame.normal_space);
   const unsigned threads = worker_threads(settings.backend.threads);
   std::atomic<int> next_row{0}, rows_done{0};
   std::atomic<bool> failed{false};
@@ -543,7 +609,11 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
         const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width);
         for (int x = 0; x < image.width; ++x) {
           const std::size_t i = row + static_cast<std::size_t>(x);
-          image.pixels[i] = tracer.pixel(x, y, image.surfaces[i]);
+          glm::dvec4 albedo_coverage(0.0);
+          image.pixels[i] = tracer.pixel(x, y, image.surfaces[i],
+                                         pass_writer.wants_albedo_or_coverage() ? &albedo_coverage : nullptr);
+          if (pass_writer.wants_albedo_or_coverage()) pass_writer.write_albedo_coverage(i, albedo_coverage);
+          if (pass_writer.wants_samples()) pass_writer.write(i, tracer.pass_sample(x, y));
         }
         ++rows_done;
       }

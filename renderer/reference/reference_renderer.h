@@ -13,6 +13,7 @@
 
 #include "renderer/base/settings.h"
 #include "renderer/image/image.h"
+#include "renderer/image/pass_layers.h"
 #include "renderer/scene/scene.h"
 
 namespace glint {
@@ -43,6 +44,7 @@ struct ReferenceImage {
   int width = 0, height = 0;
   std::vector<glm::dvec4> pixels;
   std::vector<ReferenceSurface> surfaces;  // per pixel
+  FramePasses passes;                      // settings.frame.passes (docs/passes.md), in double, rounded to float
   std::size_t index(int x, int y) const {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
   }

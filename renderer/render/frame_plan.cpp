@@ -58,6 +58,7 @@ FrameView frame_view(const Scene& scene, const RenderSettings& settings, const G
   view.sampling.lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
   view.sampling.filter = settings.frame.texture_filter;
   view.vertex_lighting = settings.frame.lighting == Lighting::vertex;
+  view.attachments = pass_attachments(settings.frame.passes);
   view.skip_texture_levels = settings.frame.skip_unsampled_texture_levels;
   view.depth = info.clip_control ? DepthConvention::reversed_zero_to_one : DepthConvention::standard;
   const FrameCamera camera = frame_camera(scene, settings.camera, static_cast<double>(view.width) / view.height);
@@ -68,22 +69,14 @@ FrameView frame_view(const Scene& scene, const RenderSettings& settings, const G
 }
 
 std::size_t color_bytes(Precision precision) {
-  switch (precision) {
-    case Precision::rgba8:
-      return 4;
-    case Precision::rgba16f:
-      return 8;
-    case Precision::rgba32f:
-      return 16;
-  }
-  return 16;
+  return sample_bytes(precision, color_only);
 }
 
 int band_rows_for(int width, int height, int samples, Precision precision, std::size_t triangles,
-                  std::size_t band_bytes) {
+                  std::size_t band_bytes, AttachmentSet attachments) {
   if (samples <= 1 || triangles > banding_triangle_limit) return height;
   const std::size_t row_bytes =
-      static_cast<std::size_t>(width) * static_cast<std::size_t>(samples) * (color_bytes(precision) + 4);
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(samples) * (sample_bytes(precision, attachments) + 4);
   const std::size_t chosen =
       band_bytes ? band_bytes : cheapest_band_bytes(row_bytes * static_cast<std::size_t>(height), triangles);
   const auto rows_that_fit = static_cast<int>(std::max<std::size_t>(1, chosen / row_bytes));
@@ -108,7 +101,7 @@ BandLayout band_layout(PixelRect reached, const FrameView& view, const FrameSett
     return layout;
   }
   layout.band_rows = band_rows_for(layout.area.width(), layout.area.height(), view.samples, frame.precision, triangles,
-                                   frame.multisample_band_bytes);
+                                   frame.multisample_band_bytes, pass_attachments(frame.passes));
   layout.bands = (layout.area.height() + layout.band_rows - 1) / layout.band_rows;
   return layout;
 }

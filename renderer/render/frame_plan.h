@@ -9,6 +9,7 @@
 
 #include "renderer/base/settings.h"
 #include "renderer/gl/gl_info.h"
+#include "renderer/render/attachments.h"
 #include "renderer/render/covered_pixels.h"
 #include "renderer/scene/camera.h"
 #include "renderer/scene/scene.h"
@@ -30,8 +31,9 @@ struct FrameView {
   double unit = 1.0;  // view_space_unit of the camera
   int ssaa = 1;       // the final image is width / ssaa x height / ssaa
   TextureSampling sampling;
-  bool vertex_lighting = false;     // --lighting vertex: every lit variant gets ShaderFeature::vertex_lighting
-  bool skip_texture_levels = true;  // FrameSettings::skip_unsampled_texture_levels
+  bool vertex_lighting = false;            // --lighting vertex: every lit variant gets ShaderFeature::vertex_lighting
+  bool skip_texture_levels = true;         // FrameSettings::skip_unsampled_texture_levels
+  AttachmentSet attachments = color_only;  // the colour, and what the passes asked for need
   glm::dmat4 view{1.0}, projection{1.0};
 };
 
@@ -57,11 +59,11 @@ struct BandLayout {
 // Bytes per pixel of a colour sample at `precision`.
 std::size_t color_bytes(Precision precision);
 
-// The rows of each band over `height` rows of `width` columns with `samples` samples: equal bands of at most
-// band_bytes each (0: the cheapest size for `triangles`, below), or the whole height without MSAA or above
+// The rows of each band over `height` rows of `width` columns with `samples` samples of `attachments`: equal bands of
+// at most band_bytes each (0: the cheapest size for `triangles`, below), or the whole height without MSAA or above
 // banding_triangle_limit triangles.
 int band_rows_for(int width, int height, int samples, Precision precision, std::size_t triangles,
-                  std::size_t band_bytes);
+                  std::size_t band_bytes, AttachmentSet attachments = color_only);
 
 // The bands of `view`: over `reached` (the pixels the draws can cover, covered_pixels.h) where
 // frame.multisample_only_where_drawn, else over the whole frame; one band of the whole frame without MSAA.

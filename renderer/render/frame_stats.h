@@ -29,6 +29,9 @@ struct FrameStats {
   // Whether any sample of any draw passed the depth test (GL_ANY_SAMPLES_PASSED): false when no geometry reaches
   // the view (outside the frustum, culled, clipped or discarded), so every pixel is the background.
   bool anything_drawn = false;
+  // Where in each pixel the unfiltered passes were sampled (docs/passes.md, "Edges"), in GL's window coordinates
+  // (x right, y up, 0 to 1): the pixel centre without MSAA or supersampling.
+  double pass_sample_x = 0.5, pass_sample_y = 0.5;
 };
 
 }  // namespace glint

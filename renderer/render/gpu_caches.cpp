@@ -141,6 +141,10 @@ const GpuMesh& GpuCaches::mesh_for(const Mesh& mesh, std::uint64_t key, FrameSta
     api_.EnableVertexAttribArray(location);
     api_.VertexAttribDivisor(location, 1);
   }
+  // The instance IDs of the ID passes (shaders/phong.vert, in_ids): pointed at the frame's IDs where it has them, and
+  // else at the transforms, which no program then reads.
+  api_.EnableVertexAttribArray(instance_ids_location);
+  api_.VertexAttribDivisor(instance_ids_location, 1);
   gpu.indexed = !mesh.indices.empty();
   if (gpu.indexed) {
     gpu.indices = gl::Buffer(api_);

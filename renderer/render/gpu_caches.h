@@ -27,6 +27,7 @@ namespace glint {
 // The per-instance vertex attributes (shaders/phong.vert): a mat4 then a mat3, a location per column.
 inline constexpr GLuint first_instance_location = 6;
 inline constexpr GLuint end_instance_location = first_instance_location + 4 + 3;
+inline constexpr GLuint instance_ids_location = end_instance_location;  // 13: three uint32 per instance
 
 struct GpuMesh {
   gl::VertexArray vertex_array;

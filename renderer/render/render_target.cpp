@@ -22,15 +22,29 @@ GLenum color_format(Precision precision) {
   return GL_RGBA32F;
 }
 
+GLenum attachment_format(int index, Precision precision) {
+  switch (static_cast<Attachment>(index)) {
+    case Attachment::color:
+      return color_format(precision);
+    case Attachment::uv:
+      return GL_RG32F;
+    case Attachment::ids:
+      return GL_RGBA32UI;
+    default:
+      return GL_RGBA32F;
+  }
+}
+
 RenderTarget& RenderTargets::target_for(int width, int height, Precision precision, int samples, int band_rows,
-                                        int storage_width) {
+                                        int storage_width, AttachmentSet attachments) {
   if (samples <= 1) {
     band_rows = height;
     storage_width = width;
   }
+  attachments |= color_only;
   if (target_ && target_->width == width && target_->height == height && target_->precision == precision &&
       target_->requested_samples == samples && target_->band_rows == band_rows &&
-      target_->storage_width == storage_width) {
+      target_->storage_width == storage_width && target_->attachments == attachments) {
     return *target_;
   }
   target_.reset();  // frees the old storage before allocating the new
@@ -40,7 +54,7 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
   made->band_rows = band_rows;
   made->storage_width = storage_width;
   made->precision = precision;
-  const GLenum format = color_format(precision);
+  made->attachments = attachments;
   const auto storage = [this](gl::Renderbuffer& buffer, GLenum internal_format, int sample_count, int w, int h) {
     buffer = gl::Renderbuffer(api_);
     state_.bind_renderbuffer(buffer.id());
@@ -56,35 +70,81 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
       throw BackendError(fmt::format("framebuffer incomplete (status 0x{:x})", status));
     }
   };
-  const auto attach = [this, &check_complete](gl::Framebuffer& framebuffer, const gl::Renderbuffer& color,
-                                              const gl::Renderbuffer* depth) {
-    framebuffer = gl::Framebuffer(api_);
-    state_.bind_framebuffer(GL_DRAW_FRAMEBUFFER, framebuffer.id());
-    api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color.id());
+  // Fragment output i goes to attachment i, where there is one (framebuffer state, set once).
+  const auto draw_buffers = [this, attachments] {
+    std::array<GLenum, attachment_count> buffers{};
+    for (int i = 0; i < attachment_count; ++i) {
+      buffers[static_cast<std::size_t>(i)] = has_attachment(attachments, static_cast<Attachment>(i))
+                                                 ? static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i)
+                                                 : static_cast<GLenum>(GL_NONE);
+    }
+    int count = attachment_count;
+    while (count > 1 && buffers[static_cast<std::size_t>(count - 1)] == GL_NONE) --count;
+    api_.DrawBuffers(count, buffers.data());
+  };
+  const auto resolved_storage = [&](int rows, const gl::Renderbuffer* depth) {
+    made->resolved = gl::Framebuffer(api_);
+    for (int i = 0; i < attachment_count; ++i) {
+      if (has_attachment(attachments, static_cast<Attachment>(i)))
+        storage(made->resolved_color[static_cast<std::size_t>(i)], attachment_format(i, precision), 1, width, rows);
+    }
+    state_.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->resolved.id());
+    for (int i = 0; i < attachment_count; ++i) {
+      if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
+      api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_RENDERBUFFER,
+                                   made->resolved_color[static_cast<std::size_t>(i)].id());
+    }
     if (depth) api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
+    draw_buffers();
     check_complete();
   };
   if (samples > 1) {
-    made->multisampled_color = gl::Texture(api_);
-    state_.bind_texture_2d_multisample(gl::texture_unit_resolve, made->multisampled_color.id());
-    api_.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, storage_width, made->band_rows, GL_TRUE);
-    GLint allocated = samples;
-    api_.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
-    made->samples = std::max(1, static_cast<int>(allocated));
-    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
     made->multisampled = gl::Framebuffer(api_);
+    made->samples = samples;
+    for (int i = 0; i < attachment_count; ++i) {
+      if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
+      gl::Texture& texture = made->multisampled_color[static_cast<std::size_t>(i)];
+      texture = gl::Texture(api_);
+      state_.bind_texture_2d_multisample(gl::texture_unit_resolve, texture.id());
+      api_.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, attachment_format(i, precision), storage_width,
+                                 made->band_rows, GL_TRUE);
+      if (i == 0) {
+        GLint allocated = samples;
+        api_.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
+        made->samples = std::max(1, static_cast<int>(allocated));
+      }
+    }
+    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
     state_.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->multisampled.id());
-    api_.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE,
-                              made->multisampled_color.id(), 0);
+    for (int i = 0; i < attachment_count; ++i) {
+      if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
+      api_.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i),
+                                GL_TEXTURE_2D_MULTISAMPLE, made->multisampled_color[static_cast<std::size_t>(i)].id(),
+                                0);
+    }
     api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                  made->multisampled_depth.id());
+    draw_buffers();
     check_complete();
-    storage(made->resolved_color, format, 1, width, made->band_rows);
-    attach(made->resolved, made->resolved_color, nullptr);
+    if (attachments != color_only) {
+      // The sample nearest the pixel centre, the first of those as near (docs/passes.md, "Edges").
+      float best = 2.0f;
+      for (int i = 0; i < made->samples; ++i) {
+        GLfloat position[2] = {0.5f, 0.5f};
+        if (api_.GetMultisamplefv) api_.GetMultisamplefv(GL_SAMPLE_POSITION, static_cast<GLuint>(i), position);
+        const float dx = position[0] - 0.5f, dy = position[1] - 0.5f;
+        if (dx * dx + dy * dy < best) {
+          best = dx * dx + dy * dy;
+          made->pass_sample = i;
+          made->pass_sample_x = position[0];
+          made->pass_sample_y = position[1];
+        }
+      }
+    }
+    resolved_storage(made->band_rows, nullptr);
   } else {
-    storage(made->resolved_color, format, 1, width, height);
     storage(made->resolved_depth, GL_DEPTH_COMPONENT32F, 1, width, height);
-    attach(made->resolved, made->resolved_color, &made->resolved_depth);
+    resolved_storage(height, &made->resolved_depth);
   }
   made->requested_samples = samples;
   target_ = std::move(made);

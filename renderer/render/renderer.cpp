@@ -26,11 +26,13 @@
 #include "renderer/render/covered_pixels.h"
 #include "renderer/render/frame_plan.h"
 #include "renderer/render/gpu_caches.h"
+#include "renderer/render/pass_readback.h"
 #include "renderer/render/render_target.h"
 #include "renderer/render/shader_key.h"
 #include "renderer/render/texture_footprint.h"
 #include "renderer/scene/camera.h"
 #include "renderer/scene/phong_mapping.h"
+#include "renderer/shading/pass_samples.h"
 #include "renderer/shading/texture_decode.h"
 #include "renderer/shading/view_space.h"
 
@@ -137,6 +139,7 @@ struct Renderer::Impl {
     frame_buffer = gl::Buffer(api);
     material_buffer = gl::Buffer(api);
     instance_buffer = gl::Buffer(api);
+    instance_id_buffer = gl::Buffer(api);
     light_buffer = gl::Buffer(api);
   }
 
@@ -168,6 +171,7 @@ struct Renderer::Impl {
   void execute(const Draw& draw);
   void point_instance_attributes(std::size_t first_instance);
   void read_rows(const RenderTarget& target, int first_row, int rows, Image& image);
+  FramePasses passes;  // the last frame's, until take_passes
   void resolve(const RenderTarget& target, int rows, int first_column, int columns);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
@@ -176,12 +180,15 @@ struct Renderer::Impl {
   GpuCaches caches;  // programs, meshes, textures, samplers: kept from frame to frame
   RenderTargets targets;
   gl::Buffer frame_buffer, material_buffer, light_buffer;
-  gl::Buffer instance_buffer;  // the frame's InstanceTransforms, in drawing order: per-instance vertex attributes
+  gl::Buffer instance_buffer;     // the frame's InstanceTransforms, in drawing order: per-instance vertex attributes
+  gl::Buffer instance_id_buffer;  // with the ID passes: three uint32 per instance transform (InstanceIds)
+  bool ids_uploaded = false;      // this frame's draws read instance_id_buffer
+  PassReadback pass_readback;     // the frame's pass attachments as read back
   std::vector<gl::Query> drawn_queries;  // per band, GL_ANY_SAMPLES_PASSED over its draws: was anything drawn
   std::vector<float> spare_pixels;       // a finished frame's buffer, given back by recycle()
   // The MSAA resolve (shaders/resolve.*): one program per sample count, and the empty vertex array its
   // attribute-less triangle needs in a core profile.
-  std::unordered_map<int, gl::Program> resolve_programs;
+  std::unordered_map<std::uint64_t, gl::Program> resolve_programs;  // by samples, attachments and the pass sample
   gl::VertexArray resolve_vertex_array;
   std::size_t material_stride = 256;
 };
@@ -211,13 +218,25 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
 // (docs/dev/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
 // was too; Mesa's disk cache makes it a lookup after the first run.
 void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int first_column, int columns) {
-  auto found = resolve_programs.find(render_target.samples);
+  const std::uint64_t program_key = static_cast<std::uint64_t>(render_target.samples) |
+                                    static_cast<std::uint64_t>(render_target.attachments) << 8 |
+                                    static_cast<std::uint64_t>(render_target.pass_sample) << 16;
+  auto found = resolve_programs.find(program_key);
   if (found == resolve_programs.end()) {
-    found = resolve_programs
-                .emplace(render_target.samples,
-                         gl::build_program(api, state, resolve_shader_source(render_target.samples, false),
-                                           resolve_shader_source(render_target.samples, true), "MSAA resolve"))
-                .first;
+    const ShaderKey pass_outputs = with_pass_outputs(ShaderKey{}, render_target.attachments);
+    gl::Program program = gl::build_program(
+        api, state, resolve_shader_source(render_target.samples, false, pass_outputs, render_target.pass_sample),
+        resolve_shader_source(render_target.samples, true, pass_outputs, render_target.pass_sample), "MSAA resolve");
+    // Each pass's samples on the unit of its attachment's index (the colour's is texture_unit_resolve, 0).
+    state.use_program(program.id());
+    static constexpr std::array<const char*, attachment_count> sampler_names{
+        "multisampled_color", "multisampled_geometry", "multisampled_normal", "multisampled_geometric_normal",
+        "multisampled_uv",    "multisampled_ids",      "multisampled_albedo"};
+    for (int i = 1; i < attachment_count; ++i) {
+      const GLint location = api.GetUniformLocation(program.id(), sampler_names[static_cast<std::size_t>(i)]);
+      if (location >= 0) api.Uniform1i(location, i);
+    }
+    found = resolve_programs.emplace(program_key, std::move(program)).first;
   }
   if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
   state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
@@ -227,8 +246,14 @@ void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int fi
   state.enable(GL_DEPTH_TEST, false);
   state.use_program(found->second.id());
   api.Uniform2i(api.GetUniformLocation(found->second.id(), "storage_origin"), first_column, 0);
-  state.bind_texture_2d_multisample(gl::texture_unit_resolve, render_target.multisampled_color.id());
+  state.bind_texture_2d_multisample(gl::texture_unit_resolve, render_target.multisampled_color[0].id());
   state.bind_sampler(gl::texture_unit_resolve, 0);
+  for (int i = 1; i < attachment_count; ++i) {
+    if (!has_attachment(render_target.attachments, static_cast<Attachment>(i))) continue;
+    state.bind_texture_2d_multisample(static_cast<GLuint>(i),
+                                      render_target.multisampled_color[static_cast<std::size_t>(i)].id());
+    state.bind_sampler(static_cast<GLuint>(i), 0);
+  }
   state.bind_vertex_array(resolve_vertex_array.id());
   api.DrawArrays(GL_TRIANGLES, 0, 3);
 }
@@ -281,6 +306,7 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
     key.set(ShaderFeature::metallic_roughness_textured, false).set(ShaderFeature::metallic_roughness_uv1, false);
     key.set(ShaderFeature::occlusion_textured, false).set(ShaderFeature::occlusion_uv1, false);
   }
+  key = with_pass_outputs(key, view.attachments);
   if (std::find(stats.variants.begin(), stats.variants.end(), key) == stats.variants.end())
     stats.variants.push_back(key);
   Draw draw;
@@ -313,6 +339,7 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
 void Renderer::Impl::reset_draw_state() {
   state.enable(GL_BLEND, false);
   state.depth_mask(true);
+  for (int i = 0; i < attachment_count; ++i) state.color_mask(static_cast<GLuint>(i), true);
   state.enable(GL_CULL_FACE, false);  // the tutorial draws both sides; lighting decides what a back face shows
   state.front_face(GL_CCW);
 }
@@ -321,6 +348,9 @@ void Renderer::Impl::execute(const Draw& draw) {
   state.enable(GL_BLEND, draw.blended);
   // A blended surface hides nothing: what lies behind it and is drawn later must still be composited.
   state.depth_mask(!draw.blended);
+  // Nor is it in the passes of the surface behind it, only in the albedo and coverage (docs/passes.md, "Blending").
+  for (int i = 1; i < static_cast<int>(Attachment::albedo); ++i)
+    state.color_mask(static_cast<GLuint>(i), !draw.blended);
   state.enable(GL_CULL_FACE, draw.cull_back_faces);
   state.front_face(draw.mirrored ? GL_CW : GL_CCW);
   state.use_program(draw.program->id());
@@ -379,6 +409,12 @@ void Renderer::Impl::point_instance_attributes(std::size_t first_instance) {
     attribute(first_instance_location + 4 + column, 3,
               offsetof(InstanceTransform, normal_matrix) + column * sizeof(glm::vec3));
   }
+  // The IDs where this frame has them; else the transforms, smaller per instance than they are, which no program of
+  // the frame reads.
+  if (ids_uploaded) state.bind_buffer(GL_ARRAY_BUFFER, instance_id_buffer.id());
+  const std::size_t ids_base = ids_uploaded ? first_instance * sizeof(InstanceIds) : base;
+  api.VertexAttribIPointer(instance_ids_location, 3, GL_UNSIGNED_INT, sizeof(InstanceIds),
+                           reinterpret_cast<const void*>(ids_base));  // NOLINT(performance-no-int-to-ptr)
 }
 
 // Per texture, texture_footprint.h's bound over every use of its content in the frame. All uses of one content key
@@ -433,10 +469,13 @@ std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, c
     return InstanceTransform{glm::mat4(model_view), glm::mat3(normal_matrix(glm::dmat3(model_view)))};
   };
   std::vector<Draw> draws;
+  const bool ids = has_attachment(view.attachments, Attachment::ids);
+  std::vector<InstanceIds> instance_id_values;  // with the ID passes, beside each transform
   const auto append = [&](Draw draw) {
     draw.first = transforms.size();
     draw.count = 1;
     transforms.push_back(transform_of(draw.instance));
+    if (ids) instance_id_values.push_back(instance_ids(scene, draw.instance));
     if (!draws.empty() && draws.back().draws_like(draw)) {
       ++draws.back().count;
       draws.back().reached = united(draws.back().reached, draw.reached);
@@ -475,6 +514,14 @@ std::vector<Draw> Renderer::Impl::prepare_draws(const PreparedScene& prepared, c
   api.BufferData(GL_ARRAY_BUFFER,
                  static_cast<GLsizeiptr>(std::max<std::size_t>(1, transforms.size()) * sizeof(InstanceTransform)),
                  transforms.empty() ? nullptr : transforms.data(), GL_DYNAMIC_DRAW);
+  ids_uploaded = ids;
+  if (ids) {
+    static_assert(sizeof(InstanceIds) == 3 * sizeof(std::uint32_t));
+    state.bind_buffer(GL_ARRAY_BUFFER, instance_id_buffer.id());
+    api.BufferData(GL_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(std::max<std::size_t>(1, instance_id_values.size()) * sizeof(InstanceIds)),
+                   instance_id_values.empty() ? nullptr : instance_id_values.data(), GL_DYNAMIC_DRAW);
+  }
   return draws;
 }
 
@@ -520,7 +567,9 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     // The resolve writes the area's columns only: the rest of the single-sample band stays this background, as
     // the rows outside the area are in the image, in the GL's own rounding of the clear colour (read back).
     state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
+    reset_draw_state();
     api.ClearBufferfv(GL_COLOR, 0, clear_color);
+    PassReadback::clear(api, render_target);
     if (area.height() < view.height) {
       // One row outside the area, read as any band is, copied to every other row outside it.
       const int outside_row = area.y1 < view.height ? area.y1 : area.y0 - 1;  // GL's
@@ -546,6 +595,7 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     reset_draw_state();
     state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     api.ClearBufferfv(GL_COLOR, 0, clear_color);
+    PassReadback::clear(api, render_target);
     api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);
     state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::frame), frame_buffer.id(), 0,
                             sizeof(FrameBlock));
@@ -562,6 +612,7 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     const auto readback_start = Clock::now();
     // Without MSAA the one band is the whole frame.
     read_rows(render_target, first_row, rows, image);
+    if (render_target.attachments != color_only) pass_readback.read_rows(api, render_target, first_row, rows);
     readback_ms += elapsed_ms(readback_start);
     if (rows_final) (*rows_final)(image, view.height - first_row);
   }
@@ -593,8 +644,11 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   PixelRect reached;
   for (const Draw& draw : draws) reached = united(reached, draw.reached);
   const BandLayout layout = band_layout(reached, view, settings.frame, triangles);
-  RenderTarget& render_target = targets.target_for(view.width, view.height, settings.frame.precision, view.samples,
-                                                   layout.band_rows, std::max(1, layout.area.width()));
+  RenderTarget& render_target =
+      targets.target_for(view.width, view.height, settings.frame.precision, view.samples, layout.band_rows,
+                         std::max(1, layout.area.width()), view.attachments);
+  pass_readback.start_frame(view);
+  passes = FramePasses{};
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;
 
   const auto draw_start = Clock::now();
@@ -623,7 +677,17 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
 
   const auto filter_start = Clock::now();
   if (view.ssaa > 1) image = box_filter_down(image, view.ssaa);
+  if (!settings.frame.passes.empty()) {
+    passes = pass_readback.assemble(settings, view);
+    pass_readback.release();
+  }
   stats.readback_ms += readback_ms + elapsed_ms(filter_start);
+  // The pass sample in the final pixel: the middle sub-pixel's (s / 2 from the left and the bottom), its chosen sample.
+  const int middle_sub_pixel = view.ssaa / 2;  // whole sub-pixels: the rounding down is meant
+  const double sample_x = render_target.samples > 1 ? render_target.pass_sample_x : 0.5;
+  const double sample_y = render_target.samples > 1 ? render_target.pass_sample_y : 0.5;
+  stats.pass_sample_x = (middle_sub_pixel + sample_x) / view.ssaa;
+  stats.pass_sample_y = (middle_sub_pixel + sample_y) / view.ssaa;
   stats.width = image.width;
   stats.height = image.height;
   stats.ssaa = view.ssaa;
@@ -648,6 +712,10 @@ Image Renderer::render(const PreparedScene& prepared, const RenderSettings& sett
                        const RowsFinal& rows_final) {
   FrameStats local;
   return impl_->render(prepared, settings, stats ? *stats : local, rows_final ? &rows_final : nullptr);
+}
+
+FramePasses Renderer::take_passes() {
+  return std::exchange(impl_->passes, FramePasses{});
 }
 
 void Renderer::recycle(Image&& finished) {

@@ -11,6 +11,7 @@
 #include "renderer/gl/gl_info.h"
 #include "renderer/gl/shader_features.h"
 #include "renderer/image/image.h"
+#include "renderer/image/pass_layers.h"
 #include "renderer/render/frame_stats.h"
 #include "renderer/render/prepared_scene.h"
 #include "renderer/scene/scene.h"
@@ -47,6 +48,10 @@ class Renderer {
                const RowsFinal& rows_final);
   // The same for a scene rendered once: prepares it first.
   Image render(const Scene& scene, const RenderSettings& settings, FrameStats* stats = nullptr);
+
+  // The ground-truth passes (docs/passes.md) of the last frame rendered, settings.frame.passes of them at the image's
+  // size, moved out: empty when none were asked for, or once taken.
+  FramePasses take_passes();
 
   // Gives back a frame the caller is done with (nothing may read its buffer any more): the next render of the same
   // size draws into that buffer instead of allocating and zeroing a new one, ~8 MB at 800x600 (a batch's frame

@@ -52,6 +52,9 @@ json every_option() {
           {"exposure", -1},
           {"background", {0.1, 0.2, 0.3, 0.5}},
           {"transparent", true},
+          {"pass", {"depth", "instance_id"}},
+          {"normal_space", "view"},
+          {"depth_background", -1.0},
           {"backend", "egl-device"},
           {"device", 2},
           {"threads", 3}};
@@ -99,6 +102,37 @@ TEST(RenderOptionsTable, MergeResolveAndReportCoverEveryRow) {
   EXPECT_EQ(resolved.backend.kind, BackendKind::egl_device);
   EXPECT_EQ(report["exr_type"], "float");
   EXPECT_EQ(report["look_from"], json({1.0, 2.0, 3.0}));
+}
+
+TEST(RenderOptionsTable, PassesAreRepeatableOrCommaSeparatedAndEachOnce) {
+  const OptionRow* pass = find_render_option("pass");
+  ASSERT_NE(pass, nullptr);
+  EXPECT_TRUE(pass->repeatable);
+  RenderOptions layer;
+  set_option_from_text(*pass, layer, "--pass", {"depth", "normal,instance_id"});
+  const RenderSettings settings = resolve_settings(layer);
+  EXPECT_EQ(settings.frame.passes, (std::vector<PassKind>{PassKind::depth, PassKind::normal, PassKind::instance_id}));
+  EXPECT_TRUE(settings.frame.wants(PassKind::normal));
+  EXPECT_FALSE(settings.frame.wants(PassKind::uv));
+  EXPECT_EQ(pass->text(settings), "depth,normal,instance_id") << "the command line's spelling, read back the same";
+  EXPECT_EQ(settings_json(settings)["pass"], json({"depth", "normal", "instance_id"}));
+  try {
+    set_option_from_text(*pass, layer, "--pass", {"dpeth"});
+    FAIL() << "an unknown pass was taken";
+  } catch (const UsageError& error) {
+    EXPECT_NE(std::string(error.what()).find("did you mean 'depth'"), std::string::npos) << error.what();
+  }
+  RenderOptions twice;
+  set_option_from_text(*pass, twice, "--pass", {"depth", "uv,depth"});
+  const std::optional<OptionProblem> problem = find_option_problem(twice);
+  ASSERT_TRUE(problem.has_value());
+  EXPECT_EQ(problem->option, "pass");
+  EXPECT_NE(problem->message.find("depth is asked for twice"), std::string::npos) << problem->message;
+  // A render block takes one name or a list.
+  EXPECT_EQ(parse_render_block(json{{"pass", "albedo"}}, "s.json", "/render").passes,
+            std::vector<PassKind>{PassKind::albedo});
+  EXPECT_THROW(parse_render_block(json{{"pass", json::array()}}, "s.json", "/render"), InputError);
+  EXPECT_THROW(parse_render_block(json{{"pass", {"depth", 3}}}, "s.json", "/render"), InputError);
 }
 
 TEST(RenderOptionsTable, TheUpperLayerWinsOnlyWhereItIsSet) {

@@ -42,6 +42,15 @@ TEST(OutputTemplate, FieldsAreReported) {
   EXPECT_FALSE(some.scene);
 }
 
+TEST(OutputTemplate, PassNamesAFilePerPass) {
+  TemplateValues v = values();
+  v.pass = "depth";
+  EXPECT_EQ(expand_output_template("out/{stem}.{pass}.exr", v), "out/Duck.depth.exr");
+  EXPECT_TRUE(template_fields("{pass}.exr").pass);
+  EXPECT_TRUE(template_fields("{pass}.exr").any());
+  EXPECT_FALSE(template_fields("{camera}.exr").pass);
+}
+
 TEST(OutputTemplate, MistakesAreUsageErrors) {
   for (const char* bad : {"{nme}.png", "{index.png", "a}.png", "{index:4}.png", "{stem:04}.png", "{index:0x}.png",
                           "{index:00}.png", "{}.png"}) {

@@ -124,3 +124,48 @@ TEST(FramePlan, MultisampleBandsCoverWhatTheDrawsReachOnly) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+TEST(FramePlan, PassesAllocateOnlyTheAttachmentsTheyNeed) {
+  EXPECT_EQ(pass_attachments({}), color_only);
+  const std::vector<PassKind> depth_like{PassKind::depth, PassKind::distance, PassKind::position};
+  const AttachmentSet geometry = pass_attachments(depth_like);
+  EXPECT_TRUE(has_attachment(geometry, Attachment::color));
+  EXPECT_TRUE(has_attachment(geometry, Attachment::geometry));
+  EXPECT_EQ(geometry, pass_attachments(std::vector<PassKind>{PassKind::depth})) << "one attachment for the three";
+  const AttachmentSet ids = pass_attachments(std::vector<PassKind>{PassKind::mesh_id, PassKind::coverage});
+  EXPECT_TRUE(has_attachment(ids, Attachment::ids));
+  EXPECT_TRUE(has_attachment(ids, Attachment::albedo));
+  EXPECT_FALSE(has_attachment(ids, Attachment::geometry));
+  EXPECT_FALSE(has_attachment(ids, Attachment::normal));
+
+  const ShaderKey key = with_pass_outputs(ShaderKey{}, ids);
+  EXPECT_TRUE(key.has(ShaderFeature::pass_ids));
+  EXPECT_TRUE(key.has(ShaderFeature::pass_albedo));
+  EXPECT_FALSE(key.has(ShaderFeature::pass_geometry));
+  EXPECT_EQ(with_pass_outputs(ShaderKey{}, color_only), ShaderKey{}) << "no pass: the colour-only variants";
+
+  // RGBA32F colour 16 bytes, the view-space position 16, the IDs 16, the albedo 16; the UV 8.
+  EXPECT_EQ(sample_bytes(Precision::rgba32f, color_only), 16u);
+  EXPECT_EQ(sample_bytes(Precision::rgba8, ids), 4u + 16u + 16u);
+  EXPECT_EQ(sample_bytes(Precision::rgba32f, pass_attachments(std::vector<PassKind>{PassKind::uv})), 24u);
+}
+
+TEST(FramePlan, PassesMakeTheBandsSmaller) {
+  const AttachmentSet all = pass_attachments(
+      std::vector<PassKind>{PassKind::depth, PassKind::normal, PassKind::uv, PassKind::instance_id, PassKind::albedo});
+  const int colour_rows = band_rows_for(800, 600, 4, Precision::rgba32f, 12, 1 << 20);
+  const int pass_rows = band_rows_for(800, 600, 4, Precision::rgba32f, 12, 1 << 20, all);
+  EXPECT_LT(pass_rows, colour_rows);
+  EXPECT_LE(static_cast<std::size_t>(pass_rows) * 800 * 4 * (sample_bytes(Precision::rgba32f, all) + 4),
+            std::size_t{1} << 20);
+  RenderSettings settings;
+  settings.frame.passes = {PassKind::normal};
+  const FrameView view = frame_view(builtin_crates_scene(), settings, gl_offering(16384, 4, true));
+  EXPECT_EQ(view.attachments, pass_attachments(std::vector<PassKind>{PassKind::normal}));
+}
+
+}  // namespace
+}  // namespace glint

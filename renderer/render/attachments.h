@@ -1,0 +1,34 @@
+#pragma once
+// A GL frame's colour attachments: the colour at 0 and the ground-truth passes' (docs/passes.md) at fixed indices,
+// the locations of the fragment outputs that write them (shaders/phong.frag, shaders/resolve.frag). Which a frame
+// allocates follows from the passes asked for, nothing else: pure, unit-tested without GL
+// (tests/unit/render/frame_plan_test.cpp).
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "renderer/base/settings.h"
+#include "renderer/gl/shader_features.h"
+
+namespace glint {
+
+enum class Attachment : int { color = 0, geometry, normal, geometric_normal, uv, ids, albedo };
+inline constexpr int attachment_count = 7;
+// Bit i: attachment i is allocated. The colour always is.
+using AttachmentSet = std::uint8_t;
+inline constexpr AttachmentSet color_only = 1;
+inline constexpr bool has_attachment(AttachmentSet set, Attachment attachment) {
+  return ((set >> static_cast<int>(attachment)) & 1u) != 0;
+}
+
+// The attachments `passes` need: depth, distance and position share the view-space position (geometry); albedo and
+// coverage share one (colour and alpha).
+AttachmentSet pass_attachments(std::span<const PassKind> passes);
+// The shader feature that writes attachment `attachment` (not the colour).
+ShaderFeature pass_feature(Attachment attachment);
+// `key` with the features that write `attachments`.
+ShaderKey with_pass_outputs(ShaderKey key, AttachmentSet attachments);
+// Bytes of one sample over every attachment of `set`, the colour's at `precision`.
+std::size_t sample_bytes(Precision precision, AttachmentSet set);
+
+}  // namespace glint

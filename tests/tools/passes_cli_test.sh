@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The ground-truth passes through the command line (docs/passes.md): a multi-layer EXR whose channels OpenImageIO's
+# oiiotool lists by the names OpenEXR, Nuke and Blender use, from both engines; one file per pass through {pass}; the
+# passes of a batch job and of every --orbit view; the ID mapping in the image's metadata; and the outputs that cannot
+# hold passes refused before anything is written. Usage: passes_cli_test.sh GLINT WORK_DIR
+set -eu
+glint=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+cd "$work"
+command -v oiiotool >/dev/null || { echo "SKIP: oiiotool is not installed"; exit 77; }
+fail() { echo "passes_cli_test: $*" >&2; exit 1; }
+all=depth,distance,normal,geometric-normal,position,uv,instance_id,material_id,mesh_id,albedo,coverage
+channels() { oiiotool --info -v "$1" | sed -n 's/^ *channel list: //p'; }
+expected='R (half), G (half), B (half), Z (float), coverage (float), distance (float), instance_id (uint), material_id (uint), mesh_id (uint), N.X (float), N.Y (float), N.Z (float), Ng.X (float), Ng.Y (float), Ng.Z (float), P.X (float), P.Y (float), P.Z (float), albedo.R (float), albedo.G (float), albedo.B (float), uv.U (float), uv.V (float)'
+
+# Every pass in one EXR, from each engine.
+"$glint" render -W 40 -H 30 --pass "$all" -o gl.exr >/dev/null
+[[ $(channels gl.exr) == "$expected" ]] || fail "GL EXR channels: $(channels gl.exr)"
+"$glint" render -W 40 -H 30 --engine reference --reference-samples 1 --pass "$all" -o reference.exr >/dev/null
+[[ $(channels reference.exr) == "$expected" ]] || fail "reference EXR channels: $(channels reference.exr)"
+# The depth where the crates are: the camera is 17 from them, and they are 2 deep.
+range=$(oiiotool gl.exr --ch Z --cut 10x10+15+10 --printstats | sed -n 's/^ *Stats Min: \([0-9.]*\) .*/\1/p')
+awk -v z="$range" 'BEGIN { exit !(z > 14 && z < 18) }' || fail "depth at the centre is '$range', not 14 ... 18"
+# The ID mapping is recorded with an ID pass.
+oiiotool --info -v gl.exr | grep -q 'glint:ids: .*"instances"' || fail "gl.exr records no glint:ids"
+
+# One file per pass, and the colour alone.
+"$glint" render -W 40 -H 30 --pass depth --pass instance_id -o 'split_{pass}.exr' >/dev/null
+# (oiiotool names the types only where they differ.)
+[[ $(channels split_color.exr) == 'R, G, B' ]] || fail "split_color.exr: $(channels split_color.exr)"
+[[ $(channels split_depth.exr) == 'Z' && $(oiiotool --info split_depth.exr) == *float* ]] || fail "split_depth.exr: $(channels split_depth.exr)"
+[[ $(channels split_instance_id.exr) == 'instance_id' && $(oiiotool --info split_instance_id.exr) == *uint* ]] || fail "split_instance_id.exr"
+
+# A batch job's passes, and every view of an orbit.
+printf '%s\n' '{"outputs": ["job.exr"], "width": 24, "height": 16, "pass": ["normal"]}' > jobs.jsonl
+"$glint" batch jobs.jsonl >/dev/null
+[[ $(channels job.exr) == 'R (half), G (half), B (half), N.X (float), N.Y (float), N.Z (float)' ]] ||
+  fail "batch job.exr: $(channels job.exr)"
+"$glint" render -W 24 -H 16 --orbit 2 --pass uv -o 'orbit_{index}_{pass}.exr' >/dev/null
+for f in orbit_0_uv.exr orbit_1_uv.exr orbit_0_color.exr orbit_1_color.exr; do [[ -f $f ]] || fail "no $f"; done
+
+# Outputs that cannot hold the passes: refused (exit 2) before anything is written.
+set +e
+"$glint" render -W 16 -H 16 --pass depth -o refused.png 2>err.txt; code=$?
+set -e
+[[ $code == 2 ]] && grep -q 'only an EXR holds layers' err.txt || fail "a PNG with passes: exit $code, $(cat err.txt)"
+set +e
+"$glint" render -W 16 -H 16 --pass depth -o 'refused_{pass}.png' -o kept.exr 2>err.txt; code=$?
+set -e
+[[ $code == 2 ]] && grep -q 'only EXR holds' err.txt || fail "{pass} PNGs: exit $code, $(cat err.txt)"
+[[ ! -e refused.png && ! -e refused_depth.png && ! -e kept.exr ]] || fail "a refused render left a file"
+echo "passes_cli_test: all checks passed"
