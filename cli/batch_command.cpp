@@ -221,22 +221,25 @@ void check_manifest(const std::vector<ManifestLine>& lines, const std::string& n
     };
     if (job.scene) confine(*job.scene, "/scene");
     const TemplateValues values = file_template_values(job.scene, job.index);
-    for (std::size_t i = 0; i < job.outputs.size(); ++i) {
-      const std::string pointer = fmt::format("/outputs/{}", i);
+    std::vector<std::pair<std::string, std::string>> files;  // each pattern and its pointer in the job
+    for (std::size_t i = 0; i < job.outputs.size(); ++i)
+      files.emplace_back(job.outputs[i], fmt::format("/outputs/{}", i));
+    if (job.camera_json) files.emplace_back(*job.camera_json, "/camera_json");
+    for (const auto& [pattern, pointer] : files) {
       TemplateFields fields;
       try {
-        fields = template_fields(job.outputs[i]);
+        fields = template_fields(pattern);
       } catch (const UsageError& error) {
         throw InputError(location, pointer, error.message(), error.hint());
       }
       // {scene} and {camera} are known only once the scene is loaded; a stand-in checks the rest of the path here,
       // and run_batch checks the real names (a folder of that name may be a symbolic link pointing out).
-      const TemplateValues stand_in{values.index, values.stem, std::string(1, '_'), std::string(1, '_'),
-                                    std::string(1, '_')};
-      const std::string written = expand_output_template(job.outputs[i], stand_in);
+      TemplateValues stand_in = values;
+      stand_in.scene = stand_in.camera = stand_in.pass = std::string(1, '_');
+      const std::string written = expand_output_template(pattern, stand_in);
       confine(written, pointer);
       if (fields.scene || fields.camera) continue;
-      const std::string file = expand_output_template(job.outputs[i], values);
+      const std::string file = expand_output_template(pattern, values);
       const auto [at, first] = writers.emplace(file_key(file), job.line);
       if (!first && at->second != job.line)
         throw InputError(location, pointer,
@@ -481,6 +484,7 @@ int run_batch(const BatchArguments& arguments) {
     request.options.merge(job.options);
     request.must_take_effect = job.options;
     request.outputs = job.outputs;
+    request.camera_json = job.camera_json;
     request.index = job.index;
     const std::string location = manifest_location(name, job.line);
     request.metadata = {{"glint:job", fmt::format("{} (job {})", location, job.index)}};
@@ -503,8 +507,14 @@ int run_batch(const BatchArguments& arguments) {
       const std::vector<std::string> outputs = renderer.outputs_of(request);
       line["outputs"] = outputs;
       for (std::size_t i = 0; i < outputs.size(); ++i) {
-        confine_path(outputs[i], manifest_confinement(defaults.allow_external.value_or(false)), location,
-                     fmt::format("/outputs/{}", i), quoted_for_message(outputs[i]));
+        // The files in the order outputs_of gives them: the outputs ({pass} ones once per pass), the camera record
+        // last.
+        const bool camera_record = request.camera_json && i + 1 == outputs.size();
+        const std::string pointer = camera_record            ? std::string("/camera_json")
+                                    : i < job.outputs.size() ? fmt::format("/outputs/{}", i)
+                                                             : std::string("/outputs");
+        confine_path(outputs[i], manifest_confinement(defaults.allow_external.value_or(false)), location, pointer,
+                     quoted_for_message(outputs[i]));
       }
       skip = arguments.skip_existing && all_exist(outputs);
       if (!skip) {

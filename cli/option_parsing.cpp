@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "renderer/base/errors.h"
+
 namespace glint::cli {
 namespace {
 
@@ -62,6 +64,10 @@ RenderOptions RenderOptionBindings::layer() const {
     const std::vector<std::string> current = given(*bound.row, bound.option);
     values.insert(values.end(), current.begin(), current.end());  // the current spelling wins when both are given
     set_option_from_text(*bound.row, layer, option_flag(bound.row->name), values);
+  }
+  if (layer.time_sequence && !time_sequences_) {
+    throw UsageError("--time START:END:STEP renders a sequence, which glint render does",
+                     "give one time here (a batch job each its own)");
   }
   return layer;
 }

@@ -20,8 +20,10 @@ class RenderOptionBindings {
   enum class Rows { before_load, measured, all };
   RenderOptionBindings(CLI::App& command, Rows rows);
 
-  // The layer the command line sets; prints a warning for each deprecated spelling used.
+  // The layer the command line sets; prints a warning for each deprecated spelling used. A --time START:END:STEP is a
+  // UsageError unless the command renders sequences (allow_time_sequences).
   RenderOptions layer() const;
+  void allow_time_sequences() { time_sequences_ = true; }
 
  private:
   struct Bound {
@@ -30,6 +32,7 @@ class RenderOptionBindings {
     CLI::Option* deprecated;  // the old spelling, or null
   };
   std::vector<Bound> bound_;
+  bool time_sequences_ = false;
 };
 
 // Checks for the options outside the render options table. CLI11's own say "Value abc not in range 1 to 100000"

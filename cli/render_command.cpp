@@ -29,11 +29,60 @@ struct RenderArguments {
   std::vector<std::string> scenes;
   std::unique_ptr<RenderOptionBindings> options;
   std::vector<std::string> outputs;
+  std::optional<std::string> camera_json;  // --camera-json
   std::optional<int> orbit;
+  std::optional<int> frames;  // --frames N: N frames over the animation's duration
   bool json = false;
   bool stats = false;
   ProgressFlags progress;
 };
+
+// The times of a sequence (docs/cli.md, "Sequences"): --time START:END:STEP's, or --frames N spread evenly from 0 to
+// the end of the scene's animation (the one --animation names, else the longest), its first and last instant included.
+std::vector<double> sequence_times(const RenderArguments& arguments, const RenderOptions& layer, const Scene& scene) {
+  std::vector<double> times;
+  if (layer.time_sequence) {
+    for (std::size_t frame = 0; frame < layer.time_sequence->frames(); ++frame)
+      times.push_back(layer.time_sequence->time(frame));
+    return times;
+  }
+  double duration = 0.0;
+  for (const FileItem& animation : scene.contents.animations) {
+    const bool named =
+        layer.animation && (*layer.animation == animation.name || *layer.animation == std::to_string(animation.index));
+    if (!layer.animation || named) duration = std::max(duration, animation.duration);
+  }
+  const int frames = *arguments.frames;
+  for (int frame = 0; frame < frames; ++frame) times.push_back(frames == 1 ? 0.0 : duration * frame / (frames - 1));
+  return times;
+}
+
+// Each view once per frame of the sequence, {frame} counting them, where a sequence is asked for.
+std::vector<JobRequest> sequence_frames(const RenderArguments& arguments, const RenderOptions& layer, JobRenderer& jobs,
+                                        std::vector<JobRequest> views) {
+  if (!layer.time_sequence && !arguments.frames) return views;
+  if (layer.time_sequence && arguments.frames)
+    throw UsageError("--frames N and --time START:END:STEP are two ways to choose a sequence's times");
+  std::vector<JobRequest> frames;
+  for (const JobRequest& view : views) {
+    JobRequest still = view;
+    still.options.time_sequence.reset();
+    if (scene_kind(view.scene) != SceneKind::gltf) {
+      throw UsageError(fmt::format("{}: a sequence samples glTF animations, and this is not a glTF file",
+                                   view.scene ? view.scene->string() : std::string(builtin_crates_name)));
+    }
+    const std::vector<double> times = sequence_times(arguments, layer, jobs.scene(still));
+    for (std::size_t frame = 0; frame < times.size(); ++frame) {
+      JobRequest at = still;
+      at.options.time = times[frame];
+      at.must_take_effect.time = times[frame];
+      at.must_take_effect.time_sequence.reset();
+      at.frame = frame;
+      frames.push_back(std::move(at));
+    }
+  }
+  return frames;
+}
 
 // The views one `glint render` makes (docs/cli.md, "Several images from one command"): one per scene, or per glTF
 // camera with --camera all, or N around each scene with --orbit N; {index} counts them all, from 0.
@@ -54,6 +103,7 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
     base.options = layer;
     base.must_take_effect = layer;
     base.outputs = arguments.outputs.empty() ? std::vector<std::string>{"glint.png"} : arguments.outputs;
+    base.camera_json = arguments.camera_json;
     // A scene that cannot be loaded among several is rendered (and fails, and is reported) like the others.
     const auto loads = [&](const JobRequest& request) {
       try {
@@ -90,6 +140,7 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
       }
     }
   }
+  views = sequence_frames(arguments, layer, jobs, std::move(views));
   for (std::size_t i = 0; i < views.size(); ++i) views[i].index = i;
   if (views.size() > 1) {
     // Two views writing one file: refused before anything renders.
@@ -108,7 +159,7 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
         if (!first)
           throw UsageError(
               fmt::format("views {} and {} would both write {}", at->second, view.index, output),
-              "name the outputs with {index}, {stem}, {scene} or {camera}, e.g. -o 'out/{stem}_{index}.png'");
+              "name the outputs with {index}, {frame}, {stem}, {scene} or {camera}, e.g. -o 'out/{stem}_{index}.png'");
         // Each folder made (or found unmakeable: one error, exit 5) before anything renders.
         if (folders.insert(absolute.parent_path()).second) {
           AtomicOutputs probe;  // uncommitted: its temporary is removed again
@@ -220,12 +271,24 @@ void add_render_command(CLI::App& app, Action& run) {
                    ".tif, .jpg [default: glint.png]")
       ->allow_extra_args(false);  // one file per -o, so a scene after it is not taken for a second output
   arguments->options = std::make_unique<RenderOptionBindings>(*command, RenderOptionBindings::Rows::all);
+  arguments->options->allow_time_sequences();
   command
       ->add_option("--orbit", arguments->orbit,
                    "N views around the scene's centre, about the camera's up axis, at its distance and height; "
                    "name the outputs with {index}; 1 to 100000")
       ->type_name("N")
       ->check(whole_number_from(1, 100000));
+  command
+      ->add_option("--camera-json", arguments->camera_json,
+                   "also write the camera's intrinsics, extrinsics and each instance's pixels and box as JSON "
+                   "(docs/passes.md); a name or output template")
+      ->type_name("FILE");
+  command
+      ->add_option("--frames", arguments->frames,
+                   "a sequence of N frames over the glTF animation's duration, first and last instant included; "
+                   "name the outputs with {frame} (--time START:END:STEP gives the times instead)")
+      ->type_name("N")
+      ->check(whole_number_from(1, static_cast<long long>(max_sequence_frames)));
   command->add_flag("--json", arguments->json,
                     "print one JSON object: outputs, timings, back-end, settings (an array of them for several views)");
   command->add_flag("--stats", arguments->stats, "print the time of each phase on stderr");

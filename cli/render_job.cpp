@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <set>
 
@@ -18,6 +19,7 @@
 #include "renderer/loaders/json_scene.h"
 #include "renderer/loaders/scene_loader.h"
 #include "renderer/render/texture_levels.h"
+#include "renderer/shading/camera_record.h"
 #include "renderer/shading/pass_samples.h"
 
 namespace glint::cli {
@@ -59,7 +61,7 @@ void check_outputs(const RenderSettings& settings, const JobOutputs& outputs) {
 
 // Where the passes asked for go (docs/passes.md, "Files"): every output holds them unless a {pass} template splits
 // them into files of their own, and only an EXR holds more than colour.
-void check_pass_outputs(const RenderSettings& settings, const JobOutputs& outputs,
+void check_pass_outputs(const Scene& scene, const RenderSettings& settings, const JobOutputs& outputs,
                         const std::vector<OutputContent>& contents) {
   const bool passes = !settings.frame.passes.empty();
   bool some_hold_them = false;
@@ -76,14 +78,33 @@ void check_pass_outputs(const RenderSettings& settings, const JobOutputs& output
         break;
       case OutputContent::Kind::color:
         break;
-      case OutputContent::Kind::pass:
-        if (format != ImageFormat::exr) {
-          throw UsageError(fmt::format("-o {}: the {} pass is written as float or UINT channels, which only EXR holds",
-                                       path, to_string(contents[i].pass)),
-                           "name the {pass} files .exr");
-        }
+      case OutputContent::Kind::pass: {
+        const PassKind pass = contents[i].pass;
         some_hold_them = true;
-        break;
+        if (format == ImageFormat::exr) break;
+        if (format == ImageFormat::png && is_integer_pass(pass)) {
+          // 16-bit: refused before drawing where the scene has more IDs than a PNG holds.
+          const std::size_t most = pass == PassKind::instance_id   ? scene.instances.size()
+                                   : pass == PassKind::material_id ? scene.materials.size()
+                                                                   : scene.meshes.size();
+          if (most > 65535) {
+            throw UsageError(fmt::format("-o {}: the scene's {} IDs go up to {}, beyond a 16-bit PNG's 65535", path,
+                                         to_string(pass), most),
+                             "name the {pass} files .exr (UINT channels)");
+          }
+          break;
+        }
+        if (format == ImageFormat::png && (pass == PassKind::depth || pass == PassKind::distance)) {
+          if (settings.output.depth_range) break;
+          throw UsageError(fmt::format("-o {}: a {} PNG needs --depth-range NEAR,FAR: glint never normalises it "
+                                       "silently",
+                                       path, to_string(pass)),
+                           "give --depth-range, or name the {pass} files .exr (float)");
+        }
+        throw UsageError(
+            fmt::format("-o {}: the {} pass is written as float channels, which only EXR holds", path, to_string(pass)),
+            "name the {pass} files .exr (16-bit PNGs hold the IDs, and a depth with --depth-range)");
+      }
     }
   }
   GLINT_CHECK(!passes || some_hold_them || outputs.empty());
@@ -92,10 +113,17 @@ void check_pass_outputs(const RenderSettings& settings, const JobOutputs& output
 // Which formats a job writes, for the encoding options that apply to some of them only.
 struct OutputKinds {
   bool png = false, tiff = false, jpeg = false, exr = false;
+  bool depth_png = false;  // a depth or distance pass as a PNG, which --depth-range scales
 };
 
-OutputKinds output_kinds(const JobOutputs& outputs) {
+OutputKinds output_kinds(const JobOutputs& outputs, const std::vector<OutputContent>& contents) {
   OutputKinds kinds;
+  for (std::size_t i = 0; i < outputs.size() && i < contents.size(); ++i) {
+    const OutputContent& content = contents[i];
+    kinds.depth_png =
+        kinds.depth_png || (outputs[i].second == ImageFormat::png && content.kind == OutputContent::Kind::pass &&
+                            (content.pass == PassKind::depth || content.pass == PassKind::distance));
+  }
   for (const auto& [path, format] : outputs) {
     kinds.png = kinds.png || format == ImageFormat::png;
     kinds.exr = kinds.exr || format == ImageFormat::exr;
@@ -138,6 +166,11 @@ std::optional<Inapplicable> why_it_cannot_apply(const OptionRow& row, const Rend
   if (row.name == "normal_space" && !frame.wants(PassKind::normal) && !frame.wants(PassKind::geometric_normal))
     return Inapplicable{"applies to the normal and geometric-normal passes only, and this render writes neither",
                         "add --pass normal"};
+  if (row.name == "depth_range" && !kinds.depth_png)
+    return Inapplicable{
+        "applies to depth and distance passes written as PNG ({pass} outputs) only, and this render "
+        "writes none",
+        "add --pass depth and -o 'NAME_{pass}.png'"};
   if (row.name == "depth_background" && !frame.wants(PassKind::depth) && !frame.wants(PassKind::distance))
     return Inapplicable{"applies to the depth and distance passes only, and this render writes neither",
                         "add --pass depth"};
@@ -151,8 +184,9 @@ std::optional<Inapplicable> why_it_cannot_apply(const OptionRow& row, const Rend
 // The rule of docs/cli.md, "Options that cannot apply": an option the user gave for this render that cannot change
 // its image or its files is an error naming the option and why, never silently ignored. (A value the machine
 // cannot give, such as more MSAA samples than the GL has, is a warning instead: render_options_warnings.)
-void check_options_take_effect(const RenderOptions& given, const RenderSettings& settings, const JobOutputs& outputs) {
-  const OutputKinds kinds = output_kinds(outputs);
+void check_options_take_effect(const RenderOptions& given, const RenderSettings& settings, const JobOutputs& outputs,
+                               const std::vector<OutputContent>& contents) {
+  const OutputKinds kinds = output_kinds(outputs, contents);
   for (const OptionRow& row : render_option_table()) {
     if (!row.is_set(given)) continue;
     if (settings.frame.auto_quality) {
@@ -186,7 +220,8 @@ std::string shell_word(const std::string& word) {
 // and what never changes them (--threads) or only names the machine (--backend, --device; glint:gl_renderer says
 // which GL drew it).
 std::string reproducing_command(const JobRequest& request, const RenderOptions& layer, const RenderSettings& settings,
-                                const JobOutputs& outputs, const FrameStats& frame) {
+                                const JobOutputs& outputs, const std::vector<OutputContent>& contents,
+                                const FrameStats& frame) {
   std::vector<std::string> words = {"glint", "render"};
   if (request.scene) words.push_back(request.scene->string());
   words.insert(words.end(), {"-W", std::to_string(frame.width), "-H", std::to_string(frame.height)});
@@ -198,7 +233,7 @@ std::string reproducing_command(const JobRequest& request, const RenderOptions& 
   shown.device.reset();
   shown.auto_quality.reset();
   const RenderSettings resolved = resolve_settings(shown);
-  const OutputKinds kinds = output_kinds(outputs);
+  const OutputKinds kinds = output_kinds(outputs, contents);
   for (const OptionRow& row : render_option_table()) {
     if (!row.is_set(shown)) continue;
     // What this render did not use (a batch's defaults, knobs auto-quality kept for an engine it did not choose)
@@ -214,7 +249,10 @@ std::string reproducing_command(const JobRequest& request, const RenderOptions& 
     }
   }
   std::string command;
-  for (const std::string& word : words) command += (command.empty() ? "" : " ") + shell_word(word);
+  for (const std::string& word : words) {
+    if (!command.empty()) command += ' ';
+    command += shell_word(word);
+  }
   return command;
 }
 
@@ -352,6 +390,12 @@ TemplateValues template_values(const std::optional<std::filesystem::path>& file,
   return values;
 }
 
+TemplateValues request_template_values(const JobRequest& request, const Scene& scene) {
+  TemplateValues values = template_values(request.scene, scene, request.options, request.index);
+  values.frame = request.frame;
+  return values;
+}
+
 std::optional<std::filesystem::path> confinement_folder(const JobRequest& request) {
   if (!request.confined_to || request.options.allow_external.value_or(false)) return std::nullopt;
   return request.confined_to;
@@ -359,8 +403,7 @@ std::optional<std::filesystem::path> confinement_folder(const JobRequest& reques
 
 std::vector<std::string> expand_outputs(const JobRequest& request, const Scene& scene,
                                         const std::vector<PassKind>& passes, std::vector<OutputContent>* contents) {
-  return expand_output_templates(request.outputs, template_values(request.scene, scene, request.options, request.index),
-                                 passes, contents);
+  return expand_output_templates(request.outputs, request_template_values(request, scene), passes, contents);
 }
 
 JobRenderer::LoadedScene& JobRenderer::scene_for(const JobRequest& request, double& load_ms) {
@@ -406,8 +449,18 @@ std::vector<std::string> JobRenderer::outputs_of(const JobRequest& request) {
   }
   // The passes of the request's own options: a scene's render block may add more, known once it is loaded.
   const std::vector<PassKind> passes = request.options.passes.value_or(std::vector<PassKind>{});
-  if (needs_scene) return expand_outputs(request, scene(request), passes);
-  return expand_output_templates(request.outputs, file_template_values(request.scene, request.index), passes);
+  std::vector<std::string> patterns = request.outputs;
+  if (request.camera_json) {
+    patterns.push_back(*request.camera_json);
+    needs_scene =
+        needs_scene || template_fields(*request.camera_json).scene || template_fields(*request.camera_json).camera;
+  }
+  if (needs_scene) {
+    return expand_output_templates(patterns, request_template_values(request, scene(request)), passes);
+  }
+  TemplateValues values = file_template_values(request.scene, request.index);
+  values.frame = request.frame;
+  return expand_output_templates(patterns, values, passes);
 }
 
 JobResult JobRenderer::run(const JobRequest& request) {
@@ -436,12 +489,32 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   for (const std::string& path : expand_outputs(request, scene, settings.frame.passes, &job.contents))
     outputs.emplace_back(path, output_format(path));
   check_outputs(settings, outputs);
-  check_pass_outputs(settings, outputs, job.contents);
-  check_options_take_effect(request.must_take_effect, settings, outputs);
+  check_pass_outputs(scene, settings, outputs, job.contents);
+  check_options_take_effect(request.must_take_effect, settings, outputs, job.contents);
+  if (request.camera_json) {
+    if (template_fields(*request.camera_json).pass)
+      throw UsageError(
+          fmt::format("--camera-json {}: one camera record is written for all the passes", *request.camera_json),
+          "leave {pass} out of its name");
+    job.camera_json = expand_output_template(*request.camera_json, request_template_values(request, scene));
+    for (const auto& output : outputs) {
+      if (std::filesystem::absolute(output.first).lexically_normal() ==
+          std::filesystem::absolute(*job.camera_json).lexically_normal())
+        throw UsageError(fmt::format("--camera-json {} is an output too", *job.camera_json),
+                         "give it a .json name of its own");
+    }
+  }
   job.files = std::make_unique<AtomicOutputs>();
   job.temporaries.reserve(outputs.size());
   for (const auto& output : outputs)
     job.temporaries.push_back(job.files->reserve(output.first, confinement_folder(request)));
+  if (job.camera_json) job.camera_json_temporary = job.files->reserve(*job.camera_json, confinement_folder(request));
+  // The camera record's instances come from the instance ID pass: drawn for it where not asked for, and not written.
+  const bool ids_for_the_record = job.camera_json && !settings.frame.wants(PassKind::instance_id);
+  const auto drawn = [ids_for_the_record](RenderSettings asked) {
+    if (ids_for_the_record) asked.frame.passes.push_back(PassKind::instance_id);
+    return asked;
+  };
 
   double context_ms = 0.0;
   Image& image = job.image;
@@ -481,7 +554,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
                                        settings.frame.height.value_or(scene.image.height),
                                        ssaa > 1 ? fmt::format(" at {}x{} samples", ssaa, ssaa) : ""));
         }
-        image = render_encoding_png(*prepared, settings, outputs, job);
+        image = render_encoding_png(*prepared, drawn(settings), outputs, job);
         job.passes = renderer_->take_passes();
         // A value the machine cannot give is a warning, not an error (docs/cli.md, "Options that cannot apply").
         if (settings.frame.msaa > 1 && frame.samples < settings.frame.msaa) {
@@ -499,11 +572,18 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     prepared->decoded_ahead.reset();
   }
   if (settings.frame.engine == Engine::reference) {
-    image = render_with_reference_engine(scene, settings, frame, result.reference.emplace(), progress_, job.passes);
+    image =
+        render_with_reference_engine(scene, drawn(settings), frame, result.reference.emplace(), progress_, job.passes);
     result.gl_info = GlInfo{};
     result.gl_info.renderer = reference_engine_name(*result.reference);
     result.gl_info.vendor = "glint";
     for (const std::string& warning : result.reference->warnings) warn(result.warnings, request.location, warning);
+  }
+  if (job.camera_json) {
+    job.camera_json_text = camera_record(scene, settings, job.passes).dump(2) + "\n";
+    if (ids_for_the_record) {
+      std::erase_if(job.passes.layers, [](const PassLayer& layer) { return layer.pass == PassKind::instance_id; });
+    }
   }
   if (!frame.anything_drawn) {
     // An empty view can be intended (a background plate), so the image is still written; but never silently.
@@ -517,7 +597,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
   encode.metadata = {{"Software", fmt::format("glint {}", GLINT_VERSION)},
                      {"glint:scene", scene.file},
                      {"glint:settings", settings_summary(settings, frame)},
-                     {"glint:command", reproducing_command(request, made_with, settings, outputs, frame)},
+                     {"glint:command", reproducing_command(request, made_with, settings, outputs, job.contents, frame)},
                      {"glint:gl_renderer", result.gl_info.renderer}};
   const FrameSettings& frame_settings = settings.frame;
   if (frame_settings.wants(PassKind::instance_id) || frame_settings.wants(PassKind::material_id) ||
@@ -564,6 +644,7 @@ Image JobRenderer::render_encoding_png(const PreparedScene& prepared, const Rend
 void JobRenderer::recycle(RenderedJob&& job) {
   job.png_made_while_drawn.reset();  // its threads read the frame's buffer
   if (renderer_ && !job.image.empty()) renderer_->recycle(std::move(job.image));
+  if (renderer_ && !job.passes.empty()) renderer_->recycle(std::move(job.passes));
 }
 
 void JobRenderer::write_outputs(RenderedJob& job) {
@@ -572,7 +653,7 @@ void JobRenderer::write_outputs(RenderedJob& job) {
     if (job.progress) job.progress->stage(fmt::format("encoding {}", job.outputs[i].first));
     const OutputContent& content = job.contents[i];
     if (content.kind == OutputContent::Kind::pass) {
-      write_pass_image(job.passes, content.pass, job.temporaries[i], job.encode);
+      write_pass_image(job.passes, content.pass, job.temporaries[i], job.outputs[i].second, job.encode);
     } else {
       const bool with_passes = content.kind == OutputContent::Kind::everything && !job.passes.empty();
       write_image(job.image, job.temporaries[i], job.outputs[i].second, job.encode, job.png_made_while_drawn.get(),
@@ -580,9 +661,17 @@ void JobRenderer::write_outputs(RenderedJob& job) {
     }
   }
   job.png_made_while_drawn.reset();
+  if (job.camera_json) {
+    if (job.progress) job.progress->stage(fmt::format("writing {}", *job.camera_json));
+    std::ofstream out(job.camera_json_temporary, std::ios::binary);
+    out << job.camera_json_text;
+    out.close();
+    if (!out) throw OutputError(*job.camera_json, "cannot write: " + std::generic_category().message(errno));
+  }
   job.files->commit();
   job.result.timings.encode_ms = elapsed_ms(encode_start);
   for (const auto& output : job.outputs) job.result.written.push_back(output.first);
+  if (job.camera_json) job.result.written.push_back(*job.camera_json);
   job.image = Image();  // the frame's memory goes back now, not when the job's record does
   job.passes = FramePasses();
 }

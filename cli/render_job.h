@@ -34,7 +34,10 @@ struct JobRequest {
   // the image or a file, else it is an error (check_options_take_effect in render_job.cpp).
   RenderOptions must_take_effect;
   std::vector<std::string> outputs;  // file names or output templates (batch/output_template.h)
-  std::size_t index = 0;             // {index}
+  // --camera-json: the camera record's file name or template (docs/passes.md, "Camera JSON"); none: not written.
+  std::optional<std::string> camera_json;
+  std::size_t index = 0;  // {index}
+  std::size_t frame = 0;  // {frame}: a sequence's frame (--time START:END:STEP, --frames N)
   std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
   // What this job's warnings on stderr start with, as its errors do: a batch job's "jobs.jsonl:3 (job 2)".
   std::string location;
@@ -80,6 +83,8 @@ TemplateValues file_template_values(const std::optional<std::filesystem::path>& 
 std::vector<std::string> expand_output_templates(const std::vector<std::string>& patterns, const TemplateValues& values,
                                                  const std::vector<PassKind>& passes = {},
                                                  std::vector<OutputContent>* contents = nullptr);
+// The values output templates take for `request` once its scene is known: template_values and its {frame}.
+TemplateValues request_template_values(const JobRequest& request, const Scene& scene);
 // The values output templates take for a job of `scene` ({stem}, {scene}, {camera}).
 TemplateValues template_values(const std::optional<std::filesystem::path>& file, const Scene& scene,
                                const RenderOptions& options, std::size_t index);
@@ -96,7 +101,11 @@ struct RenderedJob {
   EncodeOptions encode;
   JobOutputs outputs;
   std::vector<OutputContent> contents;  // what each output holds
-  FramePasses passes;                   // the frame's ground-truth passes (docs/passes.md), where asked for
+  // The camera record (--camera-json), made once the frame is drawn: its file, temporary and text.
+  std::optional<std::string> camera_json;
+  std::filesystem::path camera_json_temporary;
+  std::string camera_json_text;
+  FramePasses passes;  // the frame's ground-truth passes (docs/passes.md), where asked for
   std::vector<std::filesystem::path> temporaries;
   std::unique_ptr<AtomicOutputs> files;  // owns the temporaries: removed unless committed
   // The PNG image data made while the frame was drawn (docs/dev/architecture.md, "Encoding while drawing"); after

@@ -144,6 +144,8 @@ if(TARGET glint_frame_loop_benchmark)
   set_tests_properties(bench.mipmap_smoke PROPERTIES LABELS bench)
   add_test(NAME bench.png_encode_smoke COMMAND glint_png_encode_benchmark --benchmark_min_time=0.01)
   set_tests_properties(bench.png_encode_smoke PROPERTIES LABELS bench)
+  add_test(NAME bench.passes_smoke COMMAND glint_passes_benchmark --benchmark_min_time=0.01)
+  set_tests_properties(bench.passes_smoke PROPERTIES LABELS bench)
 endif()
 add_test(NAME bench.batch_throughput_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/batch_throughput.py --smoke --glint $<TARGET_FILE:glint>

@@ -167,6 +167,11 @@ set_tests_properties(cli.alpha_convention PROPERTIES LABELS cli SKIP_RETURN_CODE
 add_test(NAME cli.passes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/passes_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/passes)
 set_tests_properties(cli.passes PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+# Sequences of an animation in one process (docs/cli.md, "Sequences").
+add_test(NAME cli.sequences
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/sequence_cli_test.sh $<TARGET_FILE:glint> ${GLINT_GLTF_FIXTURES_DIR}
+                 ${GLINT_CLI_WORK}/sequences)
+set_tests_properties(cli.sequences PROPERTIES LABELS cli)
 glint_cli_test(pass_unknown 2 "glint: error: --pass: unknown value 'dpeth' \\(did you mean 'depth'\\?\\)"
                render --pass dpeth -o ${GLINT_CLI_WORK}/never.exr)
 glint_cli_test(pass_twice 2 "glint: error: --pass: depth is asked for twice"

@@ -105,6 +105,53 @@ struct Vector3 {
   static std::string to_text(const glm::dvec3& v) { return join_numbers({v.x, v.y, v.z}); }
 };
 
+// Seconds, or on the command line a sequence START:END:STEP (glint render: docs/cli.md, "Sequences"), which sets
+// RenderOptions::time_sequence instead.
+struct SecondsOrSequence : Number {
+  static constexpr std::string_view value_name = "T|START:END:STEP";
+  static void from_text(RenderOptions& layer, const std::string& flag, const std::vector<std::string>& values) {
+    const std::string& text = values.back();
+    if (text.find(':') == std::string::npos) {
+      layer.time = Number::parse(flag, text);
+      layer.time_sequence.reset();
+      return;
+    }
+    std::string commas = text;
+    std::replace(commas.begin(), commas.end(), ':', ',');
+    std::vector<double> v;
+    try {
+      v = parse_numbers(flag, commas, 3, 3);
+    } catch (const UsageError&) {
+      throw UsageError(fmt::format("{}: '{}' is neither seconds nor START:END:STEP", flag, text));
+    }
+    const TimeSequence sequence{v[0], v[1], v[2]};
+    if (!(sequence.step > 0.0) || sequence.end < sequence.start)
+      throw UsageError(fmt::format("{} {}: a sequence needs STEP > 0 and END >= START", flag, text));
+    if (sequence.frames() > max_sequence_frames)
+      throw UsageError(fmt::format("{} {}: {} frames, more than the {} a sequence may have", flag, text,
+                                   sequence.frames(), max_sequence_frames));
+    layer.time_sequence = sequence;
+    layer.time.reset();
+  }
+};
+
+// NEAR,FAR.
+struct Range {
+  using type = glm::dvec2;
+  static constexpr std::string_view value_name = "NEAR,FAR";
+  static glm::dvec2 parse(const std::string& flag, const std::string& text) {
+    const std::vector<double> v = parse_numbers(flag, text, 2, 2);
+    return {v[0], v[1]};
+  }
+  static glm::dvec2 read(const Reader& reader, const json& value, const std::string& pointer) {
+    reader.array(value, pointer, 2, 2, "numbers");
+    return {reader.number(value[0], strict_json::child(pointer, 0)),
+            reader.number(value[1], strict_json::child(pointer, 1))};
+  }
+  static json to_json(const glm::dvec2& v) { return {v.x, v.y}; }
+  static std::string to_text(const glm::dvec2& v) { return join_numbers({v.x, v.y}); }
+};
+
 // R,G,B or R,G,B,A; alpha defaults to 1.
 struct Color {
   using type = glm::dvec4;
@@ -410,6 +457,12 @@ Problem distinct_passes(const std::vector<PassKind>& passes, const RenderOptions
   return std::nullopt;
 }
 
+Problem increasing_range(const glm::dvec2& range, const RenderOptions&) {
+  if (!(std::isfinite(range.x) && std::isfinite(range.y) && range.x < range.y))
+    return fmt::format("must be two finite numbers NEAR < FAR, got {},{}", range.x, range.y);
+  return std::nullopt;
+}
+
 Problem not_a_number(const double& value, const RenderOptions&) {
   if (std::isnan(value)) return "must be a number (or inf), not NaN";
   return std::nullopt;
@@ -458,6 +511,8 @@ OptionRow row(OptionRow row) {
     if (values.empty()) return;
     if constexpr (std::is_same_v<Kind, TextList>) {
       layer.*Member = values;
+    } else if constexpr (requires { Kind::from_text(layer, flag, values); }) {
+      Kind::from_text(layer, flag, values);
     } else if constexpr (requires { Kind::parse_all(flag, values); }) {
       layer.*Member = Kind::parse_all(flag, values);
     } else if constexpr (std::is_same_v<Kind, Integer>) {
@@ -549,13 +604,14 @@ const std::vector<OptionRow>& table() {
                    "from range)",
            .scope = OptionScope::gltf,
            .before_load = true}),
-      row<&O::time, &S::load, &LoadOptions::time, Number, finite_seconds>({.name = "time",
-                                                                           .help = "glTF: sample the animations "
-                                                                                   "at T seconds",
-                                                                           .value_name = "T",
-                                                                           .default_text = "no animation",
-                                                                           .scope = OptionScope::gltf,
-                                                                           .before_load = true}),
+      row<&O::time, &S::load, &LoadOptions::time, SecondsOrSequence, finite_seconds>({.name = "time",
+                                                                                      .help =
+                                                                                          "glTF: sample the animations "
+                                                                                          "at T seconds; glint render: "
+                                                                                          "START:END:STEP, a sequence",
+                                                                                      .default_text = "no animation",
+                                                                                      .scope = OptionScope::gltf,
+                                                                                      .before_load = true}),
       row<&O::animation, &S::load, &LoadOptions::animation, Text, with_time>(
           {.name = "animation",
            .help = "glTF: which animation --time samples, by name or index",
@@ -709,6 +765,10 @@ const std::vector<OptionRow>& table() {
            .value_name = "EV",
            .reported = true,
            .summarised = true}),
+      row<&O::depth_range, &S::output, &OutputSettings::depth_range, Range, increasing_range>(
+          {.name = "depth_range",
+           .help = "a depth or distance pass as a 16-bit PNG ({pass} outputs): NEAR is 0, FAR (and beyond) 65535",
+           .reported = true}),
       row<&O::background, &S::frame, &FrameSettings::background, Color, linear_color>(
           {.name = "background",
            .help = "background R,G,B[,A], linear",
@@ -791,6 +851,12 @@ bool applies(OptionScope scope, SceneKind kind) {
 
 void RenderOptions::merge(const RenderOptions& over) {
   for (const OptionRow& option : table()) option.take(*this, over);
+  if (over.time_sequence) {
+    time_sequence = over.time_sequence;
+    time.reset();
+  } else if (over.time) {
+    time_sequence.reset();
+  }
 }
 
 std::span<const OptionRow> render_option_table() {

@@ -8,6 +8,8 @@
 //
 // Names are the long option names with '-' written '_': "bit_depth" is --bit-depth on the command line and
 // "bit_depth" in a render block or batch job.
+#include <cmath>
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -19,6 +21,16 @@
 
 namespace glint {
 
+// --time START:END:STEP: the times START, START + STEP, ... up to END (and END itself within a thousandth of a step),
+// one frame each (docs/cli.md, "Sequences").
+struct TimeSequence {
+  double start = 0.0, end = 0.0, step = 1.0;
+  std::size_t frames() const { return static_cast<std::size_t>(std::floor((end - start) / step + 1e-3)) + 1; }
+  double time(std::size_t frame) const { return start + static_cast<double>(frame) * step; }
+  bool operator==(const TimeSequence&) const = default;
+};
+inline constexpr std::size_t max_sequence_frames = 100000;
+
 // One layer of option values, every one optional. Layers are merged (a scene's render block, then the command
 // line, later a batch job) and resolved into RenderSettings.
 struct RenderOptions {
@@ -29,6 +41,9 @@ struct RenderOptions {
   std::optional<bool> allow_external;
   std::optional<LightFalloff> light_falloff;
   std::optional<double> time;
+  // Set instead of `time` by the command line's --time START:END:STEP; glint render makes one view per frame of it.
+  // No row of its own: merged, resolved and reported through the views' `time`.
+  std::optional<TimeSequence> time_sequence;
   std::optional<std::string> animation;
   std::optional<int> segments;
   std::optional<int> max_texture_pixels;
@@ -55,6 +70,7 @@ struct RenderOptions {
   std::optional<bool> dither;
   std::optional<ExrType> exr_type;
   std::optional<double> exposure;
+  std::optional<glm::dvec2> depth_range;
   std::optional<glm::dvec4> background;
   std::optional<bool> transparent;
   std::optional<std::vector<PassKind>> passes;

@@ -191,6 +191,9 @@ struct OutputSettings {
   bool dither = true;  // 8-bit outputs: a seeded, deterministic dither (docs/dev/numerics.md, "Dither")
   ExrType exr_type = ExrType::half;
   double exposure = 0.0;  // EV: linear values are scaled by 2^exposure before encoding
+  // A depth or distance pass written as a 16-bit PNG ({pass} templates): NEAR is code 0, FAR 65535 (docs/passes.md,
+  // "Files"). Unset: such a PNG is refused, never normalised silently.
+  std::optional<glm::dvec2> depth_range;
 };
 
 struct BackendSettings {

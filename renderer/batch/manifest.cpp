@@ -15,7 +15,7 @@ namespace {
 using nlohmann::json;
 
 // A job's own keys; every other key is a render option.
-constexpr std::array<std::string_view, 3> job_keys = {"scene", "outputs", "scene_index"};
+constexpr std::array<std::string_view, 4> job_keys = {"scene", "outputs", "scene_index", "camera_json"};
 
 BatchJob parse_job_object(const json& object, const std::string& location) {
   const strict_json::Reader reader(location);
@@ -33,6 +33,9 @@ BatchJob parse_job_object(const json& object, const std::string& location) {
         job.outputs.push_back(reader.string(list[i], pointer));
         if (job.outputs.back().empty()) reader.fail(pointer, "is an empty file name");
       }
+    } else if (key == "camera_json") {
+      job.camera_json = reader.string(value, "/camera_json");
+      if (job.camera_json->empty()) reader.fail("/camera_json", "is an empty file name");
     } else if (key != "scene_index") {
       options[key] = value;
     }

@@ -19,7 +19,8 @@ struct BatchJob {
   std::size_t index = 0;  // among the manifest's jobs, from 0: what shards and {index} count
   std::size_t line = 0;   // in the manifest, from 1
   std::optional<std::filesystem::path> scene;
-  std::vector<std::string> outputs;  // as written: templates not yet expanded
+  std::vector<std::string> outputs;        // as written: templates not yet expanded
+  std::optional<std::string> camera_json;  // the camera record's file (docs/passes.md, "Camera JSON"), a template
   RenderOptions options;
 };
 

@@ -11,7 +11,7 @@
 namespace glint {
 namespace {
 
-enum class Field { index, stem, scene, camera, pass };
+enum class Field { index, stem, scene, camera, pass, frame };
 
 struct Piece {
   std::string literal;         // text before the field, braces unescaped
@@ -20,8 +20,9 @@ struct Piece {
 };
 
 [[noreturn]] void bad_template(std::string_view pattern, const std::string& why) {
-  throw UsageError(fmt::format("output template {}: {}", quoted_for_message(pattern), why),
-                   "fields are {index}, {index:04}, {stem}, {scene}, {camera} and {pass}; {{ and }} are braces");
+  throw UsageError(
+      fmt::format("output template {}: {}", quoted_for_message(pattern), why),
+      "fields are {index}, {index:04}, {stem}, {scene}, {camera}, {pass} and {frame}; {{ and }} are braces");
 }
 
 std::vector<Piece> parse_template(std::string_view pattern) {
@@ -60,6 +61,8 @@ std::vector<Piece> parse_template(std::string_view pattern) {
       piece.field = Field::camera;
     } else if (name == "pass") {
       piece.field = Field::pass;
+    } else if (name == "frame") {
+      piece.field = Field::frame;
     } else {
       bad_template(pattern, fmt::format("unknown field {{{}}}", inside));
     }
@@ -67,9 +70,10 @@ std::vector<Piece> parse_template(std::string_view pattern) {
       const std::string_view format = inside.substr(name.size() + 1);
       int width = 0;
       const auto [end, error] = std::from_chars(format.data(), format.data() + format.size(), width);
-      if (piece.field != Field::index || format.empty() || format.front() != '0' || error != std::errc() ||
-          end != format.data() + format.size() || width < 1 || width > 20)
-        bad_template(pattern, fmt::format("{{{}}}: only {{index:0N}} takes a width (N digits, 1 to 20)", inside));
+      if ((piece.field != Field::index && piece.field != Field::frame) || format.empty() || format.front() != '0' ||
+          error != std::errc() || end != format.data() + format.size() || width < 1 || width > 20)
+        bad_template(pattern, fmt::format("{{{}}}: only {{index:0N}} and {{frame:0N}} take a width (N digits, 1 to 20)",
+                                          inside));
       piece.width = width;
     }
     pieces.emplace_back();
@@ -110,6 +114,9 @@ TemplateFields template_fields(std::string_view pattern) {
       case Field::pass:
         fields.pass = true;
         break;
+      case Field::frame:
+        fields.frame = true;
+        break;
     }
   }
   return fields;
@@ -135,6 +142,9 @@ std::string expand_output_template(std::string_view pattern, const TemplateValue
         break;
       case Field::pass:
         out += as_component(values.pass);
+        break;
+      case Field::frame:
+        out += piece.width > 0 ? fmt::format("{:0{}}", values.frame, piece.width) : std::to_string(values.frame);
         break;
     }
   }

@@ -104,10 +104,35 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
   write_image(image, file, format, options, made_while_drawn, nullptr);
 }
 
-void write_pass_image(const FramePasses& passes, PassKind pass, const std::filesystem::path& file,
+void write_pass_image(const FramePasses& passes, PassKind pass, const std::filesystem::path& file, ImageFormat format,
                       const EncodeOptions& options) {
   const PassLayer* layer = passes.find(pass);
   GLINT_CHECK(layer != nullptr);
+  if (format == ImageFormat::png) {
+    // 16-bit grey (docs/passes.md, "Files"): the IDs as they are, a depth over the explicit --depth-range.
+    std::vector<std::uint16_t> codes(passes.pixel_count());
+    if (is_integer_pass(pass)) {
+      for (std::size_t i = 0; i < codes.size(); ++i) {
+        if (layer->ids[i] > 65535) {
+          throw OutputError(output_display_name(file),
+                            fmt::format("{} {} does not fit a 16-bit PNG: write the pass as .exr (UINT channels)",
+                                        to_string(pass), layer->ids[i]));
+        }
+        codes[i] = static_cast<std::uint16_t>(layer->ids[i]);
+      }
+    } else {
+      GLINT_CHECK((pass == PassKind::depth || pass == PassKind::distance) && options.depth_range.has_value());
+      const double near = options.depth_range->x, far = options.depth_range->y;
+      for (std::size_t i = 0; i < codes.size(); ++i) {
+        // Beyond FAR, the background's +inf included, is 65535; nearer than NEAR is 0.
+        const double t = (static_cast<double>(layer->values[i]) - near) / (far - near);
+        codes[i] = static_cast<std::uint16_t>(std::lround(std::clamp(std::isnan(t) ? 1.0 : t, 0.0, 1.0) * 65535.0));
+      }
+    }
+    image_io_detail::write_png_gray16(passes.width, passes.height, codes, file, options);
+    return;
+  }
+  GLINT_CHECK(format == ImageFormat::exr);
   FramePasses one;
   one.width = passes.width;
   one.height = passes.height;

@@ -29,8 +29,10 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
 // write_image, an EXR holding the layers of `passes` too, where they are given (docs/passes.md, "Files").
 void write_image(const Image& image, const std::filesystem::path& file, ImageFormat format,
                  const EncodeOptions& options, StreamedPngData* made_while_drawn, const FramePasses* passes);
-// One pass of `passes` as an EXR of its own (float32; the IDs UINT), with the options' metadata.
-void write_pass_image(const FramePasses& passes, PassKind pass, const std::filesystem::path& file,
+// One pass of `passes` as a file of its own, with the options' metadata: an EXR (float32; the IDs UINT), or a 16-bit
+// grey PNG of an ID pass (OutputError for an ID above 65535) or of a depth or distance pass over
+// options.depth_range (which must be set).
+void write_pass_image(const FramePasses& passes, PassKind pass, const std::filesystem::path& file, ImageFormat format,
                       const EncodeOptions& options);
 
 // write_image, taking a PNG's image data from `made_while_drawn` where it serves the image and the options.

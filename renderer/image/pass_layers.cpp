@@ -1,5 +1,6 @@
 #include "renderer/image/pass_layers.h"
 
+#include <algorithm>
 #include <array>
 #include <limits>
 
@@ -48,10 +49,20 @@ bool is_integer_pass(PassKind pass) {
   return pass == PassKind::instance_id || pass == PassKind::material_id || pass == PassKind::mesh_id;
 }
 
-FramePasses::FramePasses(int w, int h, std::span<const PassKind> passes, double depth_background)
-    : width(w), height(h) {
+FramePasses::FramePasses(int w, int h, std::span<const PassKind> passes, double depth_background) {
+  reset(w, h, passes, depth_background);
+}
+
+void FramePasses::reset(int w, int h, std::span<const PassKind> passes, double depth_background) {
+  width = w;
+  height = h;
+  std::vector<PassLayer> previous = std::move(layers);
+  layers.clear();
   for (const PassKind pass : passes) {
     PassLayer layer;
+    const auto kept =
+        std::find_if(previous.begin(), previous.end(), [pass](const PassLayer& old) { return old.pass == pass; });
+    if (kept != previous.end()) layer = std::move(*kept);
     layer.pass = pass;
     layer.components = static_cast<int>(pass_channels(pass).size());
     if (is_integer_pass(pass)) {

@@ -32,6 +32,9 @@ struct FramePasses {
   // `depth_background`, the rest 0.
   FramePasses(int w, int h, std::span<const PassKind> passes, double depth_background);
   FramePasses() = default;
+  // The same in place: the buffers of layers this frame holds already are filled again, not allocated (a fresh
+  // buffer costs its page faults: docs/passes.md, "Cost").
+  void reset(int w, int h, std::span<const PassKind> passes, double depth_background);
 
   const PassLayer* find(PassKind pass) const;
   PassLayer* find(PassKind pass);

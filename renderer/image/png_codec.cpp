@@ -679,12 +679,10 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
   write_png(image, file, options, segments, static_cast<const std::vector<unsigned char>*>(nullptr));
 }
 
-void write_png(const Image& image, const fs::path& file, const EncodeOptions& options, int segments,
-               const std::vector<unsigned char>* image_data) {
-  const std::string name = output_display_name(file);
-  if (options.bit_depth != 8 && options.bit_depth != 16)
-    throw UsageError(fmt::format("PNG cannot be written with bit depth {} (use 8 or 16)", options.bit_depth));
-  const int channels = options.write_alpha ? 4 : 3;
+namespace {
+
+// The options' metadata as PNG text chunks, pointing into `options`.
+std::vector<png_text> png_texts(const EncodeOptions& options, const std::string& name) {
   std::vector<png_text> texts;
   for (const auto& [key, value] : options.metadata) {
     if (!valid_png_keyword(key))
@@ -698,6 +696,66 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
     chunk.text_length = value.size();
     texts.push_back(chunk);
   }
+  return texts;
+}
+
+}  // namespace
+
+void write_png_gray16(int width, int height, std::span<const std::uint16_t> values, const fs::path& file,
+                      const EncodeOptions& options) {
+  const std::string name = output_display_name(file);
+  GLINT_CHECK(values.size() == static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  std::vector<png_text> texts = png_texts(options, name);
+  // Each row: filter type 0 (none), then its samples big-endian, as PNG stores 16-bit values.
+  const std::size_t row_bytes = 1 + 2 * static_cast<std::size_t>(width);
+  std::vector<unsigned char> rows(row_bytes * static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    unsigned char* row = rows.data() + row_bytes * static_cast<std::size_t>(y);
+    row[0] = 0;
+    for (int x = 0; x < width; ++x) {
+      const std::uint16_t value =
+          values[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+      row[1 + 2 * x] = static_cast<unsigned char>(value >> 8);
+      row[2 + 2 * x] = static_cast<unsigned char>(value & 0xff);
+    }
+  }
+  uLongf compressed_size = compressBound(static_cast<uLong>(rows.size()));
+  std::vector<unsigned char> data(compressed_size);
+  if (compress2(data.data(), &compressed_size, rows.data(), static_cast<uLong>(rows.size()),
+                std::clamp(options.png_level, 0, 9)) != Z_OK)
+    throw OutputError(name, "cannot write PNG: zlib could not compress the image");
+  data.resize(compressed_size);
+
+  FILE* stream = std::fopen(file.c_str(), "wb");
+  if (!stream) throw OutputError(name, "cannot write: " + errno_message(errno));
+  PngErrorState state{};
+  PngWriteHandle handle(stream, &state);
+  if (!handle.valid()) throw OutputError(name, "cannot write PNG: out of memory");
+  PngWriteJob job{};
+  job.png = handle.png();
+  job.info = handle.info();
+  job.file = handle.file();
+  job.width = static_cast<png_uint_32>(width);
+  job.height = static_cast<png_uint_32>(height);
+  job.bit_depth = 16;
+  job.color_type = PNG_COLOR_TYPE_GRAY;
+  job.srgb = false;
+  job.file_gamma = 1.0;  // data, not colour: no curve
+  job.texts = texts.data();
+  job.text_count = static_cast<int>(texts.size());
+  job.image_data = data.data();
+  job.image_data_size = data.size();
+  if (!run_png_write(job)) throw OutputError(name, fmt::format("cannot write PNG: {}", state.message));
+  if (!handle.close()) throw OutputError(name, "cannot write: " + errno_message(errno));
+}
+
+void write_png(const Image& image, const fs::path& file, const EncodeOptions& options, int segments,
+               const std::vector<unsigned char>* image_data) {
+  const std::string name = output_display_name(file);
+  if (options.bit_depth != 8 && options.bit_depth != 16)
+    throw UsageError(fmt::format("PNG cannot be written with bit depth {} (use 8 or 16)", options.bit_depth));
+  const int channels = options.write_alpha ? 4 : 3;
+  std::vector<png_text> texts = png_texts(options, name);
 
   FILE* stream = std::fopen(file.c_str(), "wb");
   if (!stream) throw OutputError(name, "cannot write: " + errno_message(errno));

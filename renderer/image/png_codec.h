@@ -1,6 +1,7 @@
 #pragma once
 // PNG through libpng (png_codec.cpp): the hot path of 8- and 16-bit output.
 #include <condition_variable>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -47,6 +48,10 @@ class FinalRows {
 std::vector<unsigned char> png_image_data(ImageView image, const EncodeOptions& options, int channels, int segments,
                                           const FinalRows* final_rows = nullptr, bool* all_finite = nullptr);
 Image read_png(const std::filesystem::path& file, ImageFileInfo* info);
+// One channel of width x height 16-bit values, top row first, as a grey PNG with the options' metadata and a gAMA of
+// 1 (data, not colour): the ID and depth passes (docs/passes.md, "Files").
+void write_png_gray16(int width, int height, std::span<const std::uint16_t> values, const std::filesystem::path& file,
+                      const EncodeOptions& options);
 std::map<std::string, std::string> read_png_metadata(const std::filesystem::path& file);
 // A texture: the file's 8-bit codes as RGBA (gray spread, palettes and tRNS expanded, 16-bit rounded to 8), the
 // same pixels OpenImageIO gives, without loading it (docs/dev/architecture.md, "image"). `name` is what errors call it.

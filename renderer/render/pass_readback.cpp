@@ -11,18 +11,27 @@
 namespace glint {
 
 void PassReadback::start_frame(const FrameView& view) {
-  raw_ = Raw{};
-  if (view.attachments == color_only) return;
   raw_.width = view.width;
   raw_.height = view.height;
   const std::size_t pixels = static_cast<std::size_t>(view.width) * static_cast<std::size_t>(view.height);
+  // The last frame's buffers are filled again where they are the same size: a fresh one costs its page faults, which
+  // were most of a frame with every pass (docs/passes.md, "Cost"). Those no pass of this frame needs go.
   for (int i = 1; i < attachment_count; ++i) {
     const auto attachment = static_cast<Attachment>(i);
-    if (!has_attachment(view.attachments, attachment)) continue;
+    const bool wanted = has_attachment(view.attachments, attachment);
     if (attachment == Attachment::ids) {
-      raw_.ids.assign(pixels * 4, 0u);
+      if (wanted) {
+        raw_.ids.assign(pixels * 4, 0u);
+      } else {
+        raw_.ids = {};
+      }
     } else {
-      raw_.floats[static_cast<std::size_t>(i)].assign(pixels * static_cast<std::size_t>(components(i)), 0.0f);
+      std::vector<float>& floats = raw_.floats[static_cast<std::size_t>(i)];
+      if (wanted) {
+        floats.assign(pixels * static_cast<std::size_t>(components(i)), 0.0f);
+      } else {
+        floats = {};
+      }
     }
   }
 }
@@ -79,11 +88,11 @@ void PassReadback::clear(const gl::Api& api, const RenderTarget& render_target) 
 // The passes asked for at the image's size from the readback at the drawn size: each unfiltered pass from one
 // sub-pixel of every ssaa x ssaa block (the one whose centre is nearest the pixel's, as pass_sample_offset says), the
 // albedo and coverage as the block's mean, as the colour is filtered (docs/passes.md, "Edges").
-FramePasses PassReadback::assemble(const RenderSettings& settings, const FrameView& view) const {
+void PassReadback::assemble(const RenderSettings& settings, const FrameView& view, FramePasses& out) const {
   const int s = view.ssaa;
   const int width = view.width / s, height = view.height / s;
-  FramePasses out(width, height, settings.frame.passes,
-                  settings.frame.depth_background.value_or(std::numeric_limits<double>::infinity()));
+  out.reset(width, height, settings.frame.passes,
+            settings.frame.depth_background.value_or(std::numeric_limits<double>::infinity()));
   PassWriter writer(out, view.view, view.unit, settings.frame.normal_space);
   const auto& floats = raw_.floats;
   const auto at = [&](int attachment, std::size_t pixel) {
@@ -142,7 +151,6 @@ FramePasses PassReadback::assemble(const RenderSettings& settings, const FrameVi
       }
     }
   }
-  return out;
 }
 
 }  // namespace glint

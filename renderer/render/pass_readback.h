@@ -25,10 +25,8 @@ class PassReadback {
   // The pass attachments' GL rows [0, rows) of `render_target.resolved` (bound for reading) into their rows
   // [first_row, first_row + rows), counted from the bottom.
   void read_rows(const gl::Api& api, const RenderTarget& render_target, int first_row, int rows);
-  // The passes `settings` ask for, from what was read.
-  FramePasses assemble(const RenderSettings& settings, const FrameView& view) const;
-  // The frame's buffers freed.
-  void release() { raw_ = Raw{}; }
+  // The passes `settings` ask for, from what was read, into `out` (whose buffers are reused where they fit).
+  void assemble(const RenderSettings& settings, const FrameView& view, FramePasses& out) const;
 
  private:
   // Four floats a pixel (two for the UV), four uint32 for the IDs, top row first; empty where not allocated.

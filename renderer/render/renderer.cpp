@@ -171,7 +171,8 @@ struct Renderer::Impl {
   void execute(const Draw& draw);
   void point_instance_attributes(std::size_t first_instance);
   void read_rows(const RenderTarget& target, int first_row, int rows, Image& image);
-  FramePasses passes;  // the last frame's, until take_passes
+  FramePasses passes;        // the last frame's, until take_passes
+  FramePasses spare_passes;  // a finished frame's passes, given back by recycle()
   void resolve(const RenderTarget& target, int rows, int first_column, int columns);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
@@ -678,8 +679,8 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   const auto filter_start = Clock::now();
   if (view.ssaa > 1) image = box_filter_down(image, view.ssaa);
   if (!settings.frame.passes.empty()) {
-    passes = pass_readback.assemble(settings, view);
-    pass_readback.release();
+    passes = std::exchange(spare_passes, FramePasses{});
+    pass_readback.assemble(settings, view, passes);
   }
   stats.readback_ms += readback_ms + elapsed_ms(filter_start);
   // The pass sample in the final pixel: the middle sub-pixel's (s / 2 from the left and the bottom), its chosen sample.
@@ -716,6 +717,11 @@ Image Renderer::render(const PreparedScene& prepared, const RenderSettings& sett
 
 FramePasses Renderer::take_passes() {
   return std::exchange(impl_->passes, FramePasses{});
+}
+
+void Renderer::recycle(FramePasses&& finished) {
+  impl_->spare_passes = std::move(finished);
+  finished = FramePasses();
 }
 
 void Renderer::recycle(Image&& finished) {

@@ -57,6 +57,8 @@ class Renderer {
   // size draws into that buffer instead of allocating and zeroing a new one, ~8 MB at 800x600 (a batch's frame
   // loop; docs/dev/architecture.md, "Frame loop"). One is kept. Not thread-safe, as render is not.
   void recycle(Image&& finished);
+  // The same for a frame's passes (take_passes): the next frame's are drawn into their buffers.
+  void recycle(FramePasses&& finished);
 
  private:
   struct Impl;

@@ -12,6 +12,7 @@
 
 #include "renderer/reference/reference_renderer.h"
 #include "renderer/scene/camera.h"
+#include "renderer/shading/camera_record.h"
 #include "renderer/shading/view_space.h"
 #include "tests/render/feature_scenes.h"
 
@@ -19,6 +20,11 @@ namespace glint::test {
 namespace {
 
 constexpr double float_epsilon = 0x1.0p-24;  // half a float ulp, relative: one rounding
+
+// Pixel (x, y) of a row-major image `width` wide, top row first.
+std::size_t pixel_index(int x, int y, int width) {
+  return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+}
 
 const PassLayer& layer_of(const FramePasses& passes, PassKind pass) {
   const PassLayer* layer = passes.find(pass);
@@ -126,7 +132,7 @@ void expect_exact_plane(const TiltedPlane& plane) {
   double worst_gl = 0.0, worst_reference = 0.0, worst_normal = 0.0, worst_face = 0.0;
   for (int y = 0; y < plane.height; ++y) {
     for (int x = 0; x < plane.width; ++x) {
-      const std::size_t pixel = static_cast<std::size_t>(y * plane.width + x);
+      const std::size_t pixel = pixel_index(x, y, plane.width);
       const TiltedPlane::Hit expected = plane.hit(x, y);
       const double gl_bound = 4.0 * float_epsilon * reach * plane.scale / expected.depth;
       for (const auto& [pass, value] :
@@ -198,7 +204,7 @@ TEST(Passes, BackgroundHasNoSurface) {
   EXPECT_TRUE(std::isinf(layer_of(passes, PassKind::depth).values[0]));
   EXPECT_EQ(layer_of(passes, PassKind::instance_id).ids[0], 0u);
   EXPECT_EQ(layer_of(passes, PassKind::coverage).values[0], 0.0f);
-  const std::size_t centre = static_cast<std::size_t>(plane.height / 2 * plane.width + plane.width / 2);
+  const std::size_t centre = pixel_index(plane.width / 2, plane.height / 2, plane.width);
   EXPECT_NEAR(layer_of(passes, PassKind::depth).values[centre], 5.0, 1e-5);
   EXPECT_EQ(layer_of(passes, PassKind::instance_id).ids[centre], 1u);
   settings.frame.depth_background = -1.0;
@@ -223,7 +229,7 @@ TEST(Passes, SphereDepthAndNormalsAgreeWithTheReferenceAndTheRoundSphere) {
   int compared = 0;
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
-      const std::size_t pixel = static_cast<std::size_t>(y * size + x);
+      const std::size_t pixel = pixel_index(x, y, size);
       if (edges[pixel] || reference.surfaces[pixel].instance == ReferenceSurface::none) continue;
       const glm::dvec3 d{(2.0 * (x + 0.5) / size - 1.0) * tan_half, (1.0 - 2.0 * (y + 0.5) / size) * tan_half, -1.0};
       const glm::dvec3 eye = scene.camera.position;
@@ -271,7 +277,7 @@ TEST(Passes, NormalPassFollowsTheNormalTexture) {
   const ReferenceImage reference = render_reference_exact(scene, reference_settings(settings, stats));
   const double bitangent = scene.textures.back().uv_origin_bottom_left ? 1.0 : -1.0;
   const glm::dvec3 expected = glm::normalize(glm::dvec3(m.x, bitangent * m.y, m.z));
-  for (std::size_t pixel = 0; pixel < static_cast<std::size_t>(size * size); ++pixel) {
+  for (std::size_t pixel = 0; pixel < pixel_index(0, size, size); ++pixel) {
     const glm::dvec3 gl_normal = vector_at(layer_of(gl, PassKind::normal), pixel);
     const glm::dvec3 exact_normal = vector_at(layer_of(reference.passes, PassKind::normal), pixel);
     ASSERT_LE(angle_between(gl_normal, exact_normal), 1e-5) << pixel;
@@ -317,7 +323,7 @@ void expect_ids_match_reference(int msaa, int ssaa) {
   const ReferenceImage reference = render_reference_exact(scene, reference_settings(settings, stats));
   std::set<std::uint32_t> seen;
   int mismatches = 0;
-  for (std::size_t pixel = 0; pixel < static_cast<std::size_t>(size * size); ++pixel) {
+  for (std::size_t pixel = 0; pixel < pixel_index(0, size, size); ++pixel) {
     const std::uint32_t id = layer_of(gl, PassKind::instance_id).ids[pixel];
     seen.insert(id);
     ASSERT_LE(id, static_cast<std::uint32_t>(instances)) << "pixel " << pixel << " holds no instance's ID";
@@ -343,28 +349,40 @@ TEST(Passes, IdsMatchTheReferenceAtTheSameSampleUnderSupersampling) {
   expect_ids_match_reference(4, 2);
 }
 
-// Every pixel's position, projected through the camera, lands on that pixel's centre.
-TEST(Passes, PositionsReprojectOntoTheirPixelCentres) {
+// Every pixel's position, projected through the camera record's K and extrinsics (--camera-json), lands on that
+// pixel's centre, in the OpenCV and the OpenGL convention alike.
+glm::dmat4 matrix_of(const nlohmann::json& rows) {
+  glm::dmat4 m(0.0);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m[c][r] = rows[r][c].get<double>();
+  return m;
+}
+
+TEST(Passes, PositionsReprojectOntoTheirPixelCentresThroughTheCameraRecord) {
   const int size = 80;
   const Scene scene = overlapping_cubes(9, size);
   const RenderSettings settings = pass_settings({PassKind::position, PassKind::depth});
   const FramePasses passes = gl_passes(scene, settings);
-  const FrameCamera camera = frame_camera(scene, settings.camera, 1.0);
-  const glm::dmat4 clip_from_world =
-      projection_matrix(camera.camera, camera.aspect, DepthConvention::standard) * camera.view;
+  const nlohmann::json record = camera_record(scene, settings, passes);
+  const nlohmann::json& k = record["intrinsics"]["K"];
+  const double fx = k[0][0], fy = k[1][1], cx = k[0][2], cy = k[1][2];
+  const glm::dmat4 opencv = matrix_of(record["extrinsics"]["opencv"]["world_to_camera"]);
+  const glm::dmat4 opengl = matrix_of(record["extrinsics"]["opengl"]["world_to_camera"]);
   double worst = 0.0;
   int covered = 0;
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
-      const std::size_t pixel = static_cast<std::size_t>(y * size + x);
+      const std::size_t pixel = pixel_index(x, y, size);
       if (std::isinf(layer_of(passes, PassKind::depth).values[pixel])) continue;
       ++covered;
-      const glm::dvec4 clip = clip_from_world * glm::dvec4(vector_at(layer_of(passes, PassKind::position), pixel), 1.0);
-      const double window_x = (clip.x / clip.w + 1.0) / 2.0 * size;
-      const double window_y_from_top = (1.0 - clip.y / clip.w) / 2.0 * size;
-      const double error = std::hypot(window_x - (x + 0.5), window_y_from_top - (y + 0.5));
-      worst = std::max(worst, error);
-      ASSERT_LE(error, 1e-3) << "(" << x << ", " << y << ")";
+      const glm::dvec4 world(vector_at(layer_of(passes, PassKind::position), pixel), 1.0);
+      const glm::dvec3 c = glm::dvec3(opencv * world);  // looking down +z, y down
+      const glm::dvec3 g = glm::dvec3(opengl * world);  // looking down -z, y up
+      const double cv_error = std::hypot(fx * c.x / c.z + cx - x, fy * c.y / c.z + cy - y);
+      const double gl_error = std::hypot(cx + fx * g.x / -g.z - x, cy - fy * g.y / -g.z - y);
+      worst = std::max({worst, cv_error, gl_error});
+      ASSERT_LE(cv_error, 1e-3) << "OpenCV, (" << x << ", " << y << ")";
+      ASSERT_LE(gl_error, 1e-3) << "OpenGL, (" << x << ", " << y << ")";
     }
   }
   EXPECT_GT(covered, size * size / 4);
@@ -398,7 +416,7 @@ TEST(Passes, AlbedoAndCoverageFilterAsTheColourDoes) {
   int partial = 0;
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
-      const std::size_t pixel = static_cast<std::size_t>(y * size + x);
+      const std::size_t pixel = pixel_index(x, y, size);
       ASSERT_NEAR(coverage.values[pixel], color.pixel(x, y)[3], 1e-6) << "(" << x << ", " << y << ")";
       if (coverage.values[pixel] > 0.0f && coverage.values[pixel] < 1.0f) ++partial;
     }
@@ -406,7 +424,7 @@ TEST(Passes, AlbedoAndCoverageFilterAsTheColourDoes) {
   EXPECT_GT(partial, 0) << "the squares' edges are partly covered";
   const auto at = [&](double wx, double wy) {
     const int x = static_cast<int>((wx + 1.0) / 2.0 * size), y = static_cast<int>((1.0 - wy) / 2.0 * size);
-    return static_cast<std::size_t>(y * size + x);
+    return pixel_index(x, y, size);
   };
   const std::size_t opaque_only = at(-0.2, 0.2), both = at(0.2, 0.2), glass_only = at(0.8, 0.2);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(albedo.values[opaque_only * 3 + c], opaque.color[c], 1e-6);

@@ -31,6 +31,18 @@ oiiotool --info -v gl.exr | grep -q 'glint:ids: .*"instances"' || fail "gl.exr r
 [[ $(channels split_depth.exr) == 'Z' && $(oiiotool --info split_depth.exr) == *float* ]] || fail "split_depth.exr: $(channels split_depth.exr)"
 [[ $(channels split_instance_id.exr) == 'instance_id' && $(oiiotool --info split_instance_id.exr) == *uint* ]] || fail "split_instance_id.exr"
 
+# 16-bit PNGs: the IDs as they are, a depth over --depth-range (16 from the eye of 14 ... 20 is code 21845).
+"$glint" render -W 40 -H 30 --pass depth,instance_id --depth-range 14,20 -o 'png_{pass}.png' >/dev/null
+[[ $(oiiotool --info png_depth.png) == *"1 channel, uint16 png"* ]] || fail "png_depth.png: $(oiiotool --info png_depth.png)"
+nearest=$(oiiotool png_depth.png --printstats | sed -n 's/^ *Stats Min: \([0-9]*\) .*/\1/p')
+[[ $nearest == 21845 ]] || fail "png_depth.png's nearest code is $nearest, not 21845 (depth 16 over 14,20)"
+most=$(oiiotool png_instance_id.png --printstats | sed -n 's/^ *Stats Max: \([0-9]*\) .*/\1/p')
+[[ $most == 5 ]] || fail "png_instance_id.png's largest ID is $most, not 5 (the five crates)"
+set +e
+"$glint" render -W 16 -H 16 --pass depth -o 'no_range_{pass}.png' 2>err.txt; code=$?
+set -e
+[[ $code == 2 ]] && grep -q 'needs --depth-range' err.txt || fail "a depth PNG without a range: exit $code"
+
 # A batch job's passes, and every view of an orbit.
 printf '%s\n' '{"outputs": ["job.exr"], "width": 24, "height": 16, "pass": ["normal"]}' > jobs.jsonl
 "$glint" batch jobs.jsonl >/dev/null
@@ -39,14 +51,37 @@ printf '%s\n' '{"outputs": ["job.exr"], "width": 24, "height": 16, "pass": ["nor
 "$glint" render -W 24 -H 16 --orbit 2 --pass uv -o 'orbit_{index}_{pass}.exr' >/dev/null
 for f in orbit_0_uv.exr orbit_1_uv.exr orbit_0_color.exr orbit_1_color.exr; do [[ -f $f ]] || fail "no $f"; done
 
+# The camera record: one per view, its instances from an ID pass drawn for it and not written to the image.
+"$glint" render -W 32 -H 24 --orbit 2 -o 'view_{index}.exr' --camera-json 'view_{index}.json' >/dev/null
+for i in 0 1; do
+  python3 - "view_$i.json" <<'PY' || fail "view_$i.json"
+import json, sys
+record = json.load(open(sys.argv[1]))
+assert record["image"] == {"width": 32, "height": 24}, record["image"]
+assert len(record["intrinsics"]["K"]) == 3 and record["intrinsics"]["projection"] == "perspective"
+assert len(record["extrinsics"]["opencv"]["world_to_camera"]) == 4
+seen = [i for i in record["instances"] if i["pixels"] > 0]
+assert len(record["instances"]) == 5 and seen, record["instances"]
+assert all(len(i["box_xywh"]) == 4 for i in seen)
+PY
+done
+[[ $(channels view_0.exr) == 'R, G, B' ]] || fail "the record's ID pass was written: $(channels view_0.exr)"
+printf '%s\n' '{"outputs": ["b.png"], "camera_json": "b.json", "width": 16, "height": 12}' > camera_jobs.jsonl
+"$glint" batch camera_jobs.jsonl >/dev/null
+[[ -s b.json ]] || fail "the batch job wrote no camera record"
+set +e
+"$glint" render -W 16 -H 16 -o c.png --camera-json 'c_{pass}.json' 2>err.txt; code=$?
+set -e
+[[ $code == 2 && ! -e c.png ]] || fail "--camera-json with {pass}: exit $code, $(cat err.txt)"
+
 # Outputs that cannot hold the passes: refused (exit 2) before anything is written.
 set +e
 "$glint" render -W 16 -H 16 --pass depth -o refused.png 2>err.txt; code=$?
 set -e
 [[ $code == 2 ]] && grep -q 'only an EXR holds layers' err.txt || fail "a PNG with passes: exit $code, $(cat err.txt)"
 set +e
-"$glint" render -W 16 -H 16 --pass depth -o 'refused_{pass}.png' -o kept.exr 2>err.txt; code=$?
+"$glint" render -W 16 -H 16 --pass normal -o 'refused_{pass}.png' -o kept.exr 2>err.txt; code=$?
 set -e
 [[ $code == 2 ]] && grep -q 'only EXR holds' err.txt || fail "{pass} PNGs: exit $code, $(cat err.txt)"
-[[ ! -e refused.png && ! -e refused_depth.png && ! -e kept.exr ]] || fail "a refused render left a file"
+[[ ! -e refused.png && ! -e refused_normal.png && ! -e kept.exr ]] || fail "a refused render left a file"
 echo "passes_cli_test: all checks passed"

@@ -50,6 +50,7 @@ json every_option() {
           {"dither", false},
           {"exr_type", "float"},
           {"exposure", -1},
+          {"depth_range", {0.5, 20}},
           {"background", {0.1, 0.2, 0.3, 0.5}},
           {"transparent", true},
           {"pass", {"depth", "instance_id"}},
@@ -133,6 +134,32 @@ TEST(RenderOptionsTable, PassesAreRepeatableOrCommaSeparatedAndEachOnce) {
             std::vector<PassKind>{PassKind::albedo});
   EXPECT_THROW(parse_render_block(json{{"pass", json::array()}}, "s.json", "/render"), InputError);
   EXPECT_THROW(parse_render_block(json{{"pass", {"depth", 3}}}, "s.json", "/render"), InputError);
+}
+
+TEST(RenderOptionsTable, TimeTakesSecondsOrASequence) {
+  const OptionRow* time = find_render_option("time");
+  ASSERT_NE(time, nullptr);
+  RenderOptions layer;
+  set_option_from_text(*time, layer, "--time", {"0:1:0.25"});
+  ASSERT_TRUE(layer.time_sequence.has_value());
+  EXPECT_FALSE(layer.time.has_value());
+  EXPECT_EQ(layer.time_sequence->frames(), 5u);
+  EXPECT_DOUBLE_EQ(layer.time_sequence->time(4), 1.0);
+  EXPECT_EQ((TimeSequence{0.0, 1.0, 0.3}).frames(), 4u) << "0, 0.3, 0.6, 0.9: END is not passed";
+  EXPECT_EQ((TimeSequence{0.0, 0.3, 0.1}).frames(), 4u) << "END itself, within float error of 3 steps";
+  set_option_from_text(*time, layer, "--time", {"0.5"});
+  EXPECT_EQ(layer.time, 0.5);
+  EXPECT_FALSE(layer.time_sequence.has_value()) << "the last value given wins";
+  EXPECT_THROW(set_option_from_text(*time, layer, "--time", {"0:1"}), UsageError);
+  EXPECT_THROW(set_option_from_text(*time, layer, "--time", {"0:1:0"}), UsageError);
+  EXPECT_THROW(set_option_from_text(*time, layer, "--time", {"0:1e9:0.001"}), UsageError) << "too many frames";
+  RenderOptions merged;
+  RenderOptions sequence;
+  sequence.time_sequence = TimeSequence{0.0, 2.0, 1.0};
+  merged.time = 3.0;
+  merged.merge(sequence);
+  EXPECT_TRUE(merged.time_sequence.has_value());
+  EXPECT_FALSE(merged.time.has_value());
 }
 
 TEST(RenderOptionsTable, TheUpperLayerWinsOnlyWhereItIsSet) {

@@ -77,3 +77,24 @@ TEST(Manifest, AnEmptyManifestHasNoJobs) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+TEST(Manifest, AJobMayNameItsCameraRecord) {
+  std::istringstream in(R"({"outputs": ["a.exr"], "camera_json": "cams/{index}.json", "pass": "depth"})"
+                        "\n");
+  const std::vector<BatchJob> jobs = parse_manifest(in, "jobs.jsonl");
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].camera_json, "cams/{index}.json");
+  EXPECT_EQ(jobs[0].options.passes, std::vector<PassKind>{PassKind::depth});
+  std::istringstream empty(R"({"outputs": ["a.exr"], "camera_json": ""})"
+                           "\n");
+  EXPECT_THROW(parse_manifest(empty, "jobs.jsonl"), InputError);
+  std::istringstream not_text(R"({"outputs": ["a.exr"], "camera_json": 3})"
+                              "\n");
+  EXPECT_THROW(parse_manifest(not_text, "jobs.jsonl"), InputError);
+}
+
+}  // namespace
+}  // namespace glint

@@ -51,6 +51,15 @@ TEST(OutputTemplate, PassNamesAFilePerPass) {
   EXPECT_FALSE(template_fields("{camera}.exr").pass);
 }
 
+TEST(OutputTemplate, FrameNumbersASequence) {
+  TemplateValues v = values();
+  v.frame = 12;
+  EXPECT_EQ(expand_output_template("seq/{frame:04}.png", v), "seq/0012.png");
+  EXPECT_EQ(expand_output_template("{stem}_{frame}.exr", v), "Duck_12.exr");
+  EXPECT_TRUE(template_fields("{frame:03}.png").frame);
+  EXPECT_THROW(template_fields("{camera:03}.png"), UsageError);
+}
+
 TEST(OutputTemplate, MistakesAreUsageErrors) {
   for (const char* bad : {"{nme}.png", "{index.png", "a}.png", "{index:4}.png", "{stem:04}.png", "{index:0x}.png",
                           "{index:00}.png", "{}.png"}) {
