@@ -31,6 +31,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "cli/coco_output.h"
 #include "cli/commands.h"
 #include "cli/interrupts.h"
 #include "cli/option_parsing.h"
@@ -57,6 +58,7 @@ struct BatchArguments {
   bool skip_existing = false;
   ProgressFlags progress;
   std::optional<double> job_timeout;  // seconds
+  std::optional<std::string> coco;    // --coco FILE (docs/passes.md, "COCO")
   // Set by the batch itself when it restarts past a job that timed out (see Watchdog): the first job to run, and
   // "done,failed,skipped,rendered,elapsed_ms" so far.
   std::optional<std::size_t> resume_at;
@@ -325,6 +327,14 @@ int run_batch(const BatchArguments& arguments) {
   if (arguments.shard.empty() && arguments.shard_count)
     throw UsageError("--shard-count goes with --shard auto (a Kubernetes Indexed Job)");
   check_manifest(jobs, name, defaults.allow_external.value_or(false), shard);
+  // Reserved before any job renders; each shard writes its own file, which glint coco merge joins.
+  std::optional<CocoOutput> coco;
+  if (arguments.coco) {
+    if (arguments.job_timeout)
+      throw UsageError("--coco collects the annotations in one process, and --job-timeout restarts it",
+                       "leave out --job-timeout, or shard the batch and merge the shards' files");
+    coco.emplace(shard_coco_path(*arguments.coco, shard.index, shard.count));
+  }
   if (arguments.job_timeout && arguments.manifest == "-")
     throw UsageError(
         "--job-timeout needs a manifest file: after a job that timed out the batch restarts itself "
@@ -463,6 +473,7 @@ int run_batch(const BatchArguments& arguments) {
       flight->line["settings"] = settings_json(result.settings);
       flight->line["gl"] = gl_info_json(result.gl_info);
       flight->line["timings_ms"] = timings_json(result.timings, elapsed_ms(flight->start));
+      if (coco && result.coco) coco->add(*result.coco);
       ++rendered;
       report(flight->line, flight->location, nullptr);
     } catch (const Error& error) {
@@ -485,6 +496,7 @@ int run_batch(const BatchArguments& arguments) {
     request.must_take_effect = job.options;
     request.outputs = job.outputs;
     request.camera_json = job.camera_json;
+    request.coco = coco.has_value();
     request.index = job.index;
     const std::string location = manifest_location(name, job.line);
     request.metadata = {{"glint:job", fmt::format("{} (job {})", location, job.index)}};
@@ -557,6 +569,7 @@ int run_batch(const BatchArguments& arguments) {
     }
   }
   land();
+  if (coco) coco->write();
   progress.finish(done, shard_jobs, failed, batch_ms() / 1000.0);
 
   const double seconds = batch_ms() / 1000.0;
@@ -602,6 +615,11 @@ void add_batch_command(CLI::App& app, Action& run) {
                    "restarts itself)")
       ->type_name("S")
       ->check(positive_seconds());
+  command
+      ->add_option("--coco", arguments->coco,
+                   "also write the COCO instance annotations of every job rendered to FILE; with --shard I/N, "
+                   "FILE.I-of-N.json, for glint coco merge")
+      ->type_name("FILE");
   command->add_option("--resume-at", arguments->resume_at)->group("");  // the batch's own restart (Watchdog)
   command->add_option("--resume-state", arguments->resume_state)->group("");
   command->add_flag("--skip-existing", arguments->skip_existing,

@@ -14,5 +14,6 @@ void add_info_command(CLI::App& app, Action& run);
 void add_probe_command(CLI::App& app, Action& run);
 void add_compare_command(CLI::App& app, Action& run);
 void add_tradeoff_command(CLI::App& app, Action& run);
+void add_coco_command(CLI::App& app, Action& run);
 
 }  // namespace glint::cli

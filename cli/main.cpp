@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
     glint::cli::add_compare_command(app, run);
     glint::cli::add_probe_command(app, run);
     glint::cli::add_tradeoff_command(app, run);
+    glint::cli::add_coco_command(app, run);
 
     // CLI11 would say only "A subcommand is required" for `glint foo`: name what was given and what exists.
     if (argc > 1 && argv[1][0] != '-') {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 
+#include "cli/coco_output.h"
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
 #include "cli/render_job.h"
@@ -30,6 +31,7 @@ struct RenderArguments {
   std::unique_ptr<RenderOptionBindings> options;
   std::vector<std::string> outputs;
   std::optional<std::string> camera_json;  // --camera-json
+  std::optional<std::string> coco;         // --coco FILE (docs/passes.md, "COCO")
   std::optional<int> orbit;
   std::optional<int> frames;  // --frames N: N frames over the animation's duration
   bool json = false;
@@ -104,6 +106,7 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
     base.must_take_effect = layer;
     base.outputs = arguments.outputs.empty() ? std::vector<std::string>{"glint.png"} : arguments.outputs;
     base.camera_json = arguments.camera_json;
+    base.coco = arguments.coco.has_value();
     // A scene that cannot be loaded among several is rendered (and fails, and is reported) like the others.
     const auto loads = [&](const JobRequest& request) {
       try {
@@ -217,6 +220,13 @@ int run_render(const RenderArguments& arguments) {
     }
     throw;
   }
+  std::optional<CocoOutput> coco;  // reserved before any view renders
+  if (arguments.coco) coco.emplace(*arguments.coco);
+  const auto run_view = [&](const JobRequest& view) {
+    JobResult result = jobs.run(view);
+    if (coco && result.coco) coco->add(*result.coco);
+    return result;
+  };
   nlohmann::json reports = nlohmann::json::array();
   int failed = 0;
   const auto failed_view = [&](const JobRequest& view, const Error& error) {
@@ -228,7 +238,7 @@ int run_render(const RenderArguments& arguments) {
   if (views.size() == 1) {
     // One image: its failure is the command's, with its own exit code.
     try {
-      print_view(arguments, jobs.run(views.front()), startup_ms, reports);
+      print_view(arguments, run_view(views.front()), startup_ms, reports);
     } catch (const Error& error) {
       failed_view(views.front(), error);
       if (arguments.json) std::printf("%s\n", json_text(reports.front(), 2).c_str());
@@ -238,7 +248,7 @@ int run_render(const RenderArguments& arguments) {
     // Several: a failed one is reported and the others go on; the exit code says that one failed.
     for (const JobRequest& view : views) {
       try {
-        print_view(arguments, jobs.run(view), startup_ms, reports);
+        print_view(arguments, run_view(view), startup_ms, reports);
       } catch (const Error& error) {
         ++failed;
         failed_view(view, error);
@@ -246,6 +256,10 @@ int run_render(const RenderArguments& arguments) {
         if (!error.hint().empty()) print_message("hint", error.hint());
       }
     }
+  }
+  if (coco) {
+    coco->write();
+    if (!arguments.json) std::printf("wrote %s\n", coco->path().c_str());
   }
   progress.reset();  // its line cleared before the last words
   if (arguments.json) std::printf("%s\n", json_text(reports.size() == 1 ? reports.front() : reports, 2).c_str());
@@ -282,6 +296,11 @@ void add_render_command(CLI::App& app, Action& run) {
       ->add_option("--camera-json", arguments->camera_json,
                    "also write the camera's intrinsics, extrinsics and each instance's pixels and box as JSON "
                    "(docs/passes.md); a name or output template")
+      ->type_name("FILE");
+  command
+      ->add_option("--coco", arguments->coco,
+                   "also write COCO instance annotations (RLE masks, boxes, areas; categories from materials) of "
+                   "every view to FILE (docs/passes.md)")
       ->type_name("FILE");
   command
       ->add_option("--frames", arguments->frames,

@@ -59,8 +59,8 @@ void check_outputs(const RenderSettings& settings, const JobOutputs& outputs) {
   }
 }
 
-// Where the passes asked for go (docs/passes.md, "Files"): every output holds them unless a {pass} template splits
-// them into files of their own, and only an EXR holds more than colour.
+// Where the passes asked for go (docs/passes.md, "Files"): every EXR output holds them, a {pass} template splits them
+// into files of their own, and a PNG, TIFF or JPEG output holds the colour alone; some output must hold them.
 void check_pass_outputs(const Scene& scene, const RenderSettings& settings, const JobOutputs& outputs,
                         const std::vector<OutputContent>& contents) {
   const bool passes = !settings.frame.passes.empty();
@@ -69,12 +69,8 @@ void check_pass_outputs(const Scene& scene, const RenderSettings& settings, cons
     const auto& [path, format] = outputs[i];
     switch (contents[i].kind) {
       case OutputContent::Kind::everything:
-        if (passes && format != ImageFormat::exr) {
-          throw UsageError(fmt::format("-o {} cannot hold the passes asked for (--pass {}): only an EXR holds layers",
-                                       path, to_string(settings.frame.passes.front())),
-                           "write an .exr, or put {pass} in the name for one file per pass");
-        }
-        some_hold_them = some_hold_them || passes;
+        // A PNG, TIFF or JPEG holds the colour alone; an EXR every pass too.
+        some_hold_them = some_hold_them || (passes && format == ImageFormat::exr);
         break;
       case OutputContent::Kind::color:
         break;
@@ -107,7 +103,12 @@ void check_pass_outputs(const Scene& scene, const RenderSettings& settings, cons
       }
     }
   }
-  GLINT_CHECK(!passes || some_hold_them || outputs.empty());
+  if (passes && !some_hold_them && !outputs.empty()) {
+    throw UsageError(fmt::format("-o {} cannot hold the passes asked for (--pass {}), and no other output does: only "
+                                 "an EXR holds layers",
+                                 outputs.front().first, to_string(settings.frame.passes.front())),
+                     "add an .exr output, or put {pass} in a name for one file per pass");
+  }
 }
 
 // Which formats a job writes, for the encoding options that apply to some of them only.
@@ -510,7 +511,7 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     job.temporaries.push_back(job.files->reserve(output.first, confinement_folder(request)));
   if (job.camera_json) job.camera_json_temporary = job.files->reserve(*job.camera_json, confinement_folder(request));
   // The camera record's instances come from the instance ID pass: drawn for it where not asked for, and not written.
-  const bool ids_for_the_record = job.camera_json && !settings.frame.wants(PassKind::instance_id);
+  const bool ids_for_the_record = (job.camera_json || request.coco) && !settings.frame.wants(PassKind::instance_id);
   const auto drawn = [ids_for_the_record](RenderSettings asked) {
     if (ids_for_the_record) asked.frame.passes.push_back(PassKind::instance_id);
     return asked;
@@ -579,8 +580,9 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     result.gl_info.vendor = "glint";
     for (const std::string& warning : result.reference->warnings) warn(result.warnings, request.location, warning);
   }
-  if (job.camera_json) {
-    job.camera_json_text = camera_record(scene, settings, job.passes).dump(2) + "\n";
+  if (request.coco) result.coco = coco_image(scene, job.passes, request.index, outputs.front().first);
+  if (job.camera_json || request.coco) {
+    if (job.camera_json) job.camera_json_text = camera_record(scene, settings, job.passes).dump(2) + "\n";
     if (ids_for_the_record) {
       std::erase_if(job.passes.layers, [](const PassLayer& layer) { return layer.pass == PassKind::instance_id; });
     }

@@ -24,6 +24,7 @@
 #include "renderer/render/prepared_scene.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene.h"
+#include "renderer/shading/coco.h"
 
 namespace glint::cli {
 
@@ -36,6 +37,7 @@ struct JobRequest {
   std::vector<std::string> outputs;  // file names or output templates (batch/output_template.h)
   // --camera-json: the camera record's file name or template (docs/passes.md, "Camera JSON"); none: not written.
   std::optional<std::string> camera_json;
+  bool coco = false;      // --coco: the result carries the frame's COCO annotations
   std::size_t index = 0;  // {index}
   std::size_t frame = 0;  // {frame}: a sequence's frame (--time START:END:STEP, --frames N)
   std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
@@ -57,6 +59,7 @@ struct JobResult {
   std::optional<ReferenceStats> reference;
   std::optional<nlohmann::json> auto_quality;
   std::vector<std::string> written;  // the outputs, templates expanded
+  std::optional<CocoImage> coco;     // JobRequest::coco: the frame's annotations
 };
 
 // The folder `request`'s files are opened beneath: its confined_to, unless --allow-external.

@@ -24,7 +24,7 @@ set_tests_properties(cli.doc_citations PROPERTIES LABELS cli)
 glint_cli_test(version 0 "^glint [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 glint_cli_test(render_help 0 "--msaa" render --help)
 glint_cli_test(no_subcommand 2 "glint: error:")
-glint_cli_test(unknown_subcommand 2 "glint: error: unknown subcommand 'paint' \\(glint has render, batch, info, compare, probe, tradeoff\\)" paint)
+glint_cli_test(unknown_subcommand 2 "glint: error: unknown subcommand 'paint' \\(glint has render, batch, info, compare, probe, tradeoff, coco\\)" paint)
 glint_cli_test(unknown_option 2 "glint: error:.*--bogus" render --bogus)
 glint_cli_test(bad_precision 2 "glint: error:.*precision" render --precision rgba9)
 glint_cli_test(bad_msaa 2 "glint: error:.*msaa" render --msaa 3 -o ${GLINT_CLI_WORK}/bad_msaa.png)
@@ -167,6 +167,9 @@ set_tests_properties(cli.alpha_convention PROPERTIES LABELS cli SKIP_RETURN_CODE
 add_test(NAME cli.passes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/passes_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/passes)
 set_tests_properties(cli.passes PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+# COCO annotations: masks against the ID pass, a sharded batch merged against one process (docs/passes.md, "COCO").
+add_test(NAME cli.coco COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/coco_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/coco)
+set_tests_properties(cli.coco PROPERTIES LABELS cli)
 # Sequences of an animation in one process (docs/cli.md, "Sequences").
 add_test(NAME cli.sequences
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/sequence_cli_test.sh $<TARGET_FILE:glint> ${GLINT_GLTF_FIXTURES_DIR}

@@ -11,8 +11,7 @@ InstanceIds instance_ids(const Scene& scene, std::size_t instance) {
 }
 
 PassWriter::PassWriter(FramePasses& passes, const glm::dmat4& view, double unit, NormalSpace normal_space)
-    : passes_(passes),
-      unit_(unit),
+    : unit_(unit),
       world_from_view_(glm::inverse(view)),
       // View space is world space turned and scaled uniformly: a normal turns back by the transpose.
       world_from_view_normal_(glm::transpose(glm::dmat3(view))),

@@ -47,7 +47,6 @@ class PassWriter {
  private:
   glm::dvec3 oriented(const glm::dvec3& view_normal) const;
 
-  FramePasses& passes_;
   double unit_ = 1.0;
   glm::dmat4 world_from_view_{1.0};  // in units of `unit`
   glm::dmat3 world_from_view_normal_{1.0};

@@ -79,6 +79,10 @@ set +e
 "$glint" render -W 16 -H 16 --pass depth -o refused.png 2>err.txt; code=$?
 set -e
 [[ $code == 2 ]] && grep -q 'only an EXR holds layers' err.txt || fail "a PNG with passes: exit $code, $(cat err.txt)"
+# Beside an EXR that holds the passes, a PNG holds the colour alone.
+"$glint" render -W 16 -H 16 --pass depth -o beside.exr -o beside.png >/dev/null
+[[ $(channels beside.exr) == *"Z (float)"* && -f beside.png ]] || fail "an EXR and a PNG beside it"
+
 set +e
 "$glint" render -W 16 -H 16 --pass normal -o 'refused_{pass}.png' -o kept.exr 2>err.txt; code=$?
 set -e
