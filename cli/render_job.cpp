@@ -293,6 +293,7 @@ nlohmann::json id_mapping(const Scene& scene) {
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const InstanceIds ids = instance_ids(scene, i);
     instances.push_back({{"id", ids.instance},
+                         {"name", scene.instances[i].name},
                          {"path", scene.instances[i].source_path},
                          {"material_id", ids.material},
                          {"mesh_id", ids.mesh}});

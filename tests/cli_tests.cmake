@@ -165,7 +165,8 @@ set_tests_properties(cli.alpha_convention PROPERTIES LABELS cli SKIP_RETURN_CODE
 # The ground-truth passes through the command line (docs/passes.md): EXR layers as oiiotool reads them, {pass} files,
 # batch jobs and orbits, the refused outputs.
 add_test(NAME cli.passes
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/passes_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/passes)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/passes_cli_test.sh $<TARGET_FILE:glint> ${GLINT_GLTF_FIXTURES_DIR}
+                 ${GLINT_CLI_WORK}/passes)
 set_tests_properties(cli.passes PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 # COCO annotations: masks against the ID pass, a sharded batch merged against one process (docs/passes.md, "COCO").
 add_test(NAME cli.coco COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/coco_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/coco)

@@ -178,6 +178,7 @@ struct Camera {
 };
 
 struct Instance {
+  std::string name;          // glTF: the name of the node that places it; else empty (the ID passes' records)
   std::string source_path;   // "/instances/3"
   std::size_t mesh = 0;      // index into Scene::meshes
   std::size_t material = 0;  // index into Scene::materials

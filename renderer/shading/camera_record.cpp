@@ -97,6 +97,7 @@ nlohmann::json camera_record(const Scene& scene, const RenderSettings& settings,
     const InstanceIds instance_id = instance_ids(scene, i);
     const Instance& instance = scene.instances[i];
     nlohmann::json entry = {{"id", instance_id.instance},
+                            {"name", instance.name},
                             {"path", instance.source_path},
                             {"mesh", scene.meshes.at(instance.mesh).name},
                             {"material", scene.materials.at(instance.material).name},

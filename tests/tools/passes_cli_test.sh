@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The ground-truth passes through the command line (docs/passes.md): a multi-layer EXR whose channels OpenImageIO's
 # oiiotool lists by the names OpenEXR, Nuke and Blender use, from both engines; one file per pass through {pass}; the
-# passes of a batch job and of every --orbit view; the ID mapping in the image's metadata; and the outputs that cannot
-# hold passes refused before anything is written. Usage: passes_cli_test.sh GLINT WORK_DIR
+# passes of a batch job and of every --orbit view; the ID mapping in the image's metadata; camera records; and the
+# outputs that cannot hold passes refused before anything is written. Usage: passes_cli_test.sh GLINT FIXTURES WORK_DIR
 set -eu
-glint=$1 work=$2
+glint=$1 fixtures=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 cd "$work"
 command -v oiiotool >/dev/null || { echo "SKIP: oiiotool is not installed"; exit 77; }
@@ -66,6 +66,11 @@ assert all(len(i["box_xywh"]) == 4 for i in seen)
 PY
 done
 [[ $(channels view_0.exr) == 'R, G, B' ]] || fail "the record's ID pass was written: $(channels view_0.exr)"
+# A glTF file's instances are named by their nodes (tests/gltf/fixtures: node_hierarchy).
+"$glint" render "$fixtures/node_hierarchy.gltf" -W 16 -H 12 -o nodes.png --camera-json nodes.json >/dev/null
+python3 -c "import json, sys; names = sorted(i['name'] for i in json.load(open('nodes.json'))['instances']); \
+assert names == ['child (TRS) of a matrix', 'child (matrix)', 'grandchild (TRS)', 'parent (TRS)'], names" ||
+  fail "nodes.json does not name the instances by their nodes"
 printf '%s\n' '{"outputs": ["b.png"], "camera_json": "b.json", "width": 16, "height": 12}' > camera_jobs.jsonl
 "$glint" batch camera_jobs.jsonl >/dev/null
 [[ -s b.json ]] || fail "the batch job wrote no camera record"

@@ -43,6 +43,7 @@ Scene load_gltf_scene(const std::filesystem::path& file, const LoadOptions& opti
 // One placed primitive of a glTF file, for JSON scenes that use a glTF file as a mesh: the indices refer to
 // the Scene the part was appended to; `world` is the node's world transform in the glTF file.
 struct GltfPart {
+  std::string node;  // the name of the node that places it, or empty
   std::size_t mesh = 0;
   std::size_t material = 0;
   glm::dmat4 world{1.0};

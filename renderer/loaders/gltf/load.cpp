@@ -302,6 +302,7 @@ std::vector<GltfPart> place_meshes(const tinygltf::Model& model, const std::vect
       const tinygltf::Primitive& primitive = mesh.primitives[p];
       const Mesh& scene_mesh = scene.meshes[*built];
       GltfPart part;
+      part.node = node.name;
       part.mesh = *built;
       part.material = materials.material_for(primitive.material, scene_mesh,
                                              fmt::format("/meshes/{}/primitives/{}", mesh_index, p));
@@ -396,6 +397,7 @@ Scene load_gltf_scene(const fs::path& file, const LoadOptions& options, const Fi
   const std::vector<std::size_t> nodes = graph.scene_nodes(gltf::chosen_scene(loaded, options.scene_index));
   for (const GltfPart& part : place_meshes(loaded.model, nodes, graph, meshes, materials, scene)) {
     Instance instance;
+    instance.name = part.node;
     instance.mesh = part.mesh;
     instance.material = part.material;
     instance.world = part.world;
