@@ -467,8 +467,15 @@ std::vector<std::string> JobRenderer::outputs_of(const JobRequest& request) {
 
 JobResult JobRenderer::run(const JobRequest& request) {
   RenderedJob job = render(request);
-  write_outputs(job);
-  return std::move(job.result);
+  try {
+    write_outputs(job);
+  } catch (...) {
+    recycle(std::move(job));
+    throw;
+  }
+  JobResult result = std::move(job.result);
+  recycle(std::move(job));  // the next view draws into its frame
+  return result;
 }
 
 RenderedJob JobRenderer::render(const JobRequest& request) {
@@ -675,8 +682,6 @@ void JobRenderer::write_outputs(RenderedJob& job) {
   job.result.timings.encode_ms = elapsed_ms(encode_start);
   for (const auto& output : job.outputs) job.result.written.push_back(output.first);
   if (job.camera_json) job.result.written.push_back(*job.camera_json);
-  job.image = Image();  // the frame's memory goes back now, not when the job's record does
-  job.passes = FramePasses();
 }
 
 }  // namespace glint::cli

@@ -4,6 +4,8 @@
 // fetch and the mean encoded again on write (GL_FRAMEBUFFER_SRGB), as the blit does.
 // The ground-truth passes (docs/passes.md) resolve in the same draw, to the same locations: the albedo and coverage
 // as the mean, every other pass as the one sample GLINT_PASS_SAMPLE, the nearest the pixel centre, never mixed.
+// Those point-sampled passes are not cleared in every band (a clear of a 16-byte texel costs llvmpipe a call per
+// sample): a sample the scene never drew keeps the clear depth, and its passes are the background, zeros.
 uniform sampler2DMS multisampled_color;
 // Where the storage's first column and row lie in the single-sample band: the storage holds only the columns the
 // geometry reaches (docs/dev/architecture.md, "MSAA only where the geometry is").
@@ -33,6 +35,12 @@ layout(location = 5) out uvec4 resolved_ids;
 uniform sampler2DMS multisampled_albedo;
 layout(location = 6) out vec4 resolved_albedo;
 #endif
+#if defined(GLINT_PASS_GEOMETRY) || defined(GLINT_PASS_NORMAL) || defined(GLINT_PASS_GEOMETRIC_NORMAL) || \
+    defined(GLINT_PASS_UV) || defined(GLINT_PASS_IDS)
+#define GLINT_POINT_SAMPLED
+uniform sampler2DMS multisampled_depth;
+uniform float clear_depth;
+#endif
 
 void main() {
   // The target holds the same band of rows as the multisample storage (docs/dev/architecture.md, "MSAA in bands").
@@ -40,20 +48,24 @@ void main() {
   vec4 sum = vec4(0.0);
   for (int i = 0; i < GLINT_SAMPLES; ++i) sum += texelFetch(multisampled_color, pixel, i);
   resolved = sum * (1.0 / float(GLINT_SAMPLES));
+#ifdef GLINT_POINT_SAMPLED
+  // Blended surfaces neither write the depth nor these passes (docs/passes.md, "Blending").
+  bool drawn = texelFetch(multisampled_depth, pixel, GLINT_PASS_SAMPLE).r != clear_depth;
+#endif
 #ifdef GLINT_PASS_GEOMETRY
-  resolved_geometry = texelFetch(multisampled_geometry, pixel, GLINT_PASS_SAMPLE);
+  resolved_geometry = drawn ? texelFetch(multisampled_geometry, pixel, GLINT_PASS_SAMPLE) : vec4(0.0);
 #endif
 #ifdef GLINT_PASS_NORMAL
-  resolved_normal = texelFetch(multisampled_normal, pixel, GLINT_PASS_SAMPLE);
+  resolved_normal = drawn ? texelFetch(multisampled_normal, pixel, GLINT_PASS_SAMPLE) : vec4(0.0);
 #endif
 #ifdef GLINT_PASS_GEOMETRIC_NORMAL
-  resolved_geometric_normal = texelFetch(multisampled_geometric_normal, pixel, GLINT_PASS_SAMPLE);
+  resolved_geometric_normal = drawn ? texelFetch(multisampled_geometric_normal, pixel, GLINT_PASS_SAMPLE) : vec4(0.0);
 #endif
 #ifdef GLINT_PASS_UV
-  resolved_uv = texelFetch(multisampled_uv, pixel, GLINT_PASS_SAMPLE).xy;
+  resolved_uv = drawn ? texelFetch(multisampled_uv, pixel, GLINT_PASS_SAMPLE).xy : vec2(0.0);
 #endif
 #ifdef GLINT_PASS_IDS
-  resolved_ids = texelFetch(multisampled_ids, pixel, GLINT_PASS_SAMPLE);
+  resolved_ids = drawn ? texelFetch(multisampled_ids, pixel, GLINT_PASS_SAMPLE) : uvec4(0u);
 #endif
 #ifdef GLINT_PASS_ALBEDO
   vec4 albedo_sum = vec4(0.0);

@@ -83,6 +83,7 @@ namespace glint::gl {
   X(GetUniformBlockIndex, PFNGLGETUNIFORMBLOCKINDEXPROC)                     \
   X(UniformBlockBinding, PFNGLUNIFORMBLOCKBINDINGPROC)                       \
   X(GetUniformLocation, PFNGLGETUNIFORMLOCATIONPROC)                         \
+  X(Uniform1f, PFNGLUNIFORM1FPROC)                                           \
   X(Uniform1i, PFNGLUNIFORM1IPROC)                                           \
   X(Uniform2i, PFNGLUNIFORM2IPROC)                                           \
   X(DrawArrays, PFNGLDRAWARRAYSPROC)                                         \

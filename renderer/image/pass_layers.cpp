@@ -50,10 +50,14 @@ bool is_integer_pass(PassKind pass) {
 }
 
 FramePasses::FramePasses(int w, int h, std::span<const PassKind> passes, double depth_background) {
-  reset(w, h, passes, depth_background);
+  reuse_for(w, h, passes);
+  for (PassLayer& layer : layers) {
+    const bool depth_like = layer.pass == PassKind::depth || layer.pass == PassKind::distance;
+    std::fill(layer.values.begin(), layer.values.end(), depth_like ? static_cast<float>(depth_background) : 0.0f);
+  }
 }
 
-void FramePasses::reset(int w, int h, std::span<const PassKind> passes, double depth_background) {
+void FramePasses::reuse_for(int w, int h, std::span<const PassKind> passes) {
   width = w;
   height = h;
   std::vector<PassLayer> previous = std::move(layers);
@@ -66,11 +70,9 @@ void FramePasses::reset(int w, int h, std::span<const PassKind> passes, double d
     layer.pass = pass;
     layer.components = static_cast<int>(pass_channels(pass).size());
     if (is_integer_pass(pass)) {
-      layer.ids.assign(pixel_count(), 0u);
+      layer.ids.resize(pixel_count());
     } else {
-      const bool depth_like = pass == PassKind::depth || pass == PassKind::distance;
-      layer.values.assign(pixel_count() * static_cast<std::size_t>(layer.components),
-                          depth_like ? static_cast<float>(depth_background) : 0.0f);
+      layer.values.resize(pixel_count() * static_cast<std::size_t>(layer.components));
     }
     layers.push_back(std::move(layer));
   }

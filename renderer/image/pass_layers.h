@@ -32,9 +32,10 @@ struct FramePasses {
   // `depth_background`, the rest 0.
   FramePasses(int w, int h, std::span<const PassKind> passes, double depth_background);
   FramePasses() = default;
-  // The same in place: the buffers of layers this frame holds already are filled again, not allocated (a fresh
-  // buffer costs its page faults: docs/passes.md, "Cost").
-  void reset(int w, int h, std::span<const PassKind> passes, double depth_background);
+  // Layers for `passes` of a width x height frame, for a writer that writes every pixel (PassWriter does): the
+  // buffers of layers this frame holds already are kept as they are, neither allocated nor filled (a fresh buffer
+  // costs its page faults, a fill its time: docs/passes.md, "Cost").
+  void reuse_for(int w, int h, std::span<const PassKind> passes);
 
   const PassLayer* find(PassKind pass) const;
   PassLayer* find(PassKind pass);

@@ -592,10 +592,11 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
   const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
   image.pixels.resize(pixels);
   image.surfaces.resize(pixels);
-  image.passes = FramePasses(image.width, image.height, settings.frame.passes,
-                             settings.frame.depth_background.value_or(std::numeric_limits<double>::infinity()));
+  const double depth_background = settings.frame.depth_background.value_or(std::numeric_limits<double>::infinity());
+  image.passes = FramePasses(image.width, image.height, settings.frame.passes, depth_background);
   // Each row writes its own pixels of the passes: the writer holds no state of its own per pixel.
-  const PassWriter pass_writer(image.passes, tracer.camera().view, tracer.camera().unit, settings.frame.normal_space);
+  const PassWriter pass_writer(image.passes, tracer.camera().view, tracer.camera().unit, settings.frame.normal_space,
+                               depth_background);
   const unsigned threads = worker_threads(settings.backend.threads);
   std::atomic<int> next_row{0}, rows_done{0};
   std::atomic<bool> failed{false};

@@ -21,6 +21,13 @@ inline constexpr bool has_attachment(AttachmentSet set, Attachment attachment) {
   return ((set >> static_cast<int>(attachment)) & 1u) != 0;
 }
 
+// The attachments that take one sample and are never blended (every pass but the colour and the albedo): under
+// MSAA they are not cleared, the resolve telling drawn samples from the rest by the depth (shaders/resolve.frag).
+inline constexpr AttachmentSet point_sampled_attachments = 0b0111110;
+inline constexpr bool has_point_sampled(AttachmentSet set) {
+  return (set & point_sampled_attachments) != 0;
+}
+
 // The attachments `passes` need: depth, distance and position share the view-space position (geometry); albedo and
 // coverage share one (colour and alpha).
 AttachmentSet pass_attachments(std::span<const PassKind> passes);

@@ -99,22 +99,47 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
     check_complete();
   };
   if (samples > 1) {
+    // Every attachment holds the same number of samples or the framebuffer is incomplete, and a GL may allow fewer
+    // for integer (the IDs) and depth textures than for colour: the least of those the target needs.
+    const auto at_most = [this](GLenum limit) {
+      GLint value = 0;
+      api_.GetIntegerv(limit, &value);
+      return value > 0 ? static_cast<int>(value) : 1;
+    };
+    const bool depth_texture = has_point_sampled(attachments);
+    int asked = std::min(samples, at_most(GL_MAX_COLOR_TEXTURE_SAMPLES));
+    if (has_attachment(attachments, Attachment::ids)) asked = std::min(asked, at_most(GL_MAX_INTEGER_SAMPLES));
+    if (depth_texture) asked = std::min(asked, at_most(GL_MAX_DEPTH_TEXTURE_SAMPLES));
     made->multisampled = gl::Framebuffer(api_);
-    made->samples = samples;
-    for (int i = 0; i < attachment_count; ++i) {
-      if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
-      gl::Texture& texture = made->multisampled_color[static_cast<std::size_t>(i)];
+    made->samples = asked;
+    // The colour's texture first: the samples the GL gave it are the target's, and every other attachment's must be
+    // the same.
+    const auto multisample_texture = [&](gl::Texture& texture, GLenum internal_format, const char* what) {
       texture = gl::Texture(api_);
       state_.bind_texture_2d_multisample(gl::texture_unit_resolve, texture.id());
-      api_.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, attachment_format(i, precision), storage_width,
-                                 made->band_rows, GL_TRUE);
-      if (i == 0) {
-        GLint allocated = samples;
-        api_.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
+      api_.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, asked, internal_format, storage_width, made->band_rows,
+                                 GL_TRUE);
+      GLint allocated = asked;
+      api_.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
+      if (!what) {
         made->samples = std::max(1, static_cast<int>(allocated));
+      } else if (allocated != made->samples) {
+        throw BackendError(fmt::format("the GL allocated {} samples for the {} pass attachment and {} for the colour",
+                                       allocated, what, made->samples));
       }
+    };
+    static constexpr std::array<const char*, attachment_count> attachment_names{
+        nullptr, "geometry", "normal", "geometric-normal", "uv", "ID", "albedo"};
+    for (int i = 0; i < attachment_count; ++i) {
+      if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
+      multisample_texture(made->multisampled_color[static_cast<std::size_t>(i)], attachment_format(i, precision),
+                          attachment_names[static_cast<std::size_t>(i)]);
     }
-    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
+    if (depth_texture) {
+      multisample_texture(made->multisampled_depth_texture, GL_DEPTH_COMPONENT32F, "depth");
+    } else {
+      storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
+    }
     state_.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->multisampled.id());
     for (int i = 0; i < attachment_count; ++i) {
       if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
@@ -122,8 +147,13 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
                                 GL_TEXTURE_2D_MULTISAMPLE, made->multisampled_color[static_cast<std::size_t>(i)].id(),
                                 0);
     }
-    api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                                 made->multisampled_depth.id());
+    if (depth_texture) {
+      api_.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D_MULTISAMPLE,
+                                made->multisampled_depth_texture.id(), 0);
+    } else {
+      api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                   made->multisampled_depth.id());
+    }
     draw_buffers();
     check_complete();
     if (attachments != color_only) {

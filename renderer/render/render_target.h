@@ -35,6 +35,9 @@ struct RenderTarget {
   std::array<gl::Texture, attachment_count> multisampled_color;
   std::array<gl::Renderbuffer, attachment_count> resolved_color;
   gl::Renderbuffer multisampled_depth, resolved_depth;
+  // With MSAA and a point-sampled pass, the depth is this texture instead of `multisampled_depth`: the resolve reads
+  // it to tell the samples drawn from those never drawn, so that those passes need no clear in every band.
+  gl::Texture multisampled_depth_texture;
 };
 
 // The framebuffer colour format of a precision: rgba8 is sRGB-encoded by the GL as it blends (docs/dev/numerics.md).

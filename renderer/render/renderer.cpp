@@ -173,7 +173,7 @@ struct Renderer::Impl {
   void read_rows(const RenderTarget& target, int first_row, int rows, Image& image);
   FramePasses passes;        // the last frame's, until take_passes
   FramePasses spare_passes;  // a finished frame's passes, given back by recycle()
-  void resolve(const RenderTarget& target, int rows, int first_column, int columns);
+  void resolve(const RenderTarget& target, int rows, int first_column, int columns, float clear_depth);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
@@ -218,7 +218,8 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
 // Every pixel the mean of its samples, drawn by glint's own program into the single-sample target
 // (docs/dev/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
 // was too; Mesa's disk cache makes it a lookup after the first run.
-void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int first_column, int columns) {
+void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int first_column, int columns,
+                             float clear_depth) {
   const std::uint64_t program_key = static_cast<std::uint64_t>(render_target.samples) |
                                     static_cast<std::uint64_t>(render_target.attachments) << 8 |
                                     static_cast<std::uint64_t>(render_target.pass_sample) << 16;
@@ -237,6 +238,9 @@ void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int fi
       const GLint location = api.GetUniformLocation(program.id(), sampler_names[static_cast<std::size_t>(i)]);
       if (location >= 0) api.Uniform1i(location, i);
     }
+    // The depth's samples, where the point-sampled passes need them, on the unit after the attachments'.
+    const GLint depth_location = api.GetUniformLocation(program.id(), "multisampled_depth");
+    if (depth_location >= 0) api.Uniform1i(depth_location, attachment_count);
     found = resolve_programs.emplace(program_key, std::move(program)).first;
   }
   if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
@@ -254,6 +258,12 @@ void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int fi
     state.bind_texture_2d_multisample(static_cast<GLuint>(i),
                                       render_target.multisampled_color[static_cast<std::size_t>(i)].id());
     state.bind_sampler(static_cast<GLuint>(i), 0);
+  }
+  if (render_target.multisampled_depth_texture.id()) {
+    api.Uniform1f(api.GetUniformLocation(found->second.id(), "clear_depth"), clear_depth);
+    state.bind_texture_2d_multisample(static_cast<GLuint>(attachment_count),
+                                      render_target.multisampled_depth_texture.id());
+    state.bind_sampler(static_cast<GLuint>(attachment_count), 0);
   }
   state.bind_vertex_array(resolve_vertex_array.id());
   api.DrawArrays(GL_TRIANGLES, 0, 3);
@@ -570,7 +580,7 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
     reset_draw_state();
     api.ClearBufferfv(GL_COLOR, 0, clear_color);
-    PassReadback::clear(api, render_target);
+    PassReadback::clear(api, render_target, render_target.attachments);
     if (area.height() < view.height) {
       // One row outside the area, read as any band is, copied to every other row outside it.
       const int outside_row = area.y1 < view.height ? area.y1 : area.y0 - 1;  // GL's
@@ -596,7 +606,11 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     reset_draw_state();
     state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     api.ClearBufferfv(GL_COLOR, 0, clear_color);
-    PassReadback::clear(api, render_target);
+    // Under MSAA the resolve gives the point-sampled passes' background itself (shaders/resolve.frag).
+    PassReadback::clear(api, render_target,
+                        multisampled
+                            ? static_cast<AttachmentSet>(render_target.attachments & ~point_sampled_attachments)
+                            : render_target.attachments);
     api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);
     state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::frame), frame_buffer.id(), 0,
                             sizeof(FrameBlock));
@@ -608,7 +622,7 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     api.EndQuery(GL_ANY_SAMPLES_PASSED);
     reset_draw_state();
     const int rows = std::min(layout.band_rows, area.y1 - first_row);
-    if (multisampled) resolve(render_target, rows, area.x0, area.width());
+    if (multisampled) resolve(render_target, rows, area.x0, area.width(), clear_depth);
     api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
     const auto readback_start = Clock::now();
     // Without MSAA the one band is the whole frame.
@@ -648,8 +662,8 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   RenderTarget& render_target =
       targets.target_for(view.width, view.height, settings.frame.precision, view.samples, layout.band_rows,
                          std::max(1, layout.area.width()), view.attachments);
-  pass_readback.start_frame(view);
-  passes = FramePasses{};
+  passes = settings.frame.passes.empty() ? FramePasses{} : std::exchange(spare_passes, FramePasses{});
+  pass_readback.start_frame(settings, view, layout.area, passes);
   stats.upload_ms += elapsed_ms(upload_start) - nested_ms;
 
   const auto draw_start = Clock::now();
@@ -678,10 +692,7 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
 
   const auto filter_start = Clock::now();
   if (view.ssaa > 1) image = box_filter_down(image, view.ssaa);
-  if (!settings.frame.passes.empty()) {
-    passes = std::exchange(spare_passes, FramePasses{});
-    pass_readback.assemble(settings, view, passes);
-  }
+  pass_readback.finish_frame();
   stats.readback_ms += readback_ms + elapsed_ms(filter_start);
   // The pass sample in the final pixel: the middle sub-pixel's (s / 2 from the left and the bottom), its chosen sample.
   const int middle_sub_pixel = view.ssaa / 2;  // whole sub-pixels: the rounding down is meant

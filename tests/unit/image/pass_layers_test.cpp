@@ -53,16 +53,16 @@ TEST(PassLayers, EachLayerStartsAsItsBackground) {
 namespace glint {
 namespace {
 
-TEST(PassLayers, ResetReusesTheBuffersOfTheSamePasses) {
+TEST(PassLayers, ReuseForKeepsTheBuffersOfTheSamePasses) {
   FramePasses frame(4, 4, std::vector<PassKind>{PassKind::depth, PassKind::instance_id}, 0.0);
   frame.find(PassKind::depth)->values[3] = 7.0f;
   frame.find(PassKind::instance_id)->ids[2] = 9u;
   const float* depth_buffer = frame.find(PassKind::depth)->values.data();
-  frame.reset(4, 4, std::vector<PassKind>{PassKind::normal, PassKind::depth}, 2.0);
+  frame.reuse_for(4, 4, std::vector<PassKind>{PassKind::normal, PassKind::depth});
   ASSERT_EQ(frame.layers.size(), 2u);
   EXPECT_EQ(frame.layers[0].pass, PassKind::normal) << "in the order asked for";
   EXPECT_EQ(frame.find(PassKind::depth)->values.data(), depth_buffer) << "the same buffer";
-  EXPECT_EQ(frame.find(PassKind::depth)->values[3], 2.0f) << "filled with the background again";
+  EXPECT_EQ(frame.find(PassKind::depth)->values[3], 7.0f) << "as it was: the writer writes every pixel";
   EXPECT_EQ(frame.find(PassKind::instance_id), nullptr);
   EXPECT_EQ(frame.find(PassKind::normal)->values.size(), 48u);
 }

@@ -16,7 +16,7 @@ constexpr double infinity = std::numeric_limits<double>::infinity();
 TEST(PassWriter, DepthAndDistanceAreInSceneUnits) {
   FramePasses passes(2, 1, std::vector<PassKind>{PassKind::depth, PassKind::distance}, infinity);
   const double unit = 2.0;  // view space measured in units of 2 scene units
-  const PassWriter writer(passes, glm::dmat4(1.0), unit, NormalSpace::world);
+  const PassWriter writer(passes, glm::dmat4(1.0), unit, NormalSpace::world, infinity);
   PassSample sample;
   sample.covered = true;
   sample.view_position = {3.0, 0.0, -4.0};
@@ -25,8 +25,9 @@ TEST(PassWriter, DepthAndDistanceAreInSceneUnits) {
   EXPECT_EQ(passes.find(PassKind::distance)->values[0], 10.0f);
   EXPECT_TRUE(std::isinf(passes.find(PassKind::depth)->values[1])) << "pixel 1 was never written";
   sample.covered = false;
+  passes.find(PassKind::distance)->values[1] = 5.0f;  // what a buffer reused from the last frame holds
   writer.write(1, sample);
-  EXPECT_TRUE(std::isinf(passes.find(PassKind::distance)->values[1])) << "an uncovered sample leaves the background";
+  EXPECT_TRUE(std::isinf(passes.find(PassKind::distance)->values[1])) << "an uncovered sample writes the background";
 }
 
 TEST(PassWriter, PositionIsOffsetToTheWorldInDouble) {
@@ -34,7 +35,7 @@ TEST(PassWriter, PositionIsOffsetToTheWorldInDouble) {
   const glm::dvec3 eye{1e6, -3e6, 2.0};
   const glm::dmat4 view = glm::lookAt(eye, eye + glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0));
   FramePasses passes(1, 1, std::vector<PassKind>{PassKind::position}, infinity);
-  const PassWriter writer(passes, view, 1.0, NormalSpace::world);
+  const PassWriter writer(passes, view, 1.0, NormalSpace::world, infinity);
   PassSample sample;
   sample.covered = true;
   sample.view_position = {0.1, 0.2, -5.0};
@@ -55,7 +56,7 @@ TEST(PassWriter, NormalsInWorldOrViewSpace) {
   sample.geometric_normal = {0.0, 1.0, 0.0};
   for (const NormalSpace space : {NormalSpace::world, NormalSpace::view}) {
     FramePasses passes(1, 1, std::vector<PassKind>{PassKind::normal, PassKind::geometric_normal}, infinity);
-    const PassWriter writer(passes, view * glm::dmat4(glm::dmat3(0.5)), 1.0, space);  // scaled views too
+    const PassWriter writer(passes, view * glm::dmat4(glm::dmat3(0.5)), 1.0, space, infinity);  // scaled views too
     writer.write(0, sample);
     const std::vector<float>& n = passes.find(PassKind::normal)->values;
     const std::vector<float>& g = passes.find(PassKind::geometric_normal)->values;
@@ -75,7 +76,7 @@ TEST(PassWriter, IdsUvAlbedoAndCoverage) {
                      std::vector<PassKind>{PassKind::instance_id, PassKind::material_id, PassKind::mesh_id,
                                            PassKind::uv, PassKind::albedo, PassKind::coverage},
                      infinity);
-  const PassWriter writer(passes, glm::dmat4(1.0), 1.0, NormalSpace::world);
+  const PassWriter writer(passes, glm::dmat4(1.0), 1.0, NormalSpace::world, infinity);
   EXPECT_TRUE(writer.wants_samples());
   EXPECT_TRUE(writer.wants_albedo_or_coverage());
   PassSample sample;
@@ -92,8 +93,14 @@ TEST(PassWriter, IdsUvAlbedoAndCoverage) {
   EXPECT_EQ(passes.find(PassKind::uv)->values[1], 0.75f);
   EXPECT_EQ(passes.find(PassKind::albedo)->values[2], 0.3f);
   EXPECT_EQ(passes.find(PassKind::coverage)->values[0], 0.5f);
+  sample.covered = false;  // over the values just written, as a reused buffer holds the last frame's
+  writer.write(0, sample);
+  EXPECT_EQ(passes.find(PassKind::instance_id)->ids[0], 0u) << "the background";
+  EXPECT_EQ(passes.find(PassKind::mesh_id)->ids[0], 0u);
+  EXPECT_EQ(passes.find(PassKind::uv)->values[1], 0.0f);
+  EXPECT_EQ(passes.find(PassKind::albedo)->values[2], 0.3f) << "the albedo is written apart";
   FramePasses colour_only(1, 1, std::vector<PassKind>{PassKind::albedo}, infinity);
-  EXPECT_FALSE(PassWriter(colour_only, glm::dmat4(1.0), 1.0, NormalSpace::world).wants_samples());
+  EXPECT_FALSE(PassWriter(colour_only, glm::dmat4(1.0), 1.0, NormalSpace::world, infinity).wants_samples());
 }
 
 TEST(PassWriter, InstanceIdsAreIndicesPlusOne) {
