@@ -444,13 +444,17 @@ const Scene& JobRenderer::scene(const JobRequest& request) {
 }
 
 std::vector<std::string> JobRenderer::outputs_of(const JobRequest& request) {
-  bool needs_scene = false;
+  bool needs_scene = false, splits_passes = false;
   for (const std::string& pattern : request.outputs) {
     const TemplateFields fields = template_fields(pattern);
     needs_scene = needs_scene || fields.scene || fields.camera;
+    splits_passes = splits_passes || fields.pass;
   }
-  // The passes of the request's own options: a scene's render block may add more, known once it is loaded.
-  const std::vector<PassKind> passes = request.options.passes.value_or(std::vector<PassKind>{});
+  // A {pass} template names a file per pass, and a scene's render block may ask for passes of its own: those the
+  // render will draw are known once the scene is loaded, as render() resolves them.
+  needs_scene = needs_scene || splits_passes;
+  const std::vector<PassKind> passes = splits_passes ? settings_for_scene(scene(request), request.options).frame.passes
+                                                     : request.options.passes.value_or(std::vector<PassKind>{});
   std::vector<std::string> patterns = request.outputs;
   if (request.camera_json) {
     patterns.push_back(*request.camera_json);

@@ -48,6 +48,17 @@ printf '%s\n' '{"outputs": ["job.exr"], "width": 24, "height": 16, "pass": ["nor
 "$glint" batch jobs.jsonl >/dev/null
 [[ $(channels job.exr) == 'R (half), G (half), B (half), N.X (float), N.Y (float), N.Z (float)' ]] ||
   fail "batch job.exr: $(channels job.exr)"
+# A scene's render block asks for a pass of its own: a {pass} output names its file too, so --skip-existing sees
+# that it is missing and renders the job again.
+python3 -c "import json; scene = json.load(open('$(dirname "$0")/../../scenes/crates.json')); \
+scene['render'] = {'pass': ['depth']}; json.dump(scene, open('block.json', 'w'))"
+printf '%s\n' '{"scene": "block.json", "outputs": ["block_{pass}.exr"], "width": 16, "height": 12}' > block.jsonl
+"$glint" batch block.jsonl >/dev/null
+[[ -f block_color.exr && -f block_depth.exr ]] || fail "the render block's pass has no {pass} file: $(ls block_*)"
+rm block_depth.exr
+"$glint" batch block.jsonl --skip-existing >block.out
+[[ -f block_depth.exr ]] && grep -q '"status":"ok"' block.out ||
+  fail "--skip-existing skipped a job whose render-block pass file was missing: $(cat block.out)"
 "$glint" render -W 24 -H 16 --orbit 2 --pass uv -o 'orbit_{index}_{pass}.exr' >/dev/null
 for f in orbit_0_uv.exr orbit_1_uv.exr orbit_0_color.exr orbit_1_color.exr; do [[ -f $f ]] || fail "no $f"; done
 
