@@ -57,8 +57,9 @@ struct BatchArguments {
   std::optional<int> shard_count;
   bool skip_existing = false;
   ProgressFlags progress;
-  std::optional<double> job_timeout;  // seconds
-  std::optional<std::string> coco;    // --coco FILE (docs/passes.md, "COCO")
+  std::optional<double> job_timeout;         // seconds
+  std::optional<std::string> coco;           // --coco FILE (docs/passes.md, "COCO")
+  std::string coco_categories = "material";  // --coco-categories
   // Set by the batch itself when it restarts past a job that timed out (see Watchdog): the first job to run, and
   // "done,failed,skipped,rendered,elapsed_ms" so far.
   std::optional<std::size_t> resume_at;
@@ -497,6 +498,7 @@ int run_batch(const BatchArguments& arguments) {
     request.outputs = job.outputs;
     request.camera_json = job.camera_json;
     request.coco = coco.has_value();
+    request.coco_categories = coco_categories_named(arguments.coco_categories);
     request.index = job.index;
     const std::string location = manifest_location(name, job.line);
     request.metadata = {{"glint:job", fmt::format("{} (job {})", location, job.index)}};
@@ -615,11 +617,12 @@ void add_batch_command(CLI::App& app, Action& run) {
                    "restarts itself)")
       ->type_name("S")
       ->check(positive_seconds());
-  command
-      ->add_option("--coco", arguments->coco,
-                   "also write the COCO instance annotations of every job rendered to FILE; with --shard I/N, "
-                   "FILE.I-of-N.json, for glint coco merge")
-      ->type_name("FILE");
+  CLI::Option* coco = command
+                          ->add_option("--coco", arguments->coco,
+                                       "also write the COCO instance annotations of every job rendered to FILE; with "
+                                       "--shard I/N, FILE.I-of-N.json, for glint coco merge")
+                          ->type_name("FILE");
+  add_coco_categories_option(*command, arguments->coco_categories, coco);
   command->add_option("--resume-at", arguments->resume_at)->group("");  // the batch's own restart (Watchdog)
   command->add_option("--resume-state", arguments->resume_state)->group("");
   command->add_flag("--skip-existing", arguments->skip_existing,

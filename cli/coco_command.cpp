@@ -64,6 +64,19 @@ int run_merge(const MergeArguments& arguments) {
 
 }  // namespace
 
+void add_coco_categories_option(CLI::App& command, std::string& value, CLI::Option* coco) {
+  command
+      .add_option("--coco-categories", value,
+                  "name the COCO categories after each instance's material (default) or the node that places it")
+      ->type_name("material|node")
+      ->check(CLI::IsMember({"material", "node"}))
+      ->needs(coco);
+}
+
+CocoCategories coco_categories_named(const std::string& value) {
+  return value == "node" ? CocoCategories::node : CocoCategories::material;
+}
+
 void add_coco_command(CLI::App& app, Action& run) {
   CLI::App* coco = app.add_subcommand("coco", "COCO annotation files (docs/passes.md, \"COCO\")");
   coco->require_subcommand(1);

@@ -33,6 +33,11 @@ class CocoOutput {
 // on one filesystem never write one file; `path` itself without shards.
 std::string shard_coco_path(const std::string& path, int shard_index, int shard_count);
 
+// --coco-categories material|node into `value` on `command`, meaningful only with `coco` (--coco) given.
+void add_coco_categories_option(CLI::App& command, std::string& value, CLI::Option* coco);
+// The categories a checked --coco-categories value names.
+CocoCategories coco_categories_named(const std::string& value);
+
 // The text coco_document writes, as files hold it.
 std::string coco_text(const nlohmann::json& document);
 

@@ -30,8 +30,9 @@ struct RenderArguments {
   std::vector<std::string> scenes;
   std::unique_ptr<RenderOptionBindings> options;
   std::vector<std::string> outputs;
-  std::optional<std::string> camera_json;  // --camera-json
-  std::optional<std::string> coco;         // --coco FILE (docs/passes.md, "COCO")
+  std::optional<std::string> camera_json;    // --camera-json
+  std::optional<std::string> coco;           // --coco FILE (docs/passes.md, "COCO")
+  std::string coco_categories = "material";  // --coco-categories
   std::optional<int> orbit;
   std::optional<int> frames;  // --frames N: N frames over the animation's duration
   bool json = false;
@@ -107,6 +108,7 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
     base.outputs = arguments.outputs.empty() ? std::vector<std::string>{"glint.png"} : arguments.outputs;
     base.camera_json = arguments.camera_json;
     base.coco = arguments.coco.has_value();
+    base.coco_categories = coco_categories_named(arguments.coco_categories);
     // A scene that cannot be loaded among several is rendered (and fails, and is reported) like the others.
     const auto loads = [&](const JobRequest& request) {
       try {
@@ -297,11 +299,13 @@ void add_render_command(CLI::App& app, Action& run) {
                    "also write the camera's intrinsics, extrinsics and each instance's pixels and box as JSON "
                    "(docs/passes.md); a name or output template")
       ->type_name("FILE");
-  command
-      ->add_option("--coco", arguments->coco,
-                   "also write COCO instance annotations (RLE masks, boxes, areas; categories from materials) of "
-                   "every view to FILE (docs/passes.md)")
-      ->type_name("FILE");
+  CLI::Option* coco =
+      command
+          ->add_option("--coco", arguments->coco,
+                       "also write COCO instance annotations (RLE masks, boxes, areas; categories from materials or "
+                       "nodes) of every view to FILE (docs/passes.md)")
+          ->type_name("FILE");
+  add_coco_categories_option(*command, arguments->coco_categories, coco);
   command
       ->add_option("--frames", arguments->frames,
                    "a sequence of N frames over the glTF animation's duration, first and last instant included; "

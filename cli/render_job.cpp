@@ -592,7 +592,8 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
     result.gl_info.vendor = "glint";
     for (const std::string& warning : result.reference->warnings) warn(result.warnings, request.location, warning);
   }
-  if (request.coco) result.coco = coco_image(scene, job.passes, request.index, outputs.front().first);
+  if (request.coco)
+    result.coco = coco_image(scene, job.passes, request.index, outputs.front().first, request.coco_categories);
   if (job.camera_json || request.coco) {
     if (job.camera_json) job.camera_json_text = camera_record(scene, settings, job.passes).dump(2) + "\n";
     if (ids_for_the_record) {

@@ -37,8 +37,9 @@ struct JobRequest {
   std::vector<std::string> outputs;  // file names or output templates (batch/output_template.h)
   // --camera-json: the camera record's file name or template (docs/passes.md, "Camera JSON"); none: not written.
   std::optional<std::string> camera_json;
-  bool coco = false;      // --coco: the result carries the frame's COCO annotations
-  std::size_t index = 0;  // {index}
+  bool coco = false;                                          // --coco: the result carries the frame's COCO annotations
+  CocoCategories coco_categories = CocoCategories::material;  // --coco-categories
+  std::size_t index = 0;                                      // {index}
   std::size_t frame = 0;  // {frame}: a sequence's frame (--time START:END:STEP, --frames N)
   std::vector<std::pair<std::string, std::string>> metadata;  // more keys for the images ("glint:job")
   // What this job's warnings on stderr start with, as its errors do: a batch job's "jobs.jsonl:3 (job 2)".

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <utility>
 
 #include "renderer/base/errors.h"
 
@@ -45,7 +46,24 @@ std::string compressed_rle(const std::vector<std::uint32_t>& counts) {
   return out;
 }
 
-CocoImage coco_image(const Scene& scene, const FramePasses& passes, std::size_t order, std::string file_name) {
+const char* to_string(CocoCategories categories) {
+  return categories == CocoCategories::node ? "node" : "material";
+}
+
+namespace {
+
+std::string category_of(const Scene& scene, std::size_t instance, CocoCategories categories) {
+  const Instance& placed = scene.instances.at(instance);
+  if (categories == CocoCategories::node)
+    return placed.name.empty() ? fmt::format("instance {}", instance) : placed.name;
+  const Material& material = scene.materials.at(placed.material);
+  return material.name.empty() ? fmt::format("material {}", placed.material) : material.name;
+}
+
+}  // namespace
+
+CocoImage coco_image(const Scene& scene, const FramePasses& passes, std::size_t order, std::string file_name,
+                     CocoCategories categories) {
   const PassLayer* ids = passes.find(PassKind::instance_id);
   GLINT_CHECK(ids != nullptr);
   CocoImage image;
@@ -64,9 +82,8 @@ CocoImage coco_image(const Scene& scene, const FramePasses& passes, std::size_t 
       CocoAnnotation& annotation = at->second;
       if (added) {
         annotation.instance_id = id;
-        const Material& material = scene.materials.at(scene.instances[id - 1].material);
-        annotation.category =
-            material.name.empty() ? fmt::format("material {}", scene.instances[id - 1].material) : material.name;
+        annotation.category = category_of(scene, id - 1, categories);
+        annotation.supercategory = to_string(categories);
         annotation.box = {static_cast<int>(x), static_cast<int>(y), static_cast<int>(x), static_cast<int>(y)};
       }
       ++annotation.area;
@@ -106,7 +123,8 @@ nlohmann::json coco_document(std::vector<CocoImage> images) {
     for (const CocoAnnotation& annotation : image.annotations) {
       auto [at, added] = category_ids.try_emplace(annotation.category, category_ids.size() + 1);
       if (added)
-        categories.push_back({{"id", at->second}, {"name", annotation.category}, {"supercategory", "material"}});
+        categories.push_back(
+            {{"id", at->second}, {"name", annotation.category}, {"supercategory", annotation.supercategory}});
       annotations.push_back({{"id", ++annotation_id},
                              {"image_id", image_id},
                              {"category_id", at->second},
@@ -131,12 +149,13 @@ std::vector<CocoImage> coco_images(const nlohmann::json& document, const std::st
   for (const char* key : {"images", "annotations", "categories"}) {
     if (!document.contains(key) || !document[key].is_array()) fail(fmt::format("/{}", key), "expected an array");
   }
-  std::map<std::size_t, std::string> category_names;
-  std::map<std::size_t, std::size_t> image_index;  // COCO id -> index into `images`
+  std::map<std::size_t, std::pair<std::string, std::string>> category_names;  // id -> name, supercategory
+  std::map<std::size_t, std::size_t> image_index;                             // COCO id -> index into `images`
   std::vector<CocoImage> images;
   try {
     for (const nlohmann::json& category : document["categories"])
-      category_names[category.at("id").get<std::size_t>()] = category.at("name").get<std::string>();
+      category_names[category.at("id").get<std::size_t>()] = {category.at("name").get<std::string>(),
+                                                              category.at("supercategory").get<std::string>()};
     for (const nlohmann::json& entry : document["images"]) {
       CocoImage image;
       image.order = entry.at("glint_order").get<std::size_t>();
@@ -153,7 +172,8 @@ std::vector<CocoImage> coco_images(const nlohmann::json& document, const std::st
       if (image == image_index.end() || category == category_names.end())
         fail(fmt::format("/annotations/{}", i), "names an image or category the file does not have");
       CocoAnnotation annotation;
-      annotation.category = category->second;
+      annotation.category = category->second.first;
+      annotation.supercategory = category->second.second;
       annotation.instance_id = entry.at("glint_instance_id").get<std::uint32_t>();
       annotation.rle = entry.at("segmentation").at("counts").get<std::string>();
       annotation.area = entry.at("area").get<std::size_t>();

@@ -1,8 +1,8 @@
 #pragma once
 // COCO instance annotations from the instance ID pass (docs/passes.md, "COCO"): one image entry per frame, one
-// annotation per instance it shows, with its category (the instance's material's name), its mask as COCO's compressed
-// RLE (what pycocotools' mask.decode reads), its box and area. A run's frames are gathered in their order and numbered
-// once, so that shards merged (glint coco merge) make the very file a single process would have written.
+// annotation per instance it shows, with its category (its material's name, or its node's), its mask as COCO's
+// compressed RLE (what pycocotools' mask.decode reads), its box and area. A run's frames are gathered in their order
+// and numbered once, so that shards merged (glint coco merge) make the very file a single process would have written.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -15,8 +15,13 @@
 
 namespace glint {
 
+// What an annotation's category is named after: the instance's material, or the scene node that places it.
+enum class CocoCategories { material, node };
+const char* to_string(CocoCategories categories);  // "material", "node": the categories' supercategory
+
 struct CocoAnnotation {
   std::string category;
+  std::string supercategory = "material";
   std::uint32_t instance_id = 0;
   std::string rle;  // COCO's compressed counts of the mask, column by column
   std::size_t area = 0;
@@ -30,8 +35,10 @@ struct CocoImage {
   std::vector<CocoAnnotation> annotations;  // by instance ID
 };
 
-// The frame's annotations from `passes`, which must hold the instance ID pass.
-CocoImage coco_image(const Scene& scene, const FramePasses& passes, std::size_t order, std::string file_name);
+// The frame's annotations from `passes`, which must hold the instance ID pass, in categories named by `categories`
+// (an unnamed material or node: "material N", "instance N" by its index).
+CocoImage coco_image(const Scene& scene, const FramePasses& passes, std::size_t order, std::string file_name,
+                     CocoCategories categories = CocoCategories::material);
 
 // The COCO file of `images`: images numbered from 1 in their order, categories in the order they first appear,
 // annotations numbered from 1 image by image.

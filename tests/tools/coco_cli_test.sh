@@ -100,11 +100,22 @@ cmp -s one.json merged.json || fail "the merged file differs from the single pro
 python3 -c "import json; d = json.load(open('one.json')); assert len(d['images']) == 7 and d['annotations'], d" ||
   fail "one.json has not the 7 images"
 
+# Categories named by the nodes: the crates' instances have no names, so each is "instance N"; merged shards agree.
+"$glint" batch jobs.jsonl --coco nodes.json --coco-categories node 2>/dev/null
+for shard in 0 1; do "$glint" batch jobs.jsonl --shard "$shard/2" --coco nodes_sharded.json --coco-categories node 2>/dev/null; done
+"$glint" coco merge nodes_merged.json nodes_sharded.0-of-2.json nodes_sharded.1-of-2.json >/dev/null
+cmp -s nodes.json nodes_merged.json || fail "the merged node categories differ from the single process's"
+python3 -c "import json; c = json.load(open('nodes.json'))['categories']; \
+assert sorted(x['name'] for x in c) == ['instance %d' % i for i in range(5)] and {x['supercategory'] for x in c} == {'node'}, c" ||
+  fail "nodes.json's categories are not the five instances"
+
 set +e
+"$glint" batch jobs.jsonl --coco-categories node 2>err3.txt; code3=$?
 "$glint" batch jobs.jsonl --coco never.json --job-timeout 10 2>err.txt; code=$?
 "$glint" coco merge never.json jobs.jsonl 2>err2.txt; code2=$?
 set -e
 [[ $code == 2 ]] && grep -q 'restarts it' err.txt || fail "--coco with --job-timeout: exit $code, $(cat err.txt)"
 [[ $code2 == 3 ]] && grep -q 'jobs.jsonl' err2.txt || fail "merging a file that is not COCO: exit $code2, $(cat err2.txt)"
+[[ $code3 == 2 ]] && grep -q 'requires --coco' err3.txt || fail "--coco-categories alone: exit $code3, $(cat err3.txt)"
 [[ ! -e never.json ]] || fail "a refused command left never.json"
 echo "coco_cli_test: all checks passed"

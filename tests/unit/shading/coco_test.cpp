@@ -88,14 +88,34 @@ TEST(Coco, AnnotationsComeFromTheIdPassColumnByColumn) {
   EXPECT_EQ(image.annotations[1].box, (std::array<int, 4>{0, 1, 1, 1}));
 }
 
+TEST(Coco, CategoriesFromNodesNameEachInstanceByItsNode) {
+  Scene scene;
+  scene.materials.resize(1);
+  scene.materials[0].name = "wood";
+  Instance a, b;
+  a.name = "chair";
+  scene.instances = {a, b};  // b: an unnamed node
+  FramePasses passes(2, 1, std::vector<PassKind>{PassKind::instance_id}, 0.0);
+  passes.find(PassKind::instance_id)->ids = {1, 2};
+  const CocoImage image = coco_image(scene, passes, 0, "a.png", CocoCategories::node);
+  ASSERT_EQ(image.annotations.size(), 2u);
+  EXPECT_EQ(image.annotations[0].category, "chair");
+  EXPECT_EQ(image.annotations[1].category, "instance 1") << "an unnamed node, by its instance's index";
+  EXPECT_EQ(image.annotations[0].supercategory, "node");
+  const nlohmann::json document = coco_document({image});
+  EXPECT_EQ(document["categories"][0]["supercategory"], "node");
+  EXPECT_EQ(coco_images(document, "coco.json")[0].annotations[1].supercategory, "node") << "kept through a merge";
+  EXPECT_EQ(coco_image(scene, passes, 0, "a.png").annotations[1].category, "wood") << "materials by default";
+}
+
 TEST(Coco, ImagesAreNumberedInTheirOrderAndSurviveAMerge) {
   CocoImage late, early;
   late.order = 9;
   late.file_name = "late.png";
-  late.annotations.push_back({"metal", 2, "321", 6, {1, 2, 3, 2}});
+  late.annotations.push_back({"metal", "material", 2, "321", 6, {1, 2, 3, 2}});
   early.order = 1;
   early.file_name = "early.png";
-  early.annotations.push_back({"wood", 1, "X15T32", 4, {0, 0, 2, 2}});
+  early.annotations.push_back({"wood", "material", 1, "X15T32", 4, {0, 0, 2, 2}});
   const nlohmann::json document = coco_document({late, early});
   EXPECT_EQ(document["images"][0]["file_name"], "early.png");
   EXPECT_EQ(document["images"][0]["id"], 1);
