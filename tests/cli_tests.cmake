@@ -171,6 +171,11 @@ set_tests_properties(cli.passes PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 # COCO annotations: masks against the ID pass, a sharded batch merged against one process (docs/passes.md, "COCO").
 add_test(NAME cli.coco COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/coco_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/coco)
 set_tests_properties(cli.coco PROPERTIES LABELS cli)
+# The Python snippet of docs/passes.md ("From Python"), run on glint's files (Debian's python3, with numpy).
+add_test(NAME cli.python_snippet
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/python_snippet_test.py $<TARGET_FILE:glint>
+                 ${PROJECT_SOURCE_DIR}/docs/passes.md ${GLINT_CLI_WORK}/python_snippet)
+set_tests_properties(cli.python_snippet PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 # Sequences of an animation in one process (docs/cli.md, "Sequences").
 add_test(NAME cli.sequences
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/sequence_cli_test.sh $<TARGET_FILE:glint> ${GLINT_GLTF_FIXTURES_DIR}
