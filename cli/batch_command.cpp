@@ -530,6 +530,12 @@ int run_batch(const BatchArguments& arguments) {
         confine_path(outputs[i], manifest_confinement(defaults.allow_external.value_or(false)), location, pointer,
                      quoted_for_message(outputs[i]));
       }
+      if (coco) {
+        for (const std::string& output : outputs) {
+          if (file_key(output) == file_key(coco->path()))
+            throw UsageError(fmt::format("{} is the --coco file", output), "give the job's files names of their own");
+        }
+      }
       skip = arguments.skip_existing && all_exist(outputs);
       if (!skip) {
         for (const std::string& output : outputs) {

@@ -147,7 +147,10 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
   }
   views = sequence_frames(arguments, layer, jobs, std::move(views));
   for (std::size_t i = 0; i < views.size(); ++i) views[i].index = i;
-  if (views.size() > 1) {
+  // The COCO file, written last, would replace an output of the same name.
+  const std::optional<std::filesystem::path> coco_file =
+      arguments.coco ? std::optional(std::filesystem::absolute(*arguments.coco).lexically_normal()) : std::nullopt;
+  if (views.size() > 1 || coco_file) {
     // Two views writing one file: refused before anything renders.
     std::map<std::filesystem::path, std::size_t> writers;
     std::set<std::filesystem::path> folders;
@@ -160,6 +163,10 @@ std::vector<JobRequest> plan_views(const RenderArguments& arguments, JobRenderer
       }
       for (const std::string& output : outputs) {
         const std::filesystem::path absolute = std::filesystem::absolute(output).lexically_normal();
+        if (coco_file && absolute == *coco_file)
+          throw UsageError(fmt::format("--coco {} is an output too", *arguments.coco),
+                           "give it a .json name of its own");
+        if (views.size() == 1) continue;
         const auto [at, first] = writers.emplace(absolute, view.index);
         if (!first)
           throw UsageError(

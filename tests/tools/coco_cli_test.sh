@@ -110,6 +110,9 @@ assert sorted(x['name'] for x in c) == ['instance %d' % i for i in range(5)] and
   fail "nodes.json's categories are not the five instances"
 
 set +e
+"$glint" render -W 16 -H 12 --orbit 2 -o 'same{index}.png' --coco same0.png 2>err4.txt; code4=$?
+printf '%s\n' '{"outputs": ["k0.png"], "width": 16, "height": 12}' '{"outputs": ["k1.png"], "width": 16, "height": 12}' >k.jsonl
+"$glint" batch k.jsonl --coco k1.png >k.out 2>/dev/null; code5=$?
 "$glint" batch jobs.jsonl --coco-categories node 2>err3.txt; code3=$?
 "$glint" batch jobs.jsonl --coco never.json --job-timeout 10 2>err.txt; code=$?
 "$glint" coco merge never.json jobs.jsonl 2>err2.txt; code2=$?
@@ -117,5 +120,9 @@ set -e
 [[ $code == 2 ]] && grep -q 'restarts it' err.txt || fail "--coco with --job-timeout: exit $code, $(cat err.txt)"
 [[ $code2 == 3 ]] && grep -q 'jobs.jsonl' err2.txt || fail "merging a file that is not COCO: exit $code2, $(cat err2.txt)"
 [[ $code3 == 2 ]] && grep -q 'requires --coco' err3.txt || fail "--coco-categories alone: exit $code3, $(cat err3.txt)"
+[[ $code4 == 2 && ! -e same0.png && ! -e same1.png ]] && grep -q 'is an output too' err4.txt ||
+  fail "--coco naming an output: exit $code4, $(cat err4.txt)"
+[[ $code5 == 1 && -f k0.png ]] && grep -q '"error":"k1.png is the --coco file"' k.out ||
+  fail "a batch job writing the --coco file: exit $code5, $(cat k.out)"
 [[ ! -e never.json ]] || fail "a refused command left never.json"
 echo "coco_cli_test: all checks passed"
