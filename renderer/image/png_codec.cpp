@@ -699,6 +699,26 @@ std::vector<png_text> png_texts(const EncodeOptions& options, const std::string&
   return texts;
 }
 
+// `data`, the image's deflated rows, as the PNG file `file` in the format `job` gives (size, bit depth, colour type,
+// transfer), with `texts` as its text chunks.
+void write_png_file(const fs::path& file, const std::string& name, PngWriteJob job, std::vector<png_text>& texts,
+                    const std::vector<unsigned char>& data) {
+  FILE* stream = std::fopen(file.c_str(), "wb");
+  if (!stream) throw OutputError(name, "cannot write: " + errno_message(errno));
+  PngErrorState state{};
+  PngWriteHandle handle(stream, &state);
+  if (!handle.valid()) throw OutputError(name, "cannot write PNG: out of memory");
+  job.png = handle.png();
+  job.info = handle.info();
+  job.file = handle.file();
+  job.texts = texts.data();
+  job.text_count = static_cast<int>(texts.size());
+  job.image_data = data.data();
+  job.image_data_size = data.size();
+  if (!run_png_write(job)) throw OutputError(name, fmt::format("cannot write PNG: {}", state.message));
+  if (!handle.close()) throw OutputError(name, "cannot write: " + errno_message(errno));
+}
+
 }  // namespace
 
 void write_png_gray16(int width, int height, std::span<const std::uint16_t> values, const fs::path& file,
@@ -726,27 +746,14 @@ void write_png_gray16(int width, int height, std::span<const std::uint16_t> valu
     throw OutputError(name, "cannot write PNG: zlib could not compress the image");
   data.resize(compressed_size);
 
-  FILE* stream = std::fopen(file.c_str(), "wb");
-  if (!stream) throw OutputError(name, "cannot write: " + errno_message(errno));
-  PngErrorState state{};
-  PngWriteHandle handle(stream, &state);
-  if (!handle.valid()) throw OutputError(name, "cannot write PNG: out of memory");
   PngWriteJob job{};
-  job.png = handle.png();
-  job.info = handle.info();
-  job.file = handle.file();
   job.width = static_cast<png_uint_32>(width);
   job.height = static_cast<png_uint_32>(height);
   job.bit_depth = 16;
   job.color_type = PNG_COLOR_TYPE_GRAY;
   job.srgb = false;
   job.file_gamma = 1.0;  // data, not colour: no curve
-  job.texts = texts.data();
-  job.text_count = static_cast<int>(texts.size());
-  job.image_data = data.data();
-  job.image_data_size = data.size();
-  if (!run_png_write(job)) throw OutputError(name, fmt::format("cannot write PNG: {}", state.message));
-  if (!handle.close()) throw OutputError(name, "cannot write: " + errno_message(errno));
+  write_png_file(file, name, job, texts, data);
 }
 
 void write_png(const Image& image, const fs::path& file, const EncodeOptions& options, int segments,
@@ -756,33 +763,19 @@ void write_png(const Image& image, const fs::path& file, const EncodeOptions& op
     throw UsageError(fmt::format("PNG cannot be written with bit depth {} (use 8 or 16)", options.bit_depth));
   const int channels = options.write_alpha ? 4 : 3;
   std::vector<png_text> texts = png_texts(options, name);
-
-  FILE* stream = std::fopen(file.c_str(), "wb");
-  if (!stream) throw OutputError(name, "cannot write: " + errno_message(errno));
-  PngErrorState state{};
-  PngWriteHandle handle(stream, &state);
-  if (!handle.valid()) throw OutputError(name, "cannot write PNG: out of memory");
   std::vector<unsigned char> made_here;
   if (!image_data) made_here = PngDataWriter(image, options, channels, segments).deflate_image();
   const std::vector<unsigned char>& data = image_data ? *image_data : made_here;
   if (data.empty()) throw OutputError(name, "cannot write PNG: zlib could not compress the image");
 
   PngWriteJob job{};
-  job.png = handle.png();
-  job.info = handle.info();
-  job.file = handle.file();
   job.width = static_cast<png_uint_32>(image.width);
   job.height = static_cast<png_uint_32>(image.height);
   job.bit_depth = options.bit_depth;
   job.color_type = channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB;
   job.srgb = options.transfer == Transfer::srgb;
   job.file_gamma = 1.0 / options.gamma;
-  job.texts = texts.data();
-  job.text_count = static_cast<int>(texts.size());
-  job.image_data = data.data();
-  job.image_data_size = data.size();
-  if (!run_png_write(job)) throw OutputError(name, fmt::format("cannot write PNG: {}", state.message));
-  if (!handle.close()) throw OutputError(name, "cannot write: " + errno_message(errno));
+  write_png_file(file, name, job, texts, data);
 }
 
 std::vector<unsigned char> png_image_data(ImageView image, const EncodeOptions& options, int channels, int segments,
