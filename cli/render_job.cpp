@@ -290,14 +290,7 @@ Image render_with_reference_engine(const Scene& scene, const RenderSettings& set
 nlohmann::json id_mapping(const Scene& scene) {
   nlohmann::json instances = nlohmann::json::array(), materials = nlohmann::json::array(),
                  meshes = nlohmann::json::array();
-  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-    const InstanceIds ids = instance_ids(scene, i);
-    instances.push_back({{"id", ids.instance},
-                         {"name", scene.instances[i].name},
-                         {"path", scene.instances[i].source_path},
-                         {"material_id", ids.material},
-                         {"mesh_id", ids.mesh}});
-  }
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) instances.push_back(instance_record(scene, i));
   for (std::size_t i = 0; i < scene.materials.size(); ++i)
     materials.push_back({{"id", i + 1}, {"name", scene.materials[i].name}, {"path", scene.materials[i].source_path}});
   for (std::size_t i = 0; i < scene.meshes.size(); ++i)

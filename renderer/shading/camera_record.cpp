@@ -27,6 +27,18 @@ struct InstancePixels {
 
 }  // namespace
 
+nlohmann::json instance_record(const Scene& scene, std::size_t instance) {
+  const InstanceIds ids = instance_ids(scene, instance);
+  const Instance& placed = scene.instances.at(instance);
+  return {{"id", ids.instance},
+          {"name", placed.name},
+          {"path", placed.source_path},
+          {"mesh", scene.meshes.at(placed.mesh).name},
+          {"material", scene.materials.at(placed.material).name},
+          {"material_id", ids.material},
+          {"mesh_id", ids.mesh}};
+}
+
 nlohmann::json camera_record(const Scene& scene, const RenderSettings& settings, const FramePasses& passes) {
   const int width = settings.frame.width.value_or(scene.image.width);
   const int height = settings.frame.height.value_or(scene.image.height);
@@ -94,17 +106,9 @@ nlohmann::json camera_record(const Scene& scene, const RenderSettings& settings,
     }
   }
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-    const InstanceIds instance_id = instance_ids(scene, i);
-    const Instance& instance = scene.instances[i];
-    nlohmann::json entry = {{"id", instance_id.instance},
-                            {"name", instance.name},
-                            {"path", instance.source_path},
-                            {"mesh", scene.meshes.at(instance.mesh).name},
-                            {"material", scene.materials.at(instance.material).name},
-                            {"material_id", instance_id.material},
-                            {"mesh_id", instance_id.mesh}};
+    nlohmann::json entry = instance_record(scene, i);
     if (ids) {
-      const InstancePixels& at = seen[instance_id.instance];
+      const InstancePixels& at = seen[i + 1];
       entry["pixels"] = at.pixels;
       // COCO's [x, y, width, height] of the pixels it covers; null where it covers none.
       entry["box_xywh"] =

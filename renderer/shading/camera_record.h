@@ -11,6 +11,10 @@
 
 namespace glint {
 
+// An instance as the camera record and an ID pass's `glint:ids` mapping name it: its IDs (shading/pass_samples.h),
+// its glTF node's name, where the scene file defines it, its mesh's and material's names.
+nlohmann::json instance_record(const Scene& scene, std::size_t instance);
+
 // `passes` must hold the instance ID pass for the instances' pixels and boxes; without it they are left out.
 nlohmann::json camera_record(const Scene& scene, const RenderSettings& settings, const FramePasses& passes);
 
