@@ -12,30 +12,17 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/crates_renderer.h"
 #include "renderer/base/atomic_file.h"
-#include "renderer/loaders/json_scene.h"
 #include "renderer/render/frame_loop.h"
-#include "renderer/scene/scene_validate.h"
 
 namespace {
 
 using namespace glint;
+using glint::bench::crates;
+using glint::bench::renderer;
 
 constexpr int frames_per_loop = 16;
-
-const Scene& crates() {
-  static const Scene scene = [] {
-    Scene made = builtin_crates_scene({});
-    validate_scene(made);
-    return made;
-  }();
-  return scene;
-}
-
-Renderer& renderer() {
-  static Renderer shared(BackendKind::automatic, 0);
-  return shared;
-}
 
 std::filesystem::path output_folder() {
   static const std::filesystem::path folder = [] {

@@ -9,28 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "renderer/loaders/json_scene.h"
+#include "bench/crates_renderer.h"
 #include "renderer/render/attachments.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/scene_validate.h"
 
 namespace {
 
 using namespace glint;
-
-const Scene& crates() {
-  static const Scene scene = [] {
-    Scene made = builtin_crates_scene({});
-    validate_scene(made);
-    return made;
-  }();
-  return scene;
-}
-
-Renderer& renderer() {
-  static Renderer shared(BackendKind::automatic, 0);
-  return shared;
-}
+using glint::bench::crates;
+using glint::bench::renderer;
 
 void render_with(benchmark::State& state, const std::vector<PassKind>& passes) {
   const PreparedScene prepared = prepare_scene(crates());
