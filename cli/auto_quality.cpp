@@ -68,8 +68,7 @@ QualityChoice choose_quality(Renderer& renderer, const Scene& scene, const Rende
   const RenderSettings asked = settings_for_scene(scene, command_line);
   const std::string& text = *asked.frame.auto_quality;
   const QualityTarget target = *parse_quality_target(text);
-  const int width = asked.frame.width.value_or(scene.image.width);
-  const int height = asked.frame.height.value_or(scene.image.height);
+  const auto [width, height] = frame_size(scene.image, asked.frame);
   // The trial: at most 200 pixels wide, the aspect kept (at least 1 pixel each way).
   const double scale = std::min(1.0, 200.0 / width);
   const int trial_width = std::max(1, static_cast<int>(std::lround(width * scale)));

@@ -266,8 +266,8 @@ std::string reference_engine_name(const ReferenceStats& stats) {
 Image render_with_reference_engine(const Scene& scene, const RenderSettings& settings, FrameStats& frame,
                                    ReferenceStats& stats, ProgressLine* progress, FramePasses& passes) {
   if (progress) {
-    progress->stage(fmt::format("reference engine, {}x{}", settings.frame.width.value_or(scene.image.width),
-                                settings.frame.height.value_or(scene.image.height)),
+    progress->stage(fmt::format("reference engine, {}x{}", frame_size(scene.image, settings.frame).x,
+                                frame_size(scene.image, settings.frame).y),
                     0.0);
   }
   ReferenceImage exact = render_reference_exact(
@@ -556,8 +556,8 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
       if (settings.frame.engine == Engine::gl) {
         if (progress_) {
           const int ssaa = std::max(1, settings.frame.ssaa);
-          progress_->stage(fmt::format("drawing {}x{}{}", settings.frame.width.value_or(scene.image.width),
-                                       settings.frame.height.value_or(scene.image.height),
+          progress_->stage(fmt::format("drawing {}x{}{}", frame_size(scene.image, settings.frame).x,
+                                       frame_size(scene.image, settings.frame).y,
                                        ssaa > 1 ? fmt::format(" at {}x{} samples", ssaa, ssaa) : ""));
         }
         image = render_encoding_png(*prepared, drawn(settings), outputs, job);

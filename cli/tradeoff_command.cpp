@@ -246,8 +246,7 @@ int run_tradeoff(const TradeoffArguments& arguments) {
   const std::optional<std::filesystem::path> file = scene_path(arguments.scene);
   const Scene scene = load_scene(file, command_line);
   const RenderSettings settings = settings_for_scene(scene, command_line);
-  const int width = settings.frame.width.value_or(scene.image.width);
-  const int height = settings.frame.height.value_or(scene.image.height);
+  const auto [width, height] = frame_size(scene.image, settings.frame);
 
   // The reference: built-in spheres at reference_segments (JSON scenes); the rest as the command line says.
   std::optional<Scene> smooth;

@@ -150,8 +150,9 @@ class Tracer {
 
 Tracer::Tracer(const Scene& scene, const RenderSettings& settings, ReferenceStats& stats) {
   const FrameSettings& frame = settings.frame;
-  width_ = frame.width.value_or(scene.image.width);
-  height_ = frame.height.value_or(scene.image.height);
+  const glm::ivec2 size = frame_size(scene.image, frame);
+  width_ = size.x;
+  height_ = size.y;
   samples_ = frame.reference_samples;
   jitter_ = frame.reference_jitter;
   pass_sample_offset_ = frame.pass_sample_offset.value_or(glm::dvec2(0.5));
@@ -587,8 +588,9 @@ ReferenceImage render_reference_exact(const Scene& scene, const RenderSettings& 
   out.build_ms = elapsed_ms(build_start);
 
   ReferenceImage image;
-  image.width = settings.frame.width.value_or(scene.image.width);
-  image.height = settings.frame.height.value_or(scene.image.height);
+  const glm::ivec2 size = frame_size(scene.image, settings.frame);
+  image.width = size.x;
+  image.height = size.y;
   const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
   image.pixels.resize(pixels);
   image.surfaces.resize(pixels);

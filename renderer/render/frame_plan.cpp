@@ -35,8 +35,7 @@ std::size_t cheapest_band_bytes(std::size_t frame_bytes, std::size_t triangles) 
 FrameView frame_view(const Scene& scene, const RenderSettings& settings, const GlInfo& info) {
   FrameView view;
   view.ssaa = settings.frame.ssaa;
-  const int width = settings.frame.width.value_or(scene.image.width);
-  const int height = settings.frame.height.value_or(scene.image.height);
+  const auto [width, height] = frame_size(scene.image, settings.frame);
   const int limit = std::min({info.max_renderbuffer_size, info.max_viewport_width, info.max_viewport_height});
   if (static_cast<long long>(width) * view.ssaa > limit || static_cast<long long>(height) * view.ssaa > limit) {
     throw BackendError(fmt::format("image {}x{}{} exceeds this GL's limit of {} pixels per side ({})", width, height,

@@ -192,6 +192,11 @@ struct ImageSpec {
   std::string source_path = "/image";         // where the validator's messages point
 };
 
+// The size a frame of `image` is drawn at: `frame`'s width and height where given (-W, -H), else the scene's.
+inline glm::ivec2 frame_size(const ImageSpec& image, const FrameSettings& frame) {
+  return {frame.width.value_or(image.width), frame.height.value_or(image.height)};
+}
+
 // One thing a file holds, listed by `glint info` whether it is rendered or not (glTF: its scenes, cameras,
 // animations and lights).
 struct FileItem {

@@ -40,8 +40,7 @@ nlohmann::json instance_record(const Scene& scene, std::size_t instance) {
 }
 
 nlohmann::json camera_record(const Scene& scene, const RenderSettings& settings, const FramePasses& passes) {
-  const int width = settings.frame.width.value_or(scene.image.width);
-  const int height = settings.frame.height.value_or(scene.image.height);
+  const auto [width, height] = frame_size(scene.image, settings.frame);
   const FrameCamera frame = frame_camera(scene, settings.camera, static_cast<double>(width) / height);
   const Camera& camera = frame.camera;
   const double unit = frame.unit;
