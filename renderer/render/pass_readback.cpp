@@ -4,11 +4,8 @@
 
 #include <algorithm>
 #include <limits>
-#include <thread>
-#include <utility>
 
 #include "renderer/base/errors.h"
-#include "renderer/base/threads.h"
 #include "renderer/shading/pass_samples.h"
 
 namespace glint {
@@ -18,10 +15,6 @@ void PassReadback::start_frame(const RenderSettings& settings, const FrameView& 
   writer_.reset();
   out_ = nullptr;
   attachments_ = view.attachments;
-  if (!threads_ || settings.backend.threads != threads_requested_) {
-    threads_requested_ = settings.backend.threads;
-    threads_ = worker_threads(threads_requested_);  // reads the cgroup's quota: once, not every frame
-  }
   ssaa_ = view.ssaa;
   if (!settings.frame.passes.empty()) {
     out.reuse_for(view.width / view.ssaa, view.height / view.ssaa, settings.frame.passes);
@@ -88,20 +81,7 @@ void PassReadback::read_rows(const gl::Api& api, const RenderTarget& render_targ
 }
 
 void PassReadback::finish_frame() {
-  if (!out_) return;
-  // Rows in as many parts as the frame has threads: the GL's are idle by now, and each row is its own pixels'
-  // (PassWriter keeps no state per pixel). Small frames in one part: a thread costs more than they do.
-  const int height = out_->height;
-  const int parts = std::clamp(height / 64, 1, static_cast<int>(threads_));
-  std::vector<std::thread> helpers;
-  const auto rows_of = [&](int part) { return std::pair{height * part / parts, height * (part + 1) / parts}; };
-  for (int part = 1; part < parts; ++part) {
-    const auto [first, last] = rows_of(part);
-    helpers.emplace_back([this, first = first, last = last] { assemble_rows(first, last); });
-  }
-  const auto [first, last] = rows_of(0);
-  assemble_rows(first, last);
-  for (std::thread& helper : helpers) helper.join();
+  if (out_) assemble_rows(0, out_->height);
 }
 
 void PassReadback::clear(const gl::Api& api, const RenderTarget& render_target, AttachmentSet which) {

@@ -29,7 +29,7 @@ class PassReadback {
   // The pass attachments' GL rows [0, rows) of `render_target.resolved` (bound for reading) into their rows
   // [first_row, first_row + rows), counted from the bottom as the GL counts them.
   void read_rows(const gl::Api& api, const RenderTarget& render_target, int first_row, int rows);
-  // The passes from what was read, into start_frame's `out`, on the frame's worker threads (--threads).
+  // The passes from what was read, into start_frame's `out`.
   void finish_frame();
 
  private:
@@ -51,8 +51,6 @@ class PassReadback {
   std::optional<PassWriter> writer_;
   AttachmentSet attachments_ = color_only;
   int ssaa_ = 1;
-  unsigned threads_ = 0;  // worker_threads(threads_requested_), 0 until a frame asks
-  std::optional<int> threads_requested_;
 };
 
 }  // namespace glint

@@ -23,10 +23,5 @@ cmp -s "$work/pinned.png" "$work/asked.png" || fail "the reference image differs
 "$glint" render -W 640 -H 480 --threads 1 -o "$work/one.png" >/dev/null
 "$glint" render -W 640 -H 480 --threads 7 -o "$work/seven.png" >/dev/null
 cmp -s "$work/one.png" "$work/seven.png" || fail "the PNG differs between --threads 1 and --threads 7"
-# The passes, converted in parts of rows on the threads (320x240: 3 parts at 7 threads, 1 at 1).
-passes=(render -W 320 -H 240 --pass depth,normal,position,instance_id,albedo --exr-type float)
-"$glint" "${passes[@]}" --threads 1 -o "$work/one.exr" >/dev/null
-"$glint" "${passes[@]}" --threads 7 -o "$work/seven.exr" >/dev/null
-cmp -s "$work/one.exr" "$work/seven.exr" || fail "the passes differ between --threads 1 and --threads 7"
 if ((failures)); then exit 1; fi
 echo "threads_test: taskset -c 0 gives 1 thread, --threads 3 gives 3, outputs identical"
