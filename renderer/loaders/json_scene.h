@@ -45,12 +45,4 @@ Scene load_json_scene_text(std::string_view text, const std::string& display_nam
 // The built-in default scene: scenes/crates.json as compiled in, named "builtin:crates".
 Scene builtin_crates_scene(const std::vector<std::string>& set_overrides = {}, int max_vertices = default_max_vertices);
 
-// Applies one `--set PATH=VALUE` to a parsed scene document. PATH is a chain of keys separated by '.' with
-// [index] for array elements (`lights[0].attenuation`, `materials.crate.color`); VALUE is parsed as JSON and
-// taken as a string when it is not valid JSON (`--set textures.crate.file=wood.png`). Missing object keys are
-// created (the strict parse that follows rejects those the format does not know); array indices must exist.
-// A malformed assignment or a path that runs into a non-container is a UsageError (the document is then left
-// unchanged); `file` names the scene in its message.
-void apply_set_override(nlohmann::json& doc, const std::string& assignment, const std::string& file);
-
 }  // namespace glint

@@ -17,6 +17,7 @@
 #include "renderer/base/errors.h"
 #include "renderer/base/file_source.h"
 #include "renderer/base/strict_json.h"
+#include "renderer/loaders/set_overrides.h"
 
 namespace glint::embedded {
 extern const std::string_view crates_json;
