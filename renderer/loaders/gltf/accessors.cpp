@@ -12,6 +12,7 @@
 
 #include "renderer/base/errors.h"
 #include "renderer/loaders/gltf/document.h"
+#include "renderer/loaders/gltf/element_formats.h"
 
 namespace glint::gltf {
 namespace {

@@ -10,27 +10,24 @@
 
 #include "renderer/base/errors.h"
 #include "renderer/loaders/gltf/container.h"
+#include "renderer/loaders/gltf/document_properties.h"
+#include "renderer/loaders/gltf/element_formats.h"
 #include "renderer/scene/camera.h"
 
 namespace glint {
 namespace {
 
+using gltf_document::join;
 using nlohmann::json;
 
 constexpr const char* collections[] = {"accessors", "animations", "buffers", "bufferViews", "cameras",
                                        "images",    "materials",  "meshes",  "nodes",       "samplers",
                                        "scenes",    "skins",      "textures"};
 
-std::string join(const std::string& pointer, std::string_view key) {
-  return fmt::format("{}/{}", pointer, key);
-}
-std::string join(const std::string& pointer, std::size_t index) {
-  return fmt::format("{}/{}", pointer, index);
-}
-
-class DocumentChecker {
+class DocumentChecker : gltf_document::DocumentProperties {
  public:
-  DocumentChecker(const json& doc, const GltfDocumentContext& context) : doc_(doc), context_(context) {}
+  DocumentChecker(const json& doc, const GltfDocumentContext& context)
+      : DocumentProperties(doc, context.file), context_(context) {}
 
   void check() {
     if (!doc_.is_object()) fail("", "the document must be a JSON object");
@@ -79,147 +76,6 @@ class DocumentChecker {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
-    throw InputError(context_.file, pointer.empty() ? "/" : pointer, message);
-  }
-
-  static const json* find(const json& object, std::string_view key) {
-    if (!object.is_object()) return nullptr;
-    auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-  }
-  // object.extensions[name], when present.
-  static const json* extension(const json& object, std::string_view name) {
-    const json* extensions = find(object, "extensions");
-    return extensions ? find(*extensions, name) : nullptr;
-  }
-
-  bool uses(std::string_view name) const {
-    const json* used = find(doc_, "extensionsUsed");
-    return used && used->is_array() && std::find(used->begin(), used->end(), name) != used->end();
-  }
-
-  std::size_t size_of(const char* collection) const {
-    const json* found = find(doc_, collection);
-    return found ? found->size() : 0;
-  }
-
-  template <typename Check>
-  void each(const char* collection, Check check) {
-    const json* found = find(doc_, collection);
-    if (!found) return;
-    for (std::size_t i = 0; i < found->size(); ++i) check((*found)[i], fmt::format("/{}/{}", collection, i), i);
-  }
-
-  // An integer property in [low, high]; nullopt when absent and not required.
-  std::optional<std::int64_t> integer(const json& object, const std::string& pointer, std::string_view key,
-                                      std::int64_t low, std::int64_t high, bool required = false) const {
-    const json* value = find(object, key);
-    const std::string at = join(pointer, key);
-    if (!value) {
-      if (required) fail(pointer, fmt::format("property '{}' must be defined", key));
-      return std::nullopt;
-    }
-    if (!value->is_number_integer()) {
-      // 2.0 and 2 are the same JSON number, but the validator (INTEGER_WRITTEN_AS_FLOAT) and tinygltf want
-      // integers written as such.
-      fail(at, fmt::format("must be an integer, got {}", value->dump()));
-    }
-    if (value->is_number_unsigned() && value->get<std::uint64_t>() > static_cast<std::uint64_t>(high)) {
-      fail(at, fmt::format("value {} is out of range [{}, {}]", value->dump(), low, high));
-    }
-    const std::int64_t v = value->get<std::int64_t>();
-    if (v < low || v > high) fail(at, fmt::format("value {} is out of range [{}, {}]", v, low, high));
-    return v;
-  }
-
-  std::optional<double> number(const json& object, const std::string& pointer, std::string_view key, double low,
-                               double high, bool required = false) const {
-    const json* value = find(object, key);
-    if (!value) {
-      if (required) fail(pointer, fmt::format("property '{}' must be defined", key));
-      return std::nullopt;
-    }
-    if (!value->is_number()) fail(join(pointer, key), fmt::format("must be a number, got {}", value->dump()));
-    const double v = value->get<double>();
-    if (!std::isfinite(v) || v < low || v > high) {
-      fail(join(pointer, key), fmt::format("value {} is out of range [{}, {}]", v, low, high));
-    }
-    return v;
-  }
-
-  // An array of `length` finite numbers in [low, high] (any length when length is 0).
-  void numbers(const json& object, const std::string& pointer, std::string_view key, std::size_t length,
-               double low = -std::numeric_limits<double>::max(),
-               double high = std::numeric_limits<double>::max()) const {
-    const json* value = find(object, key);
-    if (!value) return;
-    const std::string at = join(pointer, key);
-    if (!value->is_array() || (length != 0 && value->size() != length)) {
-      fail(at, length ? fmt::format("must be an array of {} numbers", length) : "must be an array of numbers");
-    }
-    for (std::size_t i = 0; i < value->size(); ++i) {
-      const json& element = (*value)[i];
-      if (!element.is_number()) fail(join(at, i), "must be a number");
-      const double v = element.get<double>();
-      if (!std::isfinite(v) || v < low || v > high) fail(join(at, i), fmt::format("value {} is out of range", v));
-    }
-  }
-
-  std::optional<std::string> string(const json& object, const std::string& pointer, std::string_view key,
-                                    bool required = false) const {
-    const json* value = find(object, key);
-    if (!value) {
-      if (required) fail(pointer, fmt::format("property '{}' must be defined", key));
-      return std::nullopt;
-    }
-    if (!value->is_string()) fail(join(pointer, key), "must be a string");
-    return value->get<std::string>();
-  }
-
-  void one_of(const json& object, const std::string& pointer, std::string_view key,
-              std::initializer_list<std::string_view> allowed, bool required = false) const {
-    const auto value = string(object, pointer, key, required);
-    if (!value) return;
-    if (std::find(allowed.begin(), allowed.end(), *value) == allowed.end()) {
-      std::string list;
-      for (std::string_view a : allowed) list += fmt::format("{}'{}'", list.empty() ? "" : ", ", a);
-      fail(join(pointer, key), fmt::format("invalid value {}; valid values are {}", quoted_for_message(*value), list));
-    }
-  }
-
-  void integer_in(const json& object, const std::string& pointer, std::string_view key,
-                  std::initializer_list<std::int64_t> allowed, bool required = false) const {
-    const auto value = integer(object, pointer, key, std::numeric_limits<std::int64_t>::min(),
-                               std::numeric_limits<std::int64_t>::max(), required);
-    if (value && std::find(allowed.begin(), allowed.end(), *value) == allowed.end()) {
-      fail(join(pointer, key), fmt::format("invalid value {}", *value));
-    }
-  }
-
-  // An index into `collection`; returns it when present.
-  std::optional<std::size_t> reference(const json& object, const std::string& pointer, std::string_view key,
-                                       const char* collection, bool required = false) const {
-    const json* value = find(object, key);
-    if (!value) {
-      if (required) fail(pointer, fmt::format("property '{}' must be defined", key));
-      return std::nullopt;
-    }
-    return index_value(*value, join(pointer, key), collection);
-  }
-
-  std::size_t index_value(const json& value, const std::string& at, const char* collection) const {
-    if (!value.is_number_integer() ||
-        (value.is_number_integer() && !value.is_number_unsigned() && value.get<std::int64_t>() < 0)) {
-      fail(at, fmt::format("must be a non-negative integer index, got {}", value.dump()));
-    }
-    const std::uint64_t index = value.get<std::uint64_t>();
-    if (index >= size_of(collection)) {
-      fail(at, fmt::format("unresolved reference {}: there are {} {}", index, size_of(collection), collection));
-    }
-    return static_cast<std::size_t>(index);
-  }
-
   void check_asset() {
     const json* asset = find(doc_, "asset");
     if (!asset) fail("/", "property 'asset' must be defined");
@@ -565,8 +421,8 @@ class DocumentChecker {
       }
       const std::string attribute_at = join(at, semantic);
       if (!ok) {
-        fail(attribute_at, fmt::format("invalid accessor format {{{}, {}{}}} for {}", type, component_name(component),
-                                       normalized ? " normalized" : "", semantic));
+        fail(attribute_at, fmt::format("invalid accessor format {{{}, {}{}}} for {}", type,
+                                       gltf_component_name(component), normalized ? " normalized" : "", semantic));
       }
     }
     // Counts are compared with POSITION's, so the message names the attribute that differs.
@@ -592,31 +448,12 @@ class DocumentChecker {
       fail(at,
            fmt::format("invalid indices accessor format {{{}, {}}}; must be SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or "
                        "UNSIGNED_INT",
-                       accessor["type"].get<std::string>(), component_name(c)));
+                       accessor["type"].get<std::string>(), gltf_component_name(c)));
     }
     if (const auto view = accessor.find("bufferView"); view != accessor.end()) {
       if (buffer_view(view->get<std::size_t>()).contains("byteStride")) {
         fail(at, "the indices' bufferView must not have a byteStride");
       }
-    }
-  }
-
-  static std::string component_name(int component_type) {
-    switch (component_type) {
-      case 5120:
-        return "BYTE";
-      case 5121:
-        return "UNSIGNED_BYTE";
-      case 5122:
-        return "SHORT";
-      case 5123:
-        return "UNSIGNED_SHORT";
-      case 5125:
-        return "UNSIGNED_INT";
-      case 5126:
-        return "FLOAT";
-      default:
-        return std::to_string(component_type);
     }
   }
 
@@ -856,47 +693,11 @@ class DocumentChecker {
     }
   }
 
-  const json& doc_;
   const GltfDocumentContext& context_;
   std::vector<std::optional<std::size_t>> parents_;
 };
 
 }  // namespace
-
-int gltf_component_size(int component_type) {
-  switch (component_type) {
-    case 5120:
-    case 5121:
-      return 1;
-    case 5122:
-    case 5123:
-      return 2;
-    case 5125:
-    case 5126:
-      return 4;
-    default:
-      return 0;
-  }
-}
-
-int gltf_component_count(const std::string& type) {
-  if (type == "SCALAR") return 1;
-  if (type == "VEC2") return 2;
-  if (type == "VEC3") return 3;
-  if (type == "VEC4" || type == "MAT2") return 4;
-  if (type == "MAT3") return 9;
-  if (type == "MAT4") return 16;
-  return 0;
-}
-
-std::size_t gltf_element_size(int component_type, const std::string& type) {
-  const auto size = static_cast<std::size_t>(gltf_component_size(component_type));
-  // Matrix columns start on 4-byte boundaries (glTF 2.0, 3.6.2.4 "Data alignment").
-  if (type == "MAT2" && size == 1) return 8;
-  if (type == "MAT3" && size == 1) return 12;
-  if (type == "MAT3" && size == 2) return 24;
-  return size * static_cast<std::size_t>(gltf_component_count(type));
-}
 
 bool is_meshopt_fallback_buffer(const nlohmann::json& buffer) {
   if (!buffer.is_object() || !buffer.contains("extensions") || !buffer["extensions"].is_object()) return false;

@@ -51,10 +51,4 @@ bool is_meshopt_placeholder_buffer(const nlohmann::json& doc, std::size_t buffer
 // Throws InputError at the first problem, with the glTF path of the offending value.
 void check_gltf_document(const nlohmann::json& doc, const GltfDocumentContext& context);
 
-// glTF accessor geometry, shared with the data checks.
-int gltf_component_size(int component_type);        // 0 for an unknown type
-int gltf_component_count(const std::string& type);  // 0 for an unknown type
-// Bytes of one element, with the column padding glTF requires for 1- and 2-byte matrices.
-std::size_t gltf_element_size(int component_type, const std::string& type);
-
 }  // namespace glint
