@@ -565,9 +565,11 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
         // A value the machine cannot give is a warning, not an error (docs/cli.md, "Options that cannot apply").
         if (settings.frame.msaa > 1 && frame.samples < settings.frame.msaa) {
           warn(result.warnings, request.location,
-               fmt::format("--msaa {}: this GL gives at most {} samples per pixel (GL_MAX_SAMPLES), "
+               fmt::format("--msaa {}: this GL gives at most {} samples per pixel (GL_MAX_SAMPLES{}), "
                            "so the frame has {}",
-                           settings.frame.msaa, result.gl_info.max_samples, frame.samples));
+                           settings.frame.msaa, frame.samples,
+                           settings.frame.passes.empty() ? "" : ", and its integer and depth textures' limits",
+                           frame.samples));
         }
       }
     } catch (const ContextLostError&) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "renderer/base/errors.h"
 #include "renderer/gl/shader_features.h"
@@ -32,6 +33,15 @@ std::size_t cheapest_band_bytes(std::size_t frame_bytes, std::size_t triangles) 
 
 }  // namespace
 
+int most_samples(const GlInfo& info, AttachmentSet attachments) {
+  // Every attachment of a framebuffer holds the same number of samples, or it is incomplete.
+  const auto limit = [](int value) { return value > 0 ? value : std::numeric_limits<int>::max(); };
+  int most = std::min(limit(info.max_samples), limit(info.max_color_texture_samples));
+  if (has_attachment(attachments, Attachment::ids)) most = std::min(most, limit(info.max_integer_samples));
+  if (has_point_sampled(attachments)) most = std::min(most, limit(info.max_depth_texture_samples));
+  return std::max(1, most == std::numeric_limits<int>::max() ? 1 : most);
+}
+
 FrameView frame_view(const Scene& scene, const RenderSettings& settings, const GlInfo& info) {
   FrameView view;
   view.ssaa = settings.frame.ssaa;
@@ -53,11 +63,11 @@ FrameView frame_view(const Scene& scene, const RenderSettings& settings, const G
                        fmt::format("{} lights of one type; glint supports at most {}", count, max_lights_per_type));
     }
   }
-  view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, std::max(1, info.max_samples)) : 1;
+  view.attachments = pass_attachments(settings.frame.passes);
+  view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, most_samples(info, view.attachments)) : 1;
   view.sampling.lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
   view.sampling.filter = settings.frame.texture_filter;
   view.vertex_lighting = settings.frame.lighting == Lighting::vertex;
-  view.attachments = pass_attachments(settings.frame.passes);
   view.skip_texture_levels = settings.frame.skip_unsampled_texture_levels;
   view.depth = info.clip_control ? DepthConvention::reversed_zero_to_one : DepthConvention::standard;
   const FrameCamera camera = frame_camera(scene, settings.camera, static_cast<double>(view.width) / view.height);

@@ -99,17 +99,10 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
     check_complete();
   };
   if (samples > 1) {
-    // Every attachment holds the same number of samples or the framebuffer is incomplete, and a GL may allow fewer
-    // for integer (the IDs) and depth textures than for colour: the least of those the target needs.
-    const auto at_most = [this](GLenum limit) {
-      GLint value = 0;
-      api_.GetIntegerv(limit, &value);
-      return value > 0 ? static_cast<int>(value) : 1;
-    };
+    // The samples are frame_view's, within what every multisample texture allows (most_samples); the GL may still
+    // give fewer, and every attachment must get what the colour got.
     const bool depth_texture = has_point_sampled(attachments);
-    int asked = std::min(samples, at_most(GL_MAX_COLOR_TEXTURE_SAMPLES));
-    if (has_attachment(attachments, Attachment::ids)) asked = std::min(asked, at_most(GL_MAX_INTEGER_SAMPLES));
-    if (depth_texture) asked = std::min(asked, at_most(GL_MAX_DEPTH_TEXTURE_SAMPLES));
+    const int asked = samples;
     made->multisampled = gl::Framebuffer(api_);
     made->samples = asked;
     // The colour's texture first: the samples the GL gave it are the target's, and every other attachment's must be

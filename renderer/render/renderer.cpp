@@ -686,6 +686,7 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
     stats.anything_drawn = draw_frame(draws, scene, settings, view, render_target, layout, image, readback_ms, told);
   } catch (...) {
     if (told) (*told)(image, frame_abandoned);
+    spare_passes = std::exchange(passes, FramePasses{});  // half drawn: no one takes them, the next frame reuses them
     throw;
   }
   stats.draw_ms += elapsed_ms(draw_start) - readback_ms;

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "renderer/base/errors.h"
 #include "renderer/gl/shader_features.h"
 #include "renderer/loaders/json_scene.h"
+#include "renderer/render/attachments.h"
 
 namespace glint {
 namespace {
@@ -17,6 +20,28 @@ GlInfo gl_offering(int max_size, int max_samples, bool clip_control) {
   info.max_samples = max_samples;
   info.clip_control = clip_control;
   return info;
+}
+
+// A frame with passes has integer (IDs) and depth multisample textures: its samples are the least any of them allows,
+// so that the target, the bands and the resolve plan the same count; a limit of 1 means no MSAA at all.
+TEST(FramePlan, SamplesAreWhatEveryMultisampleTextureOfTheFrameAllows) {
+  GlInfo info = gl_offering(16384, 8, true);
+  info.max_color_texture_samples = 8;
+  info.max_integer_samples = 2;
+  info.max_depth_texture_samples = 4;
+  EXPECT_EQ(most_samples(info, pass_attachments({})), 8) << "colour only";
+  EXPECT_EQ(most_samples(info, pass_attachments(std::vector<PassKind>{PassKind::albedo})), 8) << "no depth texture";
+  EXPECT_EQ(most_samples(info, pass_attachments(std::vector<PassKind>{PassKind::depth})), 4) << "the depth's";
+  EXPECT_EQ(most_samples(info, pass_attachments(std::vector<PassKind>{PassKind::instance_id})), 2) << "the IDs'";
+  EXPECT_EQ(most_samples(GlInfo{}, color_only), 1) << "nothing known: no MSAA";
+  const Scene crates = builtin_crates_scene();
+  RenderSettings settings;
+  settings.frame.msaa = 8;
+  settings.frame.passes = {PassKind::instance_id};
+  info.max_integer_samples = 1;
+  EXPECT_EQ(frame_view(crates, settings, info).samples, 1) << "integer textures without MSAA: a single-sample frame";
+  settings.frame.passes.clear();
+  EXPECT_EQ(frame_view(crates, settings, info).samples, 8);
 }
 
 TEST(FramePlan, SizeIsTheScenesOrTheSettingsTimesTheSupersampling) {
