@@ -1,9 +1,9 @@
 // What the ground-truth passes cost (docs/passes.md, "Cost"): the built-in crates scene at 800x600 with glint's
 // defaults (MSAA 4), rendered to linear float with no pass, with each pass alone and with every pass, in one process.
 // The time is the renderer's whole frame (upload, draw, resolve, readback, and the passes' conversion on the CPU);
-// bytes_per_sample counts the multisample storage of one sample, colour and depth included, and pass_bytes what the
-// finished passes hold. Measurements only, never a pass/fail test.
-// Run: build/bench/glint_passes_benchmark [--benchmark_repetitions=5]
+// bytes_per_sample counts the multisample storage of one sample, colour and depth included (the point-sampled passes
+// take none: they are drawn single-sample), and pass_bytes what the finished passes hold. Measurements only, never a
+// pass/fail test. Run: build/bench/glint_passes_benchmark [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -37,7 +37,7 @@ void render_with(benchmark::State& state, const std::vector<PassKind>& passes) {
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["bytes_per_sample"] =
-      static_cast<double>(sample_bytes(Precision::rgba32f, pass_attachments(passes)) + 4);
+      static_cast<double>(sample_bytes(Precision::rgba32f, multisampled_part(pass_attachments(passes))) + 4);
   state.counters["pass_bytes"] = static_cast<double>(pass_bytes);
   // The phases of the whole run, per frame: where the passes' time goes.
   const auto per_frame = [&](double ms) { return ms / static_cast<double>(state.iterations()); };

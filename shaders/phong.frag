@@ -180,6 +180,10 @@ void main() {
   if (surface.a < material_params.x) discard;
 #endif
 
+#ifdef GLINT_PASSES_ONLY
+  // The point-sampled passes' own single-sample draw (docs/passes.md, "Edges"): the colour is masked, nothing is lit.
+  frag_color = vec4(0.0);
+#else
 #if defined(GLINT_UNLIT)
   vec3 linear_color = surface.rgb;
 #elif defined(GLINT_VERTEX_LIGHTING)
@@ -204,6 +208,7 @@ void main() {
   frag_color = vec4(linear_color, surface.a);
 #else
   frag_color = vec4(linear_color, 1.0);  // opaque and mask: alpha is coverage, never translucency
+#endif
 #endif
 #ifdef GLINT_PASS_GEOMETRY
   pass_geometry = vec4(view_position, 1.0);

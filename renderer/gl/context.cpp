@@ -58,8 +58,6 @@ void Context::finish_setup(BackendKind backend, std::string device, const ProcLo
   info_.max_renderbuffer_size = gl_integer(api_, GL_MAX_RENDERBUFFER_SIZE);
   info_.max_samples = gl_integer(api_, GL_MAX_SAMPLES);
   info_.max_color_texture_samples = gl_integer(api_, GL_MAX_COLOR_TEXTURE_SAMPLES);
-  info_.max_integer_samples = gl_integer(api_, GL_MAX_INTEGER_SAMPLES);
-  info_.max_depth_texture_samples = gl_integer(api_, GL_MAX_DEPTH_TEXTURE_SAMPLES);
   if (info_.major * 10 + info_.minor >= 46 || has_extension(api_, "GL_EXT_texture_filter_anisotropic") ||
       has_extension(api_, "GL_ARB_texture_filter_anisotropic")) {
     info_.max_anisotropy = gl_integer(api_, GL_MAX_TEXTURE_MAX_ANISOTROPY);

@@ -83,9 +83,9 @@ namespace glint::gl {
   X(GetUniformBlockIndex, PFNGLGETUNIFORMBLOCKINDEXPROC)                     \
   X(UniformBlockBinding, PFNGLUNIFORMBLOCKBINDINGPROC)                       \
   X(GetUniformLocation, PFNGLGETUNIFORMLOCATIONPROC)                         \
-  X(Uniform1f, PFNGLUNIFORM1FPROC)                                           \
   X(Uniform1i, PFNGLUNIFORM1IPROC)                                           \
   X(Uniform2i, PFNGLUNIFORM2IPROC)                                           \
+  X(Uniform4fv, PFNGLUNIFORM4FVPROC)                                         \
   X(DrawArrays, PFNGLDRAWARRAYSPROC)                                         \
   X(DrawElements, PFNGLDRAWELEMENTSPROC)                                     \
   X(DrawArraysInstanced, PFNGLDRAWARRAYSINSTANCEDPROC)                       \

@@ -16,9 +16,9 @@ struct GlInfo {
   int max_texture_size = 0;
   int max_renderbuffer_size = 0;
   int max_samples = 0;
-  // Multisample textures, which glint's resolve reads: the colour's always, with ground-truth passes the IDs' (an
-  // integer format) and the depth's. 0: not queried (no limit).
-  int max_color_texture_samples = 0, max_integer_samples = 0, max_depth_texture_samples = 0;
+  // Multisample colour textures, which glint's resolve reads (the colour's and the albedo pass's; every other pass is
+  // single-sample). 0: not queried (no limit).
+  int max_color_texture_samples = 0;
   int max_anisotropy = 0;  // GL_MAX_TEXTURE_MAX_ANISOTROPY; 0 without anisotropic filtering
   int max_viewport_width = 0, max_viewport_height = 0;
 };

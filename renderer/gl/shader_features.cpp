@@ -9,6 +9,7 @@ extern const std::string_view phong_vert;
 extern const std::string_view phong_frag;
 extern const std::string_view resolve_vert;
 extern const std::string_view resolve_frag;
+extern const std::string_view clear_frag;
 }  // namespace glint::shaders
 
 namespace glint {
@@ -64,14 +65,21 @@ std::string shader_source(const ShaderKey& key, bool fragment_stage) {
   return source;
 }
 
-std::string resolve_shader_source(int samples, bool fragment_stage, const ShaderKey& passes, int pass_sample) {
-  std::string source =
-      fmt::format("#version 330 core\n#define GLINT_SAMPLES {}\n#define GLINT_PASS_SAMPLE {}\n", samples, pass_sample);
+std::string resolve_shader_source(int samples, bool fragment_stage, const ShaderKey& passes) {
+  std::string source = fmt::format("#version 330 core\n#define GLINT_SAMPLES {}\n", samples);
   for (const ShaderFeatureRow& row : shader_features) {
     if (is_pass_feature(row.feature) && passes.has(row.feature)) source += fmt::format("#define {}\n", row.define);
   }
   source += "#line 1 1\n";
   source += fragment_stage ? shaders::resolve_frag : shaders::resolve_vert;
+  return source;
+}
+
+std::string clear_shader_source(bool albedo, bool fragment_stage) {
+  std::string source = "#version 330 core\n";
+  if (albedo) source += "#define GLINT_PASS_ALBEDO\n";
+  source += "#line 1 1\n";
+  source += fragment_stage ? shaders::clear_frag : shaders::resolve_vert;
   return source;
 }
 

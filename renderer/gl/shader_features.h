@@ -41,6 +41,7 @@ enum class ShaderFeature : std::uint8_t {
   pass_uv,
   pass_ids,
   pass_albedo,
+  passes_only,
 };
 
 struct ShaderFeatureRow {
@@ -51,7 +52,7 @@ struct ShaderFeatureRow {
 };
 
 // In the order descriptions list them and the defines are written.
-inline constexpr std::array<ShaderFeatureRow, 28> shader_features{{
+inline constexpr std::array<ShaderFeatureRow, 29> shader_features{{
     {ShaderFeature::textured, "textured", "GLINT_TEXTURED", "base colour x an sRGB texture on unit 0"},
     {ShaderFeature::specular, "specular", "GLINT_SPECULAR", "a non-black specular colour: the Phong lobe"},
     {ShaderFeature::attenuation, "attenuation", "GLINT_ATTENUATION", "a point or spot light has k > 0"},
@@ -95,6 +96,8 @@ inline constexpr std::array<ShaderFeatureRow, 28> shader_features{{
      "writes the instance, material and mesh IDs to attachment 5"},
     {ShaderFeature::pass_albedo, "pass-albedo", "GLINT_PASS_ALBEDO",
      "writes the unlit surface colour and coverage to attachment 6"},
+    {ShaderFeature::passes_only, "passes-only", "GLINT_PASSES_ONLY",
+     "MSAA with point-sampled passes: their single-sample draw, no lighting (docs/passes.md, \"Edges\")"},
 }};
 
 constexpr int max_lights_per_type = 64;  // 3 x 64 lights x 64 bytes fits the 16 KiB minimum block size
@@ -126,8 +129,10 @@ std::string shader_source(const ShaderKey& key, bool fragment_stage);
 // The features that write a ground-truth pass (pass_geometry ... pass_albedo).
 bool is_pass_feature(ShaderFeature feature);
 
-// The MSAA resolve program's stages (shaders/resolve.*) for `samples` samples per pixel, resolving the passes whose
-// features `passes` has too, the unfiltered ones as sample `pass_sample`.
-std::string resolve_shader_source(int samples, bool fragment_stage, const ShaderKey& passes = {}, int pass_sample = 0);
+// The MSAA resolve program's stages (shaders/resolve.*) for `samples` samples per pixel, resolving the filtered passes
+// whose features `passes` has too and clearing the point-sampled ones it has.
+std::string resolve_shader_source(int samples, bool fragment_stage, const ShaderKey& passes = {});
+// The clear-by-draw program's stages (shaders/clear.frag over resolve.vert's triangle), with the albedo or without.
+std::string clear_shader_source(bool albedo, bool fragment_stage);
 
 }  // namespace glint

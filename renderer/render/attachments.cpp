@@ -66,6 +66,19 @@ ShaderKey with_pass_outputs(ShaderKey key, AttachmentSet attachments) {
   return key;
 }
 
+ShaderKey point_pass_key(ShaderKey key, AttachmentSet attachments) {
+  for (const ShaderFeature lighting :
+       {ShaderFeature::specular, ShaderFeature::attenuation, ShaderFeature::emissive, ShaderFeature::emissive_textured,
+        ShaderFeature::emissive_uv1, ShaderFeature::vertex_lighting, ShaderFeature::metallic_roughness_textured,
+        ShaderFeature::metallic_roughness_uv1, ShaderFeature::occlusion_textured, ShaderFeature::occlusion_uv1}) {
+    key.set(lighting, false);
+  }
+  for (int i = 1; i < attachment_count; ++i) key.set(pass_feature(static_cast<Attachment>(i)), false);
+  key.point_lights = key.directional_lights = key.spot_lights = 0;
+  key = with_pass_outputs(key, static_cast<AttachmentSet>(attachments & point_sampled_attachments));
+  return key.set(ShaderFeature::passes_only);
+}
+
 std::size_t sample_bytes(Precision precision, AttachmentSet set) {
   std::size_t bytes = 0;
   switch (precision) {

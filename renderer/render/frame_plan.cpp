@@ -33,12 +33,10 @@ std::size_t cheapest_band_bytes(std::size_t frame_bytes, std::size_t triangles) 
 
 }  // namespace
 
-int most_samples(const GlInfo& info, AttachmentSet attachments) {
+int most_samples(const GlInfo& info) {
   // Every attachment of a framebuffer holds the same number of samples, or it is incomplete.
   const auto limit = [](int value) { return value > 0 ? value : std::numeric_limits<int>::max(); };
-  int most = std::min(limit(info.max_samples), limit(info.max_color_texture_samples));
-  if (has_attachment(attachments, Attachment::ids)) most = std::min(most, limit(info.max_integer_samples));
-  if (has_point_sampled(attachments)) most = std::min(most, limit(info.max_depth_texture_samples));
+  const int most = std::min(limit(info.max_samples), limit(info.max_color_texture_samples));
   return std::max(1, most == std::numeric_limits<int>::max() ? 1 : most);
 }
 
@@ -64,7 +62,7 @@ FrameView frame_view(const Scene& scene, const RenderSettings& settings, const G
     }
   }
   view.attachments = pass_attachments(settings.frame.passes);
-  view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, most_samples(info, view.attachments)) : 1;
+  view.samples = settings.frame.msaa > 1 ? std::min(settings.frame.msaa, most_samples(info)) : 1;
   view.sampling.lod_bias = static_cast<float>(settings.frame.texture_lod_bias);
   view.sampling.filter = settings.frame.texture_filter;
   view.vertex_lighting = settings.frame.lighting == Lighting::vertex;
@@ -110,7 +108,7 @@ BandLayout band_layout(PixelRect reached, const FrameView& view, const FrameSett
     return layout;
   }
   layout.band_rows = band_rows_for(layout.area.width(), layout.area.height(), view.samples, frame.precision, triangles,
-                                   frame.multisample_band_bytes, pass_attachments(frame.passes));
+                                   frame.multisample_band_bytes, multisampled_part(pass_attachments(frame.passes)));
   layout.bands = (layout.area.height() + layout.band_rows - 1) / layout.band_rows;
   return layout;
 }

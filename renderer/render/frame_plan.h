@@ -40,9 +40,10 @@ struct FrameView {
 // The frame `settings` ask of `scene` on a GL that offers `info`: BackendError (exit 4) for an image larger than
 // the GL draws, InputError (exit 3) for more lights of one type than a program holds; MSAA samples within the GL's.
 FrameView frame_view(const Scene& scene, const RenderSettings& settings, const GlInfo& info);
-// The most MSAA samples a frame with `attachments` can have on the GL `info` describes: GL_MAX_SAMPLES, lowered by
-// what its multisample textures allow (the colour's, and with passes the IDs' and the depth's); 1 where none is known.
-int most_samples(const GlInfo& info, AttachmentSet attachments);
+// The most MSAA samples a frame can have on the GL `info` describes: GL_MAX_SAMPLES, lowered by what its multisample
+// colour textures allow (the colour's and the albedo's); 1 where none is known. The passes never lower it: those
+// that are not filtered are drawn single-sample (attachments.h).
+int most_samples(const GlInfo& info);
 
 // MSAA in bands (docs/dev/architecture.md, "MSAA in bands"): multisample colour and depth are allocated for a band of
 // rows of at most FrameSettings::multisample_band_bytes, and the frame is drawn and resolved band by band, each

@@ -113,55 +113,36 @@ void PassReadback::assemble_rows(int first_y, int last_y) {
   const AttachmentSet attachments = attachments_;
   const bool geometry = has_attachment(attachments, Attachment::geometry);
   const auto drawn_width = static_cast<std::size_t>(raw_.width);
-  // One sample for every pixel, each field it uses written again: its zeroing (a `rep stos`) cost more than the rest.
-  PassSample sample;
+  const auto row_of = [&](Attachment attachment, std::size_t first) {
+    return has_attachment(attachments, attachment) ? at(static_cast<int>(attachment), first) : nullptr;
+  };
   for (int y = first_y; y < last_y; ++y) {
+    const std::size_t row_start = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    if (writer.wants_samples()) {
+      // The sub-pixel s / 2 from the left and from the bottom: GL row (height - 1 - y) * s + s / 2 of the readback.
+      const std::size_t first =
+          static_cast<std::size_t>((height - 1 - y) * s + s / 2) * drawn_width + static_cast<std::size_t>(s / 2);
+      PassRowSource source;
+      source.geometry = geometry ? at(static_cast<int>(Attachment::geometry), first) : nullptr;
+      source.normal = row_of(Attachment::normal, first);
+      source.geometric_normal = row_of(Attachment::geometric_normal, first);
+      source.uv = row_of(Attachment::uv, first);
+      source.ids = has_attachment(attachments, Attachment::ids) ? raw_.ids.data() + first * 4 : nullptr;
+      source.step = static_cast<std::size_t>(s);
+      writer.write_row(row_start, static_cast<std::size_t>(width), source);
+    }
+    if (!writer.wants_albedo_or_coverage()) continue;
     for (int x = 0; x < width; ++x) {
-      const std::size_t pixel =
-          static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
-      if (writer.wants_samples()) {
-        // The sub-pixel s / 2 from the left and from the bottom: GL row (height - 1 - y) * s + s / 2 of the readback.
-        const std::size_t drawn = static_cast<std::size_t>((height - 1 - y) * s + s / 2) * drawn_width +
-                                  static_cast<std::size_t>(x * s + s / 2);
-        if (geometry) {
-          const float* g = at(static_cast<int>(Attachment::geometry), drawn);
-          sample.covered = g[3] > 0.5f;
-          sample.view_position = glm::dvec3(g[0], g[1], g[2]);
-        } else {
-          sample.covered = true;  // every other pass's background is the zeros the GL holds there
+      glm::dvec4 sum(0.0);
+      for (int sy = 0; sy < s; ++sy) {
+        for (int sx = 0; sx < s; ++sx) {
+          const float* a = at(
+              static_cast<int>(Attachment::albedo),
+              static_cast<std::size_t>((height - 1 - y) * s + sy) * drawn_width + static_cast<std::size_t>(x * s + sx));
+          sum += glm::dvec4(a[0], a[1], a[2], a[3]);
         }
-        if (has_attachment(attachments, Attachment::normal)) {
-          const float* n = at(static_cast<int>(Attachment::normal), drawn);
-          sample.normal = glm::dvec3(n[0], n[1], n[2]);
-        }
-        if (has_attachment(attachments, Attachment::geometric_normal)) {
-          const float* n = at(static_cast<int>(Attachment::geometric_normal), drawn);
-          sample.geometric_normal = glm::dvec3(n[0], n[1], n[2]);
-        }
-        if (has_attachment(attachments, Attachment::uv)) {
-          const float* uv = at(static_cast<int>(Attachment::uv), drawn);
-          sample.uv = glm::dvec2(uv[0], uv[1]);
-        }
-        if (has_attachment(attachments, Attachment::ids)) {
-          const std::uint32_t* ids = raw_.ids.data() + drawn * 4;
-          sample.instance_id = ids[0];
-          sample.material_id = ids[1];
-          sample.mesh_id = ids[2];
-        }
-        writer.write(pixel, sample);
       }
-      if (writer.wants_albedo_or_coverage()) {
-        glm::dvec4 sum(0.0);
-        for (int sy = 0; sy < s; ++sy) {
-          for (int sx = 0; sx < s; ++sx) {
-            const float* a = at(static_cast<int>(Attachment::albedo),
-                                static_cast<std::size_t>((height - 1 - y) * s + sy) * drawn_width +
-                                    static_cast<std::size_t>(x * s + sx));
-            sum += glm::dvec4(a[0], a[1], a[2], a[3]);
-          }
-        }
-        writer.write_albedo_coverage(pixel, sum / static_cast<double>(s * s));
-      }
+      writer.write_albedo_coverage(row_start + static_cast<std::size_t>(x), sum / static_cast<double>(s * s));
     }
   }
 }

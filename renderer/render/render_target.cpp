@@ -71,10 +71,10 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
     }
   };
   // Fragment output i goes to attachment i, where there is one (framebuffer state, set once).
-  const auto draw_buffers = [this, attachments] {
+  const auto draw_buffers = [this](AttachmentSet attached) {
     std::array<GLenum, attachment_count> buffers{};
     for (int i = 0; i < attachment_count; ++i) {
-      buffers[static_cast<std::size_t>(i)] = has_attachment(attachments, static_cast<Attachment>(i))
+      buffers[static_cast<std::size_t>(i)] = has_attachment(attached, static_cast<Attachment>(i))
                                                  ? static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i)
                                                  : static_cast<GLenum>(GL_NONE);
     }
@@ -95,24 +95,22 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
                                    made->resolved_color[static_cast<std::size_t>(i)].id());
     }
     if (depth) api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
-    draw_buffers();
+    draw_buffers(attachments);
     check_complete();
   };
   if (samples > 1) {
-    // The samples are frame_view's, within what every multisample texture allows (most_samples); the GL may still
-    // give fewer, and every attachment must get what the colour got.
-    const bool depth_texture = has_point_sampled(attachments);
-    const int asked = samples;
+    // The samples are frame_view's, within what the colour's multisample textures allow (most_samples); the GL may
+    // still give fewer, and the albedo's must get what the colour got.
+    const AttachmentSet multisampled_attachments = multisampled_part(attachments);
     made->multisampled = gl::Framebuffer(api_);
-    made->samples = asked;
-    // The colour's texture first: the samples the GL gave it are the target's, and every other attachment's must be
-    // the same.
+    made->samples = samples;
+    // The colour's texture first: the samples the GL gave it are the target's.
     const auto multisample_texture = [&](gl::Texture& texture, GLenum internal_format, const char* what) {
       texture = gl::Texture(api_);
       state_.bind_texture_2d_multisample(gl::texture_unit_resolve, texture.id());
-      api_.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, asked, internal_format, storage_width, made->band_rows,
+      api_.TexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, internal_format, storage_width, made->band_rows,
                                  GL_TRUE);
-      GLint allocated = asked;
+      GLint allocated = samples;
       api_.GetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &allocated);
       if (!what) {
         made->samples = std::max(1, static_cast<int>(allocated));
@@ -121,50 +119,27 @@ RenderTarget& RenderTargets::target_for(int width, int height, Precision precisi
                                        allocated, what, made->samples));
       }
     };
-    static constexpr std::array<const char*, attachment_count> attachment_names{
-        nullptr, "geometry", "normal", "geometric-normal", "uv", "ID", "albedo"};
     for (int i = 0; i < attachment_count; ++i) {
-      if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
+      if (!has_attachment(multisampled_attachments, static_cast<Attachment>(i))) continue;
       multisample_texture(made->multisampled_color[static_cast<std::size_t>(i)], attachment_format(i, precision),
-                          attachment_names[static_cast<std::size_t>(i)]);
+                          i == 0 ? nullptr : "albedo");
     }
-    if (depth_texture) {
-      multisample_texture(made->multisampled_depth_texture, GL_DEPTH_COMPONENT32F, "depth");
-    } else {
-      storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
-    }
+    storage(made->multisampled_depth, GL_DEPTH_COMPONENT32F, made->samples, storage_width, made->band_rows);
     state_.bind_framebuffer(GL_DRAW_FRAMEBUFFER, made->multisampled.id());
     for (int i = 0; i < attachment_count; ++i) {
-      if (!has_attachment(attachments, static_cast<Attachment>(i))) continue;
+      if (!has_attachment(multisampled_attachments, static_cast<Attachment>(i))) continue;
       api_.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i),
                                 GL_TEXTURE_2D_MULTISAMPLE, made->multisampled_color[static_cast<std::size_t>(i)].id(),
                                 0);
     }
-    if (depth_texture) {
-      api_.FramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D_MULTISAMPLE,
-                                made->multisampled_depth_texture.id(), 0);
-    } else {
-      api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                                   made->multisampled_depth.id());
-    }
-    draw_buffers();
+    api_.FramebufferRenderbuffer(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                 made->multisampled_depth.id());
+    draw_buffers(multisampled_attachments);
     check_complete();
-    if (attachments != color_only) {
-      // The sample nearest the pixel centre, the first of those as near (docs/passes.md, "Edges").
-      float best = 2.0f;
-      for (int i = 0; i < made->samples; ++i) {
-        GLfloat position[2] = {0.5f, 0.5f};
-        if (api_.GetMultisamplefv) api_.GetMultisamplefv(GL_SAMPLE_POSITION, static_cast<GLuint>(i), position);
-        const float dx = position[0] - 0.5f, dy = position[1] - 0.5f;
-        if (dx * dx + dy * dy < best) {
-          best = dx * dx + dy * dy;
-          made->pass_sample = i;
-          made->pass_sample_x = position[0];
-          made->pass_sample_y = position[1];
-        }
-      }
-    }
-    resolved_storage(made->band_rows, nullptr);
+    // The point-sampled passes' draw tests its own depth, one sample per pixel of the band.
+    const bool point_draw = has_point_sampled(attachments);
+    if (point_draw) storage(made->resolved_depth, GL_DEPTH_COMPONENT32F, 1, width, made->band_rows);
+    resolved_storage(made->band_rows, point_draw ? &made->resolved_depth : nullptr);
   } else {
     storage(made->resolved_depth, GL_DEPTH_COMPONENT32F, 1, width, height);
     resolved_storage(height, &made->resolved_depth);

@@ -17,7 +17,9 @@ GLenum attachment_format(int index, Precision precision);
 
 // The off-screen framebuffer of one size, precision and sample count. With MSAA, `multisampled` is drawn
 // into band by band, each band resolved into `resolved`, which holds one band too, and read back from there;
-// without it `resolved` is the whole frame, drawn into directly, and no MSAA storage exists at all.
+// without it `resolved` is the whole frame, drawn into directly, and no MSAA storage exists at all. With MSAA the
+// point-sampled passes (attachments.h) are in `resolved` only, drawn there by their own single-sample draw, which
+// has its own depth, `resolved_depth`.
 struct RenderTarget {
   int width = 0, height = 0;
   int requested_samples = 1;  // the cache key
@@ -25,19 +27,12 @@ struct RenderTarget {
   int band_rows = 0;          // rows of the multisample storage: the frame is drawn in bands of this height
   int storage_width = 0;      // columns of the multisample storage: those of the pixels the geometry reaches
   Precision precision = Precision::rgba32f;
-  AttachmentSet attachments = color_only;
-  // With MSAA, the sample the unfiltered passes take (the nearest the pixel centre; ties: the lowest index) and its
-  // position in the pixel, GL's window coordinates (y up); without, the pixel centre.
-  int pass_sample = 0;
-  float pass_sample_x = 0.5f, pass_sample_y = 0.5f;
+  AttachmentSet attachments = color_only;  // in `resolved`; `multisampled` holds multisampled_part(attachments)
   gl::Framebuffer multisampled, resolved;
   // Textures, so that glint's own resolve program reads their samples; by attachment index, none where not allocated.
   std::array<gl::Texture, attachment_count> multisampled_color;
   std::array<gl::Renderbuffer, attachment_count> resolved_color;
   gl::Renderbuffer multisampled_depth, resolved_depth;
-  // With MSAA and a point-sampled pass, the depth is this texture instead of `multisampled_depth`: the resolve reads
-  // it to tell the samples drawn from those never drawn, so that those passes need no clear in every band.
-  gl::Texture multisampled_depth_texture;
 };
 
 // The framebuffer colour format of a precision: rgba8 is sRGB-encoded by the GL as it blends (docs/dev/numerics.md).

@@ -25,6 +25,7 @@
 #include "renderer/image/resample.h"
 #include "renderer/render/covered_pixels.h"
 #include "renderer/render/frame_plan.h"
+#include "renderer/render/full_screen_draws.h"
 #include "renderer/render/gpu_caches.h"
 #include "renderer/render/pass_readback.h"
 #include "renderer/render/render_target.h"
@@ -45,6 +46,9 @@ namespace {
 // draws").
 struct Draw {
   const gl::Program* program = nullptr;
+  // Under MSAA with point-sampled passes, the program of their single-sample draw (attachments.h); none for a
+  // blended draw, which is in no such pass.
+  const gl::Program* pass_program = nullptr;
   const GpuMesh* mesh = nullptr;
   gl::PerTextureSlot<BoundTexture> textures;  // by gl::TextureSlot; none (0) where the draw samples nothing there
   std::size_t material = 0;                   // the MaterialBlock in the material buffer: the scene's material index
@@ -130,7 +134,8 @@ struct Renderer::Impl {
         api(context->api()),
         state(api),
         caches(api, state, context->info()),
-        targets(api, state) {
+        targets(api, state),
+        full_screen(api, state) {
     if (context->info().clip_control) api.ClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     GLint alignment = 256;
     api.GetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &alignment);
@@ -168,12 +173,13 @@ struct Renderer::Impl {
                     const FrameView& view, const std::vector<double>& least_lods, FrameStats& stats);
   void upload_lights(const Scene& scene, const glm::dmat4& view, double view_unit);
   void reset_draw_state();
-  void execute(const Draw& draw);
+  void execute(const Draw& draw, bool point_passes = false);
+  void draw_point_passes(const std::vector<Draw>& draws, const FrameView& view, const RenderTarget& render_target,
+                         int first_row, float clear_depth);
   void point_instance_attributes(std::size_t first_instance);
   void read_rows(const RenderTarget& target, int first_row, int rows, Image& image);
   FramePasses passes;        // the last frame's, until take_passes
   FramePasses spare_passes;  // a finished frame's passes, given back by recycle()
-  void resolve(const RenderTarget& target, int rows, int first_column, int columns, float clear_depth);
 
   std::unique_ptr<gl::Context> context;  // declared first: destroyed after every GL object below
   const gl::Api& api;
@@ -187,10 +193,7 @@ struct Renderer::Impl {
   PassReadback pass_readback;     // the frame's pass attachments as read back
   std::vector<gl::Query> drawn_queries;  // per band, GL_ANY_SAMPLES_PASSED over its draws: was anything drawn
   std::vector<float> spare_pixels;       // a finished frame's buffer, given back by recycle()
-  // The MSAA resolve (shaders/resolve.*): one program per sample count, and the empty vertex array its
-  // attribute-less triangle needs in a core profile.
-  std::unordered_map<std::uint64_t, gl::Program> resolve_programs;  // by samples, attachments and the pass sample
-  gl::VertexArray resolve_vertex_array;
+  FullScreenDraws full_screen;           // the MSAA resolve and the multisample clear
   std::size_t material_stride = 256;
 };
 
@@ -215,58 +218,20 @@ void Renderer::Impl::upload_lights(const Scene& scene, const glm::dmat4& view, d
                  GL_DYNAMIC_DRAW);
 }
 
-// Every pixel the mean of its samples, drawn by glint's own program into the single-sample target
-// (docs/dev/architecture.md, "MSAA resolve"). Its compile is counted in the readback phase, which the blit it replaces
-// was too; Mesa's disk cache makes it a lookup after the first run.
-void Renderer::Impl::resolve(const RenderTarget& render_target, int rows, int first_column, int columns,
-                             float clear_depth) {
-  const std::uint64_t program_key = static_cast<std::uint64_t>(render_target.samples) |
-                                    static_cast<std::uint64_t>(render_target.attachments) << 8 |
-                                    static_cast<std::uint64_t>(render_target.pass_sample) << 16;
-  auto found = resolve_programs.find(program_key);
-  if (found == resolve_programs.end()) {
-    const ShaderKey pass_outputs = with_pass_outputs(ShaderKey{}, render_target.attachments);
-    gl::Program program = gl::build_program(
-        api, state, resolve_shader_source(render_target.samples, false, pass_outputs, render_target.pass_sample),
-        resolve_shader_source(render_target.samples, true, pass_outputs, render_target.pass_sample), "MSAA resolve");
-    // Each pass's samples on the unit of its attachment's index (the colour's is texture_unit_resolve, 0).
-    state.use_program(program.id());
-    static constexpr std::array<const char*, attachment_count> sampler_names{
-        "multisampled_color", "multisampled_geometry", "multisampled_normal", "multisampled_geometric_normal",
-        "multisampled_uv",    "multisampled_ids",      "multisampled_albedo"};
-    for (int i = 1; i < attachment_count; ++i) {
-      const GLint location = api.GetUniformLocation(program.id(), sampler_names[static_cast<std::size_t>(i)]);
-      if (location >= 0) api.Uniform1i(location, i);
-    }
-    // The depth's samples, where the point-sampled passes need them, on the unit after the attachments'.
-    const GLint depth_location = api.GetUniformLocation(program.id(), "multisampled_depth");
-    if (depth_location >= 0) api.Uniform1i(depth_location, attachment_count);
-    found = resolve_programs.emplace(program_key, std::move(program)).first;
-  }
-  if (!resolve_vertex_array.id()) resolve_vertex_array = gl::VertexArray(api);
+// Under MSAA, the point-sampled passes of the band whose first row is GL row `first_row`: every opaque and masked
+// draw again, into the resolved band at one sample per pixel, its centre, against its own depth, writing those passes
+// only (docs/passes.md, "Edges"). The resolve before has given them the background.
+void Renderer::Impl::draw_point_passes(const std::vector<Draw>& draws, const FrameView& view,
+                                       const RenderTarget& render_target, int first_row, float clear_depth) {
   state.bind_framebuffer(GL_DRAW_FRAMEBUFFER, render_target.resolved.id());
-  // Columns [first_column, first_column + columns) of the band, from the storage's columns [0, columns).
-  state.viewport(first_column, 0, columns, rows);
-  reset_draw_state();  // blending off
-  state.enable(GL_DEPTH_TEST, false);
-  state.use_program(found->second.id());
-  api.Uniform2i(api.GetUniformLocation(found->second.id(), "storage_origin"), first_column, 0);
-  state.bind_texture_2d_multisample(gl::texture_unit_resolve, render_target.multisampled_color[0].id());
-  state.bind_sampler(gl::texture_unit_resolve, 0);
-  for (int i = 1; i < attachment_count; ++i) {
-    if (!has_attachment(render_target.attachments, static_cast<Attachment>(i))) continue;
-    state.bind_texture_2d_multisample(static_cast<GLuint>(i),
-                                      render_target.multisampled_color[static_cast<std::size_t>(i)].id());
-    state.bind_sampler(static_cast<GLuint>(i), 0);
+  state.viewport(0, -first_row, view.width, view.height);
+  reset_draw_state();
+  state.enable(GL_DEPTH_TEST, true);
+  api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);
+  for (const Draw& draw : draws) {
+    if (draw.pass_program) execute(draw, true);
   }
-  if (render_target.multisampled_depth_texture.id()) {
-    api.Uniform1f(api.GetUniformLocation(found->second.id(), "clear_depth"), clear_depth);
-    state.bind_texture_2d_multisample(static_cast<GLuint>(attachment_count),
-                                      render_target.multisampled_depth_texture.id());
-    state.bind_sampler(static_cast<GLuint>(attachment_count), 0);
-  }
-  state.bind_vertex_array(resolve_vertex_array.id());
-  api.DrawArrays(GL_TRIANGLES, 0, 3);
+  reset_draw_state();
 }
 
 // GL rows [0, rows) of `resolved` into GL rows [first_row, first_row + rows) of `image`, counted from the bottom as
@@ -317,11 +282,22 @@ Draw Renderer::Impl::prepare_draw(const PreparedScene& prepared, std::size_t ind
     key.set(ShaderFeature::metallic_roughness_textured, false).set(ShaderFeature::metallic_roughness_uv1, false);
     key.set(ShaderFeature::occlusion_textured, false).set(ShaderFeature::occlusion_uv1, false);
   }
-  key = with_pass_outputs(key, view.attachments);
-  if (std::find(stats.variants.begin(), stats.variants.end(), key) == stats.variants.end())
-    stats.variants.push_back(key);
+  // Under MSAA the point-sampled passes have their own draw (attachments.h).
+  const bool point_draw = view.samples > 1 && has_point_sampled(view.attachments);
+  const ShaderKey surface_key = key;
+  key = with_pass_outputs(key, view.samples > 1 ? multisampled_part(view.attachments) : view.attachments);
+  const auto variant = [&stats](const ShaderKey& used) {
+    if (std::find(stats.variants.begin(), stats.variants.end(), used) == stats.variants.end())
+      stats.variants.push_back(used);
+  };
+  variant(key);
   Draw draw;
   draw.program = &caches.program_for(key, stats);
+  if (point_draw && material.alpha_mode != AlphaMode::blend) {
+    const ShaderKey points = point_pass_key(surface_key, view.attachments);
+    variant(points);
+    draw.pass_program = &caches.program_for(points, stats);
+  }
   draw.mesh = &caches.mesh_for(scene.meshes.at(instance.mesh), prepared.mesh_keys.at(instance.mesh), stats);
   const MaterialTextures sampled = sampled_textures(material, key);
   for (const gl::TextureSlot slot : gl::texture_slots) {
@@ -355,16 +331,21 @@ void Renderer::Impl::reset_draw_state() {
   state.front_face(GL_CCW);
 }
 
-void Renderer::Impl::execute(const Draw& draw) {
+// `point_passes`: the draw of the point-sampled passes (draw_point_passes), which writes those passes and nothing else.
+void Renderer::Impl::execute(const Draw& draw, bool point_passes) {
   state.enable(GL_BLEND, draw.blended);
   // A blended surface hides nothing: what lies behind it and is drawn later must still be composited.
   state.depth_mask(!draw.blended);
   // Nor is it in the passes of the surface behind it, only in the albedo and coverage (docs/passes.md, "Blending").
   for (int i = 1; i < static_cast<int>(Attachment::albedo); ++i)
     state.color_mask(static_cast<GLuint>(i), !draw.blended);
+  if (point_passes) {
+    state.color_mask(static_cast<GLuint>(Attachment::color), false);
+    state.color_mask(static_cast<GLuint>(Attachment::albedo), false);
+  }
   state.enable(GL_CULL_FACE, draw.cull_back_faces);
   state.front_face(draw.mirrored ? GL_CW : GL_CCW);
-  state.use_program(draw.program->id());
+  state.use_program((point_passes ? draw.pass_program : draw.program)->id());
   state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::material), material_buffer.id(),
                           static_cast<GLintptr>(draw.material * material_stride), sizeof(MaterialBlock));
   for (const gl::TextureSlot slot : gl::texture_slots) {
@@ -605,12 +586,15 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     state.depth_func(view.depth == DepthConvention::reversed_zero_to_one ? GL_GREATER : GL_LESS);
     reset_draw_state();
     state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    api.ClearBufferfv(GL_COLOR, 0, clear_color);
-    // Under MSAA the resolve gives the point-sampled passes' background itself (shaders/resolve.frag).
-    PassReadback::clear(api, render_target,
-                        multisampled
-                            ? static_cast<AttachmentSet>(render_target.attachments & ~point_sampled_attachments)
-                            : render_target.attachments);
+    if (multisampled && clears_by_drawing(render_target.precision)) {
+      full_screen.clear_multisampled(render_target, clear_color);
+      state.enable(GL_DEPTH_TEST, true);
+    } else {
+      api.ClearBufferfv(GL_COLOR, 0, clear_color);
+      // Under MSAA the point-sampled passes are not in the storage: the resolve gives them the background.
+      PassReadback::clear(api, render_target,
+                          multisampled ? multisampled_part(render_target.attachments) : render_target.attachments);
+    }
     api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);
     state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::frame), frame_buffer.id(), 0,
                             sizeof(FrameBlock));
@@ -622,7 +606,11 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     api.EndQuery(GL_ANY_SAMPLES_PASSED);
     reset_draw_state();
     const int rows = std::min(layout.band_rows, area.y1 - first_row);
-    if (multisampled) resolve(render_target, rows, area.x0, area.width(), clear_depth);
+    if (multisampled) {
+      full_screen.resolve(render_target, rows, area.x0, area.width());
+      if (has_point_sampled(render_target.attachments))
+        draw_point_passes(draws, view, render_target, first_row, clear_depth);
+    }
     api.Finish();  // so that draw time is the GPU's work, not deferred into the readback
     const auto readback_start = Clock::now();
     // Without MSAA the one band is the whole frame.
@@ -695,12 +683,11 @@ Image Renderer::Impl::render(const PreparedScene& prepared, const RenderSettings
   if (view.ssaa > 1) image = box_filter_down(image, view.ssaa);
   pass_readback.finish_frame();
   stats.readback_ms += readback_ms + elapsed_ms(filter_start);
-  // The pass sample in the final pixel: the middle sub-pixel's (s / 2 from the left and the bottom), its chosen sample.
+  // The pass sample in the final pixel: the middle sub-pixel's centre (s / 2 from the left and the bottom), with MSAA
+  // or without.
   const int middle_sub_pixel = view.ssaa / 2;  // whole sub-pixels: the rounding down is meant
-  const double sample_x = render_target.samples > 1 ? render_target.pass_sample_x : 0.5;
-  const double sample_y = render_target.samples > 1 ? render_target.pass_sample_y : 0.5;
-  stats.pass_sample_x = (middle_sub_pixel + sample_x) / view.ssaa;
-  stats.pass_sample_y = (middle_sub_pixel + sample_y) / view.ssaa;
+  stats.pass_sample_x = (middle_sub_pixel + 0.5) / view.ssaa;
+  stats.pass_sample_y = (middle_sub_pixel + 0.5) / view.ssaa;
   stats.width = image.width;
   stats.height = image.height;
   stats.ssaa = view.ssaa;

@@ -32,6 +32,18 @@ struct InstanceIds {
 };
 InstanceIds instance_ids(const Scene& scene, std::size_t instance);
 
+// A row of the GL engine's pass attachments as read back, float32 as the GL wrote them (null: not drawn): pixel i's
+// values start at element i * step * (the attachment's components), so that a supersampled row is read at one
+// sub-pixel of each block. Where nothing was drawn the GL holds zeros (and geometry's w is 0).
+struct PassRowSource {
+  const float* geometry = nullptr;  // the view-space position and 1
+  const float* normal = nullptr;    // xyz and 0
+  const float* geometric_normal = nullptr;
+  const float* uv = nullptr;           // 2 components
+  const std::uint32_t* ids = nullptr;  // instance, material, mesh and 0
+  std::size_t step = 1;
+};
+
 class PassWriter {
  public:
   // `view`: world -> view space in units of `unit` (FrameCamera's); `depth_background` what the depth and distance
@@ -46,11 +58,23 @@ class PassWriter {
   // Pixel `pixel` (row-major, top row first) from its sample; a sample that covers nothing writes the background
   // (depth_background, zeros), so that the passes need no fill before.
   void write(std::size_t pixel, const PassSample& sample) const;
+  // Pixels [first_pixel, first_pixel + count) from one row of the GL's attachments: what write() gives each pixel
+  // for the sample those values make, a layer at a time (the GL engine's every frame, docs/passes.md, "Cost").
+  void write_row(std::size_t first_pixel, std::size_t count, const PassRowSource& source) const;
   // Pixel `pixel`'s albedo (premultiplied by coverage, as the colour is) and coverage, filtered over its samples.
   void write_albedo_coverage(std::size_t pixel, const glm::dvec4& albedo_coverage) const;
 
  private:
   glm::dvec3 oriented(const glm::dvec3& view_normal) const;
+  float depth_of(const glm::dvec3& view_position) const { return static_cast<float>(-view_position.z * unit_); }
+  float distance_of(const glm::dvec3& view_position) const {
+    return static_cast<float>(std::sqrt(glm::dot(view_position, view_position)) * unit_);
+  }
+  // Camera-relative until here, in double: the offset back to the world origin is the last step, so a model far from
+  // the origin keeps what float32 can hold of its precision (docs/passes.md, "Precision").
+  glm::dvec3 position_of(const glm::dvec3& view_position) const {
+    return glm::dvec3(world_from_view_ * glm::dvec4(view_position, 1.0));
+  }
 
   double unit_ = 1.0;
   glm::dmat4 world_from_view_{1.0};  // in units of `unit`
@@ -92,21 +116,72 @@ inline void PassWriter::write(std::size_t pixel, const PassSample& sample) const
       layer->values[pixel * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
           static_cast<float>(value[c]);
   };
-  if (depth_) depth_->values[pixel] = static_cast<float>(-sample.view_position.z * unit_);
-  if (distance_)
-    distance_->values[pixel] =
-        static_cast<float>(std::sqrt(glm::dot(sample.view_position, sample.view_position)) * unit_);
-  if (position_) {
-    // Camera-relative until here, in double: the offset back to the world origin is the last step, so a model far
-    // from the origin keeps what float32 can hold of its precision (docs/passes.md, "Precision").
-    put(position_, glm::dvec3(world_from_view_ * glm::dvec4(sample.view_position, 1.0)), 3);
-  }
+  if (depth_) depth_->values[pixel] = depth_of(sample.view_position);
+  if (distance_) distance_->values[pixel] = distance_of(sample.view_position);
+  if (position_) put(position_, position_of(sample.view_position), 3);
   if (normal_) put(normal_, oriented(sample.normal), 3);
   if (geometric_normal_) put(geometric_normal_, oriented(sample.geometric_normal), 3);
   if (uv_) put(uv_, sample.uv, 2);
   if (instance_id_) instance_id_->ids[pixel] = sample.instance_id;
   if (material_id_) material_id_->ids[pixel] = sample.material_id;
   if (mesh_id_) mesh_id_->ids[pixel] = sample.mesh_id;
+}
+
+inline void PassWriter::write_row(std::size_t first_pixel, std::size_t count, const PassRowSource& source) const {
+  const std::size_t step = source.step;
+  const auto view_position = [&](std::size_t i) {
+    const float* g = source.geometry + i * step * 4;
+    return glm::dvec3(g[0], g[1], g[2]);
+  };
+  const auto covered = [&](std::size_t i) { return source.geometry[i * step * 4 + 3] > 0.5f; };
+  // Depth, distance and position come with the geometry; without it every other pass is covered wherever the GL
+  // drew, its zeros elsewhere being the background write() gives.
+  if (depth_) {
+    float* out = depth_->values.data() + first_pixel;
+    for (std::size_t i = 0; i < count; ++i) out[i] = covered(i) ? depth_of(view_position(i)) : depth_background_;
+  }
+  if (distance_) {
+    float* out = distance_->values.data() + first_pixel;
+    for (std::size_t i = 0; i < count; ++i) out[i] = covered(i) ? distance_of(view_position(i)) : depth_background_;
+  }
+  if (position_) {
+    float* out = position_->values.data() + first_pixel * 3;
+    for (std::size_t i = 0; i < count; ++i) {
+      const glm::dvec3 p = covered(i) ? position_of(view_position(i)) : glm::dvec3(0.0);
+      for (int c = 0; c < 3; ++c) out[i * 3 + static_cast<std::size_t>(c)] = static_cast<float>(p[c]);
+    }
+  }
+  const auto normals = [&](PassLayer* layer, const float* from) {
+    if (!layer) return;
+    float* out = layer->values.data() + first_pixel * 3;
+    for (std::size_t i = 0; i < count; ++i) {
+      const float* n = from + i * step * 4;
+      const bool drawn = !source.geometry || covered(i);
+      const glm::dvec3 turned = drawn ? oriented(glm::dvec3(n[0], n[1], n[2])) : glm::dvec3(0.0);
+      for (int c = 0; c < 3; ++c) out[i * 3 + static_cast<std::size_t>(c)] = static_cast<float>(turned[c]);
+    }
+  };
+  normals(normal_, source.normal);
+  normals(geometric_normal_, source.geometric_normal);
+  if (uv_) {
+    float* out = uv_->values.data() + first_pixel * 2;
+    for (std::size_t i = 0; i < count; ++i) {
+      const bool drawn = !source.geometry || covered(i);
+      out[i * 2] = drawn ? source.uv[i * step * 2] : 0.0f;
+      out[i * 2 + 1] = drawn ? source.uv[i * step * 2 + 1] : 0.0f;
+    }
+  }
+  const auto ids = [&](PassLayer* layer, int which) {
+    if (!layer) return;
+    std::uint32_t* out = layer->ids.data() + first_pixel;
+    for (std::size_t i = 0; i < count; ++i) {
+      const bool drawn = !source.geometry || covered(i);
+      out[i] = drawn ? source.ids[i * step * 4 + static_cast<std::size_t>(which)] : 0u;
+    }
+  };
+  ids(instance_id_, 0);
+  ids(material_id_, 1);
+  ids(mesh_id_, 2);
 }
 
 }  // namespace glint

@@ -338,6 +338,18 @@ void expect_ids_match_reference(int msaa, int ssaa) {
                            << msaa << ", ssaa " << ssaa << ", sample at " << stats.pass_sample_x << ", "
                            << stats.pass_sample_y << ")";
   EXPECT_EQ(seen.size(), static_cast<std::size_t>(instances + 1)) << "every instance and the background are seen";
+  // The comparison can tell the point: the reference a quarter of a sub-pixel away (about where the first MSAA sample
+  // lies) finds another surface on some edges.
+  RenderSettings elsewhere = reference_settings(settings, stats);
+  elsewhere.frame.pass_sample_offset =
+      glm::dvec2(stats.pass_sample_x - 0.125 / ssaa, stats.pass_sample_y - 0.375 / ssaa);
+  const ReferenceImage shifted = render_reference_exact(scene, elsewhere);
+  int shifted_mismatches = 0;
+  for (std::size_t pixel = 0; pixel < pixel_index(0, size, size); ++pixel) {
+    if (layer_of(gl, PassKind::instance_id).ids[pixel] != layer_of(shifted.passes, PassKind::instance_id).ids[pixel])
+      ++shifted_mismatches;
+  }
+  EXPECT_GT(shifted_mismatches, 0) << "the reference elsewhere in the pixel agrees everywhere: the test cannot tell";
 }
 
 TEST(Passes, IdsMatchTheReferenceAtTheSameSampleUnderMsaa) {

@@ -22,26 +22,25 @@ GlInfo gl_offering(int max_size, int max_samples, bool clip_control) {
   return info;
 }
 
-// A frame with passes has integer (IDs) and depth multisample textures: its samples are the least any of them allows,
-// so that the target, the bands and the resolve plan the same count; a limit of 1 means no MSAA at all.
-TEST(FramePlan, SamplesAreWhatEveryMultisampleTextureOfTheFrameAllows) {
+// The resolve reads multisample colour textures: a frame's samples are the least GL_MAX_SAMPLES and their limit allow,
+// so that the target, the bands and the resolve plan the same count; a limit of 1 means no MSAA at all. The passes
+// change nothing: only the albedo is multisampled, in the colour's format (attachments.h).
+TEST(FramePlan, SamplesAreWhatTheMultisampleColourTexturesAllow) {
   GlInfo info = gl_offering(16384, 8, true);
   info.max_color_texture_samples = 8;
-  info.max_integer_samples = 2;
-  info.max_depth_texture_samples = 4;
-  EXPECT_EQ(most_samples(info, pass_attachments({})), 8) << "colour only";
-  EXPECT_EQ(most_samples(info, pass_attachments(std::vector<PassKind>{PassKind::albedo})), 8) << "no depth texture";
-  EXPECT_EQ(most_samples(info, pass_attachments(std::vector<PassKind>{PassKind::depth})), 4) << "the depth's";
-  EXPECT_EQ(most_samples(info, pass_attachments(std::vector<PassKind>{PassKind::instance_id})), 2) << "the IDs'";
-  EXPECT_EQ(most_samples(GlInfo{}, color_only), 1) << "nothing known: no MSAA";
+  EXPECT_EQ(most_samples(info), 8);
+  info.max_color_texture_samples = 2;
+  EXPECT_EQ(most_samples(info), 2) << "the colour textures' limit";
+  EXPECT_EQ(most_samples(GlInfo{}), 1) << "nothing known: no MSAA";
   const Scene crates = builtin_crates_scene();
   RenderSettings settings;
   settings.frame.msaa = 8;
-  settings.frame.passes = {PassKind::instance_id};
-  info.max_integer_samples = 1;
-  EXPECT_EQ(frame_view(crates, settings, info).samples, 1) << "integer textures without MSAA: a single-sample frame";
-  settings.frame.passes.clear();
-  EXPECT_EQ(frame_view(crates, settings, info).samples, 8);
+  settings.frame.passes = {PassKind::instance_id, PassKind::depth, PassKind::albedo};
+  EXPECT_EQ(frame_view(crates, settings, info).samples, 2);
+  info.max_color_texture_samples = 8;
+  EXPECT_EQ(frame_view(crates, settings, info).samples, 8) << "the passes lower nothing";
+  info.max_color_texture_samples = 1;
+  EXPECT_EQ(frame_view(crates, settings, info).samples, 1) << "no multisample textures: a single-sample frame";
 }
 
 TEST(FramePlan, SizeIsTheScenesOrTheSettingsTimesTheSupersampling) {
@@ -178,18 +177,49 @@ TEST(FramePlan, PassesAllocateOnlyTheAttachmentsTheyNeed) {
   EXPECT_EQ(sample_bytes(Precision::rgba32f, pass_attachments(std::vector<PassKind>{PassKind::uv})), 24u);
 }
 
-TEST(FramePlan, PassesMakeTheBandsSmaller) {
+// Only the albedo is multisampled beside the colour; the point-sampled passes are drawn single-sample into the
+// resolved band (attachments.h), so they take no multisample storage and leave the bands as the colour has them.
+TEST(FramePlan, OnlyTheFilteredPassesMakeTheBandsSmaller) {
   const AttachmentSet all = pass_attachments(
       std::vector<PassKind>{PassKind::depth, PassKind::normal, PassKind::uv, PassKind::instance_id, PassKind::albedo});
+  EXPECT_EQ(multisampled_part(all), pass_attachments(std::vector<PassKind>{PassKind::albedo}));
+  EXPECT_EQ(multisampled_part(color_only), color_only);
   const int colour_rows = band_rows_for(800, 600, 4, Precision::rgba32f, 12, 1 << 20);
-  const int pass_rows = band_rows_for(800, 600, 4, Precision::rgba32f, 12, 1 << 20, all);
+  const int pass_rows = band_rows_for(800, 600, 4, Precision::rgba32f, 12, 1 << 20, multisampled_part(all));
   EXPECT_LT(pass_rows, colour_rows);
-  EXPECT_LE(static_cast<std::size_t>(pass_rows) * 800 * 4 * (sample_bytes(Precision::rgba32f, all) + 4),
-            std::size_t{1} << 20);
+  EXPECT_LE(
+      static_cast<std::size_t>(pass_rows) * 800 * 4 * (sample_bytes(Precision::rgba32f, multisampled_part(all)) + 4),
+      std::size_t{1} << 20);
   RenderSettings settings;
-  settings.frame.passes = {PassKind::normal};
+  settings.frame.multisample_band_bytes = 1 << 20;
+  const FrameView colour_view = frame_view(builtin_crates_scene(), settings, gl_offering(16384, 4, true));
+  const PixelRect whole{0, 0, 800, 600};
+  const int colour_band = band_layout(whole, colour_view, settings.frame, 12).band_rows;
+  settings.frame.passes = {PassKind::depth, PassKind::normal, PassKind::instance_id};
   const FrameView view = frame_view(builtin_crates_scene(), settings, gl_offering(16384, 4, true));
-  EXPECT_EQ(view.attachments, pass_attachments(std::vector<PassKind>{PassKind::normal}));
+  EXPECT_EQ(view.attachments, pass_attachments(settings.frame.passes));
+  EXPECT_EQ(band_layout(whole, view, settings.frame, 12).band_rows, colour_band) << "single-sample passes";
+  settings.frame.passes.push_back(PassKind::albedo);
+  EXPECT_LT(band_layout(whole, view, settings.frame, 12).band_rows, colour_band) << "the albedo is multisampled";
+}
+
+// The point-sampled passes' program keeps what decides the surface and its passes, and nothing that only lights it.
+TEST(FramePlan, ThePointPassProgramDrawsTheSurfaceUnlit) {
+  ShaderKey lit;
+  lit.set(ShaderFeature::textured).set(ShaderFeature::alpha_mask).set(ShaderFeature::normal_textured);
+  lit.set(ShaderFeature::specular).set(ShaderFeature::emissive).set(ShaderFeature::vertex_lighting);
+  lit.set(ShaderFeature::occlusion_textured);
+  lit.point_lights = 2;
+  lit.spot_lights = 1;
+  const AttachmentSet asked = pass_attachments(std::vector<PassKind>{PassKind::depth, PassKind::albedo});
+  const ShaderKey points = point_pass_key(with_pass_outputs(lit, multisampled_part(asked)), asked);
+  for (const ShaderFeature kept : {ShaderFeature::textured, ShaderFeature::alpha_mask, ShaderFeature::normal_textured,
+                                   ShaderFeature::pass_geometry, ShaderFeature::passes_only})
+    EXPECT_TRUE(points.has(kept)) << static_cast<int>(kept);
+  for (const ShaderFeature dropped : {ShaderFeature::specular, ShaderFeature::emissive, ShaderFeature::vertex_lighting,
+                                      ShaderFeature::occlusion_textured, ShaderFeature::pass_albedo})
+    EXPECT_FALSE(points.has(dropped)) << static_cast<int>(dropped);
+  EXPECT_EQ(points.point_lights + points.directional_lights + points.spot_lights, 0) << "no lights";
 }
 
 }  // namespace
