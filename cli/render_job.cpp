@@ -141,7 +141,8 @@ std::optional<std::string_view> formats_it_needs(const OptionRow& row, const Out
   if (name == "bit_depth" && !(kinds.png || kinds.tiff)) return "PNG and TIFF";
   if (name == "png_level" && !kinds.png) return "PNG";
   if (name == "exr_type" && !kinds.exr) return "EXR";
-  if ((name == "transfer" || name == "gamma" || name == "dither") && !(kinds.png || kinds.tiff || kinds.jpeg))
+  if ((name == "transfer" || name == "gamma" || name == "dither" || name == "tone_map") &&
+      !(kinds.png || kinds.tiff || kinds.jpeg))
     return "PNG, TIFF and JPEG";
   return std::nullopt;
 }

@@ -24,7 +24,7 @@ add_library(glint_image_core STATIC image/color.cpp image/quantize.cpp)
 target_link_libraries(glint_image_core PUBLIC glint_base PRIVATE glint_warnings)
 set_target_properties(glint_image_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(glint_image STATIC image/crate_texture.cpp image/pass_layers.cpp image/mipmap.cpp image/resample.cpp image/image_io.cpp image/png_codec.cpp image/png_decode.cpp image/run_length_deflate.cpp image/streamed_png.cpp
+add_library(glint_image STATIC image/crate_texture.cpp image/pass_layers.cpp image/tone_map.cpp image/mipmap.cpp image/resample.cpp image/image_io.cpp image/png_codec.cpp image/png_decode.cpp image/run_length_deflate.cpp image/streamed_png.cpp
                                image/jpeg_codec.cpp image/webp_codec.cpp image/exr_codec.cpp
                                image/oiio_codec.cpp)
 target_link_libraries(glint_image PUBLIC glint_image_core PRIVATE glint_warnings Threads::Threads PkgConfig::PNG PkgConfig::ZLIB

@@ -28,6 +28,10 @@ glint_cli_test(rule_exr_type_needs_exr 2 "--exr-type applies to EXR outputs only
                render --exr-type float -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
 glint_cli_test(rule_dither_needs_an_encoded_output 2 "--dither applies to PNG, TIFF and JPEG outputs only"
                render --dither off -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.exr)
+glint_cli_test(rule_tone_map_needs_a_display_output 2 "--tone-map applies to PNG, TIFF and JPEG outputs only"
+               render --tone-map aces -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.exr)
+glint_cli_test(rule_tone_map_with_a_png_among_outputs 0 "wrote"
+               render --tone-map aces -W 8 -H 6 -o ${GLINT_RULES_WORK}/mapped.png -o ${GLINT_RULES_WORK}/linear.exr)
 glint_cli_test(rule_auto_quality_chooses_the_engine 2 "--engine cannot be given with --auto-quality"
                render --auto-quality psnr:30 --engine gl -W 8 -H 6 -o ${GLINT_RULES_WORK}/never.png)
 # An explicit --device is that EGL device or an error, never a quiet fall back to another back-end (exit 4).

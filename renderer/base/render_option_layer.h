@@ -55,6 +55,7 @@ struct RenderOptions {
   std::optional<double> texture_lod_bias;
   std::optional<TextureFilter> texture_filter;
   std::optional<Transfer> transfer;
+  std::optional<ToneMap> tone_map;
   std::optional<double> gamma;
   std::optional<int> bit_depth;
   std::optional<int> png_level;

@@ -314,6 +314,12 @@ const std::vector<OptionRow>& table() {
            .value_name = "EV",
            .reported = true,
            .summarised = true}),
+      row<&O::tone_map, &S::output, &OutputSettings::tone_map, Choice<ToneMap>>(
+          {.name = "tone_map",
+           .help = "PNG/TIFF/JPEG: the tone map before the transfer curve, after the exposure: none, reinhard "
+                   "(c / (1 + c)), aces (Narkowicz's fit), khronos-neutral (Khronos PBR Neutral); EXR stays linear",
+           .reported = true,
+           .summarised_unless_default = true}),
       row<&O::depth_range, &S::output, &OutputSettings::depth_range, Range, increasing_range>(
           {.name = "depth_range",
            .help = "a depth or distance pass as a 16-bit PNG ({pass} outputs): NEAR is 0, FAR (and beyond) 65535",

@@ -17,6 +17,10 @@ using SpellingTable = std::array<std::pair<Enum, std::string_view>, N>;
 constexpr SpellingTable<Precision, 3> precision_spellings{
     {{Precision::rgba8, "rgba8"}, {Precision::rgba16f, "rgba16f"}, {Precision::rgba32f, "rgba32f"}}};
 constexpr SpellingTable<Transfer, 2> transfer_spellings{{{Transfer::srgb, "srgb"}, {Transfer::gamma, "gamma"}}};
+constexpr SpellingTable<ToneMap, 4> tone_map_spellings{{{ToneMap::none, "none"},
+                                                        {ToneMap::reinhard, "reinhard"},
+                                                        {ToneMap::aces, "aces"},
+                                                        {ToneMap::khronos_neutral, "khronos-neutral"}}};
 constexpr SpellingTable<ExrType, 2> exr_type_spellings{{{ExrType::half, "half"}, {ExrType::float32, "float"}}};
 constexpr SpellingTable<BackendKind, 5> backend_spellings{{{BackendKind::automatic, "auto"},
                                                            {BackendKind::egl_device, "egl-device"},
@@ -155,6 +159,12 @@ std::vector<std::string_view> spellings(Precision) {
 }
 std::vector<std::string_view> spellings(Transfer) {
   return all(transfer_spellings);
+}
+std::string_view to_string(ToneMap value) {
+  return spell(tone_map_spellings, value);
+}
+std::vector<std::string_view> spellings(ToneMap) {
+  return all(tone_map_spellings);
 }
 std::vector<std::string_view> spellings(ExrType) {
   return all(exr_type_spellings);

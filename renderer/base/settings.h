@@ -20,6 +20,9 @@ inline constexpr int max_image_size = 65536;
 
 enum class Precision { rgba8, rgba16f, rgba32f };
 enum class Transfer { srgb, gamma };
+// The tone map of display outputs (PNG, TIFF, JPEG), applied to linear colour before the transfer curve
+// (image/tone_map.h); EXR is never tone-mapped.
+enum class ToneMap { none, reinhard, aces, khronos_neutral };
 enum class ExrType { half, float32 };
 enum class BackendKind { automatic, egl_device, egl_surfaceless, egl_pbuffer, osmesa };
 // How glTF point and spot lights fall off with distance (see loaders/gltf/gltf_scene.h).
@@ -62,6 +65,7 @@ enum class NormalSpace { world, view };
 
 std::string_view to_string(Precision);
 std::string_view to_string(Transfer);
+std::string_view to_string(ToneMap);
 std::string_view to_string(ExrType);
 std::string_view to_string(BackendKind);
 std::string_view to_string(LightFalloff);
@@ -84,6 +88,7 @@ std::optional<Quality> parse_quality(std::string_view);
 // Every spelling of an enum, in declaration order: the table derives its help texts and messages from these.
 std::vector<std::string_view> spellings(Precision);
 std::vector<std::string_view> spellings(Transfer);
+std::vector<std::string_view> spellings(ToneMap);
 std::vector<std::string_view> spellings(ExrType);
 std::vector<std::string_view> spellings(BackendKind);
 std::vector<std::string_view> spellings(LightFalloff);
@@ -190,7 +195,8 @@ struct OutputSettings {
   int png_level = 1;
   bool dither = true;  // 8-bit outputs: a seeded, deterministic dither (docs/dev/numerics.md, "Dither")
   ExrType exr_type = ExrType::half;
-  double exposure = 0.0;  // EV: linear values are scaled by 2^exposure before encoding
+  double exposure = 0.0;             // EV: linear values are scaled by 2^exposure before encoding
+  ToneMap tone_map = ToneMap::none;  // display outputs only, after the exposure (image/tone_map.h)
   // A depth or distance pass written as a 16-bit PNG ({pass} templates): NEAR is code 0, FAR 65535 (docs/passes.md,
   // "Files"). Unset: such a PNG is refused, never normalised silently.
   std::optional<glm::dvec2> depth_range;

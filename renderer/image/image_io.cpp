@@ -24,6 +24,7 @@
 #include "renderer/image/oiio_codec.h"
 #include "renderer/image/png_codec.h"
 #include "renderer/image/quantize.h"
+#include "renderer/image/tone_map.h"
 #include "renderer/image/webp_codec.h"
 
 namespace glint {
@@ -150,8 +151,10 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
   // The image is premultiplied; EXR stores it so, the others straight (docs/dev/architecture.md, "Alpha"). Without an
   // alpha channel every format stores the colour as it is: the image composited over black.
   const bool to_straight = options.write_alpha && format != ImageFormat::exr;
-  Image adjusted;  // one copy, only when exposure or un-premultiplying changes the values
-  if (options.exposure != 0.0 || to_straight) adjusted = image;
+  // Display formats only: EXR stays linear (docs/tone-mapping.md).
+  const bool tone_mapped = options.tone_map != ToneMap::none && format != ImageFormat::exr;
+  Image adjusted;  // one copy, only when exposure, un-premultiplying or a tone map changes the values
+  if (options.exposure != 0.0 || to_straight || tone_mapped) adjusted = image;
   if (options.exposure != 0.0) {
     // In double, saturated at the float range: a finite value stays finite at any exposure, and 0 stays 0 (a
     // float scale of 2^128 would be Inf, and 0 x Inf NaN).
@@ -165,6 +168,8 @@ void write_image(const Image& image, const std::filesystem::path& file, ImageFor
     }
   }
   if (to_straight) unpremultiply_alpha(adjusted);
+  // On straight colour: a tone map is not linear, so it does not commute with the premultiplication.
+  if (tone_mapped) apply_tone_map(adjusted, options.tone_map);
   const Image& encoded = adjusted.empty() ? image : adjusted;
   // PNG data made while drawing has seen every value already as it quantised them: the pass of check_finite is
   // needed only when it found one that is not finite, to name it.

@@ -20,7 +20,8 @@ struct StreamedPngData::Impl {
 
 bool StreamedPngData::can_serve(const EncodeOptions& options) {
   // Exposure and straight alpha make write_image encode a changed copy, not the frame.
-  return options.exposure == 0.0 && !options.write_alpha && (options.bit_depth == 8 || options.bit_depth == 16);
+  return options.exposure == 0.0 && options.tone_map == ToneMap::none && !options.write_alpha &&
+         (options.bit_depth == 8 || options.bit_depth == 16);
 }
 
 StreamedPngData::StreamedPngData(ImageView frame, const EncodeOptions& options) : impl_(std::make_unique<Impl>()) {

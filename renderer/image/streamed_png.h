@@ -11,7 +11,7 @@ namespace glint {
 // A PNG's image data (its quantised, filtered and deflated rows) made on worker threads while the frame is still
 // being drawn (docs/dev/architecture.md, "Encoding while drawing"): each block of rows is worked on as soon as
 // rows_final says it is final, so the encode overlaps the draw. The data is what write_image would make itself,
-// byte for byte. Not for exposure or an alpha channel, which write_image applies to a copy (can_serve).
+// byte for byte. Not for exposure, a tone map or an alpha channel, which write_image applies to a copy (can_serve).
 class StreamedPngData {
  public:
   static bool can_serve(const EncodeOptions& options);

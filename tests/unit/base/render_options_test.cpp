@@ -50,6 +50,7 @@ json every_option() {
           {"dither", false},
           {"exr_type", "float"},
           {"exposure", -1},
+          {"tone_map", "khronos-neutral"},
           {"depth_range", {0.5, 20}},
           {"background", {0.1, 0.2, 0.3, 0.5}},
           {"transparent", true},
