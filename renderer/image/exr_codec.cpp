@@ -13,6 +13,11 @@
 #include <OpenEXR/openexr.h>
 #include <fmt/format.h>
 
+#if defined(__x86_64__)
+#include <cpuid.h>
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -39,6 +44,33 @@ constexpr const char* channel_name[4] = {"R", "G", "B", "A"};
 Imath::half to_half(float value) {
   return Imath::half(std::clamp(value, -half_max, half_max));
 }
+
+#if defined(__x86_64__)
+// Built for F16C whatever the rest is built for, and called only where the CPU has it: one conversion instruction
+// for eight values, where Imath::half built for the baseline x86-64 takes a dozen branchy steps for each (3 of the
+// 17 ms of an 800x600 half EXR). The same rounding, to nearest even (tested against Imath's own conversion).
+__attribute__((target("avx,f16c"))) std::size_t to_halves_f16c(const float* values, std::uint16_t* halves,
+                                                               std::size_t count) {
+  const __m256 lowest = _mm256_set1_ps(-half_max), highest = _mm256_set1_ps(half_max);
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    const __m256 clamped = _mm256_min_ps(_mm256_max_ps(_mm256_loadu_ps(values + i), lowest), highest);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(halves + i),
+                     _mm256_cvtps_ph(clamped, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+  }
+  return i;
+}
+
+// AVX as the compiler's runtime check sees it (the OS saves the registers too); F16C from CPUID leaf 1, which clang's
+// __builtin_cpu_supports does not name.
+bool has_f16c() {
+  static const bool present = [] {
+    unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+    return __builtin_cpu_supports("avx") && __get_cpuid(1, &eax, &ebx, &ecx, &edx) != 0 && (ecx & bit_F16C) != 0;
+  }();
+  return present;
+}
+#endif
 
 // The header(s) parsed first by OpenEXRCore, the C library OpenEXR 3 is fuzzed through (OSS-Fuzz), with its strict
 // header checks: every attribute's size against the file and against what its type holds, names, windows. The C++
@@ -203,6 +235,15 @@ Image read_exr_pixels(const fs::path& file, ImageFileInfo* info) {
 
 }  // namespace
 
+void to_halves(std::span<const float> values, std::span<std::uint16_t> halves) {
+  GLINT_CHECK(halves.size() == values.size());
+  std::size_t done = 0;
+#if defined(__x86_64__)
+  if (has_f16c()) done = to_halves_f16c(values.data(), halves.data(), values.size());
+#endif
+  for (std::size_t i = done; i < values.size(); ++i) halves[i] = to_half(values[i]).bits();
+}
+
 void write_exr(const Image& image, const fs::path& file, const EncodeOptions& options) {
   write_exr_layers(&image, FramePasses{}, file, options);
 }
@@ -223,14 +264,15 @@ void write_exr_layers(const Image* color, const FramePasses& passes, const fs::p
     for (const auto& [key, value] : options.metadata) header.insert(key, Imf::StringAttribute(value));
     Imf::FrameBuffer frame;
 
-    std::vector<Imath::half> halves;
+    std::vector<std::uint16_t> halves;  // the bits of halves: OpenEXR reads the frame buffer as bytes
     if (color) {
       for (int c = 0; c < channels; ++c) header.channels().insert(channel_name[c], Imf::Channel(pixel_type));
       char* base = nullptr;
       std::size_t x_stride = 0;
       if (half) {
         halves.resize(color->rgba.size());
-        std::transform(color->rgba.begin(), color->rgba.end(), halves.begin(), to_half);
+        static_assert(sizeof(Imath::half) == sizeof(std::uint16_t));
+        to_halves(color->rgba, halves);
         base = reinterpret_cast<char*>(halves.data());
         x_stride = 4 * sizeof(Imath::half);
       } else {

@@ -24,4 +24,8 @@ void check_exr_header(const std::filesystem::path& file);
 // The same on a file's bytes, read already; `named_as` names them in messages.
 void check_exr_header(std::span<const unsigned char> bytes, const std::filesystem::path& named_as);
 std::map<std::string, std::string> read_exr_metadata(const std::filesystem::path& file);
+// `values` as the bits of halves into `halves` (as many), each clamped to +-65504 first (docs/dev/numerics.md, "Half
+// floats") and rounded to nearest even, as Imath::half rounds; eight at a time with the CPU's F16C conversion where
+// it has one. Finite values only: write_image refuses the others before.
+void to_halves(std::span<const float> values, std::span<std::uint16_t> halves);
 }  // namespace glint::image_io_detail

@@ -1,10 +1,12 @@
 // Image I/O beyond PNG: EXR round trips and attributes, non-finite values refused, errors that name the right file,
 // textures, TIFF and JPEG, and the inputs the image fuzzers kept (docs/dev/architecture.md, "image").
+#include <Imath/half.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +20,7 @@
 #include "renderer/base/atomic_file.h"
 #include "renderer/base/errors.h"
 #include "renderer/image/color.h"
+#include "renderer/image/exr_codec.h"
 #include "renderer/image/image_io.h"
 #include "renderer/image/png_codec.h"
 #include "renderer/image/quantize.h"
@@ -27,6 +30,31 @@ namespace glint {
 namespace {
 namespace fs = std::filesystem;
 using namespace image_io_test;
+
+// The EXR writer's half conversion, eight at a time with F16C where the CPU has it, gives the bits Imath's own
+// conversion gives (built here for the baseline x86-64, its branchy software path) for every finite float it was
+// handed: a stride through the bit patterns from 0 past the half range, both signs, the denormal halves' ties and
+// the clamp at 65504, in lengths that are not multiples of eight.
+TEST(ExrHalves, TheWritersConversionRoundsAsImathDoes) {
+  std::vector<float> values{0.0f,       -0.0f,           65504.0f,
+                            -65504.0f,  65519.0f,        65520.0f,
+                            1e30f,      -1e30f,          std::numeric_limits<float>::max(),
+                            0x1p-25f,   0x1.000002p-25f, 0x1p-24f,
+                            0x1.8p-24f, 0x1.4p-23f,      0x1.8p-14f,
+                            1.0f / 3.0f};
+  for (std::uint32_t bits = 0; bits < 0x7f800000u; bits += 4099u) {
+    const float value = std::bit_cast<float>(bits);
+    values.push_back(value);
+    values.push_back(-value);
+  }
+  values.push_back(0.5f);  // an odd count: the last values go the scalar way
+  std::vector<std::uint16_t> halves(values.size());
+  image_io_detail::to_halves(values, halves);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const Imath::half expected(std::clamp(values[i], -65504.0f, 65504.0f));
+    ASSERT_EQ(halves[i], expected.bits()) << values[i] << " (" << std::bit_cast<std::uint32_t>(values[i]) << ")";
+  }
+}
 
 TEST_F(ImageIoTest, ExrFloatRoundTripIsExact) {
   Image image = quantisation_probe(32, 8);
