@@ -566,11 +566,9 @@ RenderedJob JobRenderer::render(const JobRequest& request) {
         // A value the machine cannot give is a warning, not an error (docs/cli.md, "Options that cannot apply").
         if (settings.frame.msaa > 1 && frame.samples < settings.frame.msaa) {
           warn(result.warnings, request.location,
-               fmt::format("--msaa {}: this GL gives at most {} samples per pixel (GL_MAX_SAMPLES{}), "
-                           "so the frame has {}",
-                           settings.frame.msaa, frame.samples,
-                           settings.frame.passes.empty() ? "" : ", and its integer and depth textures' limits",
-                           frame.samples));
+               fmt::format("--msaa {}: this GL gives at most {} samples per pixel (GL_MAX_SAMPLES, "
+                           "GL_MAX_COLOR_TEXTURE_SAMPLES), which the frame has",
+                           settings.frame.msaa, frame.samples));
         }
       }
     } catch (const ContextLostError&) {

@@ -76,6 +76,7 @@ nlohmann::json gl_info_json(const GlInfo& info) {
           {"max_texture_size", info.max_texture_size},
           {"max_renderbuffer_size", info.max_renderbuffer_size},
           {"max_samples", info.max_samples},
+          {"max_color_texture_samples", info.max_color_texture_samples},
           {"max_anisotropy", info.max_anisotropy},
           {"max_viewport", {info.max_viewport_width, info.max_viewport_height}}};
 }

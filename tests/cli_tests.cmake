@@ -126,6 +126,7 @@ glint_cli_test(rgba8_16_bit_hint_offers_what_works 2 "glint: hint: use --precisi
                render --precision rgba8 --bit-depth 16 -o ${GLINT_CLI_WORK}/never.png)
 glint_cli_test(probe 0 "egl-surfaceless +works" probe)
 glint_cli_test(probe_json 0 "\"max_samples\"" probe --json)
+glint_cli_test(probe_json_multisample_textures 0 "\"max_color_texture_samples\": [1-9]" probe --json)
 
 add_test(NAME cli.atomic_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_cli_test.sh $<TARGET_FILE:glint> ${GLINT_CLI_WORK}/atomic)
