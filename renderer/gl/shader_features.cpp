@@ -75,9 +75,11 @@ std::string resolve_shader_source(int samples, bool fragment_stage, const Shader
   return source;
 }
 
-std::string clear_shader_source(bool albedo, bool fragment_stage) {
+std::string clear_shader_source(const ShaderKey& passes, bool fragment_stage) {
   std::string source = "#version 330 core\n";
-  if (albedo) source += "#define GLINT_PASS_ALBEDO\n";
+  for (const ShaderFeatureRow& row : shader_features) {
+    if (is_pass_feature(row.feature) && passes.has(row.feature)) source += fmt::format("#define {}\n", row.define);
+  }
   source += "#line 1 1\n";
   source += fragment_stage ? shaders::clear_frag : shaders::resolve_vert;
   return source;

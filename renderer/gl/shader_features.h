@@ -132,7 +132,8 @@ bool is_pass_feature(ShaderFeature feature);
 // The MSAA resolve program's stages (shaders/resolve.*) for `samples` samples per pixel, resolving the filtered passes
 // whose features `passes` has too and clearing the point-sampled ones it has.
 std::string resolve_shader_source(int samples, bool fragment_stage, const ShaderKey& passes = {});
-// The clear-by-draw program's stages (shaders/clear.frag over resolve.vert's triangle), with the albedo or without.
-std::string clear_shader_source(bool albedo, bool fragment_stage);
+// The clear-by-draw program's stages (shaders/clear.frag over resolve.vert's triangle), writing the passes whose
+// features `passes` has beside the colour.
+std::string clear_shader_source(const ShaderKey& passes, bool fragment_stage);
 
 }  // namespace glint

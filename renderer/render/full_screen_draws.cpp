@@ -5,8 +5,10 @@
 
 namespace glint {
 
-bool clears_by_drawing(Precision precision) {
-  return precision == Precision::rgba32f;
+AttachmentSet cleared_by_drawing(AttachmentSet attachments, Precision precision) {
+  AttachmentSet wide = attachments;
+  if (precision != Precision::rgba32f) wide &= static_cast<AttachmentSet>(~color_only);
+  return static_cast<AttachmentSet>(wide & ~(1u << static_cast<int>(Attachment::uv)));
 }
 
 void FullScreenDraws::draw_triangle() {
@@ -49,17 +51,22 @@ void FullScreenDraws::resolve(const RenderTarget& target, int rows, int first_co
   draw_triangle();
 }
 
-void FullScreenDraws::clear_multisampled(const RenderTarget& target, const float (&clear_color)[4]) {
-  const bool albedo = has_attachment(target.attachments, Attachment::albedo);
-  gl::Program& program = clear_programs_[albedo ? 1 : 0];
+void FullScreenDraws::clear(AttachmentSet attachments, const float (&clear_color)[4]) {
+  gl::Program& program = clear_programs_[attachments];
   if (!program.id()) {
-    program = gl::build_program(api_, state_, clear_shader_source(albedo, false), clear_shader_source(albedo, true),
-                                "multisample clear");
+    const ShaderKey passes = with_pass_outputs(ShaderKey{}, attachments);
+    program =
+        gl::build_program(api_, state_, clear_shader_source(passes, false), clear_shader_source(passes, true), "clear");
   }
+  // Every draw buffer this program writes no output for is masked: the GL would write undefined values there. The
+  // colour output is always declared (location 0), and masked too where the colour is not this draw's to clear.
+  for (int i = 0; i < attachment_count; ++i)
+    state_.color_mask(static_cast<GLuint>(i), has_attachment(attachments, static_cast<Attachment>(i)));
   state_.enable(GL_DEPTH_TEST, false);
   state_.use_program(program.id());
   api_.Uniform4fv(api_.GetUniformLocation(program.id(), "clear_color"), 1, clear_color);
   draw_triangle();
+  for (int i = 0; i < attachment_count; ++i) state_.color_mask(static_cast<GLuint>(i), true);
 }
 
 }  // namespace glint

@@ -8,6 +8,7 @@
 #include "renderer/gl/objects.h"
 #include "renderer/gl/program.h"
 #include "renderer/gl/state.h"
+#include "renderer/render/attachments.h"
 #include "renderer/render/render_target.h"
 
 namespace glint {
@@ -23,10 +24,10 @@ class FullScreenDraws {
   // its samples in the storage's columns [0, columns), the albedo's too, and zeros in the point-sampled passes
   // (shaders/resolve.frag). Depth test off; the caller has turned blending off and every colour mask on.
   void resolve(const RenderTarget& target, int rows, int first_column, int columns);
-  // The bound multisample storage's colour to `clear_color` and its albedo, where it has one, to zeros, over the
-  // viewport the caller set, which covers the storage; the depth is left alone (shaders/clear.frag). Depth test off,
-  // blending off, every colour mask on.
-  void clear_multisampled(const RenderTarget& target, const float (&clear_color)[4]);
+  // The bound framebuffer's attachments `attachments` (colour attachment indices, attachments.h) over the viewport
+  // the caller set, which covers it: the colour to `clear_color`, every pass to zeros; the depth and every other
+  // attachment left alone (shaders/clear.frag), the colour masks all on afterwards. Depth test off, blending off.
+  void clear(AttachmentSet attachments, const float (&clear_color)[4]);
 
  private:
   void draw_triangle();
@@ -34,13 +35,14 @@ class FullScreenDraws {
   const gl::Api& api_;
   gl::State& state_;
   std::unordered_map<std::uint64_t, gl::Program> resolve_programs_;  // by samples and attachments
-  gl::Program clear_programs_[2];                                    // without the albedo, and with
+  std::unordered_map<AttachmentSet, gl::Program> clear_programs_;    // by the attachments written
   gl::VertexArray vertex_array_;  // empty: the triangle's corners come from gl_VertexID, a core profile needs one
 };
 
-// Whether the multisample storage of `precision` is cleared by FullScreenDraws::clear_multisampled: a colour texel
-// wider than 8 bytes (rgba32f), which llvmpipe clears with a memcpy call per sample. rgba8 and rgba16f keep the GL's
-// clear, which llvmpipe does with wide stores, and the sRGB encoding of rgba8 stays the clear's.
-bool clears_by_drawing(Precision precision);
+// Which of a band's attachments `attachments` FullScreenDraws::clear writes: those whose texels are wider than 8
+// bytes, which llvmpipe clears with a memcpy call per sample (every pass but the UV; the colour at rgba32f). rgba8
+// and rgba16f colour and the UV keep the GL's clear, which llvmpipe does with wide stores, and the sRGB encoding of
+// rgba8 stays the clear's.
+AttachmentSet cleared_by_drawing(AttachmentSet attachments, Precision precision);
 
 }  // namespace glint

@@ -586,14 +586,15 @@ bool Renderer::Impl::draw_frame(const std::vector<Draw>& draws, const Scene& sce
     state.depth_func(view.depth == DepthConvention::reversed_zero_to_one ? GL_GREATER : GL_LESS);
     reset_draw_state();
     state.blend_func_separate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    if (multisampled && clears_by_drawing(render_target.precision)) {
-      full_screen.clear_multisampled(render_target, clear_color);
+    // Under MSAA the point-sampled passes are not in the storage: the resolve gives them the background.
+    const AttachmentSet cleared =
+        multisampled ? multisampled_part(render_target.attachments) : render_target.attachments;
+    const AttachmentSet by_drawing = cleared_by_drawing(cleared, render_target.precision);
+    if (!has_attachment(by_drawing, Attachment::color)) api.ClearBufferfv(GL_COLOR, 0, clear_color);
+    PassReadback::clear(api, render_target, static_cast<AttachmentSet>(cleared & ~by_drawing & ~color_only));
+    if (by_drawing != 0) {
+      full_screen.clear(by_drawing, clear_color);
       state.enable(GL_DEPTH_TEST, true);
-    } else {
-      api.ClearBufferfv(GL_COLOR, 0, clear_color);
-      // Under MSAA the point-sampled passes are not in the storage: the resolve gives them the background.
-      PassReadback::clear(api, render_target,
-                          multisampled ? multisampled_part(render_target.attachments) : render_target.attachments);
     }
     api.ClearBufferfv(GL_DEPTH, 0, &clear_depth);
     state.bind_buffer_range(GL_UNIFORM_BUFFER, static_cast<GLuint>(BlockBinding::frame), frame_buffer.id(), 0,
